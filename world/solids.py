@@ -1,0 +1,57 @@
+"""The shared geometric vocabulary of the world: everything solid is a vertical prism.
+
+Every model that looks at the scene (the IR rings, the laser striper, the arm's side
+view) reads the same list of `Solid`s, so a table is seen consistently by all of them:
+its legs are solids from the floor to the underside of the top, its top is a thin solid
+high above the bottom IR ring.  Units are SI (metres, radians) inside the world;
+inches and degrees appear only at the edges where the seed quotes them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+INCH = 0.0254  # metres
+FOOT = 12 * INCH
+
+
+@dataclass(frozen=True)
+class Material:
+    """Surface optics that the IR rings and the striper care about.
+
+    albedo: fraction of light returned (light wood ~0.7, dark ~0.3, black ~0.05).
+    glossy: specular surfaces return little light off-normal (striper drop-outs,
+            highlight streaks).
+    """
+
+    albedo: float = 0.6
+    glossy: bool = False
+
+
+LIGHT = Material(0.7)
+DARK = Material(0.3)
+BLACK = Material(0.05)
+
+
+@dataclass(frozen=True)
+class Solid:
+    """A vertical prism: a footprint (polygon or circle) swept from z_bottom to z_top.
+
+    footprint: polygon vertices [(x, y), ...] counter-clockwise in metres, or None
+               for a circle (then `center` and `radius` are used).
+    kind:      what it is ("wall", "door", "box", "table-top", "table-leg", "can",
+               "leg", ...) for display and for tests; models never branch on it
+               except where the seed says a sensor does (none do).
+    """
+
+    name: str
+    kind: str
+    z_bottom: float
+    z_top: float
+    material: Material = field(default_factory=Material)
+    footprint: tuple[tuple[float, float], ...] | None = None
+    center: tuple[float, float] | None = None
+    radius: float | None = None
+
+    @property
+    def is_circle(self) -> bool:
+        return self.footprint is None
