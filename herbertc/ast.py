@@ -1,0 +1,266 @@
+"""The .hb abstract syntax tree.  Every node carries the Span it was parsed from.
+
+Passes annotate expressions in place (`ty`, `ref`) rather than building a second tree:
+the IR (ir.py) points at these annotated expressions.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from .source import Span
+
+
+# ---------------------------------------------------------------- expressions
+@dataclass(eq=False)
+class Expr:
+    span: Span
+    ty: Any = field(default=None, init=False, repr=False)  # types.Type, set by check_types
+
+
+@dataclass(eq=False)
+class IntLit(Expr):
+    value: int
+
+
+@dataclass(eq=False)
+class QuantityLit(Expr):
+    value: Fraction
+    unit: str
+
+
+@dataclass(eq=False)
+class BoolLit(Expr):
+    value: bool
+
+
+@dataclass(eq=False)
+class NameRef(Expr):
+    name: str
+    ref: Any = field(default=None, init=False, repr=False)  # ir entity or label, set by resolve
+
+
+@dataclass(eq=False)
+class Unary(Expr):
+    op: str  # "-", "~", "not"
+    operand: Expr
+
+
+@dataclass(eq=False)
+class Binary(Expr):
+    op: str  # or and == != < <= > >= | ^ & << >> + - * / %
+    left: Expr
+    right: Expr
+
+
+@dataclass(eq=False)
+class IfExpr(Expr):
+    cond: Expr
+    then: Expr
+    else_: Expr
+
+
+@dataclass(eq=False)
+class Call(Expr):
+    func: str
+    args: list[Expr]
+    state: str | None = field(default=None, init=False)  # register name for held/rise/fall
+
+
+@dataclass(eq=False)
+class Index(Expr):
+    base: Expr
+    index: Expr
+
+
+@dataclass(eq=False)
+class FieldAccess(Expr):
+    base: Expr
+    name: str
+
+
+# ---------------------------------------------------------------- types
+@dataclass(eq=False)
+class TypeExpr:
+    span: Span
+
+
+@dataclass(eq=False)
+class TName(TypeExpr):
+    name: str
+
+
+@dataclass(eq=False)
+class TBits(TypeExpr):
+    width: int
+
+
+@dataclass(eq=False)
+class TEnum(TypeExpr):
+    labels: list[tuple[str, Span]]
+
+
+@dataclass(eq=False)
+class TTwoWire(TypeExpr):
+    wires: list[tuple[str, Span]]
+
+
+@dataclass(eq=False)
+class TRecord(TypeExpr):
+    fields: list[tuple[str, TypeExpr, Span]]
+
+
+# ---------------------------------------------------------------- declarations
+@dataclass(eq=False)
+class Decl:
+    span: Span  # the whole declaration
+    name: str
+    name_span: Span
+
+
+@dataclass(eq=False)
+class CircuitDecl(Decl):
+    pass
+
+
+@dataclass(eq=False)
+class ClockDecl:
+    span: Span
+    rate: QuantityLit
+
+
+@dataclass(eq=False)
+class ImportDecl:
+    span: Span
+    path: str
+
+
+@dataclass(eq=False)
+class ConstDecl(Decl):
+    type_expr: TypeExpr | None
+    value: Expr
+
+
+@dataclass(eq=False)
+class ParamDecl(Decl):
+    type_expr: TypeExpr | None
+    value: Expr
+    module: str | None = None  # owning module (params are named module.param)
+
+
+@dataclass(eq=False)
+class TypeDecl(Decl):
+    type_expr: TypeExpr
+
+
+@dataclass(eq=False)
+class SensorDecl(Decl):
+    type_expr: TypeExpr
+    rate: QuantityLit | None
+    unit: QuantityLit | None
+
+
+@dataclass(eq=False)
+class ActuatorDecl(Decl):
+    type_expr: TypeExpr
+    idle: tuple[str, Span] | None
+    expire: Expr | None  # duration
+
+
+@dataclass(eq=False)
+class SignalDecl(Decl):
+    type_expr: TypeExpr | None
+    value: Expr
+
+
+@dataclass(eq=False)
+class ModeSpec:
+    span: Span
+    kind: str  # "retrig" | "pulse"
+    duration: Expr  # QuantityLit or NameRef to a duration param
+    set_when: Expr
+    clear_when: Expr | None
+    refractory: Expr | None
+
+
+@dataclass(eq=False)
+class MonostableDecl(Decl):
+    mode: ModeSpec
+
+
+@dataclass(eq=False)
+class Target:
+    span: Span
+    actuator: str
+    wire: str | None
+
+
+@dataclass(eq=False)
+class OutputSpec:
+    span: Span
+    target: str | None  # actuator name when a module drives several
+    value: Expr
+
+
+@dataclass(eq=False)
+class ModuleDecl(Decl):
+    level: str | None
+    array: tuple[str, int, int, Span] | None
+    targets: list[Target]
+    params: list[ParamDecl] = field(default_factory=list)
+    lets: list[SignalDecl] = field(default_factory=list)
+    mode: ModeSpec | None = None
+    when: Expr | None = None
+    outputs: list[OutputSpec] = field(default_factory=list)
+    every: tuple[Expr, Expr | None] | None = None
+    once: bool = False
+    items_span: list[tuple[str, Span]] = field(default_factory=list)  # for duplicate-clause checks
+    index: int | None = None  # array element index after expansion
+
+
+@dataclass(eq=False)
+class LevelDecl(Decl):
+    modules: list[ModuleDecl]
+
+
+# ---------------------------------------------------------------- arbitration
+@dataclass(eq=False)
+class ArbExpr:
+    span: Span
+
+
+@dataclass(eq=False)
+class ArbRef(ArbExpr):
+    name: str
+    select: tuple[str, list[int]] | None  # ("range", [lo, hi]) | ("list", [...])
+    wire: str | None
+
+
+@dataclass(eq=False)
+class ArbChain(ArbExpr):
+    terms: list[ArbExpr]  # terms[0] dominates terms[1] dominates ...
+
+
+@dataclass(eq=False)
+class ArbCall(ArbExpr):
+    func: str
+    args: list[ArbExpr]
+    hold: Expr | None = None
+    lock: Expr | None = None
+
+
+@dataclass(eq=False)
+class Arbitration:
+    span: Span
+    target: Target
+    arb: ArbExpr
+    hold: Expr | None
+
+
+@dataclass(eq=False)
+class Program:
+    """One parsed file."""
+
+    path: str
+    items: list[Any]

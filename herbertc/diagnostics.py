@@ -1,0 +1,122 @@
+"""Diagnostics: `FILE:LINE:COL: error[CODE]: message`, the source line, a caret, a help line.
+
+Codes are stable (docs/diagnostics.md lists them); tests/bad/ holds one golden per code family.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .source import SourceFile, Span
+
+# code -> one-line description (kept in sync with docs/diagnostics.md by a test)
+CODES: dict[str, str] = {
+    "E0001": "syntax error",
+    "E0002": "invalid source file (unreadable, not UTF-8, NUL byte, too large)",
+    "E0003": "import cannot be resolved",
+    "E0004": "circular import",
+    "E0101": "unknown name",
+    "E0102": "duplicate name",
+    "E0103": "a module may not read another module's output (modules are independent)",
+    "E0104": "wrong kind of name here",
+    "E0105": "unknown function or wrong number of arguments",
+    "E0106": "unknown type",
+    "E0107": "unknown field",
+    "E0108": "invalid array range",
+    "E0109": "module clause missing or repeated",
+    "E0110": "reserved name (contains '__' or ends with '_')",
+    "E0201": "type mismatch",
+    "E0202": "width out of range",
+    "E0203": "constant does not fit its type",
+    "E0204": "not a compile-time constant",
+    "E0205": "invalid enumeration or two-wire definition",
+    "E0206": "invalid idle behaviour",
+    "E0301": "unit error (unknown unit, wrong dimension, or no unit context)",
+    "E0302": "duration shorter than one tick",
+    "E0303": "invalid clock or rate",
+    "E0401": "actuator nobody drives",
+    "E0402": "wire with two drivers",
+    "E0403": "module output not wired into its actuator's arbitration",
+    "E0404": "invalid arbitration node",
+    "E0405": "module wired twice",
+    "E0406": "arbitration target is not an actuator wire",
+    "E0501": "combinational cycle",
+    "E0601": "invalid parameter override",
+    "W0001": "unused sensor",
+    "W0002": "unused declaration",
+    "W0003": "module can never win arbitration",
+    "W0004": "node hold shorter than the dominant's packet period",
+    "W0005": "constant rounded to its unit",
+}
+
+
+@dataclass
+class Diagnostic:
+    severity: str  # "error" | "warning"
+    code: str
+    message: str
+    span: Span | None
+    help: str | None = None
+    notes: list[tuple[str, Span | None]] = field(default_factory=list)
+
+    @property
+    def is_error(self) -> bool:
+        return self.severity == "error"
+
+
+class Diagnostics:
+    """Collects diagnostics across passes; passes never raise on user mistakes."""
+
+    def __init__(self) -> None:
+        self.items: list[Diagnostic] = []
+        self.sources: dict[str, SourceFile] = {}
+
+    def add_source(self, src: SourceFile) -> None:
+        self.sources[src.path] = src
+
+    def error(self, code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
+        d = Diagnostic("error", code, message, span, help)
+        self.items.append(d)
+        return d
+
+    def warning(self, code: str, message: str, span: Span | None, help: str | None = None) -> Diagnostic:
+        d = Diagnostic("warning", code, message, span, help)
+        self.items.append(d)
+        return d
+
+    @property
+    def has_errors(self) -> bool:
+        return any(d.is_error for d in self.items)
+
+    def sorted(self) -> list[Diagnostic]:
+        seen: set[tuple] = set()
+        out = []
+        for d in sorted(self.items, key=lambda d: (d.span.sort_key() if d.span else ("", 0, 0), d.code, d.message)):
+            key = (d.code, d.message, d.span)
+            if key not in seen:
+                seen.add(key)
+                out.append(d)
+        return out
+
+    def render(self, color: bool = False) -> str:
+        return "".join(render(d, self.sources) for d in self.sorted())
+
+
+def render(d: Diagnostic, sources: dict[str, SourceFile]) -> str:
+    out = []
+    if d.span:
+        out.append(f"{d.span.file}:{d.span.line}:{d.span.col}: {d.severity}[{d.code}]: {d.message}\n")
+        src = sources.get(d.span.file)
+        if src is not None:
+            text = src.line_text(d.span.line).expandtabs(1)
+            out.append(f"  {d.span.line:>4} | {text}\n")
+            width = (d.span.end_col - d.span.col) if d.span.end_line == d.span.line else len(text) - d.span.col + 1
+            width = max(1, min(width, max(1, len(text) - d.span.col + 1)))
+            out.append(f"       | {' ' * (d.span.col - 1)}{'^' * width}\n")
+    else:
+        out.append(f"{d.severity}[{d.code}]: {d.message}\n")
+    for note, span in d.notes:
+        where = f"{span.file}:{span.line}:{span.col}: " if span else ""
+        out.append(f"  note: {where}{note}\n")
+    if d.help:
+        out.append(f"  help: {d.help}\n")
+    return "".join(out)

@@ -1,0 +1,66 @@
+"""The compiler driver: the passes, in order.  `herbertc check` runs them all and
+stops there; `compile`/`simulate` hand the circuit to a backend.  The pipeline stops
+at a pass boundary once errors have been reported (later passes would only repeat them).
+"""
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+
+from .diagnostics import Diagnostics
+from .ir import Circuit
+from .passes import (build_arbitration, check_causality, check_types, convert_durations, declare,
+                     expand_arrays, lint, load_imports, resolve_names, schedule)
+from .passes.context import Options, PassContext
+
+# (name, module, stop after this pass if errors so far)
+PASSES = [
+    ("load-imports", load_imports, True),
+    ("expand-arrays", expand_arrays, False),
+    ("declare", declare, False),
+    ("resolve-names", resolve_names, False),
+    ("convert-durations", convert_durations, False),
+    ("check-types", check_types, True),
+    ("build-arbitration", build_arbitration, True),
+    ("check-causality", check_causality, True),
+    ("schedule", schedule, True),
+    ("lint", lint, False),
+]
+
+
+@dataclass
+class Result:
+    circuit: Circuit | None
+    diags: Diagnostics
+
+    @property
+    def ok(self) -> bool:
+        return self.circuit is not None and not self.diags.has_errors
+
+
+def compile_file(path: str, options: Options | None = None, stop_after: str | None = None) -> Result:
+    diags = Diagnostics()
+    ctx = PassContext(diags, path, options or Options())
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, 20000))
+    try:
+        for name, mod, stop in PASSES:
+            mod.run(ctx)
+            if name == "load-imports" and not ctx.programs:
+                return Result(None, diags)
+            if stop and diags.has_errors:
+                return Result(None, diags)
+            if name == stop_after:
+                break
+    except RecursionError:
+        from .source import Span
+        diags.error("E0001", "expression nested too deeply", Span(path, 1, 1, 1, 2),
+                    help="split it into named signals")
+        return Result(None, diags)
+    finally:
+        sys.setrecursionlimit(old)
+    if diags.has_errors:
+        return Result(None, diags)
+    from .params import apply_overrides
+    apply_overrides(ctx.circuit, ctx.options.params, diags)
+    return Result(None if diags.has_errors else ctx.circuit, diags)

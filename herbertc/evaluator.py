@@ -1,0 +1,363 @@
+"""The reference evaluator: the meaning of a circuit, by direct interpretation of the IR.
+
+It shares no code with the backends beyond the IR itself (and nodes.KINDS' reference
+`evaluate`), so the differential tests compare two independent implementations of
+docs/semantics.md.  Slow and simple on purpose.
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+from . import ast as A
+from . import ir
+from .nodes import KINDS, PortView
+from .types import BitsT, EnumT, IntT, RecordT, TwoWireT, Type, wrap
+from .wires import trace_columns
+
+
+def _trunc_div(a: int, b: int) -> int:
+    if b == 0:
+        return 0
+    q = abs(a) // abs(b)
+    return q if (a >= 0) == (b >= 0) else -q
+
+
+def eval_pure(e: A.Expr, vals: dict) -> int:
+    """Exact value of an operator applied to constant operands (constant folding)."""
+    if isinstance(e, A.Unary):
+        v = vals[e.operand]
+        return {"not": lambda: 1 - v, "-": lambda: -v, "~": lambda: ~v}[e.op]()
+    a, b = vals[e.left], vals[e.right]
+    return _binop(e.op, a, b)
+
+
+def _binop(op: str, a: int, b: int) -> int:
+    if op == "+": return a + b
+    if op == "-": return a - b
+    if op == "*": return a * b
+    if op == "/": return _trunc_div(a, b)
+    if op == "%": return 0 if b == 0 else a - b * _trunc_div(a, b)
+    if op == "&": return a & b
+    if op == "|": return a | b
+    if op == "^": return a ^ b
+    if op == "<<": return a << min(max(b, 0), 63)
+    if op == ">>": return a >> min(max(b, 0), 63)
+    if op == "==": return int(a == b)
+    if op == "!=": return int(a != b)
+    if op == "<": return int(a < b)
+    if op == "<=": return int(a <= b)
+    if op == ">": return int(a > b)
+    if op == ">=": return int(a >= b)
+    if op == "and": return int(bool(a) and bool(b))
+    if op == "or": return int(bool(a) or bool(b))
+    raise ValueError(op)
+
+
+def _rot(v: int, n: int, w: int) -> int:
+    n %= w
+    m = (1 << w) - 1
+    return ((v << n) | (v >> (w - n))) & m if n else v
+
+
+class Evaluator:
+    """reset() / step(inputs) -> {actuator: command}; `row()` gives every wire of the last tick."""
+
+    def __init__(self, circuit: ir.Circuit, params: Mapping[str, int] | None = None,
+                 disabled: set[str] | frozenset = frozenset()):
+        self.c = circuit
+        self.params = dict(getattr(circuit, "param_values", {p: v.default for p, v in circuit.params.items()}))
+        self.params.update(params or {})
+        self.disabled = set(disabled)
+        self.columns = trace_columns(circuit)
+        self.reset()
+
+    # --------------------------------------------------------------- state
+    def reset(self) -> None:
+        c = self.c
+        self.t = 0
+        self.latch: dict[str, int] = {}
+        self.acc: dict[str, int] = {}
+        for s in c.sensors.values():
+            for f in _fields(s):
+                self.latch[f] = 0
+            if s.rate_hz is not None:
+                a, b = _ratio(s.rate_hz, c.clock_hz)
+                self.acc[s.name] = b - a
+        self.mono = {m.name: [0, 0] for m in c.monostables.values()}  # count, refractory
+        self.regs: dict[str, int] = {}  # held/rise/fall registers
+        self.prev_app = {m.name: 0 for m in c.modules.values()}
+        self.ports: dict[tuple[str, int], list[int]] = {}  # (node, port) -> [since, last]
+        self.locks = {n.id: 0 for n in c.nodes.values()}
+        self.act = {a.name: [self._ticks(a.expire), 0] for a in c.actuators.values()}
+        for n in c.nodes.values():
+            for i, _ in enumerate(n.ports):
+                self.ports[(n.id, i)] = [self._ticks(n.hold), 0]
+        self.values: dict[str, int | None] = {}
+
+    def _ticks(self, d: ir.Dur) -> int:
+        return self.params[d.param.name] if d.param is not None else d.ticks
+
+    # --------------------------------------------------------------- one tick
+    def step(self, inputs: Mapping[str, int]) -> dict[str, int]:
+        c = self.c
+        env: dict[str, int | None] = {}
+        pending: dict[str, int] = {}
+        self.pending = pending
+        # 1. sensors, sampled at their rates (sample and hold)
+        for s in c.sensors.values():
+            update = True
+            if s.rate_hz is not None:
+                a, b = _ratio(s.rate_hz, c.clock_hz)
+                acc = self.acc[s.name] + a
+                update = acc >= b
+                self.acc[s.name] = acc - b if update else acc
+            for f, ft in _fields_typed(s):
+                if update:
+                    self.latch[f] = wrap(int(inputs.get(f, 0)), ft)
+                env[f] = self.latch[f]
+        # 2. everything else, in schedule order
+        out_vals: dict[ir.Output, tuple[bool, int]] = {}
+        node_vals: dict[str, tuple[bool, int]] = {}
+        for key in c.schedule:
+            kind = key.split(":", 1)[0]
+            ent = c.entity(key)
+            if kind == "mono":
+                env[key] = int(self.mono[ent.name][0] > 0)
+            elif kind == "signal":
+                env[key] = wrap(self.ev(ent.expr, env), ent.type)
+            elif kind == "module":
+                self._module(ent, env, out_vals)
+            elif kind == "node":
+                node_vals[ent.id] = self._node(ent, out_vals, node_vals)
+            elif kind == "actuator":
+                env[key] = self._actuator(ent, out_vals, node_vals)
+        # 3. commit registers
+        for m in c.monostables.values():
+            self._commit_mono(m, env)
+        self.regs.update(pending)
+        self.t += 1
+        self.values = self._wires(env, out_vals, node_vals)
+        return {a.name: env[a.key] for a in c.actuators.values()}
+
+    def _module(self, m: ir.Module, env, out_vals) -> None:
+        app = 1 if m.applicability is None else self.ev(m.applicability, env)
+        values = [wrap(self.ev(o.expr, env), o.type) for o in m.outputs]
+        enabled = m.name not in self.disabled and (m.level is None or m.level not in self.disabled)
+        if m.once:
+            fires = app and not self.prev_app[m.name]
+        elif m.every is not None:
+            period = self._ticks(m.every)
+            phase = self._ticks(m.phase) if m.phase else 0
+            fires = app and (self.t % period) == (phase % period)
+        else:
+            fires = app
+        self.prev_app[m.name] = app
+        fires = bool(fires and enabled)
+        for o, v in zip(m.outputs, values):
+            out_vals[o] = (fires, v)
+
+    def _source(self, src, out_vals, node_vals) -> tuple[bool, int]:
+        return out_vals[src] if isinstance(src, ir.Output) else node_vals[src.id]
+
+    def _node(self, n: ir.Node, out_vals, node_vals) -> tuple[bool, int]:
+        kind = KINDS[n.kind]
+        hold = self._ticks(n.hold)
+        views = []
+        for i, p in enumerate(n.ports):
+            present, value = self._source(p.source, out_vals, node_vals)
+            st = self.ports[(n.id, i)]
+            since = 0 if present else min(st[0] + 1, hold)
+            last = value if present else st[1]
+            st[0], st[1] = since, last
+            active = since < hold if p.role in kind.timed else present
+            views.append(PortView(present, value, active, last if p.role in kind.timed else value))
+        locked = False
+        if n.kind == "lock":
+            lock_ticks = self._ticks(n.lock)
+            lreg = self.locks[n.id]
+            lnow = lock_ticks if (views[0].present and lreg == 0) else lreg
+            locked = lnow > 0
+            self.locks[n.id] = max(lnow - 1, 0)
+        t = n.type
+        mask = (1 << t.width) - 1
+        bundle = getattr(n, "bundle", None)
+        wmask = bundle.wire_mask(n.wire) if (bundle is not None and n.wire) else 0
+        present, value = kind.evaluate(views, mask, wmask, locked)
+        return bool(present), (wrap(value, t) if present else 0)
+
+    def _actuator(self, a: ir.Actuator, out_vals, node_vals) -> int:
+        expire = self._ticks(a.expire)
+        if a.wire_drivers:
+            hi, lo = a.type.wires
+            bits = []
+            anyp = False
+            for w in (hi, lo):
+                p, v = self._source(a.wire_drivers[w], out_vals, node_vals)
+                st = self.ports.setdefault((a.name, w), [expire, 0])
+                since = 0 if p else min(st[0] + 1, expire)
+                st[0] = since
+                if p:
+                    st[1] = v
+                bits.append(st[1] if since < expire else 0)
+                anyp = anyp or p
+            present, value = anyp, (bits[0] << 1) | bits[1]
+        else:
+            present, value = self._source(a.driver, out_vals, node_vals)
+        valid = present and not (isinstance(a.type, TwoWireT) and value == 0)
+        st = self.act[a.name]
+        st[0] = 0 if valid else min(st[0] + 1, expire)
+        if valid:
+            st[1] = value
+        if st[0] < expire or a.idle is None:
+            return st[1]
+        return a.idle
+
+    def _commit_mono(self, m: ir.Monostable, env) -> None:
+        st = self.mono[m.name]
+        count, refr = st
+        s = self.ev(m.set_when, env)
+        clr = self.ev(m.clear_when, env) if m.clear_when is not None else 0
+        dur = self._ticks(m.duration)
+        if clr:
+            c2 = 0
+        elif refr > 0:
+            c2 = max(count - 1, 0)
+        elif m.kind == "retrig":
+            c2 = dur if s else max(count - 1, 0)
+        else:
+            c2 = dur if (count == 0 and s) else max(count - 1, 0)
+        if m.refractory is not None:
+            refr = self._ticks(m.refractory) if (count > 0 and c2 == 0) else max(refr - 1, 0)
+        st[0], st[1] = c2, refr
+
+    # --------------------------------------------------------------- expressions
+    def ev(self, e: A.Expr, env, commit: bool = True) -> int:
+        f = getattr(e, "folded", None)
+        if f is not None and not isinstance(e, A.Call):
+            return f
+        if isinstance(e, A.NameRef):
+            r = e.ref
+            if isinstance(r, ir.Sensor):
+                return env[r.name]
+            if isinstance(r, ir.Param):
+                return self.params[r.name]
+            if isinstance(r, (ir.Signal, ir.Monostable)):
+                return env[r.key]
+            if isinstance(r, ir.Const):
+                return r.value
+            raise AssertionError(f"unresolved {e.name}")
+        if isinstance(e, A.Unary):
+            v = self.ev(e.operand, env, commit)
+            if e.op == "not":
+                return 1 - v
+            return wrap(-v if e.op == "-" else ~v, e.ty)
+        if isinstance(e, A.Binary):
+            a = self.ev(e.left, env, commit)
+            b = self.ev(e.right, env, commit)
+            r = _binop(e.op, a, b)
+            return wrap(r, e.ty) if isinstance(e.ty, (IntT, BitsT)) else r
+        if isinstance(e, A.IfExpr):
+            cnd = self.ev(e.cond, env, commit)
+            a = self.ev(e.then, env, commit)
+            b = self.ev(e.else_, env, commit)
+            return wrap(a if cnd else b, e.ty) if isinstance(e.ty, IntT) else (a if cnd else b)
+        if isinstance(e, A.Index):
+            v = self.ev(e.base, env, commit)
+            i = self.ev(e.index, env, commit)
+            return (v >> i) & 1 if 0 <= i < e.base.ty.width else 0
+        if isinstance(e, A.FieldAccess):
+            bt = e.base.ty
+            if isinstance(bt, RecordT):
+                return env[f"{e.base.ref.name}.{e.name}"]
+            v = self.ev(e.base, env, commit)
+            return (v >> (1 if e.name == bt.wires[0] else 0)) & 1
+        if isinstance(e, A.Call):
+            return self._call(e, env, commit)
+        raise AssertionError(type(e))
+
+    def _call(self, e: A.Call, env, commit: bool) -> int:
+        args = [self.ev(a, env, commit) for a in e.args if a.ty is not None]
+        f = e.func
+        if f in ("held", "rise", "fall"):
+            reg = self.regs.get(e.state, 0)
+            x = args[0]
+            if f == "held":
+                n = self._ticks(e.ticks)
+                out = int(bool(x) and reg + 1 >= n)
+                nxt = min(reg + 1, n) if x else 0
+            else:
+                out = int(x and not reg) if f == "rise" else int(reg and not x)
+                nxt = x
+            if commit:
+                self.pending[e.state] = nxt
+            return out
+        t: Type = e.ty
+        if f.startswith(("u", "s")) and f[1:].isdigit() or f.startswith("bits"):
+            return wrap(args[0], t)
+        if f == "min":
+            return min(args)
+        if f == "max":
+            return max(args)
+        if f == "abs":
+            return wrap(abs(args[0]), t)
+        w = e.args[0].ty.width
+        m = (1 << w) - 1
+        v = args[0]
+        if f == "count":
+            return bin(v).count("1")
+        if f == "any":
+            return int(v != 0)
+        if f == "all":
+            return int(v == m)
+        if f == "first":
+            return (v & -v).bit_length() - 1 if v else w
+        if f == "rotl":
+            return _rot(v, args[1], w)
+        if f == "rotr":
+            return _rot(v, -args[1] % w, w)
+        if f == "shl":
+            n = args[1]
+            return (v << n) & m if 0 <= n < w else 0
+        if f == "shr":
+            n = args[1]
+            return v >> n if 0 <= n < w else 0
+        if f == "grow":
+            return v | _rot(v, 1, w) | _rot(v, w - 1, w)
+        if f == "erode":
+            return v & _rot(v, 1, w) & _rot(v, w - 1, w)
+        raise AssertionError(f)
+
+    # --------------------------------------------------------------- probes
+    def _wires(self, env, out_vals, node_vals) -> dict[str, int | None]:
+        vals: dict[str, int | None] = {}
+        for col in self.columns:
+            k = col.key
+            if col.group == "sensor":
+                vals[col.name] = env[col.name]
+            elif col.group in ("signal", "mono", "actuator"):
+                vals[col.name] = env[k]
+            elif col.group == "module":
+                p, v = out_vals[col.entity]
+                vals[col.name] = v if p else None
+            elif col.group == "node":
+                p, v = node_vals[col.entity.id]
+                vals[col.name] = v if p else None
+        return vals
+
+    def row(self) -> list[int | None]:
+        return [self.values[c.name] for c in self.columns]
+
+
+def _fields(s: ir.Sensor) -> list[str]:
+    return [f for f, _ in _fields_typed(s)]
+
+
+def _fields_typed(s: ir.Sensor):
+    if isinstance(s.type, RecordT):
+        return [(f"{s.name}.{n}", t) for n, t in s.type.fields]
+    return [(s.name, s.type)]
+
+
+def _ratio(rate, clock) -> tuple[int, int]:
+    r = rate / clock
+    return r.numerator, r.denominator

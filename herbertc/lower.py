@@ -1,0 +1,439 @@
+"""Lowering: IR -> a straight-line program over integers (the LIR) that every backend prints.
+
+The LIR is deliberately tiny so that printing it in Python and in C cannot disagree:
+  expressions  ("const", v) ("var", name) ("wrap", signed, width, e) ("bin", op, a, b)
+               ("un", op, a) ("sel", c, a, b) ("call", helper, a, ...)
+  statements   ("let", name, e, comment) ("comment", text)
+`bin` ops + - * & | ^ << ~ only ever appear directly under `wrap` (modular arithmetic,
+then reduction to the declared width: the single definition of overflow); comparisons,
+and/or, `div`/`mod` helpers, `shr` and `sel` are exact on in-range values.
+A tick is: latch sensors, compute every wire in schedule order, compute every
+register's next value, then commit all registers at once (two-phase, so register
+chains update correctly).
+"""
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+
+from . import ast as A
+from . import ir
+from .nodes import KINDS
+from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type
+from .wires import Column, trace_columns
+
+MAX_IDENT = 60
+NEVER = 1 << 30  # reset value of "ticks since the last packet": longer than any hold
+
+
+def mangle(prefix: str, name: str) -> str:
+    """A collision-free identifier for an .hb name: `.` and `[` become `__`, `]` vanishes.
+    .hb names cannot contain `__` or end in `_` (E0110), so the mapping is injective;
+    the prefix keeps every identifier clear of C and Python keywords."""
+    body = name.replace(".", "__").replace("[", "__").replace("]", "")
+    ident = f"{prefix}_{body}"
+    if len(ident) > MAX_IDENT:
+        digest = hashlib.sha1(name.encode()).hexdigest()[:10]
+        ident = f"{ident[:MAX_IDENT - 12]}_{digest}"
+    return ident
+
+
+@dataclass
+class StateVar:
+    name: str
+    reset: int
+    comment: str
+    wide: bool = False  # needs 64 bits (tick counter)
+
+
+@dataclass
+class Program:
+    name: str
+    clock_hz: float
+    inputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (field, var, type)
+    state: list[StateVar] = field(default_factory=list)
+    params: list[tuple[str, str, int, str]] = field(default_factory=list)  # (hb name, var, default, comment)
+    enables: list[tuple[str, str, str | None]] = field(default_factory=list)  # (module, var, level)
+    body: list[tuple] = field(default_factory=list)
+    commit: list[tuple[str, str]] = field(default_factory=list)  # state var <- local
+    outputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (actuator, local, type)
+    columns: list[Column] = field(default_factory=list)
+    probes: list[tuple[str | None, str]] = field(default_factory=list)  # (present local or None, value local)
+
+
+def W(t: Type, e) -> tuple:
+    if e[0] == "const":  # fold: constants are already known to fit, but reduce anyway
+        from .types import wrap
+        return ("const", wrap(e[1], t))
+    return ("wrap", isinstance(t, IntT) and t.signed, t.width, e)
+
+
+C0, C1 = ("const", 0), ("const", 1)
+
+
+class Lowerer:
+    def __init__(self, c: ir.Circuit):
+        self.c = c
+        self.p = Program(c.name, float(c.clock_hz))
+        self.tmp = 0
+        self.regs: dict[str, str] = {}  # held/rise/fall register state var per Call.state
+        self.param_var: dict[str, str] = {}
+        self.node_index = {n.id: i for i, n in enumerate(sorted(c.nodes.values(), key=lambda n: n.id))}
+
+    # helpers -----------------------------------------------------------------
+    def let(self, name: str, e, comment: str = "") -> tuple:
+        self.p.body.append(("let", name, e, comment))
+        return ("var", name)
+
+    def fresh(self, base: str) -> str:
+        self.tmp += 1
+        return f"t{self.tmp}_{base}"
+
+    def state(self, name: str, reset: int, comment: str, wide: bool = False) -> tuple:
+        self.p.state.append(StateVar(name, reset, comment, wide))
+        return ("var", f"S.{name}")
+
+    def nxt(self, state: str, e, comment: str = "") -> None:
+        local = self.let(f"nx_{state}", e, comment)[1]
+        self.p.commit.append((state, local))
+
+    def ticks(self, d: ir.Dur) -> tuple:
+        if d.param is not None:
+            return ("var", f"P.{self.param_var[d.param.name]}")
+        return ("const", d.ticks)
+
+    # program -----------------------------------------------------------------
+    def run(self) -> Program:
+        c = self.c
+        for name, prm in sorted(c.params.items()):
+            var = mangle("p", name)
+            self.param_var[name] = var
+            default = getattr(c, "param_values", {}).get(name, prm.default)
+            unit = " ticks" if prm.kind == "duration" else ""
+            self.p.params.append((name, var, default, f"{name} = {prm.source_text}{'' if not unit else f' ({default}{unit})'}"))
+        for m in sorted(c.modules.values(), key=lambda m: m.name):
+            self.p.enables.append((m.name, mangle("en", m.name), m.level))
+        self.tick = self.state("tick", 0, "ticks since reset", wide=True)
+        self.p.body.append(("comment", "1. sensors (sampled at their declared rates; sample-and-hold between updates)"))
+        self.env: dict[str, tuple] = {}
+        for s in sorted(c.sensors.values(), key=lambda s: s.name):
+            self.sensor(s)
+        self.out_vals: dict[ir.Output, tuple[tuple, tuple]] = {}
+        self.node_vals: dict[str, tuple[tuple, tuple]] = {}
+        self.p.body.append(("comment", "2. wires, in dependency order"))
+        for key in c.schedule:
+            kind = key.split(":", 1)[0]
+            ent = c.entity(key)
+            if kind == "mono":
+                self.env[key] = self.let(mangle("mono", ent.name), ("bin", ">", ("var", f"S.{mangle('cnt', ent.name)}"), C0),
+                                         f"monostable {ent.name}")
+            elif kind == "signal":
+                self.env[key] = self.let(mangle("sig", ent.name), W(ent.type, self.expr(ent.expr)), f"signal {ent.name}")
+            elif kind == "module":
+                self.module(ent)
+            elif kind == "node":
+                self.node(ent)
+            elif kind == "actuator":
+                self.actuator(ent)
+        self.p.body.append(("comment", "3. registers' next values (committed together at the end of the tick)"))
+        for m in sorted(c.monostables.values(), key=lambda m: m.name):
+            self.monostable(m)
+        for reg, (local_expr, state) in sorted(self.pending_regs.items()):
+            self.nxt(state, local_expr)
+        self.nxt("tick", ("wrap", False, 64, ("bin", "+", self.tick, C1)))
+        # probes
+        self.p.columns = trace_columns(c)
+        for col in self.p.columns:
+            if col.group == "sensor":
+                self.p.probes.append((None, self.env[f"field:{col.name}"][1]))
+            elif col.group in ("signal", "mono", "actuator"):
+                self.p.probes.append((None, self.env[col.key][1]))
+            elif col.group == "module":
+                pr, v = self.out_vals[col.entity]
+                self.p.probes.append((pr[1], v[1]))
+            else:
+                pr, v = self.node_vals[col.entity.id]
+                self.p.probes.append((pr[1], v[1]))
+        return self.p
+
+    pending_regs: dict
+
+    def sensor(self, s: ir.Sensor) -> None:
+        fields = [(f"{s.name}.{n}", t) for n, t in s.type.fields] if isinstance(s.type, RecordT) else [(s.name, s.type)]
+        update = None
+        if s.rate_hz is not None:
+            r = s.rate_hz / self.c.clock_hz
+            a, b = r.numerator, r.denominator
+            acc = self.state(mangle("acc", s.name), b - a, f"rate accumulator of {s.name} ({s.rate_text}: {a} updates per {b} ticks)")
+            total = self.let(self.fresh("acc"), ("bin", "+", acc, ("const", a)))
+            update = self.let(mangle("upd", s.name), ("bin", ">=", total, ("const", b)), f"{s.name} updates this tick")
+            self.nxt(mangle("acc", s.name), ("sel", update, ("bin", "-", total, ("const", b)), total))
+        for f, t in fields:
+            var = mangle("in", f)
+            self.p.inputs.append((f, var, t))
+            raw = W(t, ("var", f"I.{var}"))
+            if update is None:
+                self.env[f"field:{f}"] = self.let(mangle("sen", f), raw, f"sensor {f}")
+            else:
+                latch = self.state(mangle("latch", f), 0, f"last sample of {f}")
+                v = self.let(mangle("sen", f), ("sel", update, raw, latch), f"sensor {f}")
+                self.nxt(mangle("latch", f), v)
+                self.env[f"field:{f}"] = v
+
+    # expressions -------------------------------------------------------------
+    def expr(self, e: A.Expr) -> tuple:
+        f = getattr(e, "folded", None)
+        if f is not None and not isinstance(e, A.Call):
+            return ("const", f)
+        if isinstance(e, A.NameRef):
+            r = e.ref
+            if isinstance(r, ir.Sensor):
+                return self.env[f"field:{r.name}"]
+            if isinstance(r, ir.Param):
+                return ("var", f"P.{self.param_var[r.name]}")
+            if isinstance(r, (ir.Signal, ir.Monostable)):
+                return self.env[r.key]
+            if isinstance(r, ir.Const):
+                return ("const", r.value)
+            raise AssertionError(e.name)
+        if isinstance(e, A.Unary):
+            v = self.expr(e.operand)
+            if e.op == "not":
+                return ("bin", "-", C1, v) if False else ("un", "not", v)
+            return W(e.ty, ("un", e.op, v))
+        if isinstance(e, A.Binary):
+            a, b = self.expr(e.left), self.expr(e.right)
+            op = e.op
+            if op in ("+", "-", "*", "&", "|", "^", "<<"):
+                if op == "<<":
+                    return W(e.ty, ("call", "shl", a, b))
+                return W(e.ty, ("bin", op, a, b))
+            if op in ("/", "%"):
+                return W(e.ty, ("call", "div" if op == "/" else "mod", a, b))
+            if op == ">>":
+                return ("call", "sar", a, b)
+            return ("bin", op, a, b)  # comparisons, and, or: exact, 0/1
+        if isinstance(e, A.IfExpr):
+            c, a, b = self.expr(e.cond), self.expr(e.then), self.expr(e.else_)
+            sel = ("sel", c, a, b)
+            return W(e.ty, sel) if isinstance(e.ty, IntT) else sel
+        if isinstance(e, A.Index):
+            return ("call", "bit", self.expr(e.base), self.expr(e.index), ("const", e.base.ty.width))
+        if isinstance(e, A.FieldAccess):
+            bt = e.base.ty
+            if isinstance(bt, RecordT):
+                return self.env[f"field:{e.base.ref.name}.{e.name}"]
+            v = self.expr(e.base)
+            return ("call", "bit", v, ("const", 1 if e.name == bt.wires[0] else 0), ("const", 2))
+        if isinstance(e, A.Call):
+            return self.call(e)
+        raise AssertionError(type(e))
+
+    def call(self, e: A.Call) -> tuple:
+        f = e.func
+        args = [self.expr(a) for a in e.args if a.ty is not None]
+        if f in ("held", "rise", "fall"):
+            state = mangle("reg", e.state.replace("$", "."))
+            reg = self.state(state, 0, f"{f}() register in {e.state.split('$')[0]}")
+            x = self.let(self.fresh(f), args[0])
+            if f == "held":
+                n = self.ticks(e.ticks)
+                inc = ("call", "min", ("bin", "+", reg, C1), n)
+                out = self.let(self.fresh("held"), ("bin", "and", x, ("bin", ">=", ("bin", "+", reg, C1), n)))
+                self.pending_regs[state] = (("sel", x, inc, C0), state)
+            else:
+                cond = ("bin", "and", x, ("un", "not", reg)) if f == "rise" else ("bin", "and", reg, ("un", "not", x))
+                out = self.let(self.fresh(f), cond)
+                self.pending_regs[state] = (x, state)
+            return out
+        t = e.ty
+        if f.startswith(("u", "s")) and f[1:].isdigit() or f.startswith("bits"):
+            return W(t, args[0])
+        if f in ("min", "max"):
+            return ("call", f, args[0], args[1])
+        if f == "abs":
+            return W(t, ("call", "abs", args[0]))
+        w = ("const", e.args[0].ty.width)
+        if f == "count":
+            return ("call", "popcount", args[0])
+        if f == "any":
+            return ("bin", "!=", args[0], C0)
+        if f == "all":
+            return ("bin", "==", args[0], ("const", (1 << e.args[0].ty.width) - 1))
+        if f in ("first", "grow", "erode"):
+            return ("call", f, args[0], w)
+        if f in ("rotl", "rotr", "shl", "shr"):
+            return ("call", f"v{f}", args[0], args[1], w)
+        raise AssertionError(f)
+
+    # modules, nodes, actuators ------------------------------------------------
+    def module(self, m: ir.Module) -> None:
+        base = m.name
+        app = self.let(mangle("app", base), self.expr(m.applicability) if m.applicability is not None else C1,
+                       f"applicability of {m.name}")
+        en = ("var", f"P.{mangle('en', m.name)}")
+        if m.once:
+            prev = self.state(mangle("prev", base), 0, f"{m.name}'s applicability last tick (packets once)")
+            slot = ("un", "not", prev)
+            self.nxt(mangle("prev", base), app)
+        elif m.every is not None:
+            period = self.ticks(m.every)
+            phase = self.ticks(m.phase) if m.phase else C0
+            slot = ("bin", "==", ("call", "umod", self.tick, period), ("call", "umod", phase, period))
+        else:
+            slot = C1
+        fires = self.let(mangle("fire", base), ("bin", "and", ("bin", "and", app, slot), en), f"{m.name} sends a packet")
+        for o in m.outputs:
+            v = self.let(mangle("out", base + (f".{o.actuator}" if len(m.outputs) > 1 else "")),
+                         W(o.type, self.expr(o.expr)), f"transfer function of {m.name} -> {o.target}")
+            self.out_vals[o] = (fires, v)
+
+    def source(self, src) -> tuple[tuple, tuple]:
+        return self.out_vals[src] if isinstance(src, ir.Output) else self.node_vals[src.id]
+
+    def node(self, n: ir.Node) -> None:
+        kind = KINDS[n.kind]
+        idx = self.node_index[n.id]
+        tag = f"n{idx}"
+        hold = self.ticks(n.hold)
+        views = []
+        self.p.body.append(("comment", f"node {n.id}: {kind.name} ({kind.doc})"))
+        for i, port in enumerate(n.ports):
+            pres, val = self.source(port.source)
+            if port.role in kind.timed:
+                since_s, last_s = f"{tag}_since{i}", f"{tag}_last{i}"
+                since_r = self.state(since_s, NEVER, f"{n.id} {port.role}: ticks since its last packet")
+                last_r = self.state(last_s, 0, f"{n.id} {port.role}: its last packet")
+                since = self.let(self.fresh("since"), ("sel", pres, C0, ("call", "min", ("bin", "+", since_r, C1), hold)))
+                last = self.let(self.fresh("last"), ("sel", pres, val, last_r))
+                self.nxt(since_s, since)
+                self.nxt(last_s, last)
+                active = self.let(self.fresh("active"), ("bin", "<", since, hold))
+                views.append((pres, val, active, last))
+            else:
+                views.append((pres, val, pres, val))
+        mask = ("const", (1 << n.type.width) - 1)
+        bundle = getattr(n, "bundle", None)
+        wmask = ("const", bundle.wire_mask(n.wire) if bundle is not None and n.wire else 0)
+        locked = C0
+        if n.kind == "lock":
+            lreg = self.state(f"{tag}_lock", 0, f"{n.id}: ticks left in the dominant's lock-out")
+            lnow = self.let(self.fresh("lock"), ("sel", ("bin", "and", views[0][0], ("bin", "==", lreg, C0)), self.ticks(n.lock), lreg))
+            locked = self.let(self.fresh("locked"), ("bin", ">", lnow, C0))
+            self.nxt(f"{tag}_lock", ("call", "max", ("bin", "-", lnow, C1), C0))
+        pres, val = LOWER_KIND[n.kind](views, mask, wmask, locked)
+        p = self.let(mangle("np", n.id.replace("#", "_")) if False else f"{tag}_present", pres, f"{n.id} sends a packet")
+        v = self.let(f"{tag}_value", ("sel", p, W(n.type, val), C0), f"{n.id}'s packet")
+        self.node_vals[n.id] = (p, v)
+
+    def actuator(self, a: ir.Actuator) -> None:
+        base = a.name
+        expire = self.ticks(a.expire)
+        reset_since = NEVER
+        if a.wire_drivers:
+            hi, lo = a.type.wires
+            bits, anyp = [], C0
+            for w in (hi, lo):
+                pres, val = self.source(a.wire_drivers[w])
+                s_since, s_last = mangle("wsince", f"{base}.{w}"), mangle("wlast", f"{base}.{w}")
+                since_r = self.state(s_since, reset_since, f"{base}.{w}: ticks since its last packet")
+                last_r = self.state(s_last, 0, f"{base}.{w}: last packet")
+                since = self.let(self.fresh("since"), ("sel", pres, C0, ("call", "min", ("bin", "+", since_r, C1), expire)))
+                last = self.let(self.fresh("last"), ("sel", pres, val, last_r))
+                self.nxt(s_since, since)
+                self.nxt(s_last, last)
+                bits.append(("sel", ("bin", "<", since, expire), last, C0))
+                anyp = ("bin", "or", anyp, pres)
+            pres = self.let(self.fresh("present"), anyp)
+            val = self.let(self.fresh("bundle"), ("wrap", False, 2, ("bin", "|", ("call", "shl", bits[0], C1), bits[1])))
+        else:
+            pres, val = self.source(a.driver)
+        valid = ("bin", "and", pres, ("bin", "!=", val, C0)) if isinstance(a.type, TwoWireT) else pres
+        valid = self.let(self.fresh("valid"), valid)
+        since_s, last_s = mangle("since", base), mangle("last", base)
+        since_r = self.state(since_s, reset_since, f"actuator {base}: ticks since its last valid packet")
+        last_r = self.state(last_s, 0, f"actuator {base}: its last valid command")
+        since = self.let(self.fresh("since"), ("sel", valid, C0, ("call", "min", ("bin", "+", since_r, C1), expire)))
+        last = self.let(self.fresh("last"), ("sel", valid, val, last_r))
+        self.nxt(since_s, since)
+        self.nxt(last_s, last)
+        if a.idle is None:
+            cmd = last
+        else:
+            cmd = ("sel", ("bin", "<", since, expire), last, ("const", a.idle))
+        v = self.let(mangle("act", base), cmd, f"actuator {base} (idle {a.idle_text})")
+        self.env[a.key] = v
+        self.p.outputs.append((a.name, v[1], a.type))
+
+    def monostable(self, m: ir.Monostable) -> None:
+        cnt_s = mangle("cnt", m.name)
+        cnt = self.state(cnt_s, 0, f"{m.name}: ticks left ({m.kind}, {m.duration})")
+        s = self.let(self.fresh("set"), self.expr(m.set_when))
+        clr = self.let(self.fresh("clear"), self.expr(m.clear_when)) if m.clear_when is not None else C0
+        dur = self.ticks(m.duration)
+        dec = ("call", "max", ("bin", "-", cnt, C1), C0)
+        if m.kind == "retrig":
+            armed = ("sel", s, dur, dec)
+        else:
+            armed = ("sel", ("bin", "and", s, ("bin", "==", cnt, C0)), dur, dec)
+        if m.refractory is not None:
+            refr_s = mangle("refr", m.name)
+            refr = self.state(refr_s, 0, f"{m.name}: refractory ticks left ({m.refractory})")
+            armed = ("sel", ("bin", ">", refr, C0), dec, armed)
+        c2 = self.let(self.fresh("count"), ("sel", clr, C0, armed))
+        self.nxt(cnt_s, c2)
+        if m.refractory is not None:
+            fell = ("bin", "and", ("bin", ">", cnt, C0), ("bin", "==", c2, C0))
+            self.nxt(refr_s, ("sel", fell, self.ticks(m.refractory), ("call", "max", ("bin", "-", refr, C1), C0)))
+
+
+# Generated-code form of each node kind: views are (present, value, active, last).
+def _l_suppress(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    return ("bin", "or", dp, ("bin", "and", ("un", "not", da), ip)), ("sel", dp, dv, iv)
+
+
+def _l_inhibit(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    return ("bin", "and", ip, ("un", "not", da)), iv
+
+
+def _l_partial(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    base = ("sel", ip, iv, C0)
+    replaced = ("bin", "|", ("bin", "&", base, ("const", mask[1] & ~wm[1])), ("sel", dl, wm, C0))
+    return ("bin", "or", dp, ip), ("sel", da, replaced, base)
+
+
+def _l_augment(v, mask, wm, locked):
+    pres, val = C0, C0
+    for p, _, a, l in v:
+        pres = ("bin", "or", pres, p)
+        val = ("bin", "|", val, ("sel", a, l, C0))
+    return pres, val
+
+
+def _l_andnot(v, mask, wm, locked):
+    (ap, av, aa, al), (bp, bv, ba, bl) = v
+    block = ("sel", ba, bl, C0)
+    return ap, ("bin", "&", av, ("un", "~", block))
+
+
+def _l_wire(v, mask, wm, locked):
+    ((p, val, a, l),) = v
+    return p, ("sel", ("bin", "!=", ("bin", "&", val, wm), C0), C1, C0)
+
+
+def _l_lock(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    return ("bin", "or", dp, ("bin", "and", ip, ("un", "not", locked))), ("sel", dp, dv, iv)
+
+
+LOWER_KIND = {"suppress": _l_suppress, "inhibit": _l_inhibit, "partial": _l_partial, "augment": _l_augment,
+              "andnot": _l_andnot, "wire": _l_wire, "lock": _l_lock}
+
+
+def lower(c: ir.Circuit) -> Program:
+    lw = Lowerer(c)
+    lw.pending_regs = {}
+    return lw.run()

@@ -1,0 +1,28 @@
+"""Pass 8: reject combinational cycles.  Monostables and hold timers are registers:
+edges into them (register=True) do not order the tick, so a loop through a
+monostable is legal; any other loop is an error naming every entity on it.
+"""
+from __future__ import annotations
+
+import networkx as nx
+
+from .context import PassContext
+
+
+def combinational(g: nx.DiGraph) -> nx.DiGraph:
+    return nx.subgraph_view(g, filter_edge=lambda u, v: not g.edges[u, v].get("register", False))
+
+
+def run(ctx: PassContext) -> None:
+    g = combinational(ctx.circuit.graph)
+    for comp in sorted((sorted(s) for s in nx.strongly_connected_components(g)), key=lambda s: s[0]):
+        if len(comp) == 1 and not g.has_edge(comp[0], comp[0]):
+            continue
+        sub = g.subgraph(comp)
+        cycle = [u for u, _ in nx.find_cycle(sub, source=comp[0])]
+        names = [k.split(":", 1)[1] for k in cycle]
+        first = ctx.circuit.entity(cycle[0])
+        d = ctx.diags.error("E0501", "combinational cycle: " + " -> ".join(names + [names[0]]), first.span,
+                            help="break the loop with a monostable (a register), or compute one side from sensors only")
+        for k in cycle[1:]:
+            d.notes.append((f"'{k.split(':', 1)[1]}' is on the cycle", ctx.circuit.entity(k).span))

@@ -1,0 +1,602 @@
+"""Pass 5: types and widths of every expression (docs/semantics.md, "Arithmetic").
+
+Bidirectional: an integer constant takes the type its context expects (and must fit);
+a bare name that is not a declaration is read as a label of the expected enumeration
+or two-wire type; a length/angle constant (`3 in`) is converted to the counts of the
+sensor it is compared with.  Constant sub-expressions are folded (`e.folded`).
+"""
+from __future__ import annotations
+
+import difflib
+from fractions import Fraction
+
+from .. import ast as A
+from .. import ir
+from ..types import (BIT, BitT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
+                     int_type_for, parse_int_type, promote, wrap)
+from ..units import dimension, round_half_up, si
+from .context import PassContext
+from .declare import duration_ticks
+
+
+class _Err(Type):
+    def __str__(self) -> str:
+        return "<error>"
+
+
+ERR = _Err()
+BUILTINS = {"held": 2, "rise": 1, "fall": 1, "count": 1, "any": 1, "all": 1, "rotl": 2, "rotr": 2,
+            "shl": 2, "shr": 2, "grow": 1, "erode": 1, "first": 1, "min": 2, "max": 2, "abs": 1}
+STATEFUL = {"held", "rise", "fall"}
+
+
+class Checker:
+    def __init__(self, ctx: PassContext):
+        self.ctx = ctx
+        self.c = ctx.circuit
+        self.d = ctx.diags
+        self.module: str | None = None
+        self.owner: str = ""
+        self.state_count = 0
+
+    def err(self, code, msg, span, help=None):
+        self.d.error(code, msg, span, help)
+        return ERR
+
+    # ------------------------------------------------------------- entry point
+    def check(self, e: A.Expr, expected: Type | None = None) -> Type:
+        t = self._check(e, expected)
+        e.ty = t
+        return t
+
+    def adapt(self, e: A.Expr, t: Type) -> Type:
+        """Give an untyped constant expression the type `t` (if it fits)."""
+        if isinstance(e.ty, IntT) and e.ty.literal:
+            v = getattr(e, "folded", None)
+            return self.check(e, t) if v is None else self._fit(e, v, t)
+        return e.ty
+
+    def _fit(self, e: A.Expr, v: int, t: Type) -> Type:
+        if isinstance(t, IntT) and not t.literal:
+            if not t.fits(v):
+                return self.err("E0203", f"constant {v} does not fit {t} ({t.lo}..{t.hi})", e.span,
+                                help=f"widen the other operand, e.g. {'s' if t.signed or v < 0 else 'u'}{min(MAX_WIDTH, t.width * 2)}(...)")
+            e.ty = IntT(t.signed, t.width, t.unit)
+            e.folded = v
+            return e.ty
+        if isinstance(t, BitT):
+            if v not in (0, 1):
+                return self.err("E0203", f"constant {v} is not a bit (0 or 1)", e.span)
+            e.ty, e.folded = BIT, v
+            return BIT
+        if isinstance(t, BitsT):
+            if not 0 <= v < (1 << t.width):
+                return self.err("E0203", f"constant {v} does not fit {t}", e.span)
+            e.ty, e.folded = t, v
+            return t
+        return e.ty
+
+    def _check(self, e: A.Expr, exp: Type | None) -> Type:
+        if isinstance(e, A.IntLit):
+            e.folded = e.value
+            if exp is not None and not (isinstance(exp, IntT) and exp.literal):
+                if isinstance(exp, (IntT, BitT, BitsT)):
+                    e.ty = int_type_for(e.value)
+                    return self._fit(e, e.value, exp)
+            return int_type_for(e.value)
+        if isinstance(e, A.BoolLit):
+            e.folded = int(e.value)
+            return BIT
+        if isinstance(e, A.QuantityLit):
+            return self._quantity(e, exp)
+        if isinstance(e, A.NameRef):
+            return self._name(e, exp)
+        if isinstance(e, A.Unary):
+            return self._unary(e, exp)
+        if isinstance(e, A.Binary):
+            return self._binary(e, exp)
+        if isinstance(e, A.IfExpr):
+            if self.check(e.cond, BIT) not in (BIT, ERR):
+                self.err("E0201", f"condition of `if` must be a bit, not {e.cond.ty}", e.cond.span)
+            a = self.check(e.then, exp)
+            b = self.check(e.else_, exp if exp is not None else (None if _lit(a) else a))
+            if _lit(a) and not _lit(b):
+                a = self.adapt(e.then, b)
+            elif _lit(b) and not _lit(a):
+                b = self.adapt(e.else_, a)
+            if ERR in (a, b):
+                return ERR
+            if _lit(a) and _lit(b):
+                return promote(a, b)  # folded per branch; the if itself is not folded
+            return self._unify(a, b, e.span, "the two branches of `if`")
+        if isinstance(e, A.Call):
+            return self._call(e, exp)
+        if isinstance(e, A.Index):
+            bt = self.check(e.base)
+            it = self.check(e.index)
+            if ERR in (bt, it):
+                return ERR
+            if not isinstance(bt, (BitsT, IntT)) or (isinstance(bt, IntT) and bt.literal):
+                return self.err("E0201", f"only bit vectors and integers can be indexed, not {bt}", e.base.span)
+            if not isinstance(it, IntT):
+                return self.err("E0201", f"an index is an integer, not {it}", e.index.span)
+            v = getattr(e.index, "folded", None)
+            if v is not None and not 0 <= v < bt.width:
+                return self.err("E0201", f"index {v} is out of range for {bt} (0..{bt.width - 1})", e.index.span)
+            return BIT
+        if isinstance(e, A.FieldAccess):
+            return self._field(e, exp)
+        return self.err("E0201", "unsupported expression", e.span)
+
+    # ------------------------------------------------------------- pieces
+    def _unify(self, a: Type, b: Type, span, what: str) -> Type:
+        if a == b:
+            return a
+        if isinstance(a, IntT) and isinstance(b, IntT):
+            if a.unit and b.unit and a.unit != b.unit:
+                return self.err("E0301", f"{what} have different units ({a.unit} vs {b.unit})", span)
+            return promote(a, b)
+        return self.err("E0201", f"type mismatch: {what} are {a} and {b}", span)
+
+    def _quantity(self, e: A.QuantityLit, exp: Type | None) -> Type:
+        dim = dimension(e.unit)
+        if dim in ("time", "frequency"):
+            return self.err("E0301", f"{_q(e)} is a {'duration' if dim == 'time' else 'rate'}, not a value", e.span,
+                            help="durations belong in `for`, `hold`, `expire`, `packets every` and held(x, T)")
+        if isinstance(exp, IntT) and exp.unit is not None:
+            if exp.unit.dimension != dim:
+                return self.err("E0301", f"{_q(e)} is a {dim} but the value it meets is a {exp.unit.dimension}", e.span)
+            exact = si(e.value, e.unit) / exp.unit.scale
+            counts = round_half_up(exact)
+            if exact != counts and abs(exact - counts) > Fraction(1, 1000):
+                self.d.warning("W0005", f"{_q(e)} is {float(exact):.4g} counts of {exp.unit}; rounded to {counts}", e.span,
+                               help="counts are integers; pick a constant on the sensor's grid")
+            e.folded = counts
+            e.ty = IntT(exp.signed, exp.width, exp.unit)
+            return self._fit(e, counts, exp)
+        return self.err("E0301", f"{_q(e)} has no unit context: nothing it meets declares a unit", e.span,
+                        help="compare it with a sensor declared with a unit, e.g. sensor hand_x : s8 unit 0.25 in")
+
+    def _name(self, e: A.NameRef, exp: Type | None) -> Type:
+        r = e.ref
+        if isinstance(r, tuple) and r[0] in ("module", "actuator", "level"):
+            if isinstance(exp, EnumT) and e.name in exp.labels or isinstance(exp, TwoWireT) and exp.code(e.name) is not None:
+                r = e.ref = None  # a label that shares its name with a module or actuator
+            elif r[0] == "module":
+                return self.err("E0103", f"'{e.name}' is a module; modules cannot read each other's outputs", e.span,
+                                help="modules communicate only through arbitration and the world; "
+                                     "read the sensor the other module reacts to instead")
+            elif r[0] == "actuator":
+                return self.err("E0104", f"'{e.name}' is an actuator resource, not a value", e.span,
+                                help="predicates read sensors and signals")
+            else:
+                return self.err("E0104", f"'{e.name}' is a level of competence, not a value", e.span)
+        if r is None:
+            if isinstance(exp, EnumT) and e.name in exp.labels:
+                e.ref = ("label", exp.labels.index(e.name))
+                e.folded = exp.labels.index(e.name)
+                return exp
+            if isinstance(exp, TwoWireT) and exp.code(e.name) is not None:
+                e.ref = ("label", exp.code(e.name))
+                e.folded = exp.code(e.name)
+                return exp
+            cands = self._names_in_scope() + (list(exp.labels) if isinstance(exp, EnumT) else [])
+            if isinstance(exp, TwoWireT):
+                cands += list(exp.wires) + ["stay", "none"]
+            close = difflib.get_close_matches(e.name, cands, n=1)
+            hint = f"did you mean '{close[0]}'?" if close else None
+            if hint is None and isinstance(exp, (EnumT, TwoWireT)):
+                labels = exp.labels if isinstance(exp, EnumT) else exp.wires + ("stay", "none")
+                hint = f"{exp} commands are: {', '.join(labels)}"
+            if hint is None and e.name == "mode":
+                hint = "`mode` exists only inside a module that declares `mode ...`"
+            return self.err("E0101", f"unknown name '{e.name}'", e.span, help=hint or "declare it as a sensor, signal or constant")
+        if isinstance(r, tuple):
+            if r[0] == "type":
+                return self.err("E0104", f"'{e.name}' is a type; write {e.name}.LABEL for one of its values", e.span)
+            return ERR
+        if isinstance(r, ir.Const):
+            if r.type is None:
+                self._const(r)
+            if r.type is None or r.type is ERR:
+                return ERR
+            e.folded = r.value
+            if isinstance(r.type, IntT) and r.type.literal and exp is not None:
+                e.ty = r.type
+                return self._fit(e, r.value, exp)
+            return r.type
+        if isinstance(r, ir.Param):
+            if r.kind == "duration":
+                return self.err("E0201", f"'{e.name}' is a duration parameter, not a value", e.span,
+                                help="use it where a duration goes, e.g. `for hold`")
+            return r.type
+        if isinstance(r, ir.Monostable):
+            return BIT
+        if isinstance(r, ir.Sensor):
+            if isinstance(r.type, RecordT):
+                return r.type  # only its fields are usable; checked where used
+            return r.type or ERR
+        if isinstance(r, ir.Signal):
+            if r.type is None:
+                self.signal(r)
+            return r.type or ERR
+        return ERR
+
+    def _names_in_scope(self) -> list[str]:
+        c = self.c
+        names = list(c.sensors) + [s for s in c.signals if "." not in s] + list(c.consts) + list(c.params)
+        names += [m for m in c.monostables if "." not in m]
+        if self.module and self.module in c.modules:
+            mod = c.modules[self.module]
+            names += [s.name.split(".", 1)[1] for s in mod.lets] + [p.name.split(".")[-1] for p in mod.params]
+            if mod.mode:
+                names.append("mode")
+        return names
+
+    def _unary(self, e: A.Unary, exp: Type | None) -> Type:
+        if e.op == "not":
+            t = self.check(e.operand, BIT)
+            if t not in (BIT, ERR):
+                return self.err("E0201", f"`not` needs a bit, not {t}", e.operand.span)
+            self._fold(e)
+            return BIT
+        t = self.check(e.operand, exp if isinstance(exp, (IntT, BitsT)) else None)
+        if t is ERR:
+            return ERR
+        if e.op == "-":
+            if not isinstance(t, IntT):
+                return self.err("E0201", f"`-` needs an integer, not {t}", e.operand.span)
+            if t.literal:
+                e.folded = -e.operand.folded
+                return int_type_for(e.folded)
+            return t
+        if not isinstance(t, (IntT, BitsT)):  # "~"
+            return self.err("E0201", f"`~` needs an integer or bit vector, not {t}" +
+                            ("; use `not` for a bit" if t == BIT else ""), e.operand.span)
+        if isinstance(t, IntT) and t.literal:
+            return self.err("E0204", "`~` of an untyped constant has no width", e.span, help="write it with a type, e.g. ~u8(5)")
+        return t
+
+    def _binary(self, e: A.Binary, exp: Type | None) -> Type:
+        op = e.op
+        if op in ("and", "or"):
+            for side in (e.left, e.right):
+                t = self.check(side, BIT)
+                if t not in (BIT, ERR):
+                    self.err("E0201", f"`{op}` needs bits, not {t}", side.span,
+                             help="compare an integer to get a bit, e.g. force > 200")
+            self._fold(e)
+            return BIT
+        child_exp = exp if op in ("+", "-", "*", "/", "%", "&", "|", "^") and isinstance(exp, (IntT, BitsT)) else None
+        if op in ("<<", ">>"):
+            a = self.check(e.left, child_exp)
+            b = self.check(e.right)
+            if ERR in (a, b):
+                return ERR
+            if not isinstance(a, (IntT, BitsT)) or not isinstance(b, IntT):
+                return self.err("E0201", f"`{op}` shifts an integer or bit vector by an integer, not {a} by {b}", e.span)
+            if _lit(a) and _lit(b):
+                self._fold(e)
+                return int_type_for(e.folded)
+            if _lit(a):
+                return self.err("E0204", f"`{op}` of an untyped constant has no width", e.left.span, help="give it a type: u8(1) << n")
+            return a
+        a = self.check(e.left, child_exp)
+        b = self.check(e.right, None if _lit(a) else (a if not isinstance(a, RecordT) else None))
+        if _lit(a) and not _lit(b) and b is not ERR:
+            a = self.adapt(e.left, b)
+        if ERR in (a, b):
+            return ERR
+        if isinstance(a, RecordT) or isinstance(b, RecordT):
+            return self.err("E0201", "a record is compared field by field: use its fields (can.seen)", e.span)
+        if op in ("==", "!="):
+            if _lit(a) and _lit(b):
+                self._fold(e)
+                return BIT
+            if isinstance(a, IntT) and isinstance(b, IntT):
+                self._unify(a, b, e.span, "the two sides")
+                return BIT
+            if a != b:
+                return self.err("E0201", f"cannot compare {a} with {b}", e.span)
+            return BIT
+        if op in ("<", "<=", ">", ">="):
+            if not isinstance(a, IntT) or not isinstance(b, IntT):
+                return self.err("E0201", f"`{op}` compares integers, not {a} and {b}", e.span)
+            if _lit(a) and _lit(b):
+                self._fold(e)
+                return BIT
+            self._unify(a, b, e.span, "the two sides")
+            return BIT
+        if op in ("&", "|", "^"):
+            if a == BIT and b == BIT:
+                return BIT
+            if isinstance(a, BitsT) or isinstance(b, BitsT):
+                if a != b:
+                    return self.err("E0201", f"`{op}` needs two bit vectors of one width, not {a} and {b}", e.span)
+                return a
+            if isinstance(a, IntT) and isinstance(b, IntT):
+                if _lit(a) and _lit(b):
+                    self._fold(e)
+                    return int_type_for(e.folded)
+                return promote(a, b)
+            return self.err("E0201", f"`{op}` is for bit vectors, integers or bits, not {a} and {b}", e.span)
+        # + - * / %
+        if not isinstance(a, IntT) or not isinstance(b, IntT):
+            return self.err("E0201", f"`{op}` needs integers, not {a} and {b}", e.span,
+                            help="use count(v) to turn a bit vector into a number" if isinstance(a, BitsT) or isinstance(b, BitsT) else None)
+        if _lit(a) and _lit(b):
+            self._fold(e)
+            return int_type_for(e.folded)
+        r = promote(a, b)
+        if op in ("+", "-"):
+            if a.unit and b.unit and a.unit != b.unit:
+                return self.err("E0301", f"cannot {'add' if op == '+' else 'subtract'} {a.unit} and {b.unit}", e.span)
+            return r
+        unit = a.unit if _lit(b) else (b.unit if _lit(a) and op == "*" else None)
+        return IntT(r.signed, r.width, unit)
+
+    def _fold(self, e: A.Expr) -> None:
+        """Constant-fold an expression whose operands are all folded."""
+        from ..evaluator import eval_pure
+        kids = [k for k in (getattr(e, "left", None), getattr(e, "right", None), getattr(e, "operand", None)) if k is not None]
+        if all(getattr(k, "folded", None) is not None for k in kids):
+            e.folded = eval_pure(e, {k: k.folded for k in kids})
+
+    def _call(self, e: A.Call, exp: Type | None) -> Type:
+        f = e.func
+        cast = parse_int_type(f)
+        if cast is not None or (f.startswith("bits") and f[4:].isdigit()):
+            if len(e.args) != 1:
+                return self.err("E0105", f"{f}(x) takes one argument", e.span)
+            t = self.check(e.args[0])
+            if t is ERR:
+                return ERR
+            if cast is not None:
+                if not 1 <= cast.width <= MAX_WIDTH or (cast.signed and cast.width < 2):
+                    return self.err("E0202", f"width of {f} is out of range", e.span)
+                target: Type = cast
+            else:
+                w = int(f[4:])
+                if not 1 <= w <= MAX_WIDTH:
+                    return self.err("E0202", f"width of {f} is out of range", e.span)
+                target = BitsT(w)
+            if not isinstance(t, (IntT, BitsT, BitT)):
+                return self.err("E0201", f"cannot convert {t} to {target}", e.args[0].span)
+            if _lit(t):
+                e.folded = wrap(e.args[0].folded, target)
+            if isinstance(target, IntT) and isinstance(t, IntT):
+                target = IntT(target.signed, target.width, t.unit)
+            return target
+        if f not in BUILTINS:
+            close = difflib.get_close_matches(f, list(BUILTINS), n=1)
+            return self.err("E0105", f"unknown function '{f}'", e.span,
+                            help=f"did you mean '{close[0]}'?" if close else "see docs/language.md, 'Built-in functions'")
+        if len(e.args) != BUILTINS[f]:
+            return self.err("E0105", f"{f}() takes {BUILTINS[f]} argument{'s' if BUILTINS[f] > 1 else ''}, not {len(e.args)}", e.span)
+        if f in STATEFUL:
+            self.state_count += 1
+            e.state = f"{self.owner}${f}{self.state_count}"
+        if f == "held":
+            t = self.check(e.args[0], BIT)
+            if t not in (BIT, ERR):
+                return self.err("E0201", f"held() needs a bit, not {t}", e.args[0].span)
+            e.ticks = self._duration(e.args[1], "held()'s duration")  # type: ignore[attr-defined]
+            e.args[1].ty = None
+            return BIT
+        if f in ("rise", "fall"):
+            t = self.check(e.args[0], BIT)
+            if t not in (BIT, ERR):
+                return self.err("E0201", f"{f}() needs a bit, not {t}", e.args[0].span)
+            return BIT
+        if f in ("min", "max"):
+            a = self.check(e.args[0], exp if isinstance(exp, IntT) else None)
+            b = self.check(e.args[1], None if _lit(a) else a)
+            if _lit(a) and not _lit(b):
+                a = self.adapt(e.args[0], b)
+            if ERR in (a, b):
+                return ERR
+            if not isinstance(a, IntT) or not isinstance(b, IntT):
+                return self.err("E0201", f"{f}() needs integers, not {a} and {b}", e.span)
+            return self._unify(a, b, e.span, f"the arguments of {f}()")
+        if f == "abs":
+            a = self.check(e.args[0], exp if isinstance(exp, IntT) else None)
+            if a is ERR:
+                return ERR
+            if not isinstance(a, IntT) or a.literal:
+                return self.err("E0201", f"abs() needs a typed integer, not {a}", e.span)
+            return a
+        # bit-vector functions
+        v = self.check(e.args[0])
+        if v is ERR:
+            return ERR
+        if not isinstance(v, BitsT):
+            return self.err("E0201", f"{f}() works on bit vectors (bits[N]), not {v}", e.args[0].span)
+        if f in ("rotl", "rotr", "shl", "shr"):
+            n = self.check(e.args[1])
+            if n is ERR:
+                return ERR
+            if not isinstance(n, IntT):
+                return self.err("E0201", f"{f}()'s shift amount is an integer, not {n}", e.args[1].span)
+            return v
+        if f in ("grow", "erode"):
+            return v
+        if f in ("any", "all"):
+            return BIT
+        return IntT(False, max(1, v.width.bit_length()))  # count, first
+
+    def _duration(self, e: A.Expr, what: str) -> ir.Dur:
+        return to_dur(self.ctx, e, what, self.module)
+
+    def _field(self, e: A.FieldAccess, exp: Type | None) -> Type:
+        if isinstance(e.base, A.NameRef) and isinstance(e.base.ref, tuple) and e.base.ref[0] == "type":
+            t = e.base.ref[1]
+            if isinstance(t, EnumT) and e.name in t.labels:
+                e.folded = t.labels.index(e.name)
+                return t
+            if isinstance(t, TwoWireT) and t.code(e.name) is not None:
+                e.folded = t.code(e.name)
+                return t
+            return self.err("E0107", f"type {e.base.name} has no label '{e.name}'", e.span,
+                            help=f"its labels are: {', '.join(t.labels if isinstance(t, EnumT) else (*t.wires, 'stay', 'none'))}"
+                            if isinstance(t, (EnumT, TwoWireT)) else None)
+        bt = self.check(e.base)
+        if bt is ERR:
+            return ERR
+        if isinstance(bt, RecordT):
+            ft = bt.field(e.name)
+            if ft is None:
+                close = difflib.get_close_matches(e.name, [n for n, _ in bt.fields], n=1)
+                return self.err("E0107", f"{bt} has no field '{e.name}'", e.span,
+                                help=f"did you mean '{close[0]}'?" if close else f"its fields are: {', '.join(n for n, _ in bt.fields)}")
+            if isinstance(e.base, A.NameRef) and isinstance(e.base.ref, ir.Sensor):
+                s = e.base.ref
+                return ft
+            return ft
+        if isinstance(bt, TwoWireT):
+            if e.name not in bt.wires:
+                return self.err("E0107", f"{bt} has wires {bt.wires[0]} and {bt.wires[1]}, not '{e.name}'", e.span)
+            return BIT
+        return self.err("E0107", f"{bt} has no fields", e.span)
+
+    # ------------------------------------------------------------- declarations
+    def _const(self, k: ir.Const) -> None:
+        d = k.decl  # type: ignore[attr-defined]
+        if getattr(k, "checking", False):
+            self.err("E0501", f"constant '{k.name}' is defined in terms of itself", d.name_span)
+            k.type = ERR
+            return
+        k.checking = True  # type: ignore[attr-defined]
+        saved = (self.module, self.owner)
+        self.module, self.owner = None, k.name
+        declared = k.type
+        t = self.check(d.value, declared)
+        self.module, self.owner = saved
+        v = getattr(d.value, "folded", None)
+        if t is ERR:
+            k.type = ERR
+            return
+        if v is None:
+            self.err("E0204", f"constant '{k.name}' must be computable at compile time", d.value.span,
+                     help="a constant may use numbers and other constants; use `signal` for values that change")
+            k.type = ERR
+            return
+        k.type = declared or t
+        k.value = v
+
+    def signal(self, s: ir.Signal) -> None:
+        if getattr(s, "checking", False):
+            s.type = ERR  # cycle: reported by the causality pass with the whole loop
+            return
+        s.checking = True  # type: ignore[attr-defined]
+        saved = (self.module, self.owner)
+        self.module, self.owner = s.module, s.name
+        declared = s.type
+        t = self.check(s.expr, declared)
+        if declared is not None and t is not ERR:
+            t = self.adapt(s.expr, declared)
+            if not _assignable(t, declared):
+                self.err("E0201", f"signal '{s.name.split('.')[-1]}' is declared {declared} but its value is {t}", s.expr.span,
+                         help=f"convert explicitly, e.g. {declared}(...)" if isinstance(declared, IntT) else None)
+        if declared is None:
+            if isinstance(t, IntT) and t.literal:
+                t = IntT(t.signed, t.width)
+            if isinstance(t, RecordT):
+                t = self.err("E0201", "a signal cannot be a whole record", s.expr.span)
+            s.type = t
+        self.module, self.owner = saved
+
+
+def _lit(t: Type) -> bool:
+    return isinstance(t, IntT) and t.literal
+
+
+def _assignable(t: Type, declared: Type) -> bool:
+    if t == declared:
+        return True
+    if isinstance(t, IntT) and isinstance(declared, IntT):
+        return True  # assignment wraps to the declared width (documented)
+    return False
+
+
+def _q(e: A.QuantityLit) -> str:
+    v = e.value
+    return f"{v.numerator if v.denominator == 1 else float(v):g} {e.unit}" if v.denominator != 1 else f"{v.numerator} {e.unit}"
+
+
+def to_dur(ctx: PassContext, e: A.Expr, what: str, module: str | None, minimum: int = 1) -> ir.Dur:
+    """A duration position: a time literal or the name of a duration parameter."""
+    from .resolve_names import scope_lookup
+    if isinstance(e, A.QuantityLit):
+        return ir.Dur(duration_ticks(ctx, e, what, minimum), None, _q(e))
+    if isinstance(e, A.NameRef):
+        p = scope_lookup(ctx.circuit, module, e.name)
+        if isinstance(p, ir.Param) and p.kind == "duration":
+            e.ref = p
+            return ir.Dur(p.default, p, e.name)
+        ctx.diags.error("E0301", f"{what} must be a duration such as 200 ms or a duration parameter; "
+                        f"'{e.name}' is {'not declared' if p is None else 'not a duration'}", e.span)
+        return ir.Dur(1)
+    ctx.diags.error("E0301", f"{what} must be a duration such as 200 ms", e.span)
+    return ir.Dur(1)
+
+
+def run(ctx: PassContext) -> None:
+    c = ctx.circuit
+    ch = Checker(ctx)
+    for k in c.consts.values():
+        if k.type is None or not getattr(k, "checking", False):
+            ch._const(k) if not getattr(k, "checking", False) else None
+    for s in list(c.signals.values()):
+        if not getattr(s, "checking", False):
+            ch.signal(s)
+    for m in c.monostables.values():
+        ch.module, ch.owner = m.module, m.name
+        for e in (m.set_when, m.clear_when):
+            if e is None:
+                continue
+            t = ch.check(e, BIT)
+            if t not in (BIT, ERR):
+                ch.err("E0201", f"a monostable's predicate must be a bit, not {t}", e.span)
+    for mod in c.modules.values():
+        ch.module, ch.owner = mod.name, mod.name
+        if mod.applicability is not None:
+            t = ch.check(mod.applicability, BIT)
+            if t not in (BIT, ERR):
+                ch.err("E0201", f"an applicability predicate must be a bit, not {t}", mod.applicability.span,
+                       help="compare the value, e.g. `when force > 200`")
+        for o in mod.outputs:
+            a = c.actuators.get(o.actuator)
+            if a is None:
+                close = difflib.get_close_matches(o.actuator, list(c.actuators), n=1)
+                ch.err("E0101", f"unknown actuator '{o.actuator}'", getattr(o, "target_span", o.span),
+                       help=f"did you mean '{close[0]}'?" if close else "declare it: actuator NAME : TYPE idle LABEL")
+                o.type = ERR
+                continue
+            want: Type | None = a.type
+            if o.wire is not None:
+                if not isinstance(a.type, TwoWireT) or o.wire not in a.type.wires:
+                    ch.err("E0406", f"'{o.actuator}.{o.wire}' is not a wire: {o.actuator} is {a.type}", getattr(o, "target_span", o.span),
+                           help=f"{a.type} has wires {', '.join(a.type.wires)}" if isinstance(a.type, TwoWireT) else
+                           "only two-wire bundles split into wires")
+                    o.type = ERR
+                    continue
+                want = BIT
+            if want is None:
+                o.type = ERR
+                continue
+            t = ch.check(o.expr, want)
+            if t is not ERR:
+                t = ch.adapt(o.expr, want)
+            if t is not ERR and t != want and not (isinstance(t, IntT) and isinstance(want, IntT)):
+                ch.err("E0201", f"module '{mod.name}' outputs {t} but {o.target} takes {want}", o.expr.span,
+                       help=_command_help(want))
+                t = ERR
+            o.type = want if t is not ERR else ERR
+
+
+def _command_help(t: Type) -> str | None:
+    if isinstance(t, EnumT):
+        return f"{t} commands are: {', '.join(t.labels)}"
+    if isinstance(t, TwoWireT):
+        return f"{t} commands are: {t.wires[0]}, {t.wires[1]}, stay, none (or drive one wire: -> ACTUATOR.{t.wires[0]})"
+    return None

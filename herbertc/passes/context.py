@@ -1,0 +1,27 @@
+"""What every pass receives: the diagnostics sink, the parsed files and the circuit being built."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from .. import ast as A
+from ..diagnostics import Diagnostics
+from ..ir import Circuit
+
+
+@dataclass
+class Options:
+    params: dict[str, str] = field(default_factory=dict)  # -P overrides, as written
+
+
+@dataclass
+class PassContext:
+    diags: Diagnostics
+    root: str
+    options: Options
+    programs: list[A.Program] = field(default_factory=list)  # root last, imports first
+    circuit: Circuit = field(default_factory=lambda: Circuit("circuit", Fraction(100)))
+    # declarations after array expansion, in source order
+    decls: list = field(default_factory=list)
+    arbitrations: list[A.Arbitration] = field(default_factory=list)
+    type_decls: dict[str, A.TypeDecl] = field(default_factory=dict)

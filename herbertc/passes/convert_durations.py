@@ -1,0 +1,66 @@
+"""Pass 6: every declaration-level duration to ticks at the circuit's clock (mode
+memories, refractory periods, packet rates and phases, actuator expiry), and each
+actuator's idle behaviour to a command code.  Durations shorter than a tick are errors.
+(held()'s duration is converted where it is type-checked; node holds by the
+arbitration pass.)
+"""
+from __future__ import annotations
+
+from .. import ir
+from ..types import BitT, EnumT, IntT, TwoWireT
+from .check_types import to_dur
+from .context import PassContext
+
+
+def run(ctx: PassContext) -> None:
+    c = ctx.circuit
+    for m in c.monostables.values():
+        spec = m.spec  # type: ignore[attr-defined]
+        what = f"{'mode memory of ' + m.module if m.module else 'monostable ' + m.name}"
+        m.duration = to_dur(ctx, spec.duration, f"duration of the {what}", m.module)
+        if spec.refractory is not None:
+            m.refractory = to_dur(ctx, spec.refractory, f"refractory period of the {what}", m.module)
+    for mod in c.modules.values():
+        d = mod.decl  # type: ignore[attr-defined]
+        if d.every is not None:
+            every, phase = d.every
+            mod.every = to_dur(ctx, every, f"packet period of {mod.name}", mod.name)
+            if phase is not None:
+                mod.phase = to_dur(ctx, phase, f"packet phase of {mod.name}", mod.name, minimum=0)
+                if mod.phase.ticks >= mod.every.ticks:
+                    ctx.diags.error("E0302", f"packet phase {mod.phase} of {mod.name} is not shorter than its period {mod.every}",
+                                    phase.span, help="the phase is an offset within one period")
+    for a in c.actuators.values():
+        d = a.decl  # type: ignore[attr-defined]
+        if d.expire is not None:
+            a.expire = to_dur(ctx, d.expire, f"expiry of actuator {a.name}", None)
+            a.expire_explicit = True  # type: ignore[attr-defined]
+        if d.idle is None:
+            ctx.diags.error("E0206", f"actuator '{a.name}' does not say what it does when no valid command arrives",
+                            d.name_span, help=_idle_help(a))
+            continue
+        label, span = d.idle
+        a.idle_text = label
+        t = a.type
+        if label == "last":
+            a.idle = None
+        elif isinstance(t, EnumT) and label in t.labels:
+            a.idle = t.labels.index(label)
+        elif isinstance(t, TwoWireT) and t.code(label) is not None:
+            a.idle = t.code(label)
+        elif isinstance(t, (IntT, BitT)) and label.lstrip("-").isdigit():
+            v = int(label)
+            if isinstance(t, IntT) and not t.fits(v) or isinstance(t, BitT) and v not in (0, 1):
+                ctx.diags.error("E0206", f"idle value {v} does not fit {t}", span)
+            a.idle = v
+        elif t is not None:
+            ctx.diags.error("E0206", f"'{label}' is not a command of {a.name}", span, help=_idle_help(a))
+
+
+def _idle_help(a: ir.Actuator) -> str:
+    t = a.type
+    if isinstance(t, EnumT):
+        return f"add `idle LABEL` with one of {', '.join(t.labels)}, or `idle last` to keep the last command"
+    if isinstance(t, TwoWireT):
+        return f"add `idle stay`, `idle none` (no valid command), `idle {t.wires[0]}`, `idle {t.wires[1]}` or `idle last`"
+    return "add `idle VALUE` or `idle last`"

@@ -1,0 +1,189 @@
+"""Robot binding: which world device feeds each circuit sensor, which one each actuator drives.
+
+Format (the [sensors] / [actuators] tables of a robot file, e.g. world/robots/herbert.toml):
+
+    [sensors]                      # circuit's flattened sensor name = device
+    ir_bottom = "ir.bottom"
+    "can.seen" = "striper.can"     # record fields are flattened with dots
+    [actuators]
+    translate = "base.translate"   # enum labels map to device commands by name ...
+    rotate = { device = "base.rotate", labels = { cw = "right", ccw = "left" } }  # ... or explicitly
+
+`bind(binding, interface, devices)` checks everything before a run -- a circuit sensor
+with no device, a device nobody has, a width the device cannot fill, an enum label the
+device does not understand -- and raises a `BindingError` naming both sides.
+"""
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping
+
+from ..world.devices import ActuatorDevice, Device, SensorDevice
+from ..world.robot import HERBERT, read_toml
+from .interface import CircuitInterface, Port, PortType
+
+
+class BindingError(Exception):
+    def __init__(self, message: str, hint: str | None = None, path: str | None = None) -> None:
+        super().__init__(message)
+        self.message, self.hint, self.path = message, hint, path
+
+    def format(self) -> str:
+        text = f"{self.path + ': ' if self.path else ''}error: {self.message}"
+        return text + (f"\n  help: {self.hint}" if self.hint else "")
+
+    def __str__(self) -> str:
+        return self.format()
+
+
+@dataclass(frozen=True)
+class ActuatorBinding:
+    device: str
+    labels: Mapping[str, str] = field(default_factory=dict)  # circuit label -> device command
+
+
+@dataclass(frozen=True)
+class Binding:
+    sensors: Mapping[str, str]
+    actuators: Mapping[str, ActuatorBinding]
+    path: str = "<binding>"
+
+    @classmethod
+    def from_mapping(cls, sensors: Mapping[str, str], actuators: Mapping[str, str | ActuatorBinding],
+                     path: str = "<binding>") -> "Binding":
+        acts = {k: v if isinstance(v, ActuatorBinding) else ActuatorBinding(v) for k, v in actuators.items()}
+        return cls(dict(sensors), acts, path)
+
+
+def load_binding(path: str | Path = HERBERT) -> Binding:
+    data, r = read_toml(path)
+    sensors = r.table(data.get("sensors", {}), "sensors", set(data.get("sensors", {})))
+    for k, v in sensors.items():
+        if not isinstance(v, str):
+            raise r.fail(f"sensors.{k}", f"expected a device name such as \"ir.bottom\", got {v!r}")
+    acts: dict[str, ActuatorBinding] = {}
+    for k, v in r.table(data.get("actuators", {}), "actuators", set(data.get("actuators", {}))).items():
+        if isinstance(v, str):
+            acts[k] = ActuatorBinding(v)
+            continue
+        t = r.table(v, f"actuators.{k}", {"device", "labels"}, {"device"})
+        labels = r.table(t.get("labels", {}), f"actuators.{k}.labels", set(t.get("labels", {})))
+        if not isinstance(t["device"], str) or not all(isinstance(x, str) for x in labels.values()):
+            raise r.fail(f"actuators.{k}", "device and label targets must be strings")
+        acts[k] = ActuatorBinding(t["device"], dict(labels))
+    return Binding(dict(sensors), acts, str(path))
+
+
+def flatten(port_name: str, ptype: PortType) -> list[tuple[str, PortType]]:
+    """Leaf (flattened name, type) pairs of a port: records flatten as name.field."""
+    if ptype.kind == "record":
+        out = []
+        for fname, ftype in ptype.fields:
+            out += flatten(f"{port_name}.{fname}", ftype)
+        return out
+    return [(port_name, ptype)]
+
+
+def _type_text(t: PortType) -> str:
+    if t.kind == "bit":
+        return "bit"
+    if t.kind in ("enum", "twowire"):
+        return f"{t.kind} {{{', '.join(t.labels)}}}"
+    return f"{t.kind}{t.width}"
+
+
+@dataclass(frozen=True)
+class BoundSensor:
+    name: str  # circuit's flattened name
+    device: SensorDevice
+    width: int
+    rate_hz: float
+
+
+@dataclass(frozen=True)
+class BoundActuator:
+    name: str
+    device: ActuatorDevice
+    commands: tuple[str, ...]  # device command for each command code (index = code)
+
+
+@dataclass(frozen=True)
+class BoundRobot:
+    sensors: tuple[BoundSensor, ...]
+    actuators: tuple[BoundActuator, ...]
+
+
+def _unknown(kind: str, circuit_name: str, device: str, devices: Mapping[str, Device], path: str) -> BindingError:
+    near = difflib.get_close_matches(device, list(devices), n=3)
+    return BindingError(f"circuit {kind} '{circuit_name}' is bound to '{device}', but the world has no such device",
+                        hint=("did you mean " + " or ".join(repr(n) for n in near) + "?") if near
+                        else "devices: " + ", ".join(sorted(d for d in devices if d.count(".") < 2)), path=path)
+
+
+def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, Device]) -> BoundRobot:
+    """Validate `binding` between a circuit interface and the world's devices."""
+    p = binding.path
+    sensors: list[BoundSensor] = []
+    for port in interface.sensors:
+        for name, t in flatten(port.name, port.type):
+            if name not in binding.sensors:
+                raise BindingError(f"circuit sensor '{name}' ({_type_text(t)}) has no device in the binding",
+                                   hint=f"add `{_toml_key(name)} = \"<device>\"` under [sensors]", path=p)
+            dev_name = binding.sensors[name]
+            dev = devices.get(dev_name)
+            if dev is None:
+                raise _unknown("sensor", name, dev_name, devices, p)
+            if not isinstance(dev, SensorDevice):
+                raise BindingError(f"circuit sensor '{name}' is bound to '{dev_name}', which is an actuator", path=p)
+            if t.kind not in ("bit", "bits", "uint"):
+                raise BindingError(f"circuit sensor '{name}' is {_type_text(t)}; world devices give bits or "
+                                   f"unsigned numbers ('{dev_name}' gives {dev.kind})", path=p)
+            width = 1 if t.kind == "bit" else t.width
+            if dev.widths is not None and width not in dev.widths:
+                raise BindingError(f"circuit sensor '{name}' is {_type_text(t)} but device '{dev_name}' gives "
+                                   f"{' or '.join(map(str, dev.widths))} bits",
+                                   hint=f"declare '{name}' with width {dev.widths[-1]}", path=p)
+            sensors.append(BoundSensor(name, dev, width, port.rate_hz or dev.rate_hz))
+    actuators: list[BoundActuator] = []
+    for port in interface.actuators:
+        name, t = port.name, port.type
+        if name not in binding.actuators:
+            raise BindingError(f"circuit actuator '{name}' ({_type_text(t)}) has no device in the binding",
+                               hint=f"add `{_toml_key(name)} = \"<device>\"` under [actuators]", path=p)
+        ab = binding.actuators[name]
+        dev = devices.get(ab.device)
+        if dev is None:
+            raise _unknown("actuator", name, ab.device, devices, p)
+        if not isinstance(dev, ActuatorDevice):
+            raise BindingError(f"circuit actuator '{name}' is bound to '{ab.device}', which is a sensor", path=p)
+
+        def command_for(label: str) -> str:
+            target = ab.labels.get(label, label)
+            cmd = dev.understand(target)
+            if cmd is None:
+                raise BindingError(f"circuit actuator '{name}' has label '{label}', which device '{ab.device}' "
+                                   f"does not understand (it takes {', '.join(dev.commands)})",
+                                   hint=f"map it: {_toml_key(name)} = {{ device = \"{ab.device}\", labels = "
+                                        f"{{ {label} = \"{dev.commands[0]}\" }} }}", path=p)
+            return cmd
+
+        for label in ab.labels:
+            if label not in t.labels:
+                raise BindingError(f"the binding maps label '{label}' of actuator '{name}', which the circuit "
+                                   f"does not declare (labels: {', '.join(t.labels)})", path=p)
+        if t.kind == "enum":
+            commands = tuple(command_for(lb) for lb in t.labels)
+        elif t.kind == "twowire":
+            hi, lo = (command_for(lb) for lb in t.labels)
+            commands = (dev.hold, lo, hi, dev.hold)  # codes 0b00 none, 0b01 lo, 0b10 hi, 0b11 stay
+        else:
+            raise BindingError(f"circuit actuator '{name}' is {_type_text(t)}; device '{ab.device}' takes "
+                               f"commands ({', '.join(dev.commands)}): declare it as an enum", path=p)
+        actuators.append(BoundActuator(name, dev, commands))
+    return BoundRobot(tuple(sensors), tuple(actuators))
+
+
+def _toml_key(name: str) -> str:
+    return f'"{name}"' if "." in name else name

@@ -1,0 +1,184 @@
+"""Fixed-step co-simulation: the world's physics, its sensors and a controller, each at its own rate.
+
+Time is counted in physics steps (default 1/200 s), so every schedule is exact and a
+run is reproducible to the byte.  At each step, in this order:
+  1. every sensor due at this step is sampled (its own rate: Port.rate_hz, else the
+     device's); between samples the last value is held;
+  2. if a controller tick is due (the interface's clock_hz), the controller steps on
+     the held values and every actuator command is handed to its device (the base then
+     applies it at its own command rate, as the seed's base does);
+  3. the physics advances one step.
+The trajectory has one row per controller tick.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Mapping
+
+from ..world.devices import Device
+from ..world.ir import pack_bits
+from ..world.office import OfficeWorld
+from ..world.robot import HERBERT, RobotSpec, load_robot
+from ..world.scenario import Scenario, load_scenario
+from .binding import Binding, BindingError, BoundRobot, bind, load_binding
+from .interface import Controller
+
+COLUMNS = ("time_s", "x_m", "y_m", "heading_deg", "stalled", "contacts")
+
+
+@dataclass
+class Tick:
+    """What one controller tick saw and did (handed to the per-tick callback)."""
+
+    time: float
+    pose: tuple[float, float, float]
+    inputs: Mapping[str, int]
+    outputs: Mapping[str, int]
+    commands: Mapping[str, str]  # actuator -> device command word
+    drivers: Mapping[str, str] | None
+
+
+@dataclass
+class Result:
+    scenario: Scenario
+    robot: RobotSpec
+    columns: list[str]
+    rows: list[tuple]
+    contacts: int
+    touched: list[tuple[float, str]]
+    timing: dict[str, float] = field(default_factory=dict)  # wall seconds per part
+    sim_time: float = 0.0
+
+    def column(self, name: str) -> list:
+        i = self.columns.index(name)
+        return [r[i] for r in self.rows]
+
+    def csv_text(self) -> str:
+        lines = [",".join(self.columns)]
+        lines += [",".join(_fmt(v) for v in row) for row in self.rows]
+        return "\n".join(lines) + "\n"
+
+    def write_trajectory(self, path: str | Path) -> None:
+        Path(path).write_text(self.csv_text(), encoding="utf-8")
+
+    @property
+    def real_time_factor(self) -> float:
+        wall = sum(self.timing.values())
+        return self.sim_time / wall if wall else math.inf
+
+
+def _fmt(v: object) -> str:
+    if isinstance(v, float):
+        return f"{v:.4f}"
+    return str(v)
+
+
+def run(scenario: Scenario | str | Path, controller: Controller, binding: Binding | str | Path | None = None,
+        duration: float | None = None, robot: RobotSpec | str | Path | None = None, physics_hz: float = 200.0,
+        on_tick: Callable[[Tick], None] | None = None, extra_devices: Mapping[str, Device] | None = None,
+        progress: bool | None = None, seed: int | None = None) -> Result:
+    """Run `controller` in the scenario's world for `duration` s (default: the scenario's).
+
+    binding/robot default to world/robots/herbert.toml.  extra_devices: devices other
+    models provide (arm, striper), bound by name like the world's own.
+    """
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, seed)
+    if isinstance(scenario, Scenario) and seed is not None:
+        raise ValueError("pass the seed to load_scenario when giving a Scenario")
+    spec = robot if isinstance(robot, RobotSpec) else load_robot(robot or HERBERT)
+    b = binding if isinstance(binding, Binding) else load_binding(binding or HERBERT)
+    world = OfficeWorld(sc, spec, physics_hz)
+    devices = dict(world.devices())
+    devices.update(extra_devices or {})
+    iface = controller.interface
+    bound = bind(b, iface, devices)
+    controller.reset()
+    return _loop(world, controller, bound, duration if duration is not None else sc.duration,
+                 physics_hz, on_tick, progress)
+
+
+def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duration: float, physics_hz: float,
+          on_tick: Callable[[Tick], None] | None, progress: bool | None) -> Result:
+    iface = controller.interface
+    n_steps = int(round(duration * physics_hz))
+    clock = iface.clock_hz
+    sensors = bound.sensors
+    held = {s.name: 0 for s in sensors}
+    sample_k = [0] * len(sensors)
+    next_sample = [0] * len(sensors)  # step index of each sensor's next sample
+    tick_k, next_tick = 0, 0
+    has_drivers = callable(getattr(controller, "drivers", None))
+    acts = bound.actuators
+    rings = list(world.rings)
+    columns = list(COLUMNS) + ["v_mps", "turn_dps"] + [f"cmd_{a.name}" for a in acts] \
+        + [f"ir_{r}" for r in rings] + ([f"driver_{a.name}" for a in acts] if has_drivers else [])
+    rows: list[tuple] = []
+    t_phys = t_sens = t_ctrl = 0.0
+    show = progress if progress is not None else (sys.stderr.isatty() and duration > 5.0)
+    bar_every = max(1, n_steps // 50)
+    clock_now = time.perf_counter
+    last_pose = world.pose
+    for step in range(n_steps + 1):
+        t0 = clock_now()
+        for i, s in enumerate(sensors):
+            if step >= next_sample[i]:
+                held[s.name] = s.device.read(s.width)
+                sample_k[i] += 1
+                next_sample[i] = int(round(sample_k[i] * physics_hz / s.rate_hz))
+        t1 = clock_now()
+        t_sens += t1 - t0
+        if step >= next_tick:
+            inputs = dict(held)
+            outputs = controller.step(inputs)
+            commands = {}
+            for a in acts:
+                if a.name not in outputs:
+                    raise BindingError(f"controller returned no command for actuator '{a.name}'")
+                code = int(outputs[a.name])
+                if not 0 <= code < len(a.commands):
+                    raise BindingError(f"controller sent code {code} to actuator '{a.name}', "
+                                       f"which has {len(a.commands)} commands")
+                commands[a.name] = a.commands[code]
+                a.device.apply(a.commands[code])
+            drivers = dict(controller.drivers()) if has_drivers else None
+            t2 = clock_now()
+            t_ctrl += t2 - t1
+            x, y, h = world.pose
+            dt_tick = 1.0 / clock
+            v = math.hypot(x - last_pose[0], y - last_pose[1]) / dt_tick if rows else 0.0
+            if rows and ((x - last_pose[0]) * math.cos(h) + (y - last_pose[1]) * math.sin(h)) < 0:
+                v = -v
+            w = math.degrees(h - last_pose[2]) / dt_tick if rows else 0.0
+            last_pose = (x, y, h)
+            row = [world.t, x, y, math.degrees(h) % 360.0, int(world.stalled), world.contacts, v, w]
+            row += [commands[a.name] for a in acts]
+            row += [f"{_last_bits(world, r):04x}" for r in rings]
+            if drivers is not None:
+                row += [drivers.get(a.name, "") for a in acts]
+            rows.append(tuple(row))
+            if on_tick is not None:
+                on_tick(Tick(world.t, (x, y, h), inputs, dict(outputs), commands, drivers))
+            tick_k += 1
+            next_tick = int(round(tick_k * physics_hz / clock))
+            t1 = clock_now()
+        if step == n_steps:
+            break
+        world.step()
+        t_phys += clock_now() - t1
+        if show and step % bar_every == 0:
+            done = step / n_steps
+            sys.stderr.write(f"\r[{'#' * int(done * 40):<40}] {world.t:6.1f}/{duration:.1f} s")
+            sys.stderr.flush()
+    if show:
+        sys.stderr.write("\n")
+    return Result(world.scenario, world.robot, columns, rows, world.contacts, list(world.touched),
+                  {"physics": t_phys, "sensors": t_sens, "controller": t_ctrl}, n_steps / physics_hz)
+
+
+def _last_bits(world: OfficeWorld, ring: str) -> int:
+    bins = world.last_bins(ring)
+    return 0 if bins is None else pack_bits(bins > 0)

@@ -1,0 +1,41 @@
+"""World devices as a robot binding sees them: named sensors and actuators.
+
+A sensor device is sampled (`read(width)` returns the current value as an int of the
+port's width); an actuator device takes a command word.  Names are dotted paths such
+as "ir.bottom", "compass", "base.rotate"; other models (the arm, the striper) register
+their own devices in the same namespace.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+
+@dataclass(frozen=True)
+class SensorDevice:
+    name: str
+    kind: str  # "bit" | "bits" | "uint": what the value means
+    widths: tuple[int, ...] | None  # port widths the device can fill; None = any (saturating)
+    rate_hz: float  # how often the hardware updates, when the port does not say
+    read: Callable[[int], int]  # width -> value now
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class ActuatorDevice:
+    name: str
+    commands: tuple[str, ...]  # the device's own command words
+    hold: str  # the "don't change" command (a two-wire port's none/stay)
+    apply: Callable[[str], None]
+    aliases: dict[str, str] = field(default_factory=dict)  # other words for the same commands
+    doc: str = ""
+
+    def understand(self, label: str) -> str | None:
+        """The device command an enum label means, or None."""
+        word = label.lower()
+        if word in self.commands:
+            return word
+        return self.aliases.get(word)
+
+
+Device = SensorDevice | ActuatorDevice

@@ -1,0 +1,215 @@
+"""The body IR proximity rings (§5.1, figures 5-1..5-3).
+
+Each sensor is a narrow horizontal beam at its ring's height.  The returned intensity
+falls off as 1/distance (figure 5-1 left) and, for matte surfaces, as the cosine of the
+incidence angle (figure 5-1 right); it also scales with albedo, so black objects look
+further away than white ones.  The signal passes 3 logarithmically spaced thresholds
+(each a factor `threshold_ratio` apart) giving 4 range bins: 0 nothing, 1 far .. 3 near.
+
+The flaws are the specification (figure 5-3):
+  * per-sensor range spread: each sensor's white-paper range is drawn with std
+    `range_spread` (~40%) about the ring's nominal range (bottom 2 ft, top 1 ft);
+  * radial misalignment: each beam points off its radial by a random angle whose mean
+    absolute value is `misalign` (~5 deg);
+  * dead sensors (bottom ring: two near 4 o'clock) and blocked ones (top ring: the front
+    two, behind the hand) never report anything;
+  * narrow beams leave dead zones between positions, so skinny things "sparkle";
+  * obstacles entirely above or below the ring's height are not seen (table tops,
+    chair seats); a partially filled beam returns proportionally less (small items
+    are harder to detect);
+  * occasional false triggers from bright light.
+Every random figure is drawn from the sensor's own Generator, seeded from the scenario
+seed, the ring and the sensor index, so changing one sensor never reshuffles another.
+
+Positions: sensor i sits at bearing (i + 0.5) * 360/n degrees counter-clockwise from
+straight ahead, so sensors 0 (front-left) and n-1 (front-right) are "the forward two
+sensor positions" of §5.2's BLOCK, and the top ring's front two (0 and 15) are the ones
+the hand blocks.  Bit i of a ring's bit vector is sensor i.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .solids import FOOT, INCH, Solid
+
+REF_ALBEDO = 0.9  # figure 5-3's ranges are for white paper
+IR_COMPONENT = 100  # Generator stream ids: [seed, IR_COMPONENT + ring index, sensor]
+
+
+@dataclass(frozen=True)
+class RingSpec:
+    name: str
+    count: int = 16
+    height: float = 7 * INCH
+    range: float = 2 * FOOT
+    range_spread: float = 0.4
+    misalign: float = math.radians(5)
+    dead: tuple[int, ...] = ()
+    blocked: tuple[int, ...] = ()
+    beam_width: float = math.radians(4)
+    rays: int = 3  # rays across the beam; partial fill returns proportionally less
+    threshold_ratio: float = 2.0  # the 3 thresholds at 1, r, r^2 times the detection level
+    false_rate: float = 0.02  # spurious triggers per second per sensor (ambient light)
+    noise: float = 0.05  # relative intensity noise per reading
+    offset: float = 0.0  # extra rotation of the whole ring, rad (0: front between sensors 0 and n-1)
+
+    @property
+    def present(self) -> tuple[int, ...]:
+        """Indices of sensors physically mounted (not blocked by the hand)."""
+        return tuple(i for i in range(self.count) if i not in self.blocked)
+
+
+BOTTOM = RingSpec("bottom", dead=(10, 11))
+TOP = RingSpec("top", height=22 * INCH, range=1 * FOOT, blocked=(0, 15))
+
+
+@dataclass
+class RingSlice:
+    """The solids cut by one horizontal plane, as arrays for vectorised ray casting."""
+
+    seg: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))  # x0 y0 x1 y1
+    seg_albedo: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    seg_glossy: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    circ: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # cx cy r
+    circ_albedo: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    circ_glossy: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+
+    @classmethod
+    def cut(cls, solids: list[Solid], z: float) -> "RingSlice":
+        segs, sa, sg, circs, ca, cg = [], [], [], [], [], []
+        for s in solids:
+            if not s.z_bottom <= z <= s.z_top:
+                continue  # entirely above or below the beam
+            if s.is_circle:
+                circs.append((*s.center, s.radius))
+                ca.append(s.material.albedo)
+                cg.append(s.material.glossy)
+            else:
+                pts = s.footprint
+                for a, b in zip(pts, pts[1:] + pts[:1]):
+                    segs.append((*a, *b))
+                    sa.append(s.material.albedo)
+                    sg.append(s.material.glossy)
+        return cls(np.array(segs, float).reshape(-1, 4), np.array(sa, float), np.array(sg, bool),
+                   np.array(circs, float).reshape(-1, 3), np.array(ca, float), np.array(cg, bool))
+
+    def plus_circles(self, solids: list[Solid], z: float) -> "RingSlice":
+        """This slice with some (moving) circular solids added."""
+        extra = [s for s in solids if s.is_circle and s.z_bottom <= z <= s.z_top]
+        if not extra:
+            return self
+        return RingSlice(self.seg, self.seg_albedo, self.seg_glossy,
+                         np.vstack([self.circ, [(*s.center, s.radius) for s in extra]]),
+                         np.concatenate([self.circ_albedo, [s.material.albedo for s in extra]]),
+                         np.concatenate([self.circ_glossy, [s.material.glossy for s in extra]]))
+
+
+def cast(origins: np.ndarray, dirs: np.ndarray, sl: RingSlice) -> tuple[np.ndarray, np.ndarray]:
+    """Nearest hit of each ray: (distance, returned-light factor albedo*f(incidence)).
+
+    Misses give distance inf and factor 0.  Matte surfaces return cos(incidence)
+    (Lambertian, figure 5-1); glossy ones return little off-normal (cos^8).
+    """
+    n = len(origins)
+    best = np.full(n, np.inf)
+    light = np.zeros(n)
+    ox, oy = origins[:, 0:1], origins[:, 1:2]
+    dx, dy = dirs[:, 0:1], dirs[:, 1:2]
+    if len(sl.seg):
+        x0, y0, x1, y1 = sl.seg.T
+        ex, ey = x1 - x0, y1 - y0
+        px, py = x0 - ox, y0 - oy
+        denom = dx * ey - dy * ex
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (px * ey - py * ex) / denom
+            u = (px * dy - py * dx) / denom
+        t = np.where((u >= 0) & (u <= 1) & (t > 0) & np.isfinite(t), t, np.inf)
+        j = np.argmin(t, axis=1)
+        tj = t[np.arange(n), j]
+        hit = np.isfinite(tj)
+        elen = np.hypot(ex, ey)[j]
+        cos = np.abs(dx[:, 0] * ey[j] - dy[:, 0] * ex[j]) / elen  # |dir . normal|
+        best = np.where(hit, tj, best)
+        light = np.where(hit, sl.seg_albedo[j] * np.where(sl.seg_glossy[j], cos ** 8, cos), 0.0)
+    if len(sl.circ):
+        cx, cy, r = sl.circ.T
+        qx, qy = ox - cx, oy - cy
+        b = qx * dx + qy * dy
+        c = qx * qx + qy * qy - r * r
+        disc = b * b - c
+        with np.errstate(invalid="ignore"):
+            t = -b - np.sqrt(disc)
+        t = np.where((disc >= 0) & (t > 0), t, np.inf)
+        j = np.argmin(t, axis=1)
+        tj = t[np.arange(n), j]
+        closer = tj < best
+        hx = qx[np.arange(n), j] + tj * dx[:, 0]
+        hy = qy[np.arange(n), j] + tj * dy[:, 0]
+        with np.errstate(invalid="ignore"):
+            cos = np.abs(hx * dx[:, 0] + hy * dy[:, 0]) / r[j]
+        best = np.where(closer, tj, best)
+        light = np.where(closer, sl.circ_albedo[j] * np.where(sl.circ_glossy[j], cos ** 8, cos), light)
+    return best, light
+
+
+class IRRing:
+    """One ring: fixed per-sensor flaws drawn at construction, `read()` per sample."""
+
+    def __init__(self, spec: RingSpec, body_radius: float, seed: int, ring_id: int) -> None:
+        self.spec = spec
+        n = spec.count
+        self.rngs = [np.random.default_rng([seed, IR_COMPONENT + ring_id, i]) for i in range(n)]
+        sigma = spec.misalign * math.sqrt(math.pi / 2)  # mean |N(0, s)| = s * sqrt(2/pi)
+        draws = np.array([[g.standard_normal(), g.standard_normal()] for g in self.rngs])
+        self.ranges = spec.range * np.clip(1.0 + spec.range_spread * draws[:, 0], 0.15, 2.5)
+        self.misalignment = sigma * draws[:, 1]
+        self.bearings = spec.offset + (np.arange(n) + 0.5) * (2 * math.pi / n)
+        self.working = np.array([i not in spec.dead and i not in spec.blocked for i in range(n)])
+        self.body_radius = body_radius
+        fan = np.linspace(-spec.beam_width / 2, spec.beam_width / 2, spec.rays) if spec.rays > 1 else np.zeros(1)
+        # per ray: its sensor's mounting bearing and its pointing direction (body frame)
+        self._ray_sensor = np.repeat(np.arange(n), len(fan))
+        self._ray_mount = self.bearings[self._ray_sensor]
+        self._ray_dir = (self.bearings + self.misalignment)[self._ray_sensor] + np.tile(fan, n)
+        self.thresholds = spec.threshold_ratio ** np.arange(3)
+
+    def beam_directions(self) -> np.ndarray:
+        """Each sensor's pointing direction in the body frame (rad, CCW from ahead)."""
+        return self.bearings + self.misalignment
+
+    def read(self, x: float, y: float, heading: float, sl: RingSlice,
+             dt: float = 0.1, extra_false_rate: np.ndarray | float = 0.0) -> np.ndarray:
+        """Range bins 0..3 of every sensor for the robot at (x, y, heading).
+
+        dt: time since this ring's previous reading (scales the false-trigger chance).
+        extra_false_rate: additional false triggers/s per sensor (bright lamps nearby).
+        """
+        s = self.spec
+        mount = heading + self._ray_mount
+        point = heading + self._ray_dir
+        origins = np.column_stack([x + self.body_radius * np.cos(mount), y + self.body_radius * np.sin(mount)])
+        dirs = np.column_stack([np.cos(point), np.sin(point)])
+        dist, light = cast(origins, dirs, sl)
+        # normalised signal: 1.0 = white paper at normal incidence at this sensor's range
+        per_ray = (light / REF_ALBEDO) * self.ranges[self._ray_sensor] / np.maximum(dist, 0.01)
+        signal = per_ray.reshape(s.count, -1).mean(axis=1)
+        noise = np.array([g.random(2) for g in self.rngs])  # per-sensor draws, every reading
+        signal = signal * (1.0 + s.noise * (noise[:, 0] * 2 - 1) * math.sqrt(3))
+        bins = (signal[:, None] >= self.thresholds[None, :]).sum(axis=1)
+        p_false = 1.0 - np.exp(-(s.false_rate + extra_false_rate) * dt)
+        false = noise[:, 1] < p_false
+        bins = np.where(false, np.maximum(bins, 1 + (noise[:, 1] * 1e6).astype(int) % 3), bins)
+        return np.where(self.working, bins, 0).astype(np.int64)
+
+
+def pack_bits(mask: np.ndarray) -> int:
+    """Bit i = element i."""
+    return int(np.dot(mask.astype(np.int64), 1 << np.arange(len(mask), dtype=np.int64)))
+
+
+def pack_bins(bins: np.ndarray) -> int:
+    """2 bits per sensor, sensor i in bits 2i..2i+1."""
+    return int(np.dot(bins.astype(np.int64), 1 << (2 * np.arange(len(bins), dtype=np.int64))))

@@ -1,0 +1,226 @@
+"""The simulated world: a pymunk space built from a scenario, with Herbert in it.
+
+Static geometry comes from `Scenario.static_solids()` (everything that reaches below the
+robot's 4 ft top blocks it, table tops included: the 18" x 4 ft body cannot duck under
+a table); people are kinematic bodies moved along their paths; the robot is a dynamic
+disc towed by a kinematic "drive" body through a traction-limited pivot and gear joint,
+the usual pymunk top-down vehicle: the drive imposes the base's velocities, contacts
+stay hard, and pushing into a wall leaves the wheels spinning (a stall) rather than
+tunnelling through.
+
+Replay = rebuild: pymunk caches contact impulses, so a saved space does not reproduce a
+run; the same scenario and seed rebuilt from scratch does, bit for bit.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+
+from .base import ROTATE, ROTATE_ALIASES, TRANSLATE, TRANSLATE_ALIASES, Base
+from .compass import Compass
+from .devices import ActuatorDevice, Device, SensorDevice
+from .ir import IRRing, RingSlice, pack_bins, pack_bits
+from .robot import RobotSpec
+from .scenario import Scenario
+
+ROBOT, STATIC, PERSON = 1, 2, 3  # pymunk collision types
+TRACTION = 3.0  # m/s^2 the wheels can exert before slipping (>> the base's 0.4 m/s^2 ramp)
+PEOPLE_EVERY = 4  # physics steps between re-aiming the people along their paths
+
+
+class OfficeWorld:
+    """One run's world.  `step()` advances physics by 1/physics_hz."""
+
+    def __init__(self, scenario: Scenario, robot: RobotSpec | None = None, physics_hz: float = 200.0) -> None:
+        self.scenario = scenario
+        self.robot = robot or RobotSpec()
+        self.dt = 1.0 / physics_hz
+        self.steps = 0
+        self.contacts = 0  # robot-vs-anything contact begin events, cumulative
+        self.touched: list[tuple[float, str]] = []  # (time, solid name) of each contact
+        self.base = Base(self.robot.base)
+        seed = scenario.seed
+        self.radius = self.robot.base.diameter / 2
+        self.rings = {spec.name: IRRing(spec, self.radius, seed, i) for i, spec in enumerate(self.robot.rings)}
+        self.compass = Compass(self.robot.compass, scenario.iron, seed)
+        statics = scenario.static_solids()
+        self._static_slices = {name: RingSlice.cut(statics, r.spec.height) for name, r in self.rings.items()}
+        self._ring_cache: dict[str, tuple[int, np.ndarray]] = {}
+        self._ring_last: dict[str, float] = {}
+        self._build_space()
+
+    # ----------------------------------------------------------------- construction
+    def _build_space(self) -> None:
+        sc, spec = self.scenario, self.robot.base
+        space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        self.space = space
+        self._names: dict[pymunk.Shape, str] = {}
+        for s in sc.static_solids():
+            if s.z_bottom >= spec.height:
+                continue  # above the robot's head
+            if s.is_circle:
+                shape = pymunk.Circle(space.static_body, s.radius, s.center)
+            else:
+                shape = pymunk.Poly(space.static_body, list(s.footprint))
+            shape.friction, shape.collision_type = 0.5, STATIC
+            self._names[shape] = s.name
+            space.add(shape)
+        self.people: list[tuple[pymunk.Body, pymunk.Body]] = []
+        for p in sc.people:
+            pair = []
+            for leg_name, (x, y) in zip(("leg_l", "leg_r"), p.legs(0.0)):
+                body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+                body.position = (x, y)
+                shape = pymunk.Circle(body, p.leg_radius)
+                shape.friction, shape.collision_type = 0.5, PERSON
+                self._names[shape] = f"{p.name}.{leg_name}"
+                space.add(body, shape)
+                pair.append(body)
+            self.people.append((pair[0], pair[1]))
+        start = sc.start
+        moment = 0.5 * spec.mass * self.radius ** 2
+        self.body = pymunk.Body(spec.mass, moment)
+        self.body.position, self.body.angle = (start.x, start.y), start.heading
+        self.shape = pymunk.Circle(self.body, self.radius)
+        self.shape.friction, self.shape.collision_type = 0.5, ROBOT
+        self.drive = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.drive.position, self.drive.angle = (start.x, start.y), start.heading
+        pivot = pymunk.PivotJoint(self.drive, self.body, (0, 0), (0, 0))
+        pivot.max_bias, pivot.max_force = 0.0, spec.mass * TRACTION
+        gear = pymunk.GearJoint(self.drive, self.body, 0.0, 1.0)
+        gear.max_bias, gear.max_force = 0.0, moment * 20.0
+        space.add(self.body, self.shape, self.drive, pivot, gear)
+        space.on_collision(ROBOT, None, begin=self._on_contact)
+
+    def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        self.contacts += 1
+        other = arbiter.shapes[1] if arbiter.shapes[0] is self.shape else arbiter.shapes[0]
+        self.touched.append((self.t, self._names.get(other, "?")))
+
+    # ----------------------------------------------------------------- state
+    @property
+    def t(self) -> float:
+        return self.steps * self.dt
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """(x m, y m, heading rad CCW from east)."""
+        p = self.body.position
+        return p.x, p.y, self.body.angle
+
+    @property
+    def stalled(self) -> bool:
+        return self.base.stalled
+
+    # ----------------------------------------------------------------- dynamics
+    def step(self) -> None:
+        dt = self.dt
+        if self.people and self.steps % PEOPLE_EVERY == 0:
+            self._aim_people()
+        v, w = self.base.step(self.t, dt)
+        a = self.body.angle
+        c, s = math.cos(a), math.sin(a)
+        self.drive.velocity = (v * c, v * s)
+        self.drive.angular_velocity = w
+        self.space.step(dt)
+        self.steps += 1
+        vel = self.body.velocity
+        self.base.observe(vel.x * c + vel.y * s, dt)
+
+    def _aim_people(self) -> None:
+        """Snap each leg to its path and give it the velocity to reach the next point."""
+        t, span = self.t, PEOPLE_EVERY * self.dt
+        for p, (lb, rb) in zip(self.scenario.people, self.people):
+            now, nxt = p.legs(t), p.legs(t + span)
+            for body, a, b in ((lb, now[0], nxt[0]), (rb, now[1], nxt[1])):
+                body.position = a
+                body.velocity = ((b[0] - a[0]) / span, (b[1] - a[1]) / span)
+
+    # ----------------------------------------------------------------- sensors
+    def ring_bins(self, name: str) -> np.ndarray:
+        """Range bins of ring `name` now (one reading per physics step, shared by its devices)."""
+        hit = self._ring_cache.get(name)
+        if hit is not None and hit[0] == self.steps:
+            return hit[1]
+        ring = self.rings[name]
+        t = self.t
+        sl = self._static_slices[name]
+        if self.scenario.people:
+            sl = sl.plus_circles(self.scenario.people_solids(t), ring.spec.height)
+        x, y, h = self.pose
+        dt = t - self._ring_last.get(name, t - 0.1)
+        bins = ring.read(x, y, h, sl, dt=dt, extra_false_rate=self._light_rate(ring, x, y, h))
+        self._ring_last[name] = t
+        self._ring_cache[name] = (self.steps, bins)
+        return bins
+
+    def last_bins(self, name: str) -> np.ndarray | None:
+        """The ring's most recent reading, without taking a new one (a new reading would
+        consume noise draws and so change the run)."""
+        hit = self._ring_cache.get(name)
+        return None if hit is None else hit[1]
+
+    def _light_rate(self, ring: IRRing, x: float, y: float, h: float) -> np.ndarray | float:
+        """Extra false triggers/s for sensors facing a bright lamp they are near."""
+        if not self.scenario.lights:
+            return 0.0
+        rate = np.zeros(ring.spec.count)
+        dirs = h + ring.beam_directions()
+        for lamp in self.scenario.lights:
+            dx, dy = lamp.center[0] - x, lamp.center[1] - y
+            if dx * dx + dy * dy <= lamp.radius ** 2:
+                facing = np.cos(dirs - math.atan2(dy, dx)) > 0.5
+                rate = rate + lamp.rate * facing
+        return rate
+
+    def read_compass(self, bits: int) -> int:
+        x, y, h = self.pose
+        return self.compass.read(self.t, x, y, h, bits)
+
+    # ----------------------------------------------------------------- devices
+    def devices(self) -> dict[str, Device]:
+        """Every device the binding can name."""
+        out: dict[str, Device] = {}
+        for name, ring in self.rings.items():
+            spec, present = ring.spec, np.array(ring.spec.present)
+
+            def seen(width: int, name: str = name, n: int = spec.count, present=present, level: int = 1) -> int:
+                mask = self.ring_bins(name) >= level
+                return pack_bits(mask if width == n else mask[present])
+
+            widths = tuple(sorted({spec.count, len(spec.present)}))
+            out[f"ir.{name}"] = SensorDevice(f"ir.{name}", "bits", widths, 10.0, seen,
+                                             f"{name} ring: bit i = sensor i sees something")
+            for level in (2, 3):
+                out[f"ir.{name}.level{level}"] = SensorDevice(
+                    f"ir.{name}.level{level}", "bits", widths, 10.0,
+                    lambda w, f=seen, lv=level: f(w, level=lv), f"{name} ring: sensors at range bin >= {level}")
+            out[f"ir.{name}.range"] = SensorDevice(
+                f"ir.{name}.range", "uint", (2 * spec.count,), 10.0,
+                lambda w, name=name: pack_bins(self.ring_bins(name)), "2-bit range bin per sensor, sensor i at bits 2i")
+            for i in range(spec.count):
+                out[f"ir.{name}.{i}"] = SensorDevice(
+                    f"ir.{name}.{i}", "uint", (2,), 10.0,
+                    lambda w, name=name, i=i: int(self.ring_bins(name)[i]), f"range bin 0..3 of {name} sensor {i}")
+        bits = self.robot.compass.bits
+        out["compass"] = SensorDevice("compass", "uint", tuple(range(1, bits + 1)), 10.0,
+                                      lambda w: self.read_compass(bits) >> (bits - w),
+                                      "bearing clockwise from north, 2^width codes per turn")
+        out["base.stalled"] = SensorDevice("base.stalled", "bit", (1,), 10.0, lambda w: int(self.base.stalled),
+                                           "the base is driving but the robot is not moving")
+        out["contacts"] = SensorDevice("contacts", "uint", None, 200.0,
+                                       lambda w: min(self.contacts, (1 << w) - 1), "robot contact count (saturating)")
+        out["base.translate"] = ActuatorDevice("base.translate", TRANSLATE, "hold", self._set_translate,
+                                               TRANSLATE_ALIASES, "drive forward / back / hold")
+        out["base.rotate"] = ActuatorDevice("base.rotate", ROTATE, "hold", self._set_rotate,
+                                            ROTATE_ALIASES, "turn left (CCW) / right / hold")
+        return out
+
+    def _set_translate(self, cmd: str) -> None:
+        self.base.command(self.t, translate=cmd)
+
+    def _set_rotate(self, cmd: str) -> None:
+        self.base.command(self.t, rotate=cmd)

@@ -1,0 +1,375 @@
+"""The laser light-striper of §4.1 (figures 4-1, 4-2, 4-7, 4-12), computed from geometry.
+
+A cylindrical lens spreads a He-Ne beam into a 90 degree sheet; a mirror above the laser
+tilts the sheet down in 32 steps (one per NTSC frame: a sweep is 32/30 ~ 1.1 s) across
+almost 60 degrees.  A camera lower on the tube (a vertical baseline) and slightly to the
+side, tilted 20 degrees down and rolled so its 256 scan lines run bottom-to-top across a
+60 (wide) x 75 (high) degree field, times how far up each scan line the first narrow
+bright spot appears: that count is the disparity.
+
+Image geometry (figure 4-6, §4.2): rows = the 32 laser deflections, row 0 = the highest
+(the sweep runs downwards, which is the order the LOVPs scroll the lines in); columns =
+the 256 scan lines, column 0 = the left edge of the view.  A disparity is 1..255 (the
+8-bit timer), 0 = no return.  One column spans 60/256 = 0.234 degrees and one row
+58/32 = 1.8 degrees: hence the paper's 8x vertical stretch to restore the aspect ratio.
+Within a row a larger disparity means a nearer surface; across rows the raw numbers are
+not comparable (figure 4-12: depth needs the declination too, see depth_from_disparity).
+
+Flaws, each from the geometry rather than painted on:
+  * no return when the stripe is too dim: intensity ~ albedo * cos(incidence) / r^2 is
+    thresholded so a light matte surface facing the laser vanishes just beyond 6 ft;
+    dark surfaces vanish sooner, glossy ones return only a small diffuse fraction;
+  * none from surfaces steeply slanted to the camera's line of sight (cylinder limbs,
+    floors and table tops seen at grazing angles);
+  * spikes: pixels within +-15% of the threshold appear or drop out at random;
+  * highlight streaks: a glossy vertical cylinder reflects the room lights along one
+    vertical line, which is a narrow bright spot at a fixed place on the scan line, so
+    it reads as the same disparity in every row (§4.2);
+  * the shadow band beside vertical edges: the camera sits to the side of the laser, so
+    some lit points are hidden from it and some visible points lie in the laser's shadow;
+  * gaps from tipped scan lines (figure 4-7 right): a scan line's azimuth drifts slightly
+    with elevation; where the drift carries it off an edge between the near and far
+    sections of the stripe, nothing registers.
+Footprints are assumed convex (the loader's boxes, walls, circles).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from .solids import FOOT, INCH, Solid
+
+Pose = tuple[float, float, float]
+
+N_ROWS = 32
+N_COLS = 256
+SWEEP_SECONDS = N_ROWS / 30.0
+
+
+@dataclass(frozen=True)
+class StriperGeometry:
+    """Mounting and optics, in the robot frame (x forward of the robot centre, y left)."""
+
+    mirror: tuple[float, float, float] = (4.0 * INCH, 0.0, 50.0 * INCH)
+    camera: tuple[float, float, float] = (4.0 * INCH, -1.5 * INCH, 40.0 * INCH)
+    camera_tilt: float = math.radians(20.0)
+    fov_h: float = math.radians(60.0)
+    fov_v: float = math.radians(75.0)
+    decl_top: float = math.radians(2.0)      # row 0: nearly level
+    decl_bottom: float = math.radians(60.0)  # row 31: steeply down ("almost 60 degrees")
+    max_range: float = 6.0 * FOOT            # light matte target at normal incidence
+    ref_albedo: float = 0.7
+    slant_cos_min: float = 0.35              # camera-side incidence limit (~70 degrees)
+    spike_band: float = 0.15
+    glossy_diffuse: float = 0.08
+    floor_albedo: float = 0.35
+    scan_tip: float = 0.03                   # azimuth drift per radian of elevation
+    highlight_halfwidth: float = 0.12        # |sin| band of a cylinder's normal that glints
+
+    @property
+    def declinations(self) -> np.ndarray:
+        return np.linspace(self.decl_top, self.decl_bottom, N_ROWS)
+
+    @property
+    def azimuths(self) -> np.ndarray:
+        """Column azimuths relative to the heading (left positive), column 0 leftmost."""
+        return self.fov_h / 2 - (np.arange(N_COLS) + 0.5) * self.fov_h / N_COLS
+
+    @property
+    def elev_min(self) -> float:
+        return -self.camera_tilt - self.fov_v / 2
+
+    def disparity_of_elevation(self, e: np.ndarray) -> np.ndarray:
+        s = 1.0 + (e - self.elev_min) / self.fov_v * 254.0
+        return np.where((s >= 0.5) & (s <= 255.49), np.clip(np.rint(s), 1, 255), 0).astype(np.int64)
+
+    def elevation_of_disparity(self, s: np.ndarray | float) -> np.ndarray:
+        return self.elev_min + (np.asarray(s, dtype=float) - 1.0) / 254.0 * self.fov_v
+
+
+def depth_from_disparity(geom: StriperGeometry, row: int, s: float) -> float:
+    """Figure 4-12's z(A, s): forward distance from the camera of a point straight ahead
+    seen at disparity s in row `row` (laser declination A)."""
+    a = float(geom.declinations[row])
+    e = float(geom.elevation_of_disparity(s))
+    mx, _, mh = geom.mirror
+    cx, _, ch = geom.camera
+    return (mh - ch - (cx - mx) * math.tan(a)) / (math.tan(e) + math.tan(a))
+
+
+@dataclass
+class _Scene:
+    """Solids in the robot frame, split for vectorised ray tests."""
+
+    polys: list[np.ndarray]
+    poly_z: np.ndarray          # (P, 2)
+    poly_mat: np.ndarray        # (P, 2) albedo, glossy
+    circles: np.ndarray         # (C, 3) x, y, r
+    circ_z: np.ndarray          # (C, 2)
+    circ_mat: np.ndarray        # (C, 2)
+
+
+def _to_robot(pose: Pose, pts: np.ndarray) -> np.ndarray:
+    x, y, th = pose
+    c, s = math.cos(th), math.sin(th)
+    d = pts - np.array([x, y])
+    return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
+
+
+def _scene(solids: Sequence[Solid], pose: Pose) -> _Scene:
+    polys, pz, pm, circ, cz, cm = [], [], [], [], [], []
+    for s in solids:
+        mat = (s.material.albedo, 1.0 if s.material.glossy else 0.0)
+        if s.footprint is None:
+            c = _to_robot(pose, np.array([s.center], dtype=float))[0]
+            circ.append((c[0], c[1], float(s.radius)))
+            cz.append((s.z_bottom, s.z_top))
+            cm.append(mat)
+        else:
+            p = _to_robot(pose, np.array(s.footprint, dtype=float))
+            # make counter-clockwise (outward normals on the right of each edge)
+            area = 0.5 * np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])
+            polys.append(p if area > 0 else p[::-1].copy())
+            pz.append((s.z_bottom, s.z_top))
+            pm.append(mat)
+    arr = lambda v, n: np.array(v, dtype=float).reshape(-1, n)  # noqa: E731
+    return _Scene(polys, arr(pz, 2), arr(pm, 2), arr(circ, 3), arr(cz, 2), arr(cm, 2))
+
+
+def _ray_enter_exit(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, sc: _Scene,
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Top-view rays o + t d (|d| = 1) against every footprint (Cyrus-Beck / quadratic).
+    Returns t_in, t_out (K x N; inf/-inf if missed) and the entry normal (K x N x 2)."""
+    K = len(sc.polys) + len(sc.circles)
+    n = ox.shape[0]
+    t_in = np.full((K, n), np.inf)
+    t_out = np.full((K, n), -np.inf)
+    nrm = np.zeros((K, n, 2))
+    for k, p in enumerate(sc.polys):
+        lo = np.full(n, -np.inf)
+        hi = np.full(n, np.inf)
+        nx = np.zeros(n)
+        ny = np.zeros(n)
+        ok = np.ones(n, dtype=bool)
+        for a, b in zip(p, np.roll(p, -1, axis=0)):
+            e = b - a
+            on = np.array([e[1], -e[0]]) / (np.hypot(*e) + 1e-15)  # outward for CCW
+            den = dx * on[0] + dy * on[1]
+            num = (a[0] - ox) * on[0] + (a[1] - oy) * on[1]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = num / den
+            entering = den < -1e-12
+            leaving = den > 1e-12
+            parallel_out = (~entering) & (~leaving) & (num < 0)
+            ok &= ~parallel_out
+            upd = entering & (t > lo)
+            lo = np.where(upd, t, lo)
+            nx = np.where(upd, on[0], nx)
+            ny = np.where(upd, on[1], ny)
+            hi = np.where(leaving & (t < hi), t, hi)
+        hit = ok & (lo <= hi) & (hi > 0)
+        t_in[k] = np.where(hit, lo, np.inf)
+        t_out[k] = np.where(hit, hi, -np.inf)
+        nrm[k, :, 0] = nx
+        nrm[k, :, 1] = ny
+    base = len(sc.polys)
+    for m, (cx, cy, r) in enumerate(sc.circles):
+        fx, fy = ox - cx, oy - cy
+        b = fx * dx + fy * dy
+        c = fx * fx + fy * fy - r * r
+        disc = b * b - c
+        hit = disc >= 0
+        sq = np.sqrt(np.where(hit, disc, 0))
+        t0, t1 = -b - sq, -b + sq
+        hit &= t1 > 0
+        k = base + m
+        t_in[k] = np.where(hit, t0, np.inf)
+        t_out[k] = np.where(hit, t1, -np.inf)
+        px, py = fx + t0 * dx, fy + t0 * dy
+        nrm[k, :, 0] = px / r
+        nrm[k, :, 1] = py / r
+    return t_in, t_out, nrm
+
+
+@dataclass
+class Striper:
+    """Owns its geometry and its noise source.  `sweep(solids, pose)` -> (32, 256) uint8."""
+
+    geometry: StriperGeometry = field(default_factory=StriperGeometry)
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+
+    def sweep(self, solids: Sequence[Solid], pose: Pose) -> np.ndarray:
+        g = self.geometry
+        sc = _scene(solids, pose)
+        az0 = np.broadcast_to(g.azimuths[None, :], (N_ROWS, N_COLS)).ravel()
+        rows = np.repeat(np.arange(N_ROWS), N_COLS)
+        s1, e1, kind1 = self._pixels(sc, az0, rows)
+        # Tipped scan lines: re-look along the azimuth the line really has at that height.
+        e_c = -g.camera_tilt
+        az1 = az0 + g.scan_tip * np.where(s1 > 0, e1 - e_c, 0.0)
+        s2, e2, kind2 = self._pixels(sc, az1, rows)
+        consistent = (kind1 == kind2) | (s1 == 0)
+        disp = np.where(consistent, s2, 0)
+        disp = self._highlights(sc, disp.reshape(N_ROWS, N_COLS))
+        return disp.astype(np.uint8)
+
+    # -- per-pixel optics ----------------------------------------------------------------
+    def _pixels(self, sc: _Scene, az: np.ndarray, rows: np.ndarray,
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """First bright spot (lowest on the scan line) for each pixel.
+        Returns disparity (0 = none), elevation and the index of the surface hit."""
+        g = self.geometry
+        cx, cy, ch = g.camera
+        mx, my, mh = g.mirror
+        n = az.shape[0]
+        dx, dy = np.cos(az), np.sin(az)
+        ox, oy = np.full(n, cx), np.full(n, cy)
+        t_in, t_out, nrm = _ray_enter_exit(ox, oy, dx, dy, sc)
+        zr = np.concatenate([sc.poly_z, sc.circ_z]) if len(t_in) else np.zeros((0, 2))
+        mat = np.concatenate([sc.poly_mat, sc.circ_mat]) if len(t_in) else np.zeros((0, 2))
+        K = t_in.shape[0]
+        tan_a = np.tan(g.declinations[rows])
+
+        def plane_z(d: np.ndarray) -> np.ndarray:
+            px = cx + d * dx
+            return mh - (px - mx) * tan_a
+
+        cands_d, cands_z, cands_n, cands_m, cands_k = [], [], [], [], []
+        for k in range(K):
+            # front face where the scan plane enters the footprint
+            d = np.maximum(t_in[k], 1e-4)
+            z = plane_z(d)
+            ok = np.isfinite(t_in[k]) & (t_in[k] > 0) & (z >= zr[k, 0]) & (z <= zr[k, 1])
+            cands_d.append(np.where(ok, d, np.nan))
+            cands_z.append(z)
+            cands_n.append(np.stack([nrm[k, :, 0], nrm[k, :, 1], np.zeros(n)], axis=1))
+            cands_m.append(np.broadcast_to(mat[k], (n, 2)))
+            cands_k.append(k)
+            # top face where the laser plane comes down to z_top
+            with np.errstate(divide="ignore", invalid="ignore"):
+                d_top = ((mx + (mh - zr[k, 1]) / tan_a) - cx) / dx
+            ok = (zr[k, 1] < mh) & (d_top >= np.maximum(t_in[k], 0)) & (d_top <= t_out[k])
+            cands_d.append(np.where(ok, d_top, np.nan))
+            cands_z.append(np.full(n, zr[k, 1]))
+            cands_n.append(np.broadcast_to(np.array([0.0, 0.0, 1.0]), (n, 3)))
+            cands_m.append(np.broadcast_to(mat[k], (n, 2)))
+            cands_k.append(k)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d_floor = ((mx + mh / tan_a) - cx) / dx
+        cands_d.append(np.where(d_floor > 0, d_floor, np.nan))
+        cands_z.append(np.zeros(n))
+        cands_n.append(np.broadcast_to(np.array([0.0, 0.0, 1.0]), (n, 3)))
+        cands_m.append(np.broadcast_to(np.array([g.floor_albedo, 0.0]), (n, 2)))
+        cands_k.append(K)
+
+        D = np.stack(cands_d)           # (M, n)
+        Z = np.stack(cands_z)
+        NRM = np.stack(cands_n)         # (M, n, 3)
+        MAT = np.stack(cands_m)         # (M, n, 2)
+        KID = np.array(cands_k)
+        valid = np.isfinite(D)
+        Dz = np.where(valid, D, 1.0)
+        # camera visibility: line camera -> (d, z) in the scan plane vs every footprint's
+        # rectangle [t_in, t_out] x [zb, zt]
+        for k in range(K):
+            a = np.maximum(t_in[k], 0.0)[None, :]
+            b = np.minimum(t_out[k][None, :], Dz - 1e-4)
+            over = b > a
+            za = ch + (Z - ch) * a / Dz
+            zb = ch + (Z - ch) * b / Dz
+            lo, hi = np.minimum(za, zb), np.maximum(za, zb)
+            hidden = over & (hi > zr[k, 0] + 1e-5) & (lo < zr[k, 1] - 1e-5)
+            valid &= ~hidden
+        # elevation and disparity
+        E = np.arctan2(Z - ch, Dz)
+        S = g.disparity_of_elevation(E)
+        valid &= S > 0
+        # points in 3D
+        PX = cx + Dz * dx[None, :]
+        PY = cy + Dz * dy[None, :]
+        # laser illumination: segment mirror -> P must not cross any solid
+        valid &= ~self._shadowed(sc, zr, PX, PY, Z, valid)
+        # intensity and slant
+        lvx, lvy, lvz = PX - mx, PY - my, Z - mh
+        rl = np.sqrt(lvx ** 2 + lvy ** 2 + lvz ** 2)
+        cos_l = np.abs(NRM[..., 0] * lvx + NRM[..., 1] * lvy + NRM[..., 2] * lvz) / rl
+        cvx, cvy, cvz = cx - PX, cy - PY, ch - Z
+        rc = np.sqrt(cvx ** 2 + cvy ** 2 + cvz ** 2)
+        cos_c = (NRM[..., 0] * cvx + NRM[..., 1] * cvy + NRM[..., 2] * cvz) / rc
+        alb = MAT[..., 0] * np.where(MAT[..., 1] > 0, g.glossy_diffuse, 1.0)
+        inten = alb * cos_l / (rl / g.max_range) ** 2 / g.ref_albedo
+        bright = inten >= 1.0 + g.spike_band
+        near = (inten > 1.0 - g.spike_band) & ~bright
+        p = (inten - (1.0 - g.spike_band)) / (2 * g.spike_band)
+        lucky = self.rng.random(inten.shape) < p
+        valid &= (bright | (near & lucky)) & (cos_c >= g.slant_cos_min)
+        # first bright spot from the bottom of the scan line = smallest disparity
+        Sm = np.where(valid, S, 10_000)
+        j = np.argmin(Sm, axis=0)
+        cols = np.arange(n)
+        s_best = np.where(valid[j, cols], S[j, cols], 0)
+        return s_best, E[j, cols], np.where(s_best > 0, KID[j], -1)
+
+    def _shadowed(self, sc: _Scene, zr: np.ndarray, PX: np.ndarray, PY: np.ndarray, PZ: np.ndarray,
+                  valid: np.ndarray) -> np.ndarray:
+        g = self.geometry
+        mx, my, mh = g.mirror
+        sh = np.zeros(PX.shape, dtype=bool)
+        if not valid.any():
+            return sh
+        idx = np.nonzero(valid)
+        px, py, pz = PX[idx], PY[idx], PZ[idx]
+        vx, vy = px - mx, py - my
+        L = np.hypot(vx, vy)
+        L = np.where(L > 1e-9, L, 1e-9)
+        dx, dy = vx / L, vy / L
+        t_in, t_out, _ = _ray_enter_exit(np.full(len(px), mx), np.full(len(px), my), dx, dy, sc)
+        res = np.zeros(len(px), dtype=bool)
+        for k in range(t_in.shape[0]):
+            a = np.maximum(t_in[k], 0.0)
+            b = np.minimum(t_out[k], L - 2e-3)  # stop just short of the lit point itself
+            over = b > a
+            za = mh + (pz - mh) * a / L
+            zb = mh + (pz - mh) * b / L
+            lo, hi = np.minimum(za, zb), np.maximum(za, zb)
+            res |= over & (hi > zr[k, 0] + 1e-5) & (lo < zr[k, 1] - 1e-5)
+        sh[idx] = res
+        return sh
+
+    def _highlights(self, sc: _Scene, disp: np.ndarray) -> np.ndarray:
+        """Glossy cylinders glint along one vertical line: the same disparity every row."""
+        g = self.geometry
+        glossy = np.nonzero(sc.circ_mat[:, 1] > 0)[0] if len(sc.circ_mat) else []
+        if len(glossy) == 0:
+            return disp
+        cx, cy, ch = g.camera
+        az = g.azimuths
+        dx, dy = np.cos(az), np.sin(az)
+        t_in, t_out, nrm = _ray_enter_exit(np.full(N_COLS, cx), np.full(N_COLS, cy), dx, dy, sc)
+        base = len(sc.polys)
+        out = disp.copy()
+        front = np.min(np.where(np.isfinite(t_in) & (t_in > 0), t_in, np.inf), axis=0)
+        for m in glossy:
+            k = base + m
+            d = t_in[k]
+            ok = np.isfinite(d) & (d > 0) & (d <= front + 1e-9) & (d < 2 * g.max_range)
+            # normal nearly anti-parallel to the view ray: the glint faces the camera
+            cross = np.abs(nrm[k, :, 0] * dy - nrm[k, :, 1] * dx)
+            ok &= cross < g.highlight_halfwidth
+            zb, zt = sc.circ_z[m]
+            e = np.arctan2(zb - ch, np.where(ok, d, 1.0))
+            s = g.disparity_of_elevation(e)
+            s = np.where(s > 0, s, np.where(np.arctan2(zt - ch, np.where(ok, d, 1.0)) > g.elev_min, 1, 0))
+            for j in np.nonzero(ok & (s > 0))[0]:
+                col = out[:, j]
+                out[:, j] = np.where((col == 0) | (col > s[j]), s[j], col)
+        return out
+
+
+def sweep(solids: Sequence[Solid], pose: Pose, seed: int = 0,
+          geometry: StriperGeometry | None = None) -> np.ndarray:
+    """One full sweep: (32, 256) uint8 disparity image, 0 = no return."""
+    return Striper(geometry or StriperGeometry(), np.random.default_rng(seed)).sweep(solids, pose)

@@ -1,0 +1,485 @@
+"""The arm's workspace: a pymunk side view through the arm's plane, coupled to the robot
+pose in the top-down world (§3, figures 3-2, 3-9, 3-12, 3-16).
+
+The scene arrives as the same list of `Solid`s every other model reads plus a robot pose
+(x, y, heading).  We move it into the arm frame (u forward of the body's front edge,
+w lateral to the left, z up) and build:
+
+  * static boxes for every non-can solid that cuts the slab swept by the hand
+    (|w| <= hand half-width): table tops and their edges, books and barriers, pedestals,
+    walls.  A solid is represented by the u-extent of its footprint inside the slab
+    (a concave footprint with two separate runs becomes one box -- a simplification).
+  * a dynamic box per can (side view of an upright cylinder), carrying its lateral
+    offset w from the arm plane as extra state.  Fingers only touch a can whose lateral
+    span overlaps a finger; a can between the fingers passes between them.  The grab
+    zone is +-0.75" (4.25" opening, 2.6" can); the crossed IRs see about three times
+    wider (figure 3-5).
+  * the hand: a rotation-locked body (parallelogram linkage) pulled by a spring towards
+    the arm servos' target -- the spring force is the servo error of figure 3-3, which is
+    what presses on tables and cans.
+
+Turning the base (`set_pose`) re-expresses every free can and the statics in the new arm
+frame, so a can's lateral offset changes exactly as the rotation dictates.
+Determinism: one `numpy.random.Generator` per component, all derived from `seed`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import pymunk
+
+from .arm import Arm, ArmGeometry
+from .gripper import LBF, Gripper
+from .hand_sensors import (
+    HAND_SENSOR_HZ, MUTANT_HZ, POSITION_PREDICATES, Cylinder, HandGeometry, MotionPredicate, Prism,
+    crossed_ir, encode_force, encode_separation, position_predicates, quarter_inch,
+)
+from .solids import INCH, Solid
+
+Pose = tuple[float, float, float]
+
+BODY_RADIUS = 9.0 * INCH  # 18" diameter robot (§1)
+CAN_HEIGHT = 4.83 * INCH
+CAN_MASS = 0.03
+
+CT_STATIC, CT_CAN, CT_FINGER, CT_PALM = 1, 2, 3, 4
+
+
+def world_to_arm(pose: Pose, xy: tuple[float, float]) -> tuple[float, float]:
+    """World point -> (u, w) in the arm frame."""
+    x, y, th = pose
+    dx, dy = xy[0] - x, xy[1] - y
+    c, s = math.cos(th), math.sin(th)
+    return (c * dx + s * dy - BODY_RADIUS, -s * dx + c * dy)
+
+
+def arm_to_world(pose: Pose, uw: tuple[float, float]) -> tuple[float, float]:
+    x, y, th = pose
+    fx, fy = uw[0] + BODY_RADIUS, uw[1]
+    c, s = math.cos(th), math.sin(th)
+    return (x + c * fx - s * fy, y + s * fx + c * fy)
+
+
+def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
+    """u-extent of a polygon (u, w vertices) inside |w| <= half (Sutherland-Hodgman)."""
+    pts = [tuple(p) for p in poly]
+    for sign in (+1, -1):
+        out: list[tuple[float, float]] = []
+        n = len(pts)
+        for i in range(n):
+            a, b = pts[i], pts[(i + 1) % n]
+            ina, inb = sign * a[1] <= half, sign * b[1] <= half
+            if ina:
+                out.append(a)
+            if ina != inb:
+                t = (sign * half - a[1]) / (b[1] - a[1])
+                out.append((a[0] + t * (b[0] - a[0]), sign * half))
+        pts = out
+        if not pts:
+            return None
+    us = [p[0] for p in pts]
+    return (min(us), max(us))
+
+
+@dataclass
+class CanState:
+    solid: Solid
+    body: pymunk.Body
+    shape: pymunk.Poly
+    w: float
+    radius: float
+    height: float
+    joint: pymunk.Constraint | None = None
+
+    @property
+    def grasped(self) -> bool:
+        return self.joint is not None
+
+    @property
+    def upright(self) -> bool:
+        a = (self.body.angle + math.pi) % (2 * math.pi) - math.pi
+        return abs(a) < math.radians(25)
+
+
+@dataclass
+class HandWorld:
+    """Arm + gripper + hand sensors in a side-view physics world.
+
+    step(dt, arm_command, hand_command): arm_command is an index into ARM_DIRECTIONS
+    (0 = stop), hand_command the two-wire code (0b01 close, 0b10 open, 0b11 stay).
+    sensors() -> {device name: int} (see hand_sensors.py for the encodings).
+    """
+
+    solids: Sequence[Solid]
+    pose: Pose = (0.0, 0.0, 0.0)
+    seed: int = 0
+    arm_geometry: ArmGeometry = field(default_factory=ArmGeometry)
+    hand_geometry: HandGeometry = field(default_factory=HandGeometry)
+    physics_dt: float = 1.0 / 240.0
+    servo_stiffness: float = 1600.0   # N/m: ~4.5 lb at the 1/2" integrator limit
+    hand_mass: float = 0.5
+    grip_friction: float = 0.8
+
+    def __post_init__(self) -> None:
+        seeds = np.random.SeedSequence(self.seed).spawn(3)
+        self.arm = Arm(self.arm_geometry, rng=np.random.default_rng(seeds[0]))
+        self.gripper = Gripper(rng=np.random.default_rng(seeds[1]))
+        self.rng = np.random.default_rng(seeds[2])
+        self.time = 0.0
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, -9.81)
+        self.space.iterations = 20
+        self._statics: list[pymunk.Shape] = []
+        self._static_targets: list[Cylinder | Prism] = []
+        self.cans: list[CanState] = []
+        self._finger_contacts: dict[int, tuple[bool, bool]] = {}
+        self._build_hand()
+        self._build_statics()
+        for s in self.solids:
+            if s.kind == "can":
+                self._add_can(s)
+        self.space.on_collision(CT_FINGER, CT_CAN, pre_solve=self._finger_can)
+        self.space.on_collision(CT_PALM, CT_CAN, pre_solve=self._palm_can)
+        self.motion = MotionPredicate()
+        self._raw: dict[str, int] = {}
+        self._sampled: dict[str, int] = {}
+        self._next_hand = 0.0
+        self._next_mutant = 0.0
+        self._sample(force=True)
+
+    # -- construction ---------------------------------------------------------------
+    @property
+    def hand_half_width(self) -> float:
+        return self.gripper.max_separation / 2 + self.hand_geometry.finger_thickness
+
+    def _build_hand(self) -> None:
+        hg = self.hand_geometry
+        self.hand_body = pymunk.Body(self.hand_mass, float("inf"))
+        self.hand_body.position = tuple(self.arm.hand)
+
+        def no_gravity(body: pymunk.Body, gravity, damping, dt) -> None:
+            pymunk.Body.update_velocity(body, (0.0, 0.0), 1.0, dt)
+
+        self.hand_body.velocity_func = no_gravity
+        d = hg.finger_depth
+        self.finger_shape = pymunk.Poly(self.hand_body, [(-d / 2, 0), (d / 2, 0), (d / 2, hg.finger_length),
+                                                          (-d / 2, hg.finger_length)], radius=0.0)
+        z0, z1 = hg.finger_length, hg.finger_length + hg.palm_height
+        self.palm_shape = pymunk.Poly(self.hand_body, [(-d / 2 - 0.5 * INCH, z0), (d / 2 + 0.25 * INCH, z0),
+                                                        (d / 2 + 0.25 * INCH, z1), (-d / 2 - 0.5 * INCH, z1)])
+        for sh, ct in ((self.finger_shape, CT_FINGER), (self.palm_shape, CT_PALM)):
+            sh.collision_type = ct
+            sh.friction = 0.6
+            sh.filter = pymunk.ShapeFilter(group=1)
+        self.target_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.target_body.position = tuple(self.arm.target)
+        damping = 2.0 * math.sqrt(self.servo_stiffness * self.hand_mass)
+        self.servo_spring = pymunk.DampedSpring(self.target_body, self.hand_body, (0, 0), (0, 0), 0.0,
+                                                self.servo_stiffness, damping)
+        self.space.add(self.hand_body, self.finger_shape, self.palm_shape, self.target_body, self.servo_spring)
+        self.arm.max_servo_error = 0.5 * INCH
+
+    def _arm_poly(self, s: Solid) -> np.ndarray | None:
+        if s.footprint is None:
+            return None
+        return np.array([world_to_arm(self.pose, p) for p in s.footprint])
+
+    def _build_statics(self) -> None:
+        for sh in self._statics:
+            self.space.remove(sh)
+        self._statics, self._static_targets = [], []
+        floor = pymunk.Segment(self.space.static_body, (-1.0, 0.0), (3.0, 0.0), 0.0)
+        body = pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])
+        extras = [floor, body]
+        half = self.hand_half_width
+        for s in self.solids:
+            if s.kind == "can":
+                continue
+            poly = self._arm_poly(s)
+            if poly is None:
+                cu, cw = world_to_arm(self.pose, s.center)
+                r = float(s.radius)
+                self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, r, s.material.albedo, False))
+                if abs(cw) - r > half:
+                    continue
+                du = math.sqrt(max(0.0, r * r - max(0.0, abs(cw) - half) ** 2))
+                ext = (cu - du, cu + du)
+            else:
+                self._static_targets.append(Prism(poly, s.z_bottom, s.z_top, s.material.albedo))
+                ext = _clip_slab(poly, half)
+                if ext is None:
+                    continue
+            if ext[1] < -0.3 or ext[0] > 2.0:
+                continue
+            extras.append(pymunk.Poly(self.space.static_body, [(ext[0], s.z_bottom), (ext[1], s.z_bottom),
+                                                               (ext[1], s.z_top), (ext[0], s.z_top)]))
+        for sh in extras:
+            sh.collision_type = CT_STATIC
+            sh.friction = 0.6
+        self.space.add(*extras)
+        self._statics = extras
+
+    def _add_can(self, s: Solid) -> None:
+        r = float(s.radius) if s.radius else 1.3 * INCH
+        h = s.z_top - s.z_bottom
+        u, w = world_to_arm(self.pose, s.center)
+        body = pymunk.Body(CAN_MASS, pymunk.moment_for_box(CAN_MASS, (2 * r, h)))
+        body.position = (u, s.z_bottom + h / 2)
+        shape = pymunk.Poly.create_box(body, (2 * r, h))
+        shape.collision_type = CT_CAN
+        shape.friction = 0.5
+        self.space.add(body, shape)
+        self.cans.append(CanState(s, body, shape, w, r, h))
+
+    # -- lateral collision filtering (the side view hides w) -------------------------------
+    def _can_of(self, arbiter: pymunk.Arbiter) -> CanState | None:
+        for sh in arbiter.shapes:
+            for c in self.cans:
+                if c.shape is sh:
+                    return c
+        return None
+
+    def _finger_can(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data) -> None:
+        c = self._can_of(arbiter)
+        if c is None or c.grasped:
+            arbiter.process_collision = False
+            return
+        half, t = self.gripper.separation / 2, self.hand_geometry.finger_thickness
+        lo, hi = c.w - c.radius, c.w + c.radius
+        left = hi > half and lo < half + t
+        right = lo < -half and hi > -half - t
+        self._finger_contacts[id(c)] = (left, right)
+        arbiter.process_collision = left or right
+
+    def _palm_can(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data) -> None:
+        c = self._can_of(arbiter)
+        ok = c is not None and not c.grasped and abs(c.w) - c.radius < self.hand_half_width
+        arbiter.process_collision = bool(ok)
+
+    # -- pose coupling --------------------------------------------------------------------
+    def set_pose(self, pose: Pose) -> None:
+        """The base moved: re-express free cans and statics in the new arm frame."""
+        old = self.pose
+        for c in self.cans:
+            if c.grasped:
+                continue
+            xy = arm_to_world(old, (c.body.position.x, c.w))
+            u, w = world_to_arm(pose, xy)
+            c.body.position = (u, c.body.position.y)
+            c.w = w
+            self.space.reindex_shapes_for_body(c.body)
+        self.pose = pose
+        self._build_statics()
+
+    def can_world_position(self, c: CanState) -> tuple[float, float, float]:
+        x, y = arm_to_world(self.pose, (c.body.position.x, c.w))
+        return (x, y, c.body.position.y - c.height / 2)
+
+    # -- stepping ---------------------------------------------------------------------------
+    def step(self, dt: float, arm_command: int | str, hand_command: int) -> None:
+        n = max(1, int(round(dt / self.physics_dt)))
+        h = dt / n
+        for _ in range(n):
+            self._substep(h, arm_command, hand_command)
+
+    def _substep(self, dt: float, arm_command: int | str, hand_command: int) -> None:
+        self.arm.step(dt, arm_command)
+        self.target_body.position = tuple(self.arm.target)
+        self.target_body.velocity = (0.0, 0.0)
+        self._update_grasp()
+        self.gripper.step(dt, hand_command)
+        self._finger_contacts.clear()
+        self.space.step(dt)
+        self.arm.set_actual(np.array(self.hand_body.position))
+        self.time += dt
+        self._measure(dt)
+        self._sample()
+
+    def _in_jaws(self, c: CanState) -> bool:
+        hx, hz = self.hand_body.position
+        d = self.hand_geometry.finger_depth
+        cx, cz = c.body.position
+        return (abs(cx - hx) < d / 2 and cz - c.height / 2 < hz + self.hand_geometry.finger_length
+                and cz + c.height / 2 > hz + 0.3 * INCH and abs(c.w) < self.gripper.separation / 2)
+
+    def _update_grasp(self) -> None:
+        g = self.gripper
+        holder = next((c for c in self.cans if c.grasped), None)
+        if holder is not None:
+            if g.separation > 2 * holder.radius + 0.05 * INCH:
+                self.space.remove(holder.joint)
+                holder.joint = None
+                holder.shape.filter = pymunk.ShapeFilter()
+                g.obstacle = None
+            else:
+                holder.joint.max_force = self.grip_friction * 2 * max(g.grip_force, 0.2 * LBF)
+            return
+        g.obstacle = None
+        for c in self.cans:
+            if not self._in_jaws(c):
+                continue
+            half = g.separation / 2
+            if abs(c.w) + c.radius > half:  # a closing finger pushes the can to the middle
+                c.w = math.copysign(max(0.0, half - c.radius), c.w)
+            if g.separation <= 2 * c.radius + 0.02 * INCH:
+                g.obstacle = 2 * c.radius * 0.98  # rubber tubes give a little
+                c.w = 0.0
+                j = pymunk.PivotJoint(self.hand_body, c.body, tuple(c.body.position))
+                j.max_force = self.grip_friction * 2 * max(g.grip_force, 0.2 * LBF)
+                j.collide_bodies = False
+                c.joint = j
+                c.shape.filter = pymunk.ShapeFilter(group=1)
+                self.space.add(j)
+            break
+
+    # -- sensing -------------------------------------------------------------------------------
+    def _measure(self, dt: float) -> None:
+        """Turn this step's contact impulses into tip and wrist switch states."""
+        hg = self.hand_geometry
+        hx, hz = self.hand_body.position
+        pivot = np.array([hx + hg.wrist_pivot[0], hz + hg.wrist_pivot[1]])
+        tips = [0.0, 0.0, 0.0, 0.0]  # LF LB RF RB
+        torque = 0.0
+
+        def visit(arb: pymunk.Arbiter) -> None:
+            nonlocal torque
+            a, b = arb.shapes
+            mine, other = (a, b) if a.body is self.hand_body else (b, a)
+            if mine is not self.finger_shape:
+                return
+            J = arb.total_impulse
+            f = np.array([J.x, J.y]) / dt
+            if a.body is not self.hand_body:
+                f = -f
+            pts = [np.array(p.point_a if a.body is self.hand_body else p.point_b) for p in arb.contact_point_set.points]
+            if not pts:
+                return
+            c = self._can_of(arb)
+            fingers = self._finger_contacts.get(id(c), (True, True)) if c is not None else (True, True)
+            share = f / len(pts)
+            for p in pts:
+                r = p - pivot
+                torque += r[0] * share[1] - r[1] * share[0]
+                if p[1] < hz + 0.2 * INCH and share[1] > 0:
+                    front = p[0] > hx
+                    nf = max(1, sum(fingers))
+                    for k, on in enumerate(fingers):
+                        if on:
+                            tips[2 * k + (0 if front else 1)] += share[1] / nf
+
+        self.hand_body.each_arbiter(visit)
+        for c in self.cans:
+            if c.joint is not None:
+                # A held can pressed onto a surface pushes up on the fingers through the
+                # grip, at the can's centre: behind the front-edge pivot, so it rocks the
+                # wrist back (§3.3 DEPOSIT, §3.4 DIAGONAL).
+                up = self._support_force(c, dt)
+                torque += (c.body.position.x - pivot[0]) * up
+        self._tips = [t >= hg.tip_switch_force for t in tips]
+        self._wrist = -torque > hg.wrist_torque
+
+    def _support_force(self, c: CanState, dt: float) -> float:
+        """Upward force that the surfaces under a held can push back with (N)."""
+        total = 0.0
+
+        def visit(arb: pymunk.Arbiter) -> None:
+            nonlocal total
+            a, b = arb.shapes
+            J = arb.total_impulse
+            fy = J.y if a.body is c.body else -J.y  # total_impulse acts on shapes[0]
+            total += max(0.0, fy)
+
+        c.body.each_arbiter(visit)
+        return total / dt
+
+    def ir_targets(self) -> list[Cylinder | Prism]:
+        out: list[Cylinder | Prism] = list(self._static_targets)
+        for c in self.cans:
+            if c.grasped:
+                continue
+            cu, cz = c.body.position
+            if c.upright:
+                out.append(Cylinder(cu, c.w, cz - c.height / 2, cz + c.height / 2, c.radius,
+                                    c.solid.material.albedo))
+            else:
+                hl = c.height / 2
+                poly = np.array([(cu - hl, c.w - c.radius), (cu + hl, c.w - c.radius),
+                                 (cu + hl, c.w + c.radius), (cu - hl, c.w + c.radius)])
+                out.append(Prism(poly, cz - c.radius, cz + c.radius, c.solid.material.albedo))
+        return out
+
+    def _beam(self) -> bool:
+        hg = self.hand_geometry
+        hx, hz = self.hand_body.position
+        p = (hx + hg.beam_u, hz + hg.beam_height)
+        half = self.gripper.separation / 2
+        for c in self.cans:
+            if abs(c.w) - c.radius < half and c.shape.point_query(p).distance <= 0:
+                return True
+        for sh in self._statics:
+            if sh.point_query(p).distance <= 0:
+                return True
+        return False
+
+    def _sample(self, force: bool = False) -> None:
+        hand_uz = np.array(self.hand_body.position)
+        self.motion.update(self.time, hand_uz)
+        if force or self.time >= self._next_hand:
+            self._next_hand += 1.0 / HAND_SENSOR_HZ
+            tips = getattr(self, "_tips", [False] * 4)
+            left, right = crossed_ir(self.hand_geometry, tuple(hand_uz), self.ir_targets())
+            bits = sum(1 << k for k, on in enumerate(tips) if on)
+            self._sampled.update({
+                "hand.beam": int(self._beam()), "hand.tips": bits, "hand.tip": int(bits != 0),
+                "hand.wrist": int(getattr(self, "_wrist", False)),
+                "hand.ir_left": int(left), "hand.ir_right": int(right),
+            })
+        if force or self.time >= self._next_mutant:
+            self._next_mutant += 1.0 / MUTANT_HZ
+            g = self.gripper
+            lo, hi, ab = g.regions.classify(g.force)
+            # arm.x/arm.y come from the joint angles (the pots), i.e. the actual hand.
+            xy = self.arm.geometry.fk(self.arm.q_actual)
+            preds = position_predicates(self.arm.geometry, (float(xy[0]), float(xy[1])))
+            self._sampled.update({
+                "arm.x": quarter_inch(float(xy[0])), "arm.y": quarter_inch(float(xy[1])),
+                "hand.sep": encode_separation(g.separation), "hand.force": encode_force(g.force),
+                "hand.force_lo": int(lo), "hand.force_hi": int(hi), "hand.abs_force_hi": int(ab),
+                **{f"arm.{p}": int(preds[p]) for p in POSITION_PREDICATES},
+            })
+        self._sampled["arm.stopped"] = int(self.motion.stopped)
+
+    def sensors(self) -> dict[str, int]:
+        return dict(self._sampled)
+
+    # -- conveniences for tests and scenarios ------------------------------------------------
+    def place_hand(self, hand: tuple[float, float]) -> None:
+        """Teleport the arm (servos at rest) and the hand body."""
+        self.arm.place(hand)
+        self.hand_body.position = tuple(self.arm.hand)
+        self.hand_body.velocity = (0.0, 0.0)
+        self.target_body.position = tuple(self.arm.target)
+        self.space.reindex_shapes_for_body(self.hand_body)
+        self._sample(force=True)
+
+
+HandController = Callable[[Mapping[str, int]], int]
+
+
+def run_hand_loop(world: HandWorld, controller: HandController, seconds: float,
+                  arm_command: int | str | Callable[[Mapping[str, int]], int | str] = "stop",
+                  tick: float = 1.0 / HAND_SENSOR_HZ,
+                  trace: list[dict[str, int]] | None = None) -> None:
+    """Couple a hand controller (sensors -> two-wire code) to the gripper.  This is the
+    single seam the compiled circuits/hand.hb will be swapped in at."""
+    t_end = world.time + seconds
+    while world.time < t_end - 1e-9:
+        s = world.sensors()
+        cmd = controller(s)
+        a = arm_command(s) if callable(arm_command) else arm_command
+        world.step(tick, a, cmd)
+        if trace is not None:
+            trace.append({**world.sensors(), "cmd": cmd, "t_ms": int(world.time * 1000)})
