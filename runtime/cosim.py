@@ -110,6 +110,7 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
     held = {s.name: 0 for s in sensors}
     sample_k = [0] * len(sensors)
     next_sample = [0] * len(sensors)  # step index of each sensor's next sample
+    next_any = 0
     tick_k, next_tick = 0, 0
     has_drivers = callable(getattr(controller, "drivers", None))
     acts = bound.actuators
@@ -123,14 +124,16 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
     clock_now = time.perf_counter
     last_pose = world.pose
     for step in range(n_steps + 1):
-        t0 = clock_now()
-        for i, s in enumerate(sensors):
-            if step >= next_sample[i]:
-                held[s.name] = s.device.read(s.width)
-                sample_k[i] += 1
-                next_sample[i] = int(round(sample_k[i] * physics_hz / s.rate_hz))
         t1 = clock_now()
-        t_sens += t1 - t0
+        if step >= next_any:
+            for i, s in enumerate(sensors):
+                if step >= next_sample[i]:
+                    held[s.name] = s.device.read(s.width)
+                    sample_k[i] += 1
+                    next_sample[i] = int(round(sample_k[i] * physics_hz / s.rate_hz))
+            next_any = min(next_sample, default=n_steps + 1)
+            t0, t1 = t1, clock_now()
+            t_sens += t1 - t0
         if step >= next_tick:
             inputs = dict(held)
             outputs = controller.step(inputs)

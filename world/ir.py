@@ -96,6 +96,18 @@ class RingSlice:
         return cls(np.array(segs, float).reshape(-1, 4), np.array(sa, float), np.array(sg, bool),
                    np.array(circs, float).reshape(-1, 3), np.array(ca, float), np.array(cg, bool))
 
+    def near(self, x: float, y: float, reach: float) -> "RingSlice":
+        """Only the parts whose bounding box comes within `reach` of (x, y): the rest
+        cannot return enough light to cross the first threshold."""
+        seg, circ = self.seg, self.circ
+        keep_s = ((np.minimum(seg[:, 0], seg[:, 2]) <= x + reach) & (np.maximum(seg[:, 0], seg[:, 2]) >= x - reach)
+                  & (np.minimum(seg[:, 1], seg[:, 3]) <= y + reach) & (np.maximum(seg[:, 1], seg[:, 3]) >= y - reach))
+        keep_c = (np.abs(circ[:, 0] - x) <= reach + circ[:, 2]) & (np.abs(circ[:, 1] - y) <= reach + circ[:, 2])
+        if keep_s.all() and keep_c.all():
+            return self
+        return RingSlice(seg[keep_s], self.seg_albedo[keep_s], self.seg_glossy[keep_s],
+                         circ[keep_c], self.circ_albedo[keep_c], self.circ_glossy[keep_c])
+
     def plus_circles(self, solids: list[Solid], z: float) -> "RingSlice":
         """This slice with some (moving) circular solids added."""
         extra = [s for s in solids if s.is_circle and s.z_bottom <= z <= s.z_top]
@@ -107,49 +119,51 @@ class RingSlice:
                          np.concatenate([self.circ_glossy, [s.material.glossy for s in extra]]))
 
 
-def cast(origins: np.ndarray, dirs: np.ndarray, sl: RingSlice) -> tuple[np.ndarray, np.ndarray]:
-    """Nearest hit of each ray: (distance, returned-light factor albedo*f(incidence)).
+def cast(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray,
+         sl: RingSlice) -> tuple[np.ndarray, np.ndarray]:
+    """Nearest hit of each ray (origin ox, oy; unit direction dx, dy): (distance,
+    returned-light factor albedo * f(incidence)).
 
     Misses give distance inf and factor 0.  Matte surfaces return cos(incidence)
     (Lambertian, figure 5-1); glossy ones return little off-normal (cos^8).
+    On the hot path: few, whole-array operations and no divisions that can warn.
     """
-    n = len(origins)
+    n = len(ox)
+    rows = np.arange(n)
     best = np.full(n, np.inf)
     light = np.zeros(n)
-    ox, oy = origins[:, 0:1], origins[:, 1:2]
-    dx, dy = dirs[:, 0:1], dirs[:, 1:2]
     if len(sl.seg):
         x0, y0, x1, y1 = sl.seg.T
         ex, ey = x1 - x0, y1 - y0
-        px, py = x0 - ox, y0 - oy
-        denom = dx * ey - dy * ex
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (px * ey - py * ex) / denom
-            u = (px * dy - py * dx) / denom
-        t = np.where((u >= 0) & (u <= 1) & (t > 0) & np.isfinite(t), t, np.inf)
+        px = x0[None, :] - ox[:, None]
+        py = y0[None, :] - oy[:, None]
+        cdx, cdy = dx[:, None], dy[:, None]
+        denom = cdx * ey - cdy * ex  # = |E| cos(incidence), signed
+        num_t = px * ey - py * ex
+        num_u = px * cdy - py * cdx
+        # hit when 0 <= u <= 1 and t > 0, tested without dividing
+        ok = (num_u * denom >= 0) & (np.abs(num_u) <= np.abs(denom)) & (num_t * denom > 0)
+        t = np.divide(num_t, denom, out=np.full(denom.shape, np.inf), where=ok)
         j = np.argmin(t, axis=1)
-        tj = t[np.arange(n), j]
-        hit = np.isfinite(tj)
-        elen = np.hypot(ex, ey)[j]
-        cos = np.abs(dx[:, 0] * ey[j] - dy[:, 0] * ex[j]) / elen  # |dir . normal|
+        tj = t[rows, j]
+        hit = tj < np.inf
+        cos = np.abs(denom[rows, j]) / np.hypot(ex[j], ey[j])
         best = np.where(hit, tj, best)
         light = np.where(hit, sl.seg_albedo[j] * np.where(sl.seg_glossy[j], cos ** 8, cos), 0.0)
     if len(sl.circ):
         cx, cy, r = sl.circ.T
-        qx, qy = ox - cx, oy - cy
-        b = qx * dx + qy * dy
-        c = qx * qx + qy * qy - r * r
-        disc = b * b - c
-        with np.errstate(invalid="ignore"):
-            t = -b - np.sqrt(disc)
-        t = np.where((disc >= 0) & (t > 0), t, np.inf)
+        qx = ox[:, None] - cx[None, :]
+        qy = oy[:, None] - cy[None, :]
+        b = qx * dx[:, None] + qy * dy[:, None]
+        disc = b * b - (qx * qx + qy * qy - r * r)
+        root = np.sqrt(np.maximum(disc, 0.0))
+        t = np.where((disc >= 0) & (root - b > 0) & (-b - root > 0), -b - root, np.inf)
         j = np.argmin(t, axis=1)
-        tj = t[np.arange(n), j]
+        tj = t[rows, j]
         closer = tj < best
-        hx = qx[np.arange(n), j] + tj * dx[:, 0]
-        hy = qy[np.arange(n), j] + tj * dy[:, 0]
-        with np.errstate(invalid="ignore"):
-            cos = np.abs(hx * dx[:, 0] + hy * dy[:, 0]) / r[j]
+        hx = qx[rows, j] + tj * dx
+        hy = qy[rows, j] + tj * dy
+        cos = np.abs(np.where(closer, hx * dx + hy * dy, 0.0)) / r[j]
         best = np.where(closer, tj, best)
         light = np.where(closer, sl.circ_albedo[j] * np.where(sl.circ_glossy[j], cos ** 8, cos), light)
     return best, light
@@ -175,34 +189,68 @@ class IRRing:
         self._ray_mount = self.bearings[self._ray_sensor]
         self._ray_dir = (self.bearings + self.misalignment)[self._ray_sensor] + np.tile(fan, n)
         self.thresholds = spec.threshold_ratio ** np.arange(3)
+        # body-frame ray origins (on the rim) and unit directions, rotated per reading
+        self._mount_xy = body_radius * np.array([np.cos(self._ray_mount), np.sin(self._ray_mount)])
+        self._dir_xy = np.array([np.cos(self._ray_dir), np.sin(self._ray_dir)])
+        # nothing further than this can reach the first threshold (albedo <= 1, cos <= 1)
+        self.reach = body_radius + float(self.ranges.max()) / REF_ALBEDO * (1 + 4 * spec.noise) + 0.01
+        self._ray_gain = (self.ranges / REF_ALBEDO / len(fan))[self._ray_sensor]
+        self._cull: tuple | None = None
+        self._noise = np.zeros((n, 0, 2))
+        self._next = 0
+
+    def _draws(self) -> np.ndarray:
+        """This reading's two uniform draws per sensor, each from the sensor's own
+        Generator (drawn in blocks: one call per sensor per 256 readings)."""
+        if self._next >= self._noise.shape[1]:
+            self._noise = np.stack([g.random((256, 2)) for g in self.rngs])
+            self._next = 0
+        k = self._next
+        self._next += 1
+        return self._noise[:, k, :]
 
     def beam_directions(self) -> np.ndarray:
         """Each sensor's pointing direction in the body frame (rad, CCW from ahead)."""
         return self.bearings + self.misalignment
 
-    def read(self, x: float, y: float, heading: float, sl: RingSlice,
-             dt: float = 0.1, extra_false_rate: np.ndarray | float = 0.0) -> np.ndarray:
+    def read(self, x: float, y: float, heading: float, sl: RingSlice, dt: float = 0.1,
+             extra_false_rate: np.ndarray | float = 0.0, moving: list[Solid] | tuple = ()) -> np.ndarray:
         """Range bins 0..3 of every sensor for the robot at (x, y, heading).
 
-        dt: time since this ring's previous reading (scales the false-trigger chance).
-        extra_false_rate: additional false triggers/s per sensor (bright lamps nearby).
+        sl: the static world cut at this ring's height; moving: solids that move (people's
+        legs), added after culling.  dt: time since this ring's previous reading (scales
+        the false-trigger chance).  extra_false_rate: false triggers/s per sensor from
+        bright lamps nearby.
         """
         s = self.spec
-        mount = heading + self._ray_mount
-        point = heading + self._ray_dir
-        origins = np.column_stack([x + self.body_radius * np.cos(mount), y + self.body_radius * np.sin(mount)])
-        dirs = np.column_stack([np.cos(point), np.sin(point)])
-        dist, light = cast(origins, dirs, sl)
-        # normalised signal: 1.0 = white paper at normal incidence at this sensor's range
-        per_ray = (light / REF_ALBEDO) * self.ranges[self._ray_sensor] / np.maximum(dist, 0.01)
-        signal = per_ray.reshape(s.count, -1).mean(axis=1)
-        noise = np.array([g.random(2) for g in self.rngs])  # per-sensor draws, every reading
-        signal = signal * (1.0 + s.noise * (noise[:, 0] * 2 - 1) * math.sqrt(3))
-        bins = (signal[:, None] >= self.thresholds[None, :]).sum(axis=1)
-        p_false = 1.0 - np.exp(-(s.false_rate + extra_false_rate) * dt)
-        false = noise[:, 1] < p_false
-        bins = np.where(false, np.maximum(bins, 1 + (noise[:, 1] * 1e6).astype(int) % 3), bins)
-        return np.where(self.working, bins, 0).astype(np.int64)
+        c, sn = math.cos(heading), math.sin(heading)
+        mx, my, bx, by = self._mount_xy[0], self._mount_xy[1], self._dir_xy[0], self._dir_xy[1]
+        dist, light = cast(x + c * mx - sn * my, y + sn * mx + c * my, c * bx - sn * by, sn * bx + c * by,
+                           self._nearby(sl, x, y).plus_circles(moving, s.height))
+        # normalised signal: 1.0 = white paper at normal incidence at this sensor's range;
+        # the beam's rays are averaged, so a half-filled beam returns half the light
+        per_ray = light * self._ray_gain / np.maximum(dist, 0.01)
+        signal = per_ray.reshape(s.count, -1).sum(axis=1)
+        u = self._draws()
+        signal *= 1.0 + s.noise * math.sqrt(3) * (2 * u[:, 0] - 1)
+        r1, r2, r3 = self.thresholds
+        bins = (signal >= r1).astype(np.int64) + (signal >= r2) + (signal >= r3)
+        rate = s.false_rate + extra_false_rate
+        false = u[:, 1] < 1.0 - np.exp(-rate * dt)
+        if false.any():  # a bright flash reads as something at a random range
+            bins = np.where(false, np.maximum(bins, 1 + (u[:, 1] * 1e6).astype(np.int64) % 3), bins)
+        return bins * self.working
+
+    def _nearby(self, sl: RingSlice, x: float, y: float) -> RingSlice:
+        """`sl` culled to what can be seen from near (x, y); re-culled only after the
+        robot has moved half a metre (the cull keeps that much spare reach)."""
+        key = id(sl)
+        hit = self._cull
+        if hit is not None and hit[0] == key and abs(x - hit[1]) < 0.5 and abs(y - hit[2]) < 0.5:
+            return hit[3]
+        near = sl.near(x, y, self.reach + 0.75)  # 0.5 m in x and y is at most 0.71 m away
+        self._cull = (key, x, y, near, sl)  # holding sl keeps its id from being reused
+        return near
 
 
 def pack_bits(mask: np.ndarray) -> int:

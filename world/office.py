@@ -94,6 +94,7 @@ class OfficeWorld:
         gear.max_bias, gear.max_force = 0.0, moment * 20.0
         space.add(self.body, self.shape, self.drive, pivot, gear)
         space.on_collision(ROBOT, None, begin=self._on_contact)
+        self._drive_set: tuple[float, float, float] | None = None
 
     def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         self.contacts += 1
@@ -123,8 +124,10 @@ class OfficeWorld:
         v, w = self.base.step(self.t, dt)
         a = self.body.angle
         c, s = math.cos(a), math.sin(a)
-        self.drive.velocity = (v * c, v * s)
-        self.drive.angular_velocity = w
+        if (v, w, a) != self._drive_set:  # pymunk's attribute setters are slow; skip repeats
+            self.drive.velocity = (v * c, v * s)
+            self.drive.angular_velocity = w
+            self._drive_set = (v, w, a)
         self.space.step(dt)
         self.steps += 1
         vel = self.body.velocity
@@ -147,12 +150,11 @@ class OfficeWorld:
             return hit[1]
         ring = self.rings[name]
         t = self.t
-        sl = self._static_slices[name]
-        if self.scenario.people:
-            sl = sl.plus_circles(self.scenario.people_solids(t), ring.spec.height)
+        moving = self.scenario.people_solids(t) if self.scenario.people else ()
         x, y, h = self.pose
         dt = t - self._ring_last.get(name, t - 0.1)
-        bins = ring.read(x, y, h, sl, dt=dt, extra_false_rate=self._light_rate(ring, x, y, h))
+        bins = ring.read(x, y, h, self._static_slices[name], dt=dt,
+                         extra_false_rate=self._light_rate(ring, x, y, h), moving=moving)
         self._ring_last[name] = t
         self._ring_cache[name] = (self.steps, bins)
         return bins

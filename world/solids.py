@@ -21,15 +21,19 @@ class Material:
     albedo: fraction of light returned (light wood ~0.7, dark ~0.3, black ~0.05).
     glossy: specular surfaces return little light off-normal (striper drop-outs,
             highlight streaks).
+    top_glossy: the top face alone is specular (soda-can lids): no diffuse return
+            from above for the striper or the hand IRs.
     """
 
     albedo: float = 0.6
     glossy: bool = False
+    top_glossy: bool = False  # only the upward face is specular (a can's lid, §3.2, §4.2)
 
 
 LIGHT = Material(0.7)
 DARK = Material(0.3)
 BLACK = Material(0.05)
+CAN_ALUMINIUM = Material(0.6, top_glossy=True)  # painted side, shiny lid
 
 
 @dataclass(frozen=True)

@@ -60,12 +60,19 @@ class StriperGeometry:
     fov_v: float = math.radians(75.0)
     decl_top: float = math.radians(2.0)      # row 0: nearly level
     decl_bottom: float = math.radians(60.0)  # row 31: steeply down ("almost 60 degrees")
-    max_range: float = 6.0 * FOOT            # light matte target at normal incidence
+    # Returned stripe brightness, relative to the detection threshold:
+    #   (albedo / ref_albedo)^albedo_exp * cos(incidence)^slant_exp * (max_range / r)^range_exp
+    # The steep range law makes returns from a light surface stop just beyond 6 ft while a
+    # can at 6 ft still returns across most of its width (>= 8 px, §4.2).
+    max_range: float = 85.0 * INCH
     ref_albedo: float = 0.7
+    albedo_exp: float = 2.0
+    slant_exp: float = 0.5
+    range_exp: float = 4.0
     slant_cos_min: float = 0.35              # camera-side incidence limit (~70 degrees)
     spike_band: float = 0.15
     glossy_diffuse: float = 0.08
-    floor_albedo: float = 0.35
+    floor_albedo: float = 0.25            # grey carpet or tile: invisible to the stripe
     scan_tip: float = 0.03                   # azimuth drift per radian of elevation
     highlight_halfwidth: float = 0.12        # |sin| band of a cylinder's normal that glints
 
@@ -106,10 +113,10 @@ class _Scene:
 
     polys: list[np.ndarray]
     poly_z: np.ndarray          # (P, 2)
-    poly_mat: np.ndarray        # (P, 2) albedo, glossy
+    poly_mat: np.ndarray        # (P, 3) albedo, glossy sides, glossy top
     circles: np.ndarray         # (C, 3) x, y, r
     circ_z: np.ndarray          # (C, 2)
-    circ_mat: np.ndarray        # (C, 2)
+    circ_mat: np.ndarray        # (C, 3)
 
 
 def _to_robot(pose: Pose, pts: np.ndarray) -> np.ndarray:
@@ -122,7 +129,8 @@ def _to_robot(pose: Pose, pts: np.ndarray) -> np.ndarray:
 def _scene(solids: Sequence[Solid], pose: Pose) -> _Scene:
     polys, pz, pm, circ, cz, cm = [], [], [], [], [], []
     for s in solids:
-        mat = (s.material.albedo, 1.0 if s.material.glossy else 0.0)
+        mat = (s.material.albedo, 1.0 if s.material.glossy else 0.0,
+               1.0 if (s.material.glossy or s.material.top_glossy) else 0.0)
         if s.footprint is None:
             c = _to_robot(pose, np.array([s.center], dtype=float))[0]
             circ.append((c[0], c[1], float(s.radius)))
@@ -136,7 +144,7 @@ def _scene(solids: Sequence[Solid], pose: Pose) -> _Scene:
             pz.append((s.z_bottom, s.z_top))
             pm.append(mat)
     arr = lambda v, n: np.array(v, dtype=float).reshape(-1, n)  # noqa: E731
-    return _Scene(polys, arr(pz, 2), arr(pm, 2), arr(circ, 3), arr(cz, 2), arr(cm, 2))
+    return _Scene(polys, arr(pz, 2), arr(pm, 3), arr(circ, 3), arr(cz, 2), arr(cm, 3))
 
 
 def _ray_enter_exit(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, sc: _Scene,
@@ -210,9 +218,12 @@ class Striper:
         # Tipped scan lines: re-look along the azimuth the line really has at that height.
         e_c = -g.camera_tilt
         az1 = az0 + g.scan_tip * np.where(s1 > 0, e1 - e_c, 0.0)
-        s2, e2, kind2 = self._pixels(sc, az1, rows)
-        consistent = (kind1 == kind2) | (s1 == 0)
-        disp = np.where(consistent, s2, 0)
+        s2, _, kind2 = self._pixels(sc, az1, rows)
+        # Where the tipped line would register a different surface, it passes between the
+        # two sections of the stripe and registers nothing; elsewhere the drift is a
+        # sub-pixel distortion we ignore.
+        between = (s1 > 0) & (s2 > 0) & (kind1 != kind2)
+        disp = np.where(between, 0, s1)
         disp = self._highlights(sc, disp.reshape(N_ROWS, N_COLS))
         return disp.astype(np.uint8)
 
@@ -229,7 +240,7 @@ class Striper:
         ox, oy = np.full(n, cx), np.full(n, cy)
         t_in, t_out, nrm = _ray_enter_exit(ox, oy, dx, dy, sc)
         zr = np.concatenate([sc.poly_z, sc.circ_z]) if len(t_in) else np.zeros((0, 2))
-        mat = np.concatenate([sc.poly_mat, sc.circ_mat]) if len(t_in) else np.zeros((0, 2))
+        mat = np.concatenate([sc.poly_mat, sc.circ_mat]) if len(t_in) else np.zeros((0, 3))
         K = t_in.shape[0]
         tan_a = np.tan(g.declinations[rows])
 
@@ -246,7 +257,7 @@ class Striper:
             cands_d.append(np.where(ok, d, np.nan))
             cands_z.append(z)
             cands_n.append(np.stack([nrm[k, :, 0], nrm[k, :, 1], np.zeros(n)], axis=1))
-            cands_m.append(np.broadcast_to(mat[k], (n, 2)))
+            cands_m.append(np.broadcast_to(mat[k, [0, 1]], (n, 2)))
             cands_k.append(k)
             # top face where the laser plane comes down to z_top
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -255,7 +266,7 @@ class Striper:
             cands_d.append(np.where(ok, d_top, np.nan))
             cands_z.append(np.full(n, zr[k, 1]))
             cands_n.append(np.broadcast_to(np.array([0.0, 0.0, 1.0]), (n, 3)))
-            cands_m.append(np.broadcast_to(mat[k], (n, 2)))
+            cands_m.append(np.broadcast_to(mat[k, [0, 2]], (n, 2)))
             cands_k.append(k)
         with np.errstate(divide="ignore", invalid="ignore"):
             d_floor = ((mx + mh / tan_a) - cx) / dx
@@ -300,7 +311,8 @@ class Striper:
         rc = np.sqrt(cvx ** 2 + cvy ** 2 + cvz ** 2)
         cos_c = (NRM[..., 0] * cvx + NRM[..., 1] * cvy + NRM[..., 2] * cvz) / rc
         alb = MAT[..., 0] * np.where(MAT[..., 1] > 0, g.glossy_diffuse, 1.0)
-        inten = alb * cos_l / (rl / g.max_range) ** 2 / g.ref_albedo
+        inten = ((alb / g.ref_albedo) ** g.albedo_exp * np.sqrt(cos_l) ** (2 * g.slant_exp)
+                 * (g.max_range / rl) ** g.range_exp)
         bright = inten >= 1.0 + g.spike_band
         near = (inten > 1.0 - g.spike_band) & ~bright
         p = (inten - (1.0 - g.spike_band)) / (2 * g.spike_band)

@@ -202,7 +202,8 @@ class HandWorld:
             if poly is None:
                 cu, cw = world_to_arm(self.pose, s.center)
                 r = float(s.radius)
-                self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, r, s.material.albedo, False))
+                m = s.material
+                self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, r, m.albedo, m.top_glossy or m.glossy))
                 if abs(cw) - r > half:
                     continue
                 du = math.sqrt(max(0.0, r * r - max(0.0, abs(cw) - half) ** 2))
@@ -402,8 +403,9 @@ class HandWorld:
                 continue
             cu, cz = c.body.position
             if c.upright:
+                m = c.solid.material
                 out.append(Cylinder(cu, c.w, cz - c.height / 2, cz + c.height / 2, c.radius,
-                                    c.solid.material.albedo))
+                                    m.albedo, m.top_glossy or m.glossy))
             else:
                 hl = c.height / 2
                 poly = np.array([(cu - hl, c.w - c.radius), (cu + hl, c.w - c.radius),

@@ -1,0 +1,240 @@
+"""Scripted sensor input for `herbertc simulate --stimulus` (the test bench without a world).
+
+Two formats, both piecewise constant (a sensor keeps its value until told otherwise;
+everything starts at 0):
+  TOML:  [[phase]] tables, each with `name`, `duration = "2 s"` (or `ticks = 20`) and
+         sensor values (`beam = 1`, `tips = "0b0001"`, `can = { seen = 1, x = 3 }`).
+  CSV:   a header `tick,SENSOR,...`; each row sets values from that tick on; an empty
+         cell keeps the previous value.
+Errors point at file:line:col with the offending line.
+"""
+from __future__ import annotations
+
+import csv
+import difflib
+import io
+import re
+import tomllib
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Iterator
+
+from .errors import UserError
+from .interface import CircuitInterface, Port, PortType
+
+
+@dataclass
+class Phase:
+    name: str
+    start: int  # first tick
+    ticks: int
+
+
+@dataclass
+class Stimulus:
+    path: str
+    changes: list[tuple[int, dict[str, int]]]  # (tick, {field: value}) sorted by tick
+    phases: list[Phase] = field(default_factory=list)
+
+    @property
+    def length(self) -> int:
+        if self.phases:
+            return self.phases[-1].start + self.phases[-1].ticks
+        return (self.changes[-1][0] + 1) if self.changes else 0
+
+    def phase_at(self, tick: int) -> str | None:
+        for p in self.phases:
+            if p.start <= tick < p.start + p.ticks:
+                return p.name
+        return None
+
+    def ticks(self, n: int) -> Iterator[dict[str, int]]:
+        """The inputs of ticks 0..n-1 (one dict, updated in place)."""
+        current: dict[str, int] = {}
+        k = 0
+        for t in range(n):
+            while k < len(self.changes) and self.changes[k][0] <= t:
+                current.update(self.changes[k][1])
+                k += 1
+            yield current
+
+
+def fields_of(iface: CircuitInterface) -> dict[str, PortType]:
+    out: dict[str, PortType] = {}
+    for s in iface.sensors:
+        if s.type.kind == "record":
+            for n, t in s.type.fields:
+                out[f"{s.name}.{n}"] = t
+        else:
+            out[s.name] = s.type
+    return out
+
+
+def _range(t: PortType) -> tuple[int, int]:
+    if t.kind == "sint":
+        return -(1 << (t.width - 1)), (1 << (t.width - 1)) - 1
+    return 0, (1 << t.width) - 1
+
+
+def _value(raw, t: PortType, where: str) -> int:
+    if isinstance(raw, bool):
+        v = int(raw)
+    elif isinstance(raw, int):
+        v = raw
+    elif isinstance(raw, str):
+        s = raw.strip().replace("_", "")
+        try:
+            v = int(s, 0) if not re.fullmatch(r"[01]+", s) or t.kind != "bits" else int(s, 2)
+        except ValueError:
+            raise ValueError(f"{where}: '{raw}' is not an integer (write 5, -3, 0x1f or 0b0101)")
+    else:
+        raise ValueError(f"{where}: expected an integer, not {type(raw).__name__}")
+    lo, hi = _range(t)
+    if not lo <= v <= hi:
+        kind = {"bit": "a bit", "bits": f"bits[{t.width}]", "uint": f"u{t.width}", "sint": f"s{t.width}"}.get(t.kind, t.kind)
+        raise ValueError(f"{where}: {v} is out of range for {kind} ({lo}..{hi})")
+    return v
+
+
+def _duration_ticks(raw, clock_hz: float, where: str) -> int:
+    from fractions import Fraction
+    m = re.fullmatch(r"\s*(\d+(?:\.\d+)?)\s*(ms|s|min)\s*", str(raw))
+    if not m:
+        raise ValueError(f"{where}: expected a duration such as \"2 s\" or \"150 ms\"")
+    secs = Fraction(m.group(1)) * {"ms": Fraction(1, 1000), "s": 1, "min": 60}[m.group(2)]
+    ticks = round(secs * Fraction(clock_hz).limit_denominator(10**6))
+    if ticks < 1:
+        raise ValueError(f"{where}: shorter than one tick")
+    return int(ticks)
+
+
+def _line_of(text: str, pattern: str, start_line: int = 1) -> tuple[int | None, int | None]:
+    lines = text.split("\n")
+    rx = re.compile(pattern)
+    for i in range(max(0, start_line - 1), len(lines)):
+        m = rx.search(lines[i])
+        if m:
+            return i + 1, m.start() + 1
+    return None, None
+
+
+def load_stimulus(path: str, iface: CircuitInterface) -> Stimulus:
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        raise UserError(path, f"cannot read stimulus: {e.strerror}", hint="check the path given to --stimulus")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise UserError(path, "stimulus is not UTF-8 text")
+    if path.endswith(".csv"):
+        return _load_csv(path, text, iface)
+    if path.endswith(".toml"):
+        return _load_toml(path, text, iface)
+    raise UserError(path, "unknown stimulus format", hint="use a .toml file ([[phase]] tables) or a .csv file (tick,SENSOR,... rows)")
+
+
+def _load_toml(path: str, text: str, iface: CircuitInterface) -> Stimulus:
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        m = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
+        line, col = (int(m.group(1)), int(m.group(2))) if m else (None, None)
+        raise UserError(path, f"TOML syntax error: {str(e).split(' (at')[0]}", line, col, text=text)
+    fields = fields_of(iface)
+    phases_raw = doc.get("phase")
+    extra = set(doc) - {"phase"}
+    if extra:
+        k = sorted(extra)[0]
+        line, col = _line_of(text, rf"^\s*\[?{re.escape(k)}\b")
+        raise UserError(path, f"unknown top-level key '{k}'", line, col, text=text,
+                        hint="a stimulus is a list of [[phase]] tables")
+    if not isinstance(phases_raw, list) or not phases_raw:
+        raise UserError(path, "no [[phase]] tables", 1, 1, text=text,
+                        hint='add e.g.\n[[phase]]\nname = "start"\nduration = "1 s"\nbeam = 0')
+    changes, phases = [], []
+    t = 0
+    header_line = 0
+    for i, ph in enumerate(phases_raw):
+        header_line, _ = _line_of(text, r"^\s*\[\[\s*phase\s*\]\]", header_line + 1)
+        where_line = header_line or 1
+        if not isinstance(ph, dict):
+            raise UserError(path, f"phase {i + 1} is not a table", where_line, 1, text=text)
+        name = str(ph.get("name", f"phase{i + 1}"))
+        try:
+            if "ticks" in ph and "duration" in ph:
+                raise ValueError("give `duration` or `ticks`, not both")
+            if "ticks" in ph:
+                n = ph["ticks"]
+                if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+                    raise ValueError("`ticks` must be a positive integer")
+            elif "duration" in ph:
+                n = _duration_ticks(ph["duration"], iface.clock_hz, "duration")
+            else:
+                raise ValueError("missing `duration` (e.g. duration = \"2 s\") or `ticks`")
+        except ValueError as e:
+            line, col = _line_of(text, r"^\s*(duration|ticks)\s*=", where_line)
+            raise UserError(path, f"phase '{name}': {e}", line or where_line, col or 1, text=text)
+        vals: dict[str, int] = {}
+        for k, v in ph.items():
+            if k in ("name", "duration", "ticks"):
+                continue
+            items = [(f"{k}.{fk}", fv) for fk, fv in v.items()] if isinstance(v, dict) else [(k, v)]
+            for fname, raw in items:
+                line, col = _line_of(text, rf"^\s*\"?{re.escape(k)}\"?\s*=", where_line)
+                if fname not in fields:
+                    close = difflib.get_close_matches(fname, list(fields), n=1)
+                    raise UserError(path, f"phase '{name}': '{fname}' is not a sensor of {iface.name}", line, col, text=text,
+                                    hint=f"did you mean '{close[0]}'?" if close else f"sensors: {', '.join(fields)}")
+                try:
+                    vals[fname] = _value(raw, fields[fname], fname)
+                except ValueError as e:
+                    raise UserError(path, f"phase '{name}': {e}", line, col, text=text)
+        changes.append((t, vals))
+        phases.append(Phase(name, t, n))
+        t += n
+    return Stimulus(path, changes, phases)
+
+
+def _load_csv(path: str, text: str, iface: CircuitInterface) -> Stimulus:
+    fields = fields_of(iface)
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows or not rows[0]:
+        raise UserError(path, "empty CSV stimulus", 1, 1, hint="the first row is a header: tick,SENSOR,...")
+    header = [h.strip() for h in rows[0]]
+    if header[0] != "tick":
+        raise UserError(path, f"the first column must be 'tick', not '{header[0]}'", 1, 1, text=text)
+    col = 1 + len(rows[0][0]) + 1
+    for h in header[1:]:
+        if h not in fields:
+            close = difflib.get_close_matches(h, list(fields), n=1)
+            raise UserError(path, f"'{h}' is not a sensor of {iface.name}", 1, col, text=text,
+                            hint=f"did you mean '{close[0]}'?" if close else f"sensors: {', '.join(fields)}")
+        col += len(h) + 1
+    changes = []
+    last = -1
+    for ln, row in enumerate(rows[1:], start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) > len(header):
+            raise UserError(path, f"row has {len(row)} cells but the header has {len(header)}", ln, 1, text=text)
+        try:
+            tick = int(row[0])
+        except ValueError:
+            raise UserError(path, f"tick '{row[0]}' is not an integer", ln, 1, text=text)
+        if tick <= last:
+            raise UserError(path, f"tick {tick} is not after the previous row's tick {last}", ln, 1, text=text,
+                            hint="rows are in increasing tick order")
+        last = tick
+        vals = {}
+        pos = len(row[0]) + 2
+        for h, cell in zip(header[1:], row[1:]):
+            if cell.strip():
+                try:
+                    vals[h] = _value(cell, fields[h], h)
+                except ValueError as e:
+                    raise UserError(path, str(e), ln, pos, text=text)
+            pos += len(cell) + 1
+        changes.append((tick, vals))
+    return Stimulus(path, changes)

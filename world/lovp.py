@@ -1,0 +1,178 @@
+"""The chain of line-oriented vision processors that finds cans (§4.2, figures 4-8..4-11).
+
+Each LOVP only ever sees the two most recent lines (rows) of the image, so every stage
+here uses a row and the row above it, scrolled top to bottom -- the order the sweep
+delivers them.  We vectorise within a row (and whole-image where a stage is purely
+local) but keep the row-to-row chaining explicit.
+
+  LOVP 1  binarise (any true depth reading -> 1); delete runs narrower than 6 px
+          (streaks, spikes); mark left / right / top / bottom edges by comparing each
+          pixel with the one to its left and the one above (figure 4-9).
+  LOVP 2  can tops: an upper-left corner (left + top), a run of top edges, ended by a
+          right edge, shorter than 40 px (a can 15" away); objects are separate unless
+          4-connected (figure 4-10).
+  LOVP 3  sides: from each end of a top, chains of left (right) edges that are more or
+          less straight -- from one row to the next the edge may dent in by at most 4 px
+          or bump out by at most 4 px.
+  LOVP 4  side ends: two sides that terminate at the same height are a can; record the
+          centre of its bottom, its aspect ratio (length, stretched x8 to true angular
+          proportion, over width) and the mean disparity at the two terminations.
+  LOVP 5  keep the candidate whose aspect ratio is closest to 2.7 and report it.
+
+The report is the striper's sensor record (integers): can.seen 0/1, can.x 0..255 (scan
+line of the bottom centre), can.y 0..31 (row of the bottom), can.disparity 1..255
+(0 when not seen).  Updated once per sweep (32/30 s).
+
+Assumption beyond the text: a candidate must also have an aspect ratio within
+[ASPECT_MIN, ASPECT_MAX].  The seed keeps "the candidate closest to 2.7" but never reports
+a lone table leg or a one-row stripe as a can; without a window any lone co-terminating
+shape would be reported (e.g. the person's legs of figure 4-18).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+MIN_FEATURE = 6       # px: "eliminate any features narrower than 6 pixels"
+MAX_TOP = 40          # px: "length of a proposed top be less than 40 pixels"
+MAX_DENT = 4          # px
+MAX_BUMP = 4          # px
+ROW_STRETCH = 8       # figure 4-6: rows are 8x coarser than columns
+CAN_ASPECT = 2.7
+ASPECT_MIN = 0.6
+ASPECT_MAX = 5.0
+
+CAN_DEVICES = ("can.seen", "can.x", "can.y", "can.disparity")
+
+
+@dataclass(frozen=True)
+class Edges:
+    binary: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    top: np.ndarray
+    bottom: np.ndarray
+
+
+@dataclass(frozen=True)
+class Candidate:
+    top_row: int
+    top_left: int        # column of the upper-left corner
+    top_right: int       # column of the right-edge pixel that ends the top (exclusive)
+    bottom_row: int
+    left_end: int        # column of the left side at its termination
+    right_end: int       # column of the right side's edge pixel at its termination (exclusive)
+    disparity: int
+    aspect: float
+
+    @property
+    def width(self) -> int:
+        return self.top_right - self.top_left
+
+    @property
+    def x(self) -> int:
+        return int((self.left_end + self.right_end - 1) // 2)
+
+
+@dataclass(frozen=True)
+class CanReport:
+    seen: int
+    x: int
+    y: int
+    disparity: int
+    best: Candidate | None = None
+    rejected: tuple[Candidate, ...] = field(default_factory=tuple)
+    edges: Edges | None = None
+
+    def sensors(self) -> dict[str, int]:
+        return {"can.seen": self.seen, "can.x": self.x, "can.y": self.y, "can.disparity": self.disparity}
+
+
+def binarise(disparity: np.ndarray) -> np.ndarray:
+    return disparity > 0
+
+
+def remove_narrow(binary: np.ndarray, min_width: int = MIN_FEATURE) -> np.ndarray:
+    """Zero every horizontal run of ones shorter than `min_width` (vectorised)."""
+    rows, cols = binary.shape
+    pad = np.zeros((rows, cols + 2), dtype=np.int8)
+    pad[:, 1:-1] = binary
+    d = np.diff(pad, axis=1)
+    r0, c0 = np.nonzero(d == 1)      # run starts (sorted row-major, matching ends)
+    r1, c1 = np.nonzero(d == -1)
+    keep = (c1 - c0) >= min_width
+    out = np.zeros_like(binary, dtype=bool)
+    cover = np.zeros((rows, cols + 1), dtype=np.int32)
+    np.add.at(cover, (r0[keep], c0[keep]), 1)
+    np.add.at(cover, (r1[keep], c1[keep]), -1)
+    out[:] = np.cumsum(cover, axis=1)[:, :cols] > 0
+    return out
+
+
+def classify_edges(binary: np.ndarray) -> Edges:
+    """Figure 4-9: compare each pixel with its left and upper neighbours."""
+    b = binary.astype(bool)
+    left_n = np.zeros_like(b)
+    left_n[:, 1:] = b[:, :-1]
+    up_n = np.zeros_like(b)
+    up_n[1:, :] = b[:-1, :]
+    return Edges(b, b & ~left_n, ~b & left_n, b & ~up_n, ~b & up_n)
+
+
+def find_tops(e: Edges, max_len: int = MAX_TOP) -> list[tuple[int, int, int]]:
+    """(row, j0, j1): corner at j0, top edges j0..j1-1, right edge at j1 (< image width)."""
+    rows, cols = e.binary.shape
+    pad = np.zeros((rows, cols + 2), dtype=np.int8)
+    pad[:, 1:-1] = e.binary
+    d = np.diff(pad, axis=1)
+    r0, c0 = np.nonzero(d == 1)
+    _, c1 = np.nonzero(d == -1)
+    # all pixels of the run must be top edges: count the non-top pixels per run
+    not_top = (e.binary & ~e.top).astype(np.int32)
+    csum = np.zeros((rows, cols + 1), dtype=np.int32)
+    csum[:, 1:] = np.cumsum(not_top, axis=1)
+    blocked = csum[r0, c1] - csum[r0, c0]
+    ok = (blocked == 0) & (c1 < cols) & ((c1 - c0) < max_len)
+    return [(int(r), int(a), int(b)) for r, a, b in zip(r0[ok], c0[ok], c1[ok])]
+
+
+def follow_side(edge: np.ndarray, row: int, col: int, inward: int,
+                dent: int = MAX_DENT, bump: int = MAX_BUMP) -> tuple[int, int]:
+    """Follow a chain of edge pixels down from (row, col).  `inward` is +1 for a left side
+    (the object lies to the right), -1 for a right side.  Returns (last row, its column)."""
+    rows, cols = edge.shape
+    r, c = row, col
+    while r + 1 < rows:
+        lo = c - bump if inward > 0 else c - dent
+        hi = c + dent if inward > 0 else c + bump
+        lo, hi = max(0, lo), min(cols - 1, hi)
+        js = np.nonzero(edge[r + 1, lo:hi + 1])[0]
+        if len(js) == 0:
+            break
+        c = int(lo + js[np.argmin(np.abs(js + lo - c))])
+        r += 1
+    return r, c
+
+
+def find_cans(disparity: np.ndarray, aspect_target: float = CAN_ASPECT,
+              aspect_window: tuple[float, float] = (ASPECT_MIN, ASPECT_MAX)) -> CanReport:
+    """Run the whole chain on one sweep's disparity image (32 x 256)."""
+    b = remove_narrow(binarise(disparity))
+    e = classify_edges(b)
+    cands: list[Candidate] = []
+    for r, j0, j1 in find_tops(e):
+        lr, lc = follow_side(e.left, r, j0, inward=+1)
+        rr, rc = follow_side(e.right, r, j1, inward=-1)
+        if lr != rr or rc <= lc:
+            continue  # the sides do not terminate at the same height: not a can
+        width = j1 - j0
+        aspect = (lr - r + 1) * ROW_STRETCH / width
+        disp = int(round((int(disparity[lr, lc]) + int(disparity[rr, rc - 1])) / 2))
+        cands.append(Candidate(r, j0, j1, lr, lc, rc, disp, aspect))
+    admissible = [c for c in cands if aspect_window[0] <= c.aspect <= aspect_window[1]]
+    if not admissible:
+        return CanReport(0, 0, 0, 0, None, tuple(cands), e)
+    best = min(admissible, key=lambda c: (abs(c.aspect - aspect_target), c.top_row, c.top_left))
+    rejected = tuple(c for c in cands if c is not best)
+    return CanReport(1, best.x, best.bottom_row, best.disparity, best, rejected, e)
