@@ -139,7 +139,7 @@ class _Builder(Transformer):
 
     @v_args(meta=True)
     def mode_spec(self, meta, c):
-        return A.ModeSpec(self._span(meta), c[0], c[1], c[2], c[3], c[4])
+        return A.ModeSpec(self._span(meta), c[0] or "retrig", c[1], c[2], c[3], c[4])
 
     def mode_kind(self, c):
         return str(c[0])

@@ -177,7 +177,7 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
             sys.stderr.write(f"\r[{'#' * int(done * 40):<40}] {world.t:6.1f}/{duration:.1f} s")
             sys.stderr.flush()
     if show:
-        sys.stderr.write("\n")
+        sys.stderr.write(f"\r[{'#' * 40}] {world.t:6.1f}/{duration:.1f} s\n")
     return Result(world.scenario, world.robot, columns, rows, world.contacts, list(world.touched),
                   {"physics": t_phys, "sensors": t_sens, "controller": t_ctrl}, n_steps / physics_hz)
 
@@ -185,3 +185,25 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
 def _last_bits(world: OfficeWorld, ring: str) -> int:
     bins = world.last_bins(ring)
     return 0 if bins is None else pack_bits(bins > 0)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the hand-written Wander controller in a scenario (a smoke test of the world;
+    compiled circuits run through `herbertc simulate --world`)."""
+    import argparse
+
+    from .wander import Wander
+    ap = argparse.ArgumentParser(prog="python -m herbertc.runtime.cosim", description=main.__doc__.splitlines()[0])
+    ap.add_argument("scenario")
+    ap.add_argument("-o", "--trajectory", metavar="OUT.csv", required=True)
+    ap.add_argument("--seconds", type=float)
+    ap.add_argument("--seed", type=int)
+    a = ap.parse_args(argv)
+    r = run(a.scenario, Wander(), duration=a.seconds, seed=a.seed)
+    r.write_trajectory(a.trajectory)
+    print(f"{r.sim_time:g} s simulated, {r.contacts} contacts, {r.real_time_factor:.0f}x real time")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -86,6 +86,8 @@ class Base:
 
     def __init__(self, spec: BaseSpec) -> None:
         self.spec = spec
+        self._v_of = {"forward": spec.forward_speed, "back": -spec.back_speed, "hold": 0.0}
+        self._w_of = {"left": spec.turn_speed, "right": -spec.turn_speed, "hold": 0.0}
         self.reset()
 
     def reset(self) -> None:
@@ -112,10 +114,10 @@ class Base:
         s = self.spec
         tr = self.translate.update(t, s.command_period)
         ro = self.rotate.update(t, s.command_period)
-        v_target = {"forward": s.forward_speed, "back": -s.back_speed, "hold": 0.0}[tr]
+        v_target = self._v_of[tr]
         self.v = _approach(self.v, v_target, s.accel * dt)
 
-        w_target = {"left": s.turn_speed, "right": -s.turn_speed, "hold": 0.0}[ro]
+        w_target = self._w_of[ro]
         if self.w_motor == 0.0 and w_target != 0.0:
             self.stuck_for += dt  # stiction: the wheels hold until breakaway
             if self.stuck_for < s.breakaway:

@@ -72,22 +72,21 @@ def locate_key(source: str, keypath: str) -> tuple[int, int] | None:
     if not segs:
         return None
     lines = source.splitlines()
-    head, want = segs[0][0], segs[0][1] or 0
-    start, seen = None, -1
-    for i, raw in enumerate(lines):
-        m = _HEADER.match(raw)
-        if m and m.group(1).strip('"') == head:
-            seen += 1
-            if seen == want:
-                start = i
-                break
-    if start is None:  # a top-level key, or an array of inline tables
-        start = -1
-        keys = [s[0] for s in segs]
-    else:
-        if len(segs) == 1:
-            return start + 1, lines[start].find(head) + 1
-        keys = [s[0] for s in segs[1:]]
+    start, keys = -1, [s[0] for s in segs]  # default: a top-level key
+    for k in range(len(segs), 0, -1):  # the longest dotted prefix that is a table header
+        head, want = ".".join(s[0] for s in segs[:k]), segs[k - 1][1] or 0
+        seen = -1
+        for i, raw in enumerate(lines):
+            m = _HEADER.match(raw)
+            if m and m.group(1).replace('"', "") == head:
+                seen += 1
+                if seen == want:
+                    start, keys = i, [s[0] for s in segs[k:]]
+                    break
+        if start >= 0:
+            break
+    if start >= 0 and not keys:
+        return start + 1, 1
     for i in range(start + 1, len(lines)):
         if i > start + 1 and start >= 0 and _HEADER.match(lines[i]):
             break

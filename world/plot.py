@@ -36,9 +36,10 @@ STYLE = {  # kind -> (face, edge, zorder)
 }
 
 
-def draw_map(ax: plt.Axes, sc: Scenario, t: float = 0.0) -> None:
-    """Static map: solids by kind (dark = low albedo), iron, lamps, start and home."""
-    for s in sc.solids(t):
+def draw_map(ax: plt.Axes, sc: Scenario, t: float | None = 0.0) -> None:
+    """Static map: solids by kind (dark = low albedo), iron, lamps, start and home;
+    people where they are at time t (None: leave them out)."""
+    for s in sc.static_solids() + (sc.people_solids(t) if t is not None else []):
         face, edge, z = STYLE.get(s.kind, ("0.7", "0.3", 3))
         if s.kind in ("box", "wall") and s.material.albedo < 0.4:
             face = "0.45" if s.kind == "box" else "0.05"
@@ -54,7 +55,10 @@ def draw_map(ax: plt.Axes, sc: Scenario, t: float = 0.0) -> None:
     for p in sc.people:
         xs, ys = zip(*(list(p.path) + ([p.path[0]] if p.loop else [])))
         ax.plot(xs, ys, ":", color="#2e86c1", lw=0.8, zorder=1)
-    for pose, label, color in ((sc.start, "start", "green"), (sc.home, "home", "purple")):
+    marks = [(sc.start, "start", "green"), (sc.home, "home", "purple")]
+    if (sc.home.x, sc.home.y) == (sc.start.x, sc.start.y):
+        marks = [(sc.start, "start/home", "green")]
+    for pose, label, color in marks:
         ax.plot(pose.x, pose.y, "o", color=color, ms=5, zorder=6)
         ax.annotate(label, (pose.x, pose.y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=color)
     x0, y0, x1, y1 = sc.bounds()
@@ -104,7 +108,7 @@ def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpe
     radius = spec.base.diameter / 2
     rings = {r.name: IRRing(r, radius, sc.seed, i) for i, r in enumerate(spec.rings)}  # same draws as the run
     fig, ax = plt.subplots(figsize=(6, 6))
-    draw_map(ax, sc)
+    draw_map(ax, sc, None)
     body = Circle((0, 0), radius, fc="#f4d03f", ec="k", lw=0.8, zorder=9)
     ax.add_patch(body)
     nose, = ax.plot([], [], "k-", lw=1.5, zorder=10)
@@ -113,7 +117,9 @@ def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpe
     path_line, = ax.plot([], [], "-", color="0.4", lw=0.6, zorder=7)
     label = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=7, family="monospace", zorder=11)
     drivers = [k for k in d if k.startswith("driver_")]
-    people = []
+    legs = [Circle(s.center, s.radius, fc="#2e86c1", ec="none", zorder=9) for s in sc.people_solids(0.0)]
+    for c in legs:
+        ax.add_patch(c)
 
     def update(k: int):
         i = frames[k]
@@ -133,13 +139,8 @@ def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpe
                 line.set_color(("#e74c3c" if name == "bottom" else "#8e44ad") if lit else "0.8")
                 line.set_alpha(1.0 if lit else 0.5)
         path_line.set_data([float(v) for v in d["x_m"][: i + 1]], [float(v) for v in d["y_m"][: i + 1]])
-        for p in people:
-            p.remove()
-        people.clear()
-        for s in sc.people_solids(t):
-            c = Circle(s.center, s.radius, fc="#2e86c1", ec="none", zorder=9)
-            ax.add_patch(c)
-            people.append(c)
+        for c, s in zip(legs, sc.people_solids(t)):
+            c.center = s.center
         text = f"t={t:6.1f} s  contacts={d['contacts'][i]}  {'STALLED' if d['stalled'][i] == '1' else ''}"
         for k2 in drivers:
             text += f"\n{k2[7:]:>10}: {d[k2][i]}"

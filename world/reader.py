@@ -1,6 +1,7 @@
 """Typed, validated access to parsed TOML: every error names its key path and line."""
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
@@ -90,7 +91,7 @@ class TomlReader:
 
     def material(self, t: dict, key: str, default: Material) -> Material:
         m = t.get("material")
-        finish = t.get("finish", "matte")
+        finish = t.get("finish", "glossy" if default.glossy else "matte")
         if finish not in ("matte", "glossy"):
             raise self.fail(f"{key}.finish", f"expected \"matte\" or \"glossy\", got {finish!r}")
         if m is None:
@@ -101,7 +102,7 @@ class TomlReader:
             albedo = float(m)
         else:
             raise self.fail(f"{key}.material", f"expected {', '.join(MATERIALS)} or an albedo 0..1, got {m!r}")
-        return Material(albedo, finish == "glossy")
+        return dataclasses.replace(default, albedo=albedo, glossy=finish == "glossy")
 
     def name(self, t: dict, key: str, kind: str, i: int) -> str:
         v = t.get("name", f"{kind}{i}")

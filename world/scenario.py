@@ -18,7 +18,7 @@ from pathlib import Path
 
 from .errors import ScenarioError, from_toml_error
 from .reader import MATERIALS, TomlReader
-from .solids import DARK, INCH, LIGHT, Material, Solid
+from .solids import CAN_ALUMINIUM, DARK, INCH, LIGHT, Material, Solid
 
 Point = tuple[float, float]
 
@@ -451,7 +451,7 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
             if not _inside(at, _rect(tab.center, tab.size, tab.rotation)):
                 raise r.fail(f"{k}.at", f"the can is not over table {on!r}")
             z = tab.height
-        sc.cans.append(Can(r.name(t, k, "can", i), at, on, z, r.material(t, k, Material(0.6, True))))
+        sc.cans.append(Can(r.name(t, k, "can", i), at, on, z, r.material(t, k, CAN_ALUMINIUM)))
 
     for i, t in enumerate(r.array(data, "people")):
         k = f"people[{i}]"

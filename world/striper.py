@@ -281,8 +281,9 @@ class Striper:
         NRM = np.stack(cands_n)         # (M, n, 3)
         MAT = np.stack(cands_m)         # (M, n, 2)
         KID = np.array(cands_k)
-        valid = np.isfinite(D)
+        valid = np.isfinite(D) & np.isfinite(Z)
         Dz = np.where(valid, D, 1.0)
+        Z = np.where(valid, Z, 0.0)
         # camera visibility: line camera -> (d, z) in the scan plane vs every footprint's
         # rectangle [t_in, t_out] x [zb, zt]
         for k in range(K):
@@ -362,22 +363,37 @@ class Striper:
         dx, dy = np.cos(az), np.sin(az)
         t_in, t_out, nrm = _ray_enter_exit(np.full(N_COLS, cx), np.full(N_COLS, cy), dx, dy, sc)
         base = len(sc.polys)
+        zr = np.concatenate([sc.poly_z, sc.circ_z])
         out = disp.copy()
-        front = np.min(np.where(np.isfinite(t_in) & (t_in > 0), t_in, np.inf), axis=0)
         for m in glossy:
             k = base + m
             d = t_in[k]
-            ok = np.isfinite(d) & (d > 0) & (d <= front + 1e-9) & (d < 2 * g.max_range)
             # normal nearly anti-parallel to the view ray: the glint faces the camera
             cross = np.abs(nrm[k, :, 0] * dy - nrm[k, :, 1] * dx)
-            ok &= cross < g.highlight_halfwidth
+            ok = np.isfinite(d) & (d > 0) & (cross < g.highlight_halfwidth)
             zb, zt = sc.circ_z[m]
-            e = np.arctan2(zb - ch, np.where(ok, d, 1.0))
-            s = g.disparity_of_elevation(e)
-            s = np.where(s > 0, s, np.where(np.arctan2(zt - ch, np.where(ok, d, 1.0)) > g.elev_min, 1, 0))
-            for j in np.nonzero(ok & (s > 0))[0]:
+            for j in np.nonzero(ok)[0]:
+                # lowest point of the glint line that the camera can see over the clutter
+                z = np.linspace(zb, zt, 48)
+                seen = np.ones_like(z, dtype=bool)
+                for q in range(len(zr)):
+                    a, b = max(t_in[q, j], 0.0), min(t_out[q, j], d[j] - 1e-4)
+                    if q == k or not b > a:
+                        continue
+                    za = ch + (z - ch) * a / d[j]
+                    zb_ = ch + (z - ch) * b / d[j]
+                    lo, hi = np.minimum(za, zb_), np.maximum(za, zb_)
+                    seen &= ~((hi > zr[q, 0]) & (lo < zr[q, 1]))
+                if not seen.any():
+                    continue
+                e = np.arctan2(z[seen] - ch, d[j])
+                sv = g.disparity_of_elevation(e)
+                sv = sv[sv > 0]
+                if len(sv) == 0:
+                    continue
+                sj = int(sv.min())
                 col = out[:, j]
-                out[:, j] = np.where((col == 0) | (col > s[j]), s[j], col)
+                out[:, j] = np.where((col == 0) | (col > sj), sj, col)
         return out
 
 

@@ -112,3 +112,16 @@ def test_collisions_are_counted_in_the_trajectory():
 def test_no_progress_bar_when_stderr_is_not_a_terminal(capsys):
     run(FACING_WALL, Wander(), duration=6)
     assert capsys.readouterr().err == ""
+
+
+def test_byte_identical_across_processes(tmp_path):
+    """No hidden state (hash seeds, global RNG, object ids) leaks into a run."""
+    import subprocess
+    import sys
+    code = ("import sys; from herbertc.runtime.cosim import run; from herbertc.runtime.wander import Wander; "
+            f"run({str(COURSE)!r}, Wander(), duration=15).write_trajectory(sys.argv[1])")
+    out = tmp_path / "child.csv"
+    subprocess.run([sys.executable, "-c", code, str(out)], check=True, env={"PYTHONHASHSEED": "123", "PATH": ""})
+    here = tmp_path / "here.csv"
+    run(COURSE, Wander(), duration=15).write_trajectory(here)
+    assert out.read_bytes() == here.read_bytes()

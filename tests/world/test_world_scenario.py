@@ -128,3 +128,25 @@ def test_shipped_scenarios_load(name):
 
 def test_seed_override():
     assert load_scenario(SCENARIOS / "course.toml", seed=99).seed == 99
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=40, deadline=None)
+@given(length=st.floats(3.0, 30.0), doors=st.lists(st.floats(0.05, 0.95), min_size=0, max_size=3),
+       width=st.floats(0.5, 1.0))
+def test_door_openings_conserve_the_wall(length, doors, width):
+    """Wall pieces plus openings always add up to the wall, wherever the doors fall."""
+    ats = []
+    for f in sorted(doors):  # keep the openings apart and inside the wall
+        at = width / 2 + f * (length - width)
+        if all(abs(at - a) > width for a in ats):
+            ats.append(at)
+    text = HEAD + f'[[walls]]\nname = "w"\nfrom = ["0 m", "1 m"]\nto = ["{length} m", "1 m"]\n'
+    text += "".join(f'[[doors]]\nwall = "w"\nat = "{a} m"\nwidth = "{width} m"\n' for a in ats)
+    sc = parse_scenario(text)
+    pieces = [s for s in sc.solids() if s.kind == "wall"]
+    total = sum(max(p[0] for p in s.footprint) - min(p[0] for p in s.footprint) for s in pieces)
+    assert math.isclose(total + width * len(ats), length, rel_tol=1e-9, abs_tol=1e-9)
+    assert len([s for s in sc.solids() if s.kind == "door"]) == len(ats)

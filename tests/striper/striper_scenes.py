@@ -37,7 +37,7 @@ def cluttered_bench(can_at: tuple[float, float] = (1.05, 0.05)) -> list[Solid]:
     scene.append(Solid("bottle", "bottle", h, h + 0.30, Material(0.7), center=(1.10, -0.20), radius=0.035))
     scene.append(box("printer", "printer", 1.05, -0.75, 1.45, -0.35, h, h + 0.20))
     # a shiny metal pole beside the bench (highlight streak)
-    scene.append(Solid("pole", "pole", 0.0, 1.2, Material(0.6, glossy=True), center=(1.0, 0.62), radius=0.02))
+    scene.append(Solid("pole", "pole", 0.0, 1.2, Material(0.6, glossy=True), center=(1.5, 0.55), radius=0.02))
     return scene
 
 
