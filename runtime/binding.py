@@ -22,17 +22,17 @@ from typing import Mapping
 
 from ..world.devices import ActuatorDevice, Device, SensorDevice
 from ..world.robot import HERBERT, read_toml
-from .interface import CircuitInterface, Port, PortType
+from ..world.errors import locate_key
+from .errors import UserError
+from .interface import CircuitInterface, PortType
 
 
-class BindingError(Exception):
-    def __init__(self, message: str, hint: str | None = None, path: str | None = None) -> None:
-        super().__init__(message)
-        self.message, self.hint, self.path = message, hint, path
+class BindingError(UserError):
+    """A circuit and a robot that do not fit; names both sides, points at the binding's line."""
 
-    def format(self) -> str:
-        text = f"{self.path + ': ' if self.path else ''}error: {self.message}"
-        return text + (f"\n  help: {self.hint}" if self.hint else "")
+    def __init__(self, message: str, hint: str | None = None, path: str | None = None,
+                 line: int | None = None, col: int | None = None, text: str | None = None) -> None:
+        super().__init__(path, message, line, col, hint, text)
 
     def __str__(self) -> str:
         return self.format()
@@ -49,6 +49,14 @@ class Binding:
     sensors: Mapping[str, str]
     actuators: Mapping[str, ActuatorBinding]
     path: str = "<binding>"
+    source: str = ""  # the file's text, to point errors at its lines
+
+    def error(self, message: str, key: str | None = None, hint: str | None = None) -> BindingError:
+        """A BindingError located at `key` (e.g. "sensors.ir_bottom") in the binding file."""
+        pos = locate_key(self.source, key) if key and self.source else None
+        line, col = pos if pos else (None, None)
+        return BindingError(message, hint, None if self.path.startswith("<") else self.path, line, col,
+                            self.source or None)
 
     @classmethod
     def from_mapping(cls, sensors: Mapping[str, str], actuators: Mapping[str, str | ActuatorBinding],
@@ -73,7 +81,7 @@ def load_binding(path: str | Path = HERBERT) -> Binding:
         if not isinstance(t["device"], str) or not all(isinstance(x, str) for x in labels.values()):
             raise r.fail(f"actuators.{k}", "device and label targets must be strings")
         acts[k] = ActuatorBinding(t["device"], dict(labels))
-    return Binding(dict(sensors), acts, str(path))
+    return Binding(dict(sensors), acts, str(path), r.source)
 
 
 def flatten(port_name: str, ptype: PortType) -> list[tuple[str, PortType]]:
@@ -115,72 +123,73 @@ class BoundRobot:
     actuators: tuple[BoundActuator, ...]
 
 
-def _unknown(kind: str, circuit_name: str, device: str, devices: Mapping[str, Device], path: str) -> BindingError:
-    near = difflib.get_close_matches(device, list(devices), n=3)
-    return BindingError(f"circuit {kind} '{circuit_name}' is bound to '{device}', but the world has no such device",
-                        hint=("did you mean " + " or ".join(repr(n) for n in near) + "?") if near
-                        else "devices: " + ", ".join(sorted(d for d in devices if d.count(".") < 2)), path=path)
-
-
 def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, Device]) -> BoundRobot:
     """Validate `binding` between a circuit interface and the world's devices."""
-    p = binding.path
+    err = binding.error
+
+    def unknown(kind: str, name: str, device: str, key: str) -> BindingError:
+        near = difflib.get_close_matches(device, list(devices), n=3)
+        return err(f"circuit {kind} '{name}' is bound to '{device}', but the world has no such device", key,
+                   ("did you mean " + " or ".join(repr(n) for n in near) + "?") if near
+                   else "devices: " + ", ".join(sorted(d for d in devices if d.count(".") < 2)))
+
     sensors: list[BoundSensor] = []
     for port in interface.sensors:
         for name, t in flatten(port.name, port.type):
+            key = f"sensors.{name}"
             if name not in binding.sensors:
-                raise BindingError(f"circuit sensor '{name}' ({_type_text(t)}) has no device in the binding",
-                                   hint=f"add `{_toml_key(name)} = \"<device>\"` under [sensors]", path=p)
+                raise err(f"circuit sensor '{name}' ({_type_text(t)}) has no device in the binding", "sensors",
+                          f"add `{_toml_key(name)} = \"<device>\"` under [sensors]")
             dev_name = binding.sensors[name]
             dev = devices.get(dev_name)
             if dev is None:
-                raise _unknown("sensor", name, dev_name, devices, p)
+                raise unknown("sensor", name, dev_name, key)
             if not isinstance(dev, SensorDevice):
-                raise BindingError(f"circuit sensor '{name}' is bound to '{dev_name}', which is an actuator", path=p)
+                raise err(f"circuit sensor '{name}' is bound to '{dev_name}', which is an actuator", key)
             if t.kind not in ("bit", "bits", "uint"):
-                raise BindingError(f"circuit sensor '{name}' is {_type_text(t)}; world devices give bits or "
-                                   f"unsigned numbers ('{dev_name}' gives {dev.kind})", path=p)
+                raise err(f"circuit sensor '{name}' is {_type_text(t)}; world devices give bits or "
+                          f"unsigned numbers ('{dev_name}' gives {dev.kind})", key)
             width = 1 if t.kind == "bit" else t.width
             if dev.widths is not None and width not in dev.widths:
-                raise BindingError(f"circuit sensor '{name}' is {_type_text(t)} but device '{dev_name}' gives "
-                                   f"{' or '.join(map(str, dev.widths))} bits",
-                                   hint=f"declare '{name}' with width {dev.widths[-1]}", path=p)
+                raise err(f"circuit sensor '{name}' is {_type_text(t)} but device '{dev_name}' gives "
+                          f"{' or '.join(map(str, dev.widths))} bits", key,
+                          f"declare '{name}' with width {dev.widths[-1]}")
             sensors.append(BoundSensor(name, dev, width, port.rate_hz or dev.rate_hz))
     actuators: list[BoundActuator] = []
     for port in interface.actuators:
         name, t = port.name, port.type
+        key = f"actuators.{name}"
         if name not in binding.actuators:
-            raise BindingError(f"circuit actuator '{name}' ({_type_text(t)}) has no device in the binding",
-                               hint=f"add `{_toml_key(name)} = \"<device>\"` under [actuators]", path=p)
+            raise err(f"circuit actuator '{name}' ({_type_text(t)}) has no device in the binding", "actuators",
+                      f"add `{_toml_key(name)} = \"<device>\"` under [actuators]")
         ab = binding.actuators[name]
         dev = devices.get(ab.device)
         if dev is None:
-            raise _unknown("actuator", name, ab.device, devices, p)
+            raise unknown("actuator", name, ab.device, key)
         if not isinstance(dev, ActuatorDevice):
-            raise BindingError(f"circuit actuator '{name}' is bound to '{ab.device}', which is a sensor", path=p)
+            raise err(f"circuit actuator '{name}' is bound to '{ab.device}', which is a sensor", key)
 
         def command_for(label: str) -> str:
-            target = ab.labels.get(label, label)
-            cmd = dev.understand(target)
+            cmd = dev.understand(ab.labels.get(label, label))
             if cmd is None:
-                raise BindingError(f"circuit actuator '{name}' has label '{label}', which device '{ab.device}' "
-                                   f"does not understand (it takes {', '.join(dev.commands)})",
-                                   hint=f"map it: {_toml_key(name)} = {{ device = \"{ab.device}\", labels = "
-                                        f"{{ {label} = \"{dev.commands[0]}\" }} }}", path=p)
+                raise err(f"circuit actuator '{name}' has label '{label}', which device '{ab.device}' "
+                          f"does not understand (it takes {', '.join(dev.commands)})", key,
+                          f"map it: {_toml_key(name)} = {{ device = \"{ab.device}\", labels = "
+                          f"{{ {label} = \"{dev.commands[0]}\" }} }}")
             return cmd
 
         for label in ab.labels:
             if label not in t.labels:
-                raise BindingError(f"the binding maps label '{label}' of actuator '{name}', which the circuit "
-                                   f"does not declare (labels: {', '.join(t.labels)})", path=p)
+                raise err(f"the binding maps label '{label}' of actuator '{name}', which the circuit "
+                          f"does not declare (labels: {', '.join(t.labels)})", key)
         if t.kind == "enum":
             commands = tuple(command_for(lb) for lb in t.labels)
         elif t.kind == "twowire":
             hi, lo = (command_for(lb) for lb in t.labels)
             commands = (dev.hold, lo, hi, dev.hold)  # codes 0b00 none, 0b01 lo, 0b10 hi, 0b11 stay
         else:
-            raise BindingError(f"circuit actuator '{name}' is {_type_text(t)}; device '{ab.device}' takes "
-                               f"commands ({', '.join(dev.commands)}): declare it as an enum", path=p)
+            raise err(f"circuit actuator '{name}' is {_type_text(t)}; device '{ab.device}' takes "
+                      f"commands ({', '.join(dev.commands)}): declare it as an enum", key)
         actuators.append(BoundActuator(name, dev, commands))
     return BoundRobot(tuple(sensors), tuple(actuators))
 

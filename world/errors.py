@@ -7,34 +7,22 @@ from __future__ import annotations
 
 import re
 
+from ..runtime.errors import UserError
 
-class ScenarioError(Exception):
+
+class ScenarioError(UserError):
     """A scenario (or robot) file that cannot be loaded.
 
     path:    the file; message: what is wrong, naming the key path (`doors[1].width: ...`);
     line/col: 1-based position when known (tomllib syntax errors, or the key located
-    in the source); hint: what to write instead.
+    in the source); hint: what to write instead; text: the source, to quote the line.
+    It is a `UserError`, so the CLI prints `format()` -- `FILE:LINE:COL: error: ...`,
+    the offending line with a caret, and `help: ...` -- instead of a traceback.
     """
 
-    def __init__(self, path: str, message: str, line: int | None = None,
-                 col: int | None = None, hint: str | None = None) -> None:
-        super().__init__(message)
-        self.path = str(path)
-        self.message = message
-        self.line = line
-        self.col = col
-        self.hint = hint
-
-    def format(self) -> str:
-        where = self.path
-        if self.line is not None:
-            where += f":{self.line}"
-            if self.col is not None:
-                where += f":{self.col}"
-        text = f"{where}: error: {self.message}"
-        if self.hint:
-            text += f"\n  help: {self.hint}"
-        return text
+    def __init__(self, path: str, message: str, line: int | None = None, col: int | None = None,
+                 hint: str | None = None, text: str | None = None) -> None:
+        super().__init__(str(path), message, line, col, hint, text)
 
     def __str__(self) -> str:
         return self.format()
@@ -56,7 +44,7 @@ def from_toml_error(path: str, err: Exception, source: str = "") -> ScenarioErro
         line, col = len(lines), len(lines[-1]) + 1
         message = message.replace("(at end of document)", "").strip() + " (at end of file)"
     return ScenarioError(path, f"TOML syntax: {message}", line, col,
-                         hint="see https://toml.io; strings need quotes, e.g. width = \"26 in\"")
+                         hint="see https://toml.io; strings need quotes, e.g. width = \"26 in\"", text=source)
 
 
 _HEADER = re.compile(r"^\s*\[\[?\s*([A-Za-z0-9_.\"-]+)\s*\]\]?")
@@ -96,6 +84,6 @@ def locate_key(source: str, keypath: str) -> tuple[int, int] | None:
             for k in keys[1:]:  # refine inside an inline table on the same line
                 m2 = re.search(rf"(^|[\s{{,]){re.escape(k)}\s*=", lines[i][col:])
                 if m2:
-                    col += m2.start() + len(m2.group(1))
+                    col += m2.start() + len(m2.group(1)) + 1
             return i + 1, col
     return (start + 1, 1) if start >= 0 else None

@@ -77,6 +77,8 @@ class HandGeometry:
     palm_height: float = 2.0 * INCH
     beam_height: float = 1.0 * INCH         # "roughly 1 inch up from the tips"
     tip_switch_force: float = 5.0 * OZF     # "about 5 ounces of pressure"
+    tip_switch_u: float = 0.9 * INCH        # front (+) / back (-) switch centres, from mid-finger
+    tip_switch_radius: float = 3.0 / 16.0 * INCH  # 3/8" diameter
     wrist_torque: float = 3.0 * OZF * INCH  # "in excess of 3 ounce-inches"
     ir_height: float = 4.2 * INCH           # on the palm's leading edge
     ir_lateral: float = 2.3 * INCH          # at the edges of the hand

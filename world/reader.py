@@ -22,7 +22,7 @@ class TomlReader:
 
     def fail(self, key: str, message: str, hint: str | None = None) -> ScenarioError:
         pos = locate_key(self.source, key) or (None, None)
-        return ScenarioError(self.path, f"{key}: {message}", pos[0], pos[1], hint)
+        return ScenarioError(self.path, f"{key}: {message}", pos[0], pos[1], hint, self.source)
 
     def table(self, data: Any, key: str, allowed: set[str], required: set[str] = frozenset()) -> dict:
         if not isinstance(data, dict):

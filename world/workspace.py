@@ -168,8 +168,10 @@ class HandWorld:
         self.finger_shape = pymunk.Poly(self.hand_body, [(-d / 2, 0), (d / 2, 0), (d / 2, hg.finger_length),
                                                           (-d / 2, hg.finger_length)], radius=0.0)
         z0, z1 = hg.finger_length, hg.finger_length + hg.palm_height
-        self.palm_shape = pymunk.Poly(self.hand_body, [(-d / 2 - 0.5 * INCH, z0), (d / 2 + 0.25 * INCH, z0),
-                                                        (d / 2 + 0.25 * INCH, z1), (-d / 2 - 0.5 * INCH, z1)])
+        # The palm sits just behind the fingers' leading edge, so the fingers (on the wrist
+        # pivot) are what runs into things first (§3.4 UNCRASH).
+        self.palm_shape = pymunk.Poly(self.hand_body, [(-d / 2 - 0.5 * INCH, z0), (d / 2 - 0.1 * INCH, z0),
+                                                        (d / 2 - 0.1 * INCH, z1), (-d / 2 - 0.5 * INCH, z1)])
         for sh, ct in ((self.finger_shape, CT_FINGER), (self.palm_shape, CT_PALM)):
             sh.collision_type = ct
             sh.friction = 0.6
@@ -364,12 +366,19 @@ class HandWorld:
             for p in pts:
                 r = p - pivot
                 torque += r[0] * share[1] - r[1] * share[0]
-                if p[1] < hz + 0.2 * INCH and share[1] > 0:
-                    front = p[0] > hx
-                    nf = max(1, sum(fingers))
-                    for k, on in enumerate(fingers):
-                        if on:
-                            tips[2 * k + (0 if front else 1)] += share[1] / nf
+            # Tip switches: one near the front and one near the back of each fingertip
+            # (3/8" buttons); the contact patch spans the contact points' u-range.
+            low = [p for p in pts if p[1] < hz + 0.2 * INCH]
+            if low and f[1] > 0:
+                u0 = min(p[0] for p in low) - hg.tip_switch_radius
+                u1 = max(p[0] for p in low) + hg.tip_switch_radius
+                pressed = [k for k, su in enumerate((hx + hg.tip_switch_u, hx - hg.tip_switch_u))
+                           if u0 <= su <= u1]
+                on = [k for k, touching in enumerate(fingers) if touching]
+                if pressed and on:
+                    for k in on:
+                        for fb in pressed:
+                            tips[2 * k + fb] += f[1] / (len(on) * len(pressed))
 
         self.hand_body.each_arbiter(visit)
         for c in self.cans:

@@ -180,6 +180,12 @@ class Checker:
                 e.ref = ("label", exp.code(e.name))
                 e.folded = exp.code(e.name)
                 return exp
+            for tname, other in self.c.types.items():
+                if other != exp and (isinstance(other, EnumT) and e.name in other.labels
+                                     or isinstance(other, TwoWireT) and other.code(e.name) is not None):
+                    return self.err("E0201", f"'{e.name}' is a {tname} command, but this value is "
+                                    f"{exp if exp is not None else 'not a command'}", e.span,
+                                    help=_command_help(exp) if exp is not None else None)
             cands = self._names_in_scope() + (list(exp.labels) if isinstance(exp, EnumT) else [])
             if isinstance(exp, TwoWireT):
                 cands += list(exp.wires) + ["stay", "none"]

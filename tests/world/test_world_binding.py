@@ -109,3 +109,14 @@ def test_binding_file_errors_point_at_the_key(tmp_path):
     with pytest.raises(ScenarioError) as e:
         load_binding(f)
     assert e.value.line == 4 and "actuators.rotate" in e.value.message
+
+
+def test_binding_errors_point_at_the_binding_line(devices, tmp_path):
+    f = tmp_path / "robot.toml"
+    f.write_text('[sensors]\nir_bottom = "ir.bottom"\nir_top = "ir.topp"\nstalled = "base.stalled"\n'
+                 '[actuators]\ntranslate = "base.translate"\nrotate = "base.rotate"\n')
+    with pytest.raises(BindingError) as e:
+        bind(load_binding(f), INTERFACE, devices)
+    text = e.value.format()
+    assert text.startswith(f"{f}:3:1: error: circuit sensor 'ir_top' is bound to 'ir.topp'")
+    assert '   3 | ir_top = "ir.topp"' in text and "help: did you mean 'ir.top'" in text

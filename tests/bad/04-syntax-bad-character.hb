@@ -1,0 +1,5 @@
+circuit bad
+clock 100 Hz
+type Fingers = twowire { open, close }
+type Turn = enum { left, right, hold }
+sensor beam : bit $

@@ -1,0 +1,12 @@
+circuit bad
+clock 100 Hz
+type Fingers = twowire { open, close }
+type Turn = enum { left, right, hold }
+sensor beam : bit
+actuator hand : Fingers idle none
+module claw -> hand { output stay }
+module grab -> hand {
+  when claw
+  output close
+}
+hand <- grab > claw

@@ -1,0 +1,8 @@
+circuit bad
+clock 100 Hz
+type Fingers = twowire { open, close }
+type Turn = enum { left, right, hold }
+sensor beam : bit
+actuator hand : Fingers idle none
+actuator rotate : Turn idle hold
+module grab -> hand { when beam output close }

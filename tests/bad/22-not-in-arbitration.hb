@@ -1,0 +1,11 @@
+circuit bad
+clock 100 Hz
+type Fingers = twowire { open, close }
+type Turn = enum { left, right, hold }
+sensor beam : bit
+sensor wrist : bit
+actuator hand : Fingers idle none
+module claw -> hand { output stay }
+module grab -> hand { when beam output close }
+module deposit -> hand { when wrist output open }
+hand <- grab > claw

@@ -1,0 +1,7 @@
+circuit bad
+clock 100 Hz
+type Fingers = twowire { open, close }
+type Turn = enum { left, right, hold }
+sensor beam : bit @ 200 Hz
+actuator hand : Fingers idle none
+module grab -> hand { when beam output close }

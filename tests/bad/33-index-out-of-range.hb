@@ -1,0 +1,10 @@
+circuit bad
+clock 100 Hz
+type Fingers = twowire { open, close }
+type Turn = enum { left, right, hold }
+sensor ir : bits[16]
+actuator rotate : Turn idle hold
+module veer -> rotate {
+  when ir[16]
+  output left
+}

@@ -1,0 +1,1 @@
+import "../14-circular-import.hb"
