@@ -89,7 +89,7 @@ class Builder:
             if o.type is ERR or o.type is None:
                 self.ok = False
                 return None
-            self.used.append(o)
+            self.used.append((o, r.wire))
             src = (o, o.type, [m])
             if r.wire is not None:
                 src = self.wire_tap(src, r.wire, r.span)
@@ -100,8 +100,7 @@ class Builder:
         ent, t, mods = src
         if not isinstance(t, TwoWireT) or wire not in t.wires:
             return self.fail("E0404", f"'{wire}' is not a wire of {t}", span)
-        node = self.new_node("wire", span, BIT, [ir.Port("input", ent)], mods, wire=wire, bundle=t)
-        return (node, BIT, mods)
+        return self.new_node("wire", span, BIT, [ir.Port("input", ent)], mods, wire=wire, bundle=t)
 
     def chain(self, terms, span):
         if any(t is None for t in terms):
@@ -231,11 +230,13 @@ def run(ctx: PassContext) -> None:
         seen[key] = stmt
         b = Builder(ctx, stmt)
         root = b.build(stmt.arb)
-        for o in b.used:
-            if o in wired:
+        for key_used in b.used:
+            o = key_used[0]
+            if key_used[1] is None and key_used in wired:  # wire taps may fan out (figure 6-2)
                 d = ctx.diags.error("E0405", f"module '{o.module.name}' is wired into {o.actuator}'s arbitration twice", stmt.span,
                                     help="a module's output enters one place in the network")
-                d.notes.append(("also wired here", wired[o].span))
+                d.notes.append(("also wired here", wired[key_used].span))
+            wired[key_used] = stmt
             wired[o] = stmt
         if root is None:
             continue

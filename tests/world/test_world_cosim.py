@@ -125,3 +125,41 @@ def test_byte_identical_across_processes(tmp_path):
     here = tmp_path / "here.csv"
     run(COURSE, Wander(), duration=15).write_trajectory(here)
     assert out.read_bytes() == here.read_bytes()
+
+
+class Scripted:
+    """Fixed commands, records the bottom ring."""
+
+    interface = INTERFACE
+
+    def __init__(self, translate: int, rotate: int) -> None:
+        self.cmd = {"translate": translate, "rotate": rotate}
+        self.bottom: list[int] = []
+
+    def reset(self) -> None:
+        self.bottom.clear()
+
+    def step(self, inputs):
+        self.bottom.append(inputs["ir_bottom"])
+        return dict(self.cmd)
+
+
+def test_the_26_inch_door_lets_the_18_inch_robot_through():
+    def through(x_ft: float):
+        sc = scenario('[[walls]]\nname = "w"\nfrom = ["0 ft", "8 ft"]\nto = ["14 ft", "8 ft"]\n'
+                      '[[doors]]\nwall = "w"\nat = "7 ft"\nwidth = "26 in"\nside = "left"\nswing = "90 deg"\n',
+                      start=f'{{ x = "{x_ft} ft", y = "5 ft", heading = "90 deg" }}')
+        return run(sc, Scripted(0, 2), duration=20)
+    r = through(7.0)
+    assert r.contacts == 0
+    assert max(r.column("y_m")) > 8 * 0.3048 + 0.5  # through and out the other side
+    assert through(7.0 + 8 / 12).contacts >= 1  # 8" off centre it hits the jamb: 4" of clearance a side
+
+
+def test_people_walking_past_are_seen_and_move_on():
+    sc = scenario('[[people]]\npath = [["-3 m", "0.5 m"], ["3 m", "0.5 m"]]\nspeed = "1 m/s"\n')
+    ctl = Scripted(2, 2)  # stand still and watch
+    r = run(sc, ctl, duration=6)
+    seen = [t for t, bits in zip(r.column("time_s"), ctl.bottom) if bits]
+    assert seen and 1.5 < seen[0] < 3.0 and seen[-1] < 4.5  # legs pass within 1 ft around t = 3 s
+    assert r.contacts == 0

@@ -1,0 +1,244 @@
+"""LIR expressions -> C99 expressions with exactly the meaning backend_py gives them.
+
+Python integers are unbounded; C's are not, so every expression is printed in one of
+two modes:
+  exact    an int64_t value; the LIR guarantees the true value fits (in-range operands).
+           Arithmetic is still done in uint64_t and converted back (hb_add, hb_sub, ...),
+           so even an impossible overflow is defined behaviour, never UB.
+  modular  a uint64_t holding the true value modulo 2**64: what `wrap` needs, since a
+           wrap to <= 64 bits only looks at the low bits.  + - * & | ^ ~ << and abs
+           commute with reduction mod 2**64, so they stay in this mode; anything else
+           is computed exactly and converted (a defined, modular conversion).
+A value has a C kind: "i" (int64_t) or "u" (uint64_t, only the 64-bit tick counter,
+`StateVar.wide`, and expressions over it).
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+INT64_MIN, INT64_MAX = -(1 << 63), (1 << 63) - 1
+MODULAR_BIN = {"+", "-", "*", "&", "|", "^"}
+CMP = {"==", "!=", "<", "<=", ">", ">="}
+
+# Helpers shared by every generated file: static inline, no UB, no implementation-defined
+# behaviour (no signed overflow, no right shift of a negative number, no out-of-range
+# conversion to a signed type).
+HELPERS = r"""
+/* ---- integer helpers: the semantics of docs/semantics.md, without undefined behaviour ---- */
+
+/* uint64_t -> int64_t, two's complement, without an implementation-defined conversion. */
+static inline int64_t hb_s64(uint64_t x) { return x <= (uint64_t)INT64_MAX ? (int64_t)x : -(int64_t)(~x) - 1; }
+/* Reduce modulo 2**w (1 <= w <= 64) to an unsigned / signed w-bit value. */
+static inline int64_t hb_wu(uint64_t x, unsigned w) { return hb_s64(w >= 64 ? x : x & ((UINT64_C(1) << w) - 1u)); }
+static inline int64_t hb_ws(uint64_t x, unsigned w)
+{
+    uint64_t sign = UINT64_C(1) << (w - 1u);
+    if (w < 64) x &= (sign << 1) - 1u;
+    return hb_s64((x ^ sign) - sign);
+}
+static inline int64_t hb_add(int64_t a, int64_t b) { return hb_s64((uint64_t)a + (uint64_t)b); }
+static inline int64_t hb_sub(int64_t a, int64_t b) { return hb_s64((uint64_t)a - (uint64_t)b); }
+static inline int64_t hb_mul(int64_t a, int64_t b) { return hb_s64((uint64_t)a * (uint64_t)b); }
+static inline int64_t hb_neg(int64_t a) { return hb_s64(UINT64_C(0) - (uint64_t)a); }
+static inline int64_t hb_and(int64_t a, int64_t b) { return hb_s64((uint64_t)a & (uint64_t)b); }
+static inline int64_t hb_or(int64_t a, int64_t b) { return hb_s64((uint64_t)a | (uint64_t)b); }
+static inline int64_t hb_xor(int64_t a, int64_t b) { return hb_s64((uint64_t)a ^ (uint64_t)b); }
+static inline int64_t hb_inv(int64_t a) { return hb_s64(~(uint64_t)a); }
+/* |a| modulo 2**64 (exact for every in-range value). */
+static inline uint64_t hb_uabs(int64_t a) { return a < 0 ? UINT64_C(0) - (uint64_t)a : (uint64_t)a; }
+static inline int64_t hb_min(int64_t a, int64_t b) { return a < b ? a : b; }
+static inline int64_t hb_max(int64_t a, int64_t b) { return a > b ? a : b; }
+static inline unsigned hb_clamp63(int64_t n) { return n < 0 ? 0u : n > 63 ? 63u : (unsigned)n; }
+/* a << n (n clamped to 0..63), modulo 2**64. */
+static inline uint64_t hb_shl(uint64_t a, int64_t n) { return a << hb_clamp63(n); }
+/* Arithmetic shift right (floor division by 2**n), n clamped to 0..63. */
+static inline int64_t hb_sar(int64_t a, int64_t n)
+{
+    unsigned k = hb_clamp63(n);
+    return a >= 0 ? (int64_t)((uint64_t)a >> k) : -(int64_t)((~(uint64_t)a) >> k) - 1;
+}
+/* Division truncating toward zero; division by zero is 0. */
+static inline int64_t hb_div(int64_t a, int64_t b)
+{
+    if (b == 0) return 0;
+    if (b == -1) return hb_neg(a);
+    return a / b;
+}
+static inline int64_t hb_mod(int64_t a, int64_t b)
+{
+    if (b == 0 || b == -1) return 0;
+    return a % b;
+}
+/* Python's a % b (floored; the sign of the divisor); b == 0 gives 0. */
+static inline int64_t hb_umod(int64_t a, int64_t b)
+{
+    int64_t r;
+    if (b == 0 || b == -1) return 0;
+    r = a % b;
+    return (r != 0 && ((r < 0) != (b < 0))) ? r + b : r;
+}
+static inline int64_t hb_umod_u(uint64_t a, int64_t b)
+{
+    uint64_t m, r;
+    if (b == 0) return 0;
+    m = hb_uabs(b);
+    r = a % m;
+    return (b < 0 && r != 0) ? hb_s64(r - m) : (int64_t)r;
+}
+/* Bit i of v (two's complement), 0 outside 0..w-1. */
+static inline int64_t hb_bit(int64_t v, int64_t i, int64_t w) { return (i >= 0 && i < w) ? (int64_t)(((uint64_t)v >> i) & 1u) : 0; }
+/* Number of one bits of |v| (Python's int.bit_count). */
+static inline int64_t hb_popcount(int64_t v)
+{
+    uint64_t x = hb_uabs(v);
+    int64_t n = 0;
+    while (x) { x &= x - 1u; n++; }
+    return n;
+}
+/* Index of the lowest one bit; w when v is 0. */
+static inline int64_t hb_first(int64_t v, int64_t w)
+{
+    uint64_t x = (uint64_t)v;
+    int64_t i = 0;
+    if (x == 0) return w;
+    while (!(x & 1u)) { x >>= 1; i++; }
+    return i;
+}
+static inline uint64_t hb_mask(int64_t w) { return w >= 64 ? ~UINT64_C(0) : (UINT64_C(1) << w) - 1u; }
+/* Rotate the w-bit vector v left by n (any n; floored modulo w).  v is in 0..2**w-1. */
+static inline int64_t hb_rotl(int64_t v, int64_t n, int64_t w)
+{
+    uint64_t x = (uint64_t)v;
+    unsigned k = (unsigned)hb_umod(n, w);
+    if (k == 0) return v;
+    return hb_s64(((x << k) | (x >> ((unsigned)w - k))) & hb_mask(w));
+}
+static inline int64_t hb_rotr(int64_t v, int64_t n, int64_t w) { return hb_rotl(v, hb_umod(w - hb_umod(n, w), w), w); }
+static inline int64_t hb_vshl(int64_t v, int64_t n, int64_t w) { return (n >= 0 && n < w) ? hb_s64(((uint64_t)v << n) & hb_mask(w)) : 0; }
+static inline int64_t hb_vshr(int64_t v, int64_t n, int64_t w) { return (n >= 0 && n < w) ? hb_sar(v, n) : 0; }
+static inline int64_t hb_grow(int64_t v, int64_t w) { return hb_or(hb_or(v, hb_rotl(v, 1, w)), hb_rotl(v, w - 1, w)); }
+static inline int64_t hb_erode(int64_t v, int64_t w) { return hb_and(hb_and(v, hb_rotl(v, 1, w)), hb_rotl(v, w - 1, w)); }
+"""
+
+
+def c_int(v: int) -> str:
+    """An int64_t constant."""
+    if not INT64_MIN <= v <= INT64_MAX:
+        raise ValueError(f"constant {v} does not fit int64_t")
+    if v == INT64_MIN:
+        return "(-INT64_MAX - 1)"
+    if -(1 << 31) < v < (1 << 31):
+        return str(v)
+    return f"INT64_C({v})"
+
+
+def c_uint(v: int) -> str:
+    """A uint64_t constant holding v modulo 2**64."""
+    v %= 1 << 64
+    return f"UINT64_C({v})"
+
+
+class ExprPrinter:
+    """Prints one LIR expression; `name(var)` maps LIR variables (S.x, P.x, I.x, locals) to C."""
+
+    def __init__(self, name: Callable[[str], str], kind: Callable[[str], str]):
+        self.name, self.kind = name, kind
+
+    # -- exact mode: an int64_t (or uint64_t for kind "u") -------------------------
+    def exact(self, x) -> tuple[str, str]:
+        tag = x[0]
+        if tag == "const":
+            return c_int(x[1]), "i"
+        if tag == "var":
+            return self.name(x[1]), self.kind(x[1])
+        if tag == "wrap":
+            _, signed, w, inner = x
+            m = self.modular(inner)
+            if not signed and w >= 64:
+                return m, "u"
+            return f"hb_w{'s' if signed else 'u'}({m}, {w})", "i"
+        if tag == "bin":
+            _, op, a, b = x
+            if op in ("and", "or"):
+                return f"({self.truth(a)} {'&&' if op == 'and' else '||'} {self.truth(b)})", "i"
+            (pa, ka), (pb, kb) = self.exact(a), self.exact(b)
+            if op in CMP:
+                if ka != kb:
+                    raise AssertionError(f"comparison of mixed kinds in {x}")
+                return f"({pa} {op} {pb})", "i"
+            self._int(ka, kb, x)
+            fn = {"+": "hb_add", "-": "hb_sub", "*": "hb_mul", "&": "hb_and", "|": "hb_or", "^": "hb_xor"}.get(op)
+            if fn is None:
+                raise AssertionError(f"operator {op} outside wrap: {x}")
+            return f"{fn}({pa}, {pb})", "i"
+        if tag == "un":
+            _, op, a = x
+            if op == "not":
+                return f"!{self.truth(a)}", "i"
+            pa, ka = self.exact(a)
+            self._int(ka, "i", x)
+            return f"{'hb_neg' if op == '-' else 'hb_inv'}({pa})", "i"
+        if tag == "sel":
+            (pa, ka), (pb, kb) = self.exact(x[2]), self.exact(x[3])
+            if ka != kb:
+                raise AssertionError(f"sel of mixed kinds in {x}")
+            return f"({self.truth(x[1])} ? {pa} : {pb})", ka
+        if tag == "call":
+            return self.call(x[1], x[2:]), "i"
+        raise AssertionError(x)
+
+    def truth(self, x) -> str:
+        """A C condition (0/1) for a LIR value used as a truth value."""
+        if x[0] == "bin" and x[1] in CMP | {"and", "or"} or x[0] == "un" and x[1] == "not":
+            return self.exact(x)[0]
+        p, _ = self.exact(x)
+        return f"({p} != 0)"
+
+    @staticmethod
+    def _int(ka: str, kb: str, x) -> None:
+        if ka != "i" or kb != "i":
+            raise AssertionError(f"64-bit unsigned value outside wrap/umod: {x}")
+
+    # -- modular mode: a uint64_t congruent to the true value mod 2**64 --------------
+    def modular(self, x) -> str:
+        tag = x[0]
+        if tag == "const":
+            return c_uint(x[1])
+        if tag == "bin" and x[1] in MODULAR_BIN:
+            return f"({self.modular(x[2])} {x[1]} {self.modular(x[3])})"
+        if tag == "un" and x[1] in ("-", "~"):
+            inner = self.modular(x[2])
+            return f"(UINT64_C(0) - {inner})" if x[1] == "-" else f"(~{inner})"
+        if tag == "call" and x[1] == "shl":
+            return f"hb_shl({self.modular(x[2])}, {self.exact(x[3])[0]})"
+        if tag == "call" and x[1] == "abs":
+            return f"hb_uabs({self.exact(x[2])[0]})"
+        if tag == "sel":
+            return f"({self.truth(x[1])} ? {self.modular(x[2])} : {self.modular(x[3])})"
+        p, k = self.exact(x)
+        return p if k == "u" else f"(uint64_t){p}" if x[0] == "var" else f"(uint64_t)({p})"
+
+    # -- helper calls ------------------------------------------------------------------
+    def call(self, f: str, args) -> str:
+        if f == "umod":
+            (pa, ka), (pb, kb) = self.exact(args[0]), self.exact(args[1])
+            if kb != "i":
+                raise AssertionError("umod by a 64-bit unsigned value")
+            return f"hb_umod{'_u' if ka == 'u' else ''}({pa}, {pb})"
+        if f in ("shl", "abs"):  # only meaningful under wrap; exact form via modular
+            return f"hb_s64({self.modular(('call', f, *args))})"
+        ps = []
+        for a in args:
+            p, k = self.exact(a)
+            self._int(k, "i", (f, args))
+            ps.append(p)
+        if f == "bit" and args[1][0] == "const" and args[2][0] == "const":
+            i, w = args[1][1], args[2][1]
+            return f"(int64_t)(((uint64_t){ps[0]} >> {i}) & 1u)" if 0 <= i < w else "0"
+        name = {"div": "hb_div", "mod": "hb_mod", "sar": "hb_sar", "min": "hb_min", "max": "hb_max",
+                "bit": "hb_bit", "popcount": "hb_popcount", "first": "hb_first", "grow": "hb_grow",
+                "erode": "hb_erode", "vrotl": "hb_rotl", "vrotr": "hb_rotr", "vshl": "hb_vshl",
+                "vshr": "hb_vshr"}.get(f)
+        if name is None:
+            raise AssertionError(f"unknown helper {f}")
+        return f"{name}({', '.join(ps)})"

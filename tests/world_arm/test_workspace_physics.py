@@ -1,0 +1,91 @@
+"""The side-view workspace: pose coupling, pushing and knocking cans, barriers, determinism."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from arm_helpers import TABLE_H, can_at, table
+
+from herbertc.world.solids import INCH, LIGHT, Solid
+from herbertc.world.workspace import BODY_RADIUS, HandWorld, arm_to_world, world_to_arm
+
+
+def test_arm_frame_round_trip():
+    pose = (1.0, -2.0, 0.7)
+    for p in [(1.5, -2.0), (0.3, 0.4), (-1.0, 2.0)]:
+        assert np.allclose(arm_to_world(pose, world_to_arm(pose, p)), p)
+
+
+def test_base_rotation_moves_the_can_sideways_by_the_arc():
+    hw = HandWorld([table(), can_at(20 * INCH, 0.0)], (0.0, 0.0, 0.0), seed=0)
+    c = hw.cans[0]
+    assert abs(c.w) < 1e-9
+    hw.set_pose((0.0, 0.0, math.radians(3.0)))   # turn left 3 degrees
+    r = BODY_RADIUS + 20 * INCH
+    assert math.isclose(c.w, -r * math.sin(math.radians(3.0)), rel_tol=1e-6)  # can now to the right
+    assert abs(c.w) > 0.75 * INCH                  # out of the grab zone (+-0.75")
+    x, y, _ = hw.can_world_position(c)
+    assert math.isclose(x, r, abs_tol=1e-6) and abs(y) < 1e-6   # the can itself did not move
+
+
+def test_sweeping_the_hand_forward_low_pushes_an_offset_can_or_knocks_it_over():
+    hw = HandWorld([table(), can_at(24 * INCH, 1.8 * INCH)], (0.0, 0.0, 0.0), seed=0)
+    hw.place_hand((19 * INCH, TABLE_H + 1.0 * INCH))
+    x0 = hw.cans[0].body.position.x
+    for _ in range(60):
+        hw.step(0.1, "out", 0b11)
+    c = hw.cans[0]
+    assert c.body.position.x > x0 + 1.0 * INCH or not c.upright
+
+
+def test_a_centred_can_passes_between_the_open_fingers():
+    hw = HandWorld([table(), can_at(22 * INCH, 0.0)], (0.0, 0.0, 0.0), seed=0)
+    hw.place_hand((18 * INCH, TABLE_H + 2.0 * INCH))
+    x0 = hw.cans[0].body.position.x
+    broke = False
+    for _ in range(45):
+        hw.step(0.1, "out", 0b11)
+        broke |= bool(hw.sensors()["hand.beam"])
+    assert broke
+    assert abs(hw.cans[0].body.position.x - x0) < 0.3 * INCH
+
+
+def test_barrier_book_stops_the_fingers_and_trips_the_wrist():
+    """Figure 3-16: a book on the table in the hand's path."""
+    x = BODY_RADIUS + 22 * INCH
+    book = Solid("book", "book", TABLE_H, TABLE_H + 2.0 * INCH, LIGHT,
+                 footprint=((x, -0.15), (x + 0.2, -0.15), (x + 0.2, 0.15), (x, 0.15)))
+    hw = HandWorld([table(), book], (0.0, 0.0, 0.0), seed=0)
+    hw.place_hand((18 * INCH, TABLE_H + 0.5 * INCH))
+    wrist = False
+    for _ in range(60):
+        hw.step(0.1, "out", 0b11)
+        wrist |= bool(hw.sensors()["hand.wrist"])
+    assert wrist
+    assert hw.hand_body.position.x < 22 * INCH
+
+
+def test_residual_servo_force_after_stopping_against_the_table():
+    hw = HandWorld([table()], (0.0, 0.0, 0.0), seed=0)
+    hw.place_hand((20 * INCH, TABLE_H + 1.0 * INCH))
+    for _ in range(40):
+        hw.step(0.1, "down", 0b11)
+    for _ in range(30):
+        hw.step(0.1, "stop", 0b11)
+    assert np.hypot(*hw.arm.servo_error) > 0.3 * INCH
+    assert hw.sensors()["hand.tip"] == 1     # still pressing after the command stopped
+
+
+def _trace(seed: int) -> list[dict[str, int]]:
+    hw = HandWorld([table(), can_at(21 * INCH, 0.4 * INCH)], (0.0, 0.0, 0.0), seed=seed)
+    hw.place_hand((17 * INCH, TABLE_H + 2.0 * INCH))
+    out = []
+    for k in range(60):
+        hw.step(0.1, "out" if k < 40 else "up", 0b01 if k > 30 else 0b10)
+        out.append(hw.sensors())
+    return out
+
+
+def test_same_seed_same_trace():
+    assert _trace(7) == _trace(7)
+    assert _trace(7) != _trace(8)   # the force noise is seeded
