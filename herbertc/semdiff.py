@@ -130,8 +130,8 @@ def tree_text(s: ir.Source | None) -> str:
     if isinstance(s, ir.Output):
         return s.module.name
     sym = _symbol(s) + (f".{s.wire}" if s.wire else "")
-    hold = f" hold {s.hold.ticks}" if s.kind != "wire" else ""
-    lock = f" lock {s.lock.ticks}" if s.lock else ""
+    hold = f"; hold {s.hold.ticks}" if s.kind != "wire" else ""
+    lock = f"; lock {s.lock.ticks}" if s.lock else ""
     return f"{sym}({', '.join(tree_text(p.source) for p in s.ports)}{hold}{lock})"
 
 

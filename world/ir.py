@@ -17,7 +17,9 @@ The flaws are the specification (figure 5-3):
   * obstacles entirely above or below the ring's height are not seen (table tops,
     chair seats); a partially filled beam returns proportionally less (small items
     are harder to detect);
-  * occasional false triggers from bright light.
+  * occasional false triggers from bright light (an ambient rate, more near lamps);
+  * the sensors fire one after another over the sensing period, so a moving robot's
+    pattern is swept over the ground it covered (§5.2's door runs).
 Every random figure is drawn from the sensor's own Generator, seeded from the scenario
 seed, the ring and the sensor index, so changing one sensor never reshuffles another.
 
@@ -62,6 +64,9 @@ class RingSpec:
         return tuple(i for i in range(self.count) if i not in self.blocked)
 
 
+# Ring heights are not in the seed; chosen so that, as figure 5-2 says, chair seats
+# (16-18") pass between the rings and table tops (28-29") above both, while table and
+# chair legs cross both beams.
 BOTTOM = RingSpec("bottom", dead=(10, 11))
 TOP = RingSpec("top", height=22 * INCH, range=1 * FOOT, blocked=(0, 15))
 
@@ -196,6 +201,7 @@ class IRRing:
         self.reach = body_radius + float(self.ranges.max()) / REF_ALBEDO * (1 + 4 * spec.noise) + 0.01
         self._ray_gain = (self.ranges / REF_ALBEDO / len(fan))[self._ray_sensor]
         self._cull: tuple | None = None
+        self._fire_frac = (self._ray_sensor + 1) / n  # when in the period each ray's sensor fires
         self._noise = np.zeros((n, 0, 2))
         self._next = 0
 
@@ -214,18 +220,29 @@ class IRRing:
         return self.bearings + self.misalignment
 
     def read(self, x: float, y: float, heading: float, sl: RingSlice, dt: float = 0.1,
-             extra_false_rate: np.ndarray | float = 0.0, moving: list[Solid] | tuple = ()) -> np.ndarray:
+             extra_false_rate: np.ndarray | float = 0.0, moving: list[Solid] | tuple = (),
+             since: tuple[float, float, float] | None = None) -> np.ndarray:
         """Range bins 0..3 of every sensor for the robot at (x, y, heading).
 
         sl: the static world cut at this ring's height; moving: solids that move (people's
         legs), added after culling.  dt: time since this ring's previous reading (scales
         the false-trigger chance).  extra_false_rate: false triggers/s per sensor from
-        bright lamps nearby.
+        bright lamps nearby.  since: the pose at the previous reading; the sensors fire
+        one after another over the period (sensor 0 first, sensor n-1 now), so a moving
+        robot's readings are swept across the ground it covered (§5.2: "its sensors sweep
+        over a small area during each sensing period"). None: all fire now.
         """
         s = self.spec
-        c, sn = math.cos(heading), math.sin(heading)
         mx, my, bx, by = self._mount_xy[0], self._mount_xy[1], self._dir_xy[0], self._dir_xy[1]
-        dist, light = cast(x + c * mx - sn * my, y + sn * mx + c * my, c * bx - sn * by, sn * bx + c * by,
+        if since is None or since == (x, y, heading):
+            c, sn = math.cos(heading), math.sin(heading)
+            px, py = x, y
+        else:
+            f = self._fire_frac  # heading is unwrapped (pymunk's body angle), so lerp is safe
+            h = since[2] + f * (heading - since[2])
+            c, sn = np.cos(h), np.sin(h)
+            px, py = since[0] + f * (x - since[0]), since[1] + f * (y - since[1])
+        dist, light = cast(px + c * mx - sn * my, py + sn * mx + c * my, c * bx - sn * by, sn * bx + c * by,
                            self._nearby(sl, x, y).plus_circles(moving, s.height))
         # normalised signal: 1.0 = white paper at normal incidence at this sensor's range;
         # the beam's rays are averaged, so a half-filled beam returns half the light

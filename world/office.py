@@ -48,7 +48,7 @@ class OfficeWorld:
         statics = scenario.static_solids()
         self._static_slices = {name: RingSlice.cut(statics, r.spec.height) for name, r in self.rings.items()}
         self._ring_cache: dict[str, tuple[int, np.ndarray]] = {}
-        self._ring_last: dict[str, float] = {}
+        self._ring_last: dict[str, tuple[float, tuple[float, float, float]]] = {}  # time, pose
         self._build_space()
 
     # ----------------------------------------------------------------- construction
@@ -152,10 +152,10 @@ class OfficeWorld:
         t = self.t
         moving = self.scenario.people_solids(t) if self.scenario.people else ()
         x, y, h = self.pose
-        dt = t - self._ring_last.get(name, t - 0.1)
-        bins = ring.read(x, y, h, self._static_slices[name], dt=dt,
-                         extra_false_rate=self._light_rate(ring, x, y, h), moving=moving)
-        self._ring_last[name] = t
+        last_t, last_pose = self._ring_last.get(name, (t - 0.1, None))
+        bins = ring.read(x, y, h, self._static_slices[name], dt=t - last_t,
+                         extra_false_rate=self._light_rate(ring, x, y, h), moving=moving, since=last_pose)
+        self._ring_last[name] = (t, (x, y, h))
         self._ring_cache[name] = (self.steps, bins)
         return bins
 

@@ -40,7 +40,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .solids import FOOT, INCH, Solid
+from .solids import INCH, Solid
 
 Pose = tuple[float, float, float]
 

@@ -124,10 +124,9 @@ class HandWorld:
     grip_friction: float = 0.8
 
     def __post_init__(self) -> None:
-        seeds = np.random.SeedSequence(self.seed).spawn(3)
+        seeds = np.random.SeedSequence(self.seed).spawn(2)
         self.arm = Arm(self.arm_geometry, rng=np.random.default_rng(seeds[0]))
         self.gripper = Gripper(rng=np.random.default_rng(seeds[1]))
-        self.rng = np.random.default_rng(seeds[2])
         self.time = 0.0
         self.space = pymunk.Space()
         self.space.gravity = (0.0, -9.81)
@@ -182,7 +181,6 @@ class HandWorld:
         self.servo_spring = pymunk.DampedSpring(self.target_body, self.hand_body, (0, 0), (0, 0), 0.0,
                                                 self.servo_stiffness, damping)
         self.space.add(self.hand_body, self.finger_shape, self.palm_shape, self.target_body, self.servo_spring)
-        self.arm.max_servo_error = 0.5 * INCH
 
     def _arm_poly(self, s: Solid) -> np.ndarray | None:
         if s.footprint is None:
@@ -233,7 +231,7 @@ class HandWorld:
         body.position = (u, s.z_bottom + h / 2)
         shape = pymunk.Poly.create_box(body, (2 * r, h))
         shape.collision_type = CT_CAN
-        shape.friction = 0.5
+        shape.friction = 0.8  # x 0.6 on tables: pushed low it slides, hit high it tips
         self.space.add(body, shape)
         self.cans.append(CanState(s, body, shape, w, r, h))
 

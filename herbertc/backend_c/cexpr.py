@@ -189,6 +189,8 @@ class ExprPrinter:
 
     def truth(self, x) -> str:
         """A C condition (0/1) for a LIR value used as a truth value."""
+        if x[0] == "const":
+            return "1" if x[1] else "0"
         if x[0] == "bin" and x[1] in CMP | {"and", "or"} or x[0] == "un" and x[1] == "not":
             return self.exact(x)[0]
         p, _ = self.exact(x)

@@ -27,7 +27,7 @@ class Layout:
 def layout_of(prog: Program) -> Layout:
     prefix = c_prefix(prog.name)
     values = [field_name("v", i, col.name) for i, col in enumerate(prog.columns)]
-    present = [(i, field_name("has", i, col.name)) for i, (pr, _) in enumerate(prog.probes) if pr is not None]
+    present = [(i, field_name("has", i, prog.columns[i].name)) for i, (pr, _) in enumerate(prog.probes) if pr is not None]
     return Layout(
         prefix=prefix,
         inputs=[(f, c_ident(var)) for f, var, _ in prog.inputs],

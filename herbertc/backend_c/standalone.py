@@ -170,7 +170,7 @@ int main(int argc, char **argv)
                 }
                 if (k > N_FIELDS_MAX) fail(1, lineno, "too many columns", NULL);
                 col_of[k] = field_index(cell);
-                if (col_of[k] < 0) fail(1, lineno, "not a sensor field of @NAME@", cell);
+                if (col_of[k] < 0) fail(1, lineno, NOT_A_FIELD, cell);
             }
             n_cols = k;
             fputs(trace ? TRACE_HEADER : OUT_HEADER, stdout);
@@ -257,6 +257,7 @@ def main_c(prog: Program, L: Layout) -> str:
     usage = (f"usage: {prog.name} [--trace] [--ticks N] [--kill MODULE]... [--disable-level LEVEL]... [-P NAME=VALUE]... < stimulus.csv\n"
              "stdin: tick,SENSOR,... rows (as simulate --stimulus FILE.csv); stdout: tick,ACTUATOR,... rows "
              "(every wire with --trace)\n")
+    t.append(f"static const char NOT_A_FIELD[] = {c_string(f'not a sensor field of {prog.name}')};")
     t.append(f"static const char USAGE[] = {c_string(usage)};")
     t.append("static int field_index(const char *name)\n{")
     for k, (f, _) in enumerate(fields):
@@ -288,7 +289,4 @@ def main_c(prog: Program, L: Layout) -> str:
     text = _MAIN.replace("@TABLES@", "\n".join(t))
     text = text.replace("@TRACE_ROW@", "\n        ".join(trace_row) or "(void)s;")
     text = text.replace("@OUT_ROW@", "\n        ".join(out_row) or "(void)out;")
-    text = text.replace("@X@", X).replace("@NAME@", prog.name.replace("\\", "").replace('"', ""))
-    if not trace_row:
-        pass
-    return text
+    return text.replace("@X@", X)

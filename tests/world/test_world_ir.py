@@ -164,3 +164,18 @@ def test_sensor_flaws_come_from_per_sensor_generators():
 
 def test_pack_bits_puts_sensor_i_in_bit_i():
     assert pack_bits(np.array([1, 0, 0, 1] + [0] * 11 + [1])) == (1 | 8 | 1 << 15)
+
+
+def test_a_turning_robot_sweeps_its_readings_over_the_period():
+    """Sensors fire one after another: sensor 0 early in the period, sensor 15 at its end."""
+    ring = IRRing(quiet(BOTTOM, dead=(), rays=1), R, 2, 0)
+    phi = ring.bearings[0] + ring.misalignment[0]
+    ox, oy = R * math.cos(ring.bearings[0]), R * math.sin(ring.bearings[0])
+    post = Solid("post", "leg", 0, 1, WHITE, radius=0.01, center=(ox + 0.1 * math.cos(phi), oy + 0.1 * math.sin(phi)))
+    sl = RingSlice.cut([post], BOTTOM.height)
+    turned = math.radians(20)  # since the last reading
+    swept = ring.read(0, 0, turned, sl, since=(0.0, 0.0, 0.0))
+    instant = ring.read(0, 0, turned, sl)
+    assert swept[0] >= 1 and instant[0] == 0
+    still = ring.read(0, 0, 0.0, sl, since=(0.0, 0.0, 0.0))
+    assert np.array_equal(still, ring.read(0, 0, 0.0, sl))

@@ -28,14 +28,25 @@ def test_base_rotation_moves_the_can_sideways_by_the_arc():
     assert math.isclose(x, r, abs_tol=1e-6) and abs(y) < 1e-6   # the can itself did not move
 
 
-def test_sweeping_the_hand_forward_low_pushes_an_offset_can_or_knocks_it_over():
-    hw = HandWorld([table(), can_at(24 * INCH, 1.8 * INCH)], (0.0, 0.0, 0.0), seed=0)
-    hw.place_hand((19 * INCH, TABLE_H + 1.0 * INCH))
+def _sweep_out(tip_height: float, w: float):
+    hw = HandWorld([table(), can_at(24 * INCH, w)], (0.0, 0.0, 0.0), seed=0)
+    hw.place_hand((19 * INCH, TABLE_H + tip_height))
     x0 = hw.cans[0].body.position.x
     for _ in range(60):
         hw.step(0.1, "out", 0b11)
-    c = hw.cans[0]
-    assert c.body.position.x > x0 + 1.0 * INCH or not c.upright
+    return hw.cans[0], x0
+
+
+def test_a_finger_sweeping_low_pushes_an_offset_can_along_the_table():
+    c, x0 = _sweep_out(1.0 * INCH, 1.8 * INCH)
+    assert c.upright and c.body.position.x > x0 + 3.0 * INCH
+
+
+def test_a_finger_hitting_an_offset_can_high_knocks_it_over():
+    """§3.7: when the hand did not rise high enough the can was knocked over."""
+    c, _ = _sweep_out(4.0 * INCH, 1.8 * INCH)
+    assert not c.upright
+    assert abs(abs(c.body.angle) - math.pi / 2) < math.radians(10)   # lying on its side
 
 
 def test_a_centred_can_passes_between_the_open_fingers():
