@@ -25,8 +25,8 @@ line of the bottom centre), can.y 0..31 (row of the bottom), can.disparity 1..25
 
 Assumption beyond the text: a candidate must also have an aspect ratio within
 [ASPECT_MIN, ASPECT_MAX].  The seed keeps "the candidate closest to 2.7" but never reports
-a lone table leg or a one-row stripe as a can; without a window any lone co-terminating
-shape would be reported (e.g. the person's legs of figure 4-18).
+a lone table leg as a can; without a window any lone co-terminating shape would be
+reported.  Rejected candidates (inside or outside the window) are kept for display.
 """
 from __future__ import annotations
 
@@ -40,8 +40,8 @@ MAX_DENT = 4          # px
 MAX_BUMP = 4          # px
 ROW_STRETCH = 8       # figure 4-6: rows are 8x coarser than columns
 CAN_ASPECT = 2.7
-ASPECT_MIN = 0.6
-ASPECT_MAX = 5.0
+ASPECT_MIN = 0.4      # a can one deflection tall at arm's length on the floor
+ASPECT_MAX = 3.5      # cans measure 0.5..2.4 in this geometry; legs and bottles 3.5..6
 
 CAN_DEVICES = ("can.seen", "can.x", "can.y", "can.disparity")
 

@@ -111,10 +111,12 @@ def test_a_persons_legs_are_not_a_can():
         assert rep.seen == 0, (x, y)
 
 
-def test_bare_leg_columns_far_off_are_too_slender_to_be_cans():
-    rep = find_cans(sweep(person(1.6, 0.0), (0.0, 0.0, 0.0), seed=5))
-    assert rep.seen == 0
-    assert all(c.aspect > 5.0 for c in rep.rejected)
+def test_bare_leg_columns_are_too_slender_to_be_cans():
+    """Legs as the scenario loader gives them (no torso): tops visible, but tall."""
+    for x in (0.9, 1.1, 1.3, 1.6):
+        rep = find_cans(sweep(person(x, 0.0), (0.0, 0.0, 0.0), seed=5))
+        assert rep.seen == 0, x
+        assert all(c.aspect > 3.4 for c in rep.rejected)
 
 
 def test_an_object_wider_than_a_can_is_dropped_as_it_nears():
