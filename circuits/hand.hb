@@ -3,20 +3,20 @@
 circuit hand
 clock 100 Hz
 
-type Fingers = twowire { open, close }   # open/close wires: 01 squeeze, 10 draw apart, 11 stay, 00 don't care
+type Fingers = twowire { open, close }  # open/close wires: 01 squeeze, 10 draw apart, 11 stay, 00 don't care
 
-sensor beam : bit @ 9.8 Hz        # infrared beam across the back of the fingers
-sensor tips : bits[4] @ 9.8 Hz    # the four fingertip switches
-sensor wrist : bit @ 9.8 Hz       # backward torque on the finger assembly
-sensor force : s8 @ 14.3 Hz       # grip force from the finger servo error: + squeezing, - forcing apart
+sensor beam : bit @ 9.8 Hz      # infrared beam across the back of the fingers
+sensor tips : bits[4] @ 9.8 Hz  # the four fingertip switches
+sensor wrist : bit @ 9.8 Hz     # backward torque on the finger assembly
+sensor force : s8 @ 14.3 Hz     # grip force from the finger servo error: + squeezing, - forcing apart
 
 actuator hand : Fingers idle none expire 150 ms
 
 # figure 3-7: only these coarse regions are above the noise
 const LO = 24
 const HI = 96
-signal force_hi = force > LO                 # squeezing noticeably
-signal force_lo = force < -LO                # forcing apart noticeably
+signal force_hi = force > LO   # squeezing noticeably
+signal force_lo = force < -LO  # forcing apart noticeably
 signal abs_force_hi = force > HI or force < -HI
 signal tip = any(tips)
 

@@ -3,12 +3,12 @@
 circuit snail
 clock 10 Hz
 
-sensor slope : u8 unit 1 deg      # how steep the surface is, from horizontal
-sensor light_diff : u8            # brightness difference between the brightest and darkest directions
-sensor brightness : u8            # overall illumination
-sensor inverted : bit             # upside down (on a ceiling)
+sensor slope : u8 unit 1 deg  # how steep the surface is, from horizontal
+sensor light_diff : u8        # brightness difference between the brightest and darkest directions
+sensor brightness : u8        # overall illumination
+sensor inverted : bit         # upside down (on a ceiling)
 sensor underwater : bit
-sensor damp : bit                 # moisture underneath
+sensor damp : bit  # moisture underneath
 
 type Crawl = enum { ahead, up, away, toward, halt }
 actuator crawl : Crawl idle ahead

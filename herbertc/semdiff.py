@@ -91,7 +91,7 @@ class Attr:
 
 
 Outline = dict[str, dict[str, Attr]]  # "module deposit" -> {"param hold": Attr("1 s", "100")}
-GROUPS = ("circuit", "type", "sensor", "const", "param", "signal", "monostable", "level", "module", "node", "actuator")
+GROUPS = ("circuit", "type", "sensor", "const", "param", "signal", "monostable", "level", "module", "actuator", "node")
 
 
 def _a(shown: str, canon: str | None = None) -> Attr:
@@ -396,4 +396,7 @@ def textconv_outline(prog: A.Program) -> str:
         else:
             entries.append(_decl_lines(item))
     entries.sort(key=lambda e: (e[0], e[1]))
-    return "".join(line + "\n" for _, _, lines in entries for line in lines)
+    return TEXTCONV_HEADER + "".join(line + "\n" for _, _, lines in entries for line in lines)
+
+
+TEXTCONV_HEADER = "# semantic outline (herbertc diff --textconv): no comments or layout; see git diff --no-textconv\n"

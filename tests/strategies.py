@@ -92,3 +92,604 @@ def stimuli_of(circuit_path: Path) -> list[Path]:
 
 def fmt_row(values, types) -> str:
     return ",".join(format_cell(v, t) for v, t in zip(values, types))
+
+
+# ====================================================================== random circuits
+# A hypothesis strategy that writes random *valid* .hb source, type-directed: every
+# expression is generated for a known type following passes/check_types.py's rules, so
+# the front end accepts it (`Case.check()` asserts that); and a random stimulus.
+
+from dataclasses import dataclass, field as dc_field  # noqa: E402
+
+from hypothesis import strategies as st  # noqa: E402
+
+HB_KEYWORDS = set("""circuit clock import const param type sensor actuator signal monostable level module when
+output mode let packets every phase once if then else and or not true false for set clear refractory retrig pulse
+hold lock idle expire unit bits enum twowire record in stay none last suppress inhibit augment andnot
+held rise fall count any all rotl rotr shl shr grow erode first min max abs m s ms min Hz ft cm mm deg rad""".split())
+# Names that stress mangling: C keywords and library names, case twins, `_` twins, a very long name.
+ODD_NAMES = ["int", "while", "static", "return", "main", "NULL", "errno", "INT64_MAX", "strlen", "a", "A",
+             "x_y", "xy", "tick", "out", "p", "P", "S", "I", "step", "hb_add", "_lead", "self", "def", "None",
+             "n" + "x" * 199, "n" + "x" * 198 + "y"]
+
+
+@dataclass(frozen=True)
+class T:
+    """A value type as check_types sees it: kind bit | u | s | bits, width, unit flag."""
+    kind: str
+    w: int = 1
+    unit: bool = False
+
+    @property
+    def lo(self) -> int:
+        return -(1 << (self.w - 1)) if self.kind == "s" else 0
+
+    @property
+    def hi(self) -> int:
+        return (1 << (self.w - 1)) - 1 if self.kind == "s" else (1 << self.w) - 1
+
+    def hb(self) -> str:
+        return {"bit": "bit", "u": f"u{self.w}", "s": f"s{self.w}", "bits": f"bits[{self.w}]"}[self.kind]
+
+    @property
+    def is_int(self) -> bool:
+        return self.kind in ("u", "s")
+
+
+BIT_T = T("bit")
+
+
+def promote(a: T, b: T) -> T:
+    if (a.kind == "s") == (b.kind == "s"):
+        w = max(a.w, b.w)
+    else:
+        w = max(a.w + (0 if a.kind == "s" else 1), b.w + (0 if b.kind == "s" else 1))
+    return T("s" if "s" in (a.kind, b.kind) else "u", min(w, 32), a.unit or b.unit)
+
+
+@dataclass
+class Case:
+    src: str  # with `@NAME@` for the circuit name
+    fields: dict  # sensor field -> T
+    changes: list  # (tick, {field: value})
+    ticks: int
+    disabled: tuple = ()
+    modules: tuple = ()
+
+    def source(self, name: str = "rnd") -> str:
+        return self.src.replace("@NAME@", name)
+
+    def inputs(self) -> list[dict[str, int]]:
+        cur: dict[str, int] = {}
+        out, k = [], 0
+        for t in range(self.ticks):
+            while k < len(self.changes) and self.changes[k][0] <= t:
+                cur.update(self.changes[k][1])
+                k += 1
+            out.append(dict(cur))
+        return out
+
+    def stimulus_csv(self) -> str:
+        return stimulus_csv(self.changes, {f: (BitsT(t.w) if t.kind == "bits" else t) for f, t in self.fields.items()})
+
+
+class Gen:
+    def __init__(self, draw):
+        self.d = draw
+        self.used: set[str] = set()
+        self.n = 0
+        self.clock = draw(st.sampled_from([10, 50, 100, 250, 1000]))
+        self.tick_ms = 1000 // self.clock
+        self.unit = draw(st.sampled_from(["1 deg", "0.25 in"]))
+        self.atoms: list[tuple[str, T]] = []  # readable values at circuit scope
+        self.dur_params: list[str] = []
+        self.lines: list[str] = []
+
+    # -- basics ------------------------------------------------------------------
+    def i(self, lo: int, hi: int) -> int:
+        return self.d(st.integers(lo, hi))
+
+    def p(self, prob: float) -> bool:
+        return self.d(st.integers(0, 999)) < prob * 1000
+
+    def pick(self, xs):
+        return self.d(st.sampled_from(list(xs)))
+
+    def name(self, base: str) -> str:
+        if self.p(0.15):
+            odd = self.pick(ODD_NAMES)
+            if odd not in self.used and odd.lower() not in HB_KEYWORDS:
+                self.used.add(odd)
+                return odd
+        self.n += 1
+        nm = f"{base}{self.n}"
+        self.used.add(nm)
+        return nm
+
+    def width(self, signed: bool = False) -> int:
+        w = self.pick([1, 2, 3, 4, 5, 7, 8, 12, 16, 24, 31, 32])
+        return max(w, 2) if signed else w
+
+    def int_type(self) -> T:
+        k = self.pick(["u", "s"])
+        return T(k, self.width(k == "s"))
+
+    def value_type(self) -> T:
+        k = self.pick(["bit", "u", "s", "bits"])
+        return BIT_T if k == "bit" else T(k, self.width(k == "s"))
+
+    def lit(self, t: T) -> int:
+        # not t.lo itself for signed types: check_types fits `-128`'s operand 128 to s8
+        # before negating, so the most negative literal is rejected (reported to the lead)
+        lo, hi = t.lo + (1 if t.kind == "s" else 0), t.hi
+        return self.pick([lo, hi, 0, min(1, hi), max(lo, -1), self.i(lo, hi)])
+
+    def dur(self, scope_params: list[str] = (), allow_param: bool = True) -> str:
+        pool = list(self.dur_params) + list(scope_params)
+        if allow_param and pool and self.p(0.3):
+            return self.pick(pool)
+        k = self.pick([1, 2, 3, 5, 8, 13, 30, self.i(1, 200)])
+        return f"{k * self.tick_ms} ms"
+
+    # -- expressions -----------------------------------------------------------------
+    def atoms_of(self, scope, pred):
+        return [(e, t) for e, t in self.atoms + scope if pred(t)]
+
+    def int_expr(self, scope, depth: int) -> tuple[str, T]:
+        atoms = self.atoms_of(scope, lambda t: t.is_int)
+        if depth <= 0 or self.p(0.25):
+            if atoms and self.p(0.85):
+                return self.pick(atoms)
+            b, _ = self.bit_expr(scope, 0)
+            t = self.int_type()
+            return f"{t.hb()}({b})", T(t.kind, t.w)
+        form = self.i(0, 12)
+        if form <= 2:
+            (a, ta), (b, tb) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
+            op = self.pick(["+", "-", "*", "/", "%", "&", "|", "^"])
+            r = promote(ta, tb)
+            if op in "*/%":
+                r = T(r.kind, r.w, False)
+            return f"({a} {op} {b})", r
+        if form == 3:
+            a, ta = self.int_expr(scope, depth - 1)
+            op = self.pick(["+", "-", "*", "/", "%", "&", "|", "^"])
+            return f"({a} {op} {self.lit(ta)})", ta if op in "+-&|^" else T(ta.kind, ta.w, ta.unit)
+        if form == 4:
+            a, ta = self.int_expr(scope, depth - 1)
+            n = self.int_expr(scope, 0)[0] if self.p(0.5) else str(self.pick([0, 1, 3, 31, 62, 63, 64, 100]))
+            return f"({a} {self.pick(['<<', '>>'])} {n})", ta
+        if form == 5:
+            a, ta = self.int_expr(scope, depth - 1)
+            op = self.pick(["-", "~", "abs"])
+            return (f"abs({a})" if op == "abs" else f"({op}{a})"), ta
+        if form == 6:
+            (a, ta), (b, tb) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
+            return f"{self.pick(['min', 'max'])}({a}, {b})", promote(ta, tb)
+        if form == 7:
+            t = self.int_type()
+            src = self.pick(["int", "bits", "bit"])
+            if src == "int":
+                a, ta = self.int_expr(scope, depth - 1)
+                return f"{t.hb()}({a})", T(t.kind, t.w, ta.unit)
+            a, _ = self.bits_expr(scope, depth - 1) if src == "bits" else self.bit_expr(scope, depth - 1)
+            return f"{t.hb()}({a})", t
+        if form == 8:
+            v, tv = self.bits_expr(scope, depth - 1)
+            return f"{self.pick(['count', 'first'])}({v})", T("u", max(1, tv.w.bit_length()))
+        if form == 9:
+            c, _ = self.bit_expr(scope, depth - 1)
+            (a, ta), (b, tb) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
+            if self.p(0.3):  # the else-literal meets the *context's* type too: 0/1 fit every type
+                return f"(if {c} then {a} else {self.pick([0, 1])})", ta
+            return f"(if {c} then {a} else {b})", promote(ta, tb)
+        return self.int_expr(scope, depth - 1)
+
+    def bits_expr(self, scope, depth: int, w: int | None = None) -> tuple[str, T]:
+        atoms = self.atoms_of(scope, lambda t: t.kind == "bits" and (w is None or t.w == w))
+        if depth <= 0 or self.p(0.25):
+            if atoms and self.p(0.85):
+                return self.pick(atoms)
+            ww = w or self.width()
+            a, _ = self.int_expr(scope, 0)
+            return f"bits{ww}({a})", T("bits", ww)
+        form = self.i(0, 6)
+        if form == 0:
+            a, ta = self.bits_expr(scope, depth - 1, w)
+            b, _ = self.bits_expr(scope, depth - 1, ta.w)
+            return f"({a} {self.pick(['&', '|', '^'])} {b})", ta
+        if form == 1:
+            a, ta = self.bits_expr(scope, depth - 1, w)
+            return f"({a} {self.pick(['&', '|', '^'])} {self.i(0, ta.hi)})", ta
+        if form == 2:
+            a, ta = self.bits_expr(scope, depth - 1, w)
+            return f"(~{a})", ta
+        if form == 3:
+            a, ta = self.bits_expr(scope, depth - 1, w)
+            n = self.int_expr(scope, 0)[0] if self.p(0.5) else str(self.pick([0, 1, -1, 2, ta.w, ta.w + 1, -40]))
+            return f"{self.pick(['rotl', 'rotr', 'shl', 'shr'])}({a}, {n})", ta
+        if form == 4:
+            a, ta = self.bits_expr(scope, depth - 1, w)
+            return f"{self.pick(['grow', 'erode'])}({a})", ta
+        if form == 5:
+            c, _ = self.bit_expr(scope, depth - 1)
+            a, ta = self.bits_expr(scope, depth - 1, w)
+            b, _ = self.bits_expr(scope, depth - 1, ta.w)
+            return f"(if {c} then {a} else {b})", ta
+        ww = w or self.width()
+        a, _ = self.int_expr(scope, depth - 1)
+        return f"bits{ww}({a})", T("bits", ww)
+
+    def bit_expr(self, scope, depth: int) -> tuple[str, T]:
+        atoms = self.atoms_of(scope, lambda t: t.kind == "bit")
+        if depth <= 0 or self.p(0.2):
+            if atoms and self.p(0.9):
+                return self.pick(atoms)
+            return self.pick(["true", "false"]), BIT_T
+        form = self.i(0, 13)
+        if form <= 2:
+            (a, ta), (b, tb) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
+            op = self.pick(["==", "!=", "<", "<=", ">", ">="])
+            if self.p(0.4):
+                return f"({a} {op} {self.lit(ta)})", BIT_T
+            return f"({a} {op} {b})", BIT_T
+        if form == 3:
+            a, b = self.bit_expr(scope, depth - 1)[0], self.bit_expr(scope, depth - 1)[0]
+            return f"({a} {self.pick(['and', 'or', '&', '|', '^', '==', '!='])} {b})", BIT_T
+        if form == 4:
+            return f"(not {self.bit_expr(scope, depth - 1)[0]})", BIT_T
+        if form == 5:
+            src = self.pick(["bits", "int"])
+            v, tv = self.bits_expr(scope, depth - 1) if src == "bits" else self.int_expr(scope, depth - 1)
+            idx = str(self.i(0, tv.w - 1)) if self.p(0.5) else self.int_expr(scope, 0)[0]
+            return f"{v}[{idx}]", BIT_T
+        if form == 6:
+            return f"{self.pick(['any', 'all'])}({self.bits_expr(scope, depth - 1)[0]})", BIT_T
+        if form == 7:
+            return f"held({self.bit_expr(scope, depth - 1)[0]}, {self.dur(self._scope_durs)})", BIT_T
+        if form == 8:
+            return f"{self.pick(['rise', 'fall'])}({self.bit_expr(scope, depth - 1)[0]})", BIT_T
+        if form == 9:
+            units = self.atoms_of(scope, lambda t: t.is_int and t.unit and t.w >= 4)
+            if units:
+                a, ta = self.pick(units)
+                per = 1 if self.unit == "1 deg" else 4
+                q = self.i(0, min(ta.hi, 1000) // per)  # a negative quantity is `-(q unit)`: q must fit
+                unit = "deg" if per == 1 else "in"
+                return f"({a} {self.pick(['<', '>', '==', '>='])} {q} {unit})", BIT_T
+        if form == 10:
+            c = self.bit_expr(scope, depth - 1)[0]
+            return f"(if {c} then {self.bit_expr(scope, depth - 1)[0]} else {self.bit_expr(scope, depth - 1)[0]})", BIT_T
+        return self.bit_expr(scope, depth - 1)
+
+    _scope_durs: list = []
+
+    def expr_of(self, t: T, scope, depth: int) -> str:
+        if t.kind == "bit":
+            return self.bit_expr(scope, depth)[0]
+        if t.kind == "bits":
+            return self.bits_expr(scope, depth, t.w)[0]
+        return self.int_expr(scope, depth)[0]
+
+    def mode_spec(self, scope, durs) -> str:
+        self._scope_durs = durs
+        s = f"{self.pick(['retrig', 'pulse'])} for {self.dur(durs)} set when {self.bit_expr(scope, 2)[0]}"
+        if self.p(0.3):
+            s += f" clear when {self.bit_expr(scope, 1)[0]}"
+        if self.p(0.3):
+            s += f" refractory {self.dur(durs)}"
+        return s
+
+    # -- declarations ----------------------------------------------------------------
+    def sensors(self) -> dict[str, T]:
+        fields: dict[str, T] = {}
+        for _ in range(self.i(1, 5)):
+            nm = self.name("sen")
+            opts = ""
+            if self.p(0.4):
+                opts += f" @ {self.i(1, self.clock * 10) / 10:g} Hz"
+            if self.p(0.25):
+                fl = []
+                for k in range(self.i(1, 3)):
+                    fn = self.pick(["int", "A", "a", "x", f"f{k}"])
+                    if fn in [f for f, _ in fl]:
+                        fn = f"g{k}"
+                    fl.append((fn, self.value_type()))
+                self.lines.append(f"sensor {nm} : record {{ {', '.join(f'{f} : {t.hb()}' for f, t in fl)} }}{opts}")
+                for f, t in fl:
+                    self.atoms.append((f"{nm}.{f}", t))
+                    fields[f"{nm}.{f}"] = t
+                continue
+            t = self.value_type()
+            if t.is_int and t.w >= 4 and self.p(0.35):
+                opts += f" unit {self.unit}"
+                t = T(t.kind, t.w, True)
+            self.lines.append(f"sensor {nm} : {t.hb()}{opts}")
+            self.atoms.append((nm, t))
+            fields[nm] = t
+        return fields
+
+    def globals(self) -> None:
+        for _ in range(self.i(0, 2)):
+            t = self.int_type()
+            nm = self.name("K")
+            # non-negative: `const K : s8 = -5` is rejected as not computable (reported to the lead)
+            self.lines.append(f"const {nm} : {t.hb()} = {max(0, self.lit(t))}")
+            self.atoms.append((nm, t))
+        for _ in range(self.i(0, 2)):
+            nm = self.name("G")
+            if self.p(0.5):
+                t = self.pick([BIT_T, self.int_type()])
+                v = self.i(0, 1) if t.kind == "bit" else self.lit(t)
+                self.lines.append(f"param {nm} : {t.hb()} = {v}")
+                self.atoms.append((nm, t))
+            else:
+                self.lines.append(f"param {nm} = {self.dur(allow_param=False)}")
+                self.dur_params.append(nm)
+
+    def signals(self) -> None:
+        for _ in range(self.i(0, 6)):
+            nm = self.name("sig")
+            t = self.value_type()
+            body = self.expr_of(t, [], self.i(0, 4))
+            if self.p(0.5) or t.kind != "u":
+                decl = t.hb() if t.kind != "s" or True else ""
+                self.lines.append(f"signal {nm} : {decl} = {body}")
+                self.atoms.append((nm, t))
+            else:  # untyped: its type is the expression's
+                e, te = self.int_expr([], self.i(1, 4))
+                self.lines.append(f"signal {nm} = {e}")
+                self.atoms.append((nm, T(te.kind, te.w, te.unit)))
+
+    def actuator(self) -> dict:
+        nm = self.name("act")
+        kind = self.pick(["enum", "twowire", "bit", "int"])
+        a = {"name": nm, "kind": kind, "full": [], "one": {}, "labels": []}
+        if kind == "enum":
+            tn = self.name("E")
+            labels = [self.name("l") for _ in range(self.i(2, 5))]
+            self.lines.append(f"type {tn} = enum {{ {', '.join(labels)} }}")
+            a.update(type=tn, labels=labels)
+            idle = self.pick(labels + ["last"])
+        elif kind == "twowire":
+            tn = self.name("W")
+            wires = [self.name("w"), self.name("w")]
+            self.lines.append(f"type {tn} = twowire {{ {wires[0]}, {wires[1]} }}")
+            a.update(type=tn, labels=wires + ["stay", "none"], wires=wires)
+            a["one"] = {wires[0]: [], wires[1]: []}
+            idle = self.pick(a["labels"] + ["last"])
+        elif kind == "bit":
+            a["type"] = "bit"
+            idle = self.pick(["0", "1", "last"])
+        else:
+            t = self.int_type()
+            a.update(type=t.hb(), t=t)
+            idle = self.pick([str(max(0, t.lo)), str(t.hi), "last"])
+        opts = f" idle {idle}"
+        if self.p(0.4):
+            opts += f" expire {self.dur()}"
+        self.lines.append(f"actuator {nm} : {a['type']}{opts}")
+        return a
+
+    def output_expr(self, a: dict, scope, wire: str | None) -> str:
+        if wire is not None or a["kind"] == "bit":
+            return self.bit_expr(scope, self.i(0, 3))[0]
+        if a["kind"] == "int":
+            return self.int_expr(scope, self.i(0, 4))[0]
+        labels = a["labels"]
+
+        def lab() -> str:
+            x = self.pick(labels)
+            return f"{a['type']}.{x}" if self.p(0.2) else x
+        if self.p(0.4):
+            return lab()
+        e = lab()
+        for _ in range(self.i(1, 3)):
+            e = f"(if {self.bit_expr(scope, 2)[0]} then {lab()} else {e})"
+        return e
+
+    def module(self, a: dict, wire: str | None, level_modules: list) -> tuple[str, list[str]]:
+        """One module (maybe an array) driving a (or one wire of it); returns (ref, element names)."""
+        nm = self.name("m")
+        array = None
+        if wire is None and self.p(0.15):
+            array = self.i(1, 3)
+        scope: list[tuple[str, T]] = []
+        durs: list[str] = []
+        body: list[str] = []
+        if self.p(0.3):
+            pd = self.name("pd")
+            body.append(f"param {pd} = {self.dur(allow_param=False)}")
+            durs.append(pd)
+        if self.p(0.2):
+            pi = self.name("pi")
+            t = self.int_type()
+            body.append(f"param {pi} : {t.hb()} = {self.lit(t)}")
+            scope.append((pi, t))
+        self._scope_durs = durs
+        for _ in range(self.i(0, 2)):
+            ln = self.name("let")
+            t = self.value_type()
+            body.append(f"let {ln} : {t.hb()} = {self.expr_of(t, scope, self.i(0, 3))}")
+            scope.append((ln, t))
+        if self.p(0.4):
+            body.append(f"mode {self.mode_spec(scope, durs)}")
+            scope.append(("mode", BIT_T))
+        self._scope_durs = durs
+        when = self.bit_expr(scope, self.i(0, 3))[0] if self.p(0.85) else None
+        if array is not None:
+            idx = f"((u8({self.bit_expr(scope, 0)[0]}) << ix) > u8({self.bit_expr(scope, 0)[0]}))"
+            when = f"({when} or {idx})" if when else idx
+        if when:
+            body.append(f"when {when}")
+        r = self.i(0, 9)
+        if r <= 1:
+            every = self.i(2, 12)
+            ph = f" phase {self.i(0, every - 1) * self.tick_ms} ms" if self.p(0.5) else ""
+            body.append(f"packets every {every * self.tick_ms} ms{ph}")
+        elif r == 2:
+            body.append("packets once")
+        body.append(f"output {self.output_expr(a, scope, wire)}")
+        head = f"module {nm}" + (f"[ix in 0..{array}]" if array is not None else "")
+        target = a["name"] + (f".{wire}" if wire else "")
+        level_modules.append(f"{head} -> {target} {{\n  " + "\n  ".join(body) + "\n}")
+        names = [f"{nm}[{k}]" for k in range(array + 1)] if array is not None else [nm]
+        return nm, names
+
+    # -- arbitration -----------------------------------------------------------------
+    def split(self, items: list, k: int) -> list[list]:
+        """items in k non-empty consecutive parts."""
+        if k <= 1:
+            return [items]
+        cuts = sorted(self.d(st.lists(st.integers(1, len(items) - 1), min_size=k - 1, max_size=k - 1, unique=True)))
+        bounds = [0, *cuts, len(items)]
+        return [items[bounds[j]:bounds[j + 1]] for j in range(k)]
+
+    def tree(self, items: list[tuple[str, bool]]) -> str:
+        """An arbitration expression over same-typed sources; items are (text, group) where a
+        group (`m[0..2]`, with its elements in chain order) stands for several sources."""
+        if len(items) == 1:
+            return items[0][0]
+        op = self.pick(["chain", "chain", "suppress", "inhibit", "lock", "augment", "andnot"])
+        if op == "chain":
+            parts = self.split(items, self.i(2, len(items)))
+            terms = [self.term(pt) for pt in parts]
+            return " > ".join(terms)
+        if op == "augment":
+            parts = self.split(items, self.i(2, len(items)))
+            args = [self.term(pt) for pt in parts]
+            extra = f", hold {self.dur()}" if self.p(0.3) else ""
+            return f"augment({', '.join(args)}{extra})"
+        parts = self.split(items, 2)
+        a, b = (self.term(pt) for pt in parts)
+        if op == "lock":
+            return f"lock({a}, {b}, lock {self.dur()})"
+        extra = ""
+        if op == "suppress" and self.p(0.3):
+            extra = f", lock {self.dur()}"
+        elif self.p(0.3):
+            extra = f", hold {self.dur()}"
+        return f"{op}({a}, {b}{extra})"
+
+    def term(self, part: list[tuple[str, object]]) -> str:
+        """A chain term / call argument standing for exactly one source.  A lone group
+        (`m[0..2]`) would still expand into several arguments, even in parentheses, so it is
+        spelt out as a chain; a nested lock() is parenthesised (`lock` is also the keyword
+        of `lock DURATION` inside an argument list)."""
+        if len(part) == 1 and part[0][1]:
+            return "(" + " > ".join(part[0][1]) + ")"
+        t = self.tree(part)
+        if len(part) == 1 or t.startswith(("suppress(", "inhibit(", "augment(", "andnot(")) and _balanced_call(t):
+            return t
+        return f"({t})"
+
+    def arbitration(self, a: dict, full: list[tuple[str, list[str]]]) -> str | None:
+        """The arbitration statement(s) for actuator a; None when one module drives it implicitly."""
+        ones = [(nm, w) for w, mods in a["one"].items() for nm in mods]
+        if len(full) == 1 and not ones and len(full[0][1]) == 1 and self.p(0.5):
+            return None
+        hold = f" hold {self.dur()}" if self.p(0.3) else ""
+        if a["kind"] == "twowire" and self.p(0.3):
+            # split bundle: each wire its own network of one-wire modules and wire taps
+            w1, w2 = a["wires"]
+            fixed: dict[str, list[tuple[str, object]]] = {w1: [(nm, None) for nm in a["one"][w1]],
+                                                          w2: [(nm, None) for nm in a["one"][w2]]}
+            for base, elems in full:
+                for e in elems:  # a full module enters one wire's network through a tap `m.WIRE`
+                    w = self.pick([w1, w2])
+                    fixed[w].append((f"{e}.{w}", None))
+            if not fixed[w1] or not fixed[w2]:
+                return self._whole(a, full, ones, hold)
+            order = {w: self.d(st.permutations(fixed[w])) for w in (w1, w2)}
+            return "\n".join(f"{a['name']}.{w} <- {self.tree(list(order[w]))}{hold}" for w in (w1, w2))
+        return self._whole(a, full, ones, hold)
+
+    def _whole(self, a: dict, full, ones, hold: str) -> str:
+        items: list[tuple[str, bool]] = []
+        for base, elems in full:
+            if len(elems) > 1 and self.p(0.5):
+                k = len(elems) - 1
+                form = self.i(0, 2)
+                order = list(range(k + 1)) if form == 0 else list(range(k, -1, -1)) if form == 1 else \
+                    list(self.d(st.permutations(list(range(k + 1)))))
+                sel = f"{base}[0..{k}]" if form == 0 else f"{base}[{k}..0]" if form == 1 else \
+                    f"{base}[{', '.join(map(str, order))}]"
+                items.append((sel, [f"{base}[{j}]" for j in order]))
+            else:
+                items += [(e, None) for e in elems]
+        items = list(self.d(st.permutations(items)))
+        parts = self.split(items, self.i(1, min(3, len(items))))
+        subtrees = [self.term(pt) if len(parts) > 1 or ones else self.tree(pt) for pt in parts]
+        terms = subtrees[:-1] + [nm for nm, _ in ones]
+        terms = list(self.d(st.permutations(terms))) + [subtrees[-1]]
+        return f"{a['name']} <- {' > '.join(terms)}{hold}"
+
+
+def _balanced_call(t: str) -> bool:
+    """True if t is one call `f(...)` (its first parenthesis closes at the end)."""
+    depth = 0
+    for k, ch in enumerate(t):
+        depth += ch == "("
+        depth -= ch == ")"
+        if depth == 0 and ch == ")":
+            return k == len(t) - 1
+    return False
+
+
+@st.composite
+def cases(draw, ticks: int = 1000) -> Case:
+    """A random valid circuit (source with @NAME@ for its name) and a stimulus of `ticks` ticks."""
+    g = Gen(draw)
+    g.lines += ["circuit @NAME@", f"clock {g.clock} Hz"]
+    fields = g.sensors()
+    g.globals()
+    monos = [g.name("mono") for _ in range(g.i(0, 2))]
+    g.atoms += [(m, BIT_T) for m in monos]
+    g.signals()
+    acts = [g.actuator() for _ in range(g.i(1, 3))]
+    levels: dict[str | None, list[str]] = {None: []}
+    level_names = [g.name("L") for _ in range(g.i(0, 2))]
+    for ln in level_names:
+        levels[ln] = []
+    modules: list[str] = []
+    arbs: list[str] = []
+    for a in acts:
+        full = []
+        for _ in range(g.i(1, 3)):
+            lv = g.pick([None] + level_names)
+            full.append(g.module(a, None, levels[lv]))
+        if a["kind"] == "twowire":
+            for w in a["wires"]:
+                for _ in range(g.i(0, 1)):
+                    lv = g.pick([None] + level_names)
+                    nm, names = g.module(a, w, levels[lv])
+                    a["one"][w].append(nm)
+                    modules += names
+        for _, names in full:
+            modules += names
+        stmt = g.arbitration(a, full)
+        if stmt:
+            arbs.append(stmt)
+    for m in monos:
+        g.lines.append(f"monostable {m} {g.mode_spec([], [])}")
+    for ln, mods in levels.items():
+        if ln is None:
+            g.lines += mods
+        elif mods:
+            g.lines.append(f"level {ln} {{\n" + "\n".join(mods) + "\n}")
+    g.lines += arbs
+    # stimulus
+    names = list(fields)
+    changes = []
+    tick = 0
+    for _ in range(g.i(1, 40)):
+        vals = {}
+        for f in g.d(st.lists(st.sampled_from(names), min_size=1, max_size=len(names), unique=True)):
+            vals[f] = g.lit(fields[f])
+        changes.append((tick, vals))
+        tick += g.pick([1, 2, 5, 17, 50, g.i(1, 200)])
+        if tick >= ticks:
+            break
+    used_levels = [ln for ln in level_names if levels[ln]]
+    disabled = tuple(sorted(set(g.d(st.lists(st.sampled_from(modules + used_levels), max_size=2))))) if g.p(0.2) else ()
+    return Case("\n".join(g.lines) + "\n", fields, changes, ticks, disabled, tuple(modules))

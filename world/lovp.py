@@ -8,9 +8,10 @@ local) but keep the row-to-row chaining explicit.
   LOVP 1  binarise (any true depth reading -> 1); delete runs narrower than 6 px
           (streaks, spikes); mark left / right / top / bottom edges by comparing each
           pixel with the one to its left and the one above (figure 4-9).
-  LOVP 2  can tops: an upper-left corner (left + top), a run of top edges, ended by a
-          right edge, shorter than 40 px (a can 15" away); objects are separate unless
-          4-connected (figure 4-10).
+  LOVP 2  can tops: an upper-left corner (left + top), a series of top edge fragments,
+          ended by a right edge, shorter than 40 px (a can 15" away); objects are
+          separate unless 4-connected (figure 4-10).  The fragments may step by one
+          row: the tilted laser plane cuts a round rim unevenly.
   LOVP 3  sides: from each end of a top, chains of left (right) edges that are more or
           less straight -- from one row to the next the edge may dent in by at most 4 px
           or bump out by at most 4 px.
@@ -38,10 +39,11 @@ MIN_FEATURE = 6       # px: "eliminate any features narrower than 6 pixels"
 MAX_TOP = 40          # px: "length of a proposed top be less than 40 pixels"
 MAX_DENT = 4          # px
 MAX_BUMP = 4          # px
+TOP_WANDER = 1        # rows a top's fragments may step from the corner's row
 ROW_STRETCH = 8       # figure 4-6: rows are 8x coarser than columns
 CAN_ASPECT = 2.7
 ASPECT_MIN = 0.4      # a can one deflection tall at arm's length on the floor
-ASPECT_MAX = 3.5      # cans measure 0.5..2.4 in this geometry; legs and bottles 3.5..6
+ASPECT_MAX = 3.2      # cans measure 0.5..2.4 in this geometry; near legs and bottles 3.4..6
 
 CAN_DEVICES = ("can.seen", "can.x", "can.y", "can.disparity")
 
@@ -120,21 +122,48 @@ def classify_edges(binary: np.ndarray) -> Edges:
     return Edges(b, b & ~left_n, ~b & left_n, b & ~up_n, ~b & up_n)
 
 
-def find_tops(e: Edges, max_len: int = MAX_TOP) -> list[tuple[int, int, int]]:
-    """(row, j0, j1): corner at j0, top edges j0..j1-1, right edge at j1 (< image width)."""
+@dataclass(frozen=True)
+class Top:
+    row: int        # row of the upper-left corner
+    j0: int         # its column
+    end_row: int    # row of the right-edge pixel that ends the top
+    j1: int         # its column (exclusive end of the top)
+    min_row: int    # highest row the top touches
+
+    @property
+    def width(self) -> int:
+        return self.j1 - self.j0
+
+
+def find_tops(e: Edges, max_len: int = MAX_TOP, wander: int = TOP_WANDER) -> list[Top]:
+    """Figure 4-10: from each upper-left corner (left + top edge), follow the chain of top
+    edge fragments to the right until a right edge ends it.  The fragments may step up or
+    down a row (a round can's rim is cut unevenly by the tilted laser plane: the plane
+    clears the rim's near centre but not its sides), but may not wander more than
+    `wander` rows from the corner.  Tops must be shorter than `max_len`."""
     rows, cols = e.binary.shape
-    pad = np.zeros((rows, cols + 2), dtype=np.int8)
-    pad[:, 1:-1] = e.binary
-    d = np.diff(pad, axis=1)
-    r0, c0 = np.nonzero(d == 1)
-    _, c1 = np.nonzero(d == -1)
-    # all pixels of the run must be top edges: count the non-top pixels per run
-    not_top = (e.binary & ~e.top).astype(np.int32)
-    csum = np.zeros((rows, cols + 1), dtype=np.int32)
-    csum[:, 1:] = np.cumsum(not_top, axis=1)
-    blocked = csum[r0, c1] - csum[r0, c0]
-    ok = (blocked == 0) & (c1 < cols) & ((c1 - c0) < max_len)
-    return [(int(r), int(a), int(b)) for r, a, b in zip(r0[ok], c0[ok], c1[ok])]
+    out: list[Top] = []
+    corners = np.argwhere(e.left & e.top)
+    for i, j0 in corners:
+        r, j, lo = int(i), int(j0), int(i)
+        found = False
+        while j + 1 < cols and j + 1 - j0 < max_len:
+            nj = j + 1
+            if e.top[r, nj]:
+                j = nj
+            elif e.right[r, nj] and not (r + 1 < rows and e.top[r + 1, nj] and r + 1 - i <= wander):
+                found = True
+                break
+            elif r - 1 >= 0 and i - (r - 1) <= wander and e.top[r - 1, nj] and e.binary[r, nj]:
+                r, j = r - 1, nj
+            elif r + 1 < rows and (r + 1) - i <= wander and e.top[r + 1, nj] and not e.binary[r, nj]:
+                r, j = r + 1, nj
+            else:
+                break
+            lo = min(lo, r)
+        if found:
+            out.append(Top(int(i), int(j0), r, j + 1, lo))
+    return out
 
 
 def follow_side(edge: np.ndarray, row: int, col: int, inward: int,
@@ -161,15 +190,14 @@ def find_cans(disparity: np.ndarray, aspect_target: float = CAN_ASPECT,
     b = remove_narrow(binarise(disparity))
     e = classify_edges(b)
     cands: list[Candidate] = []
-    for r, j0, j1 in find_tops(e):
-        lr, lc = follow_side(e.left, r, j0, inward=+1)
-        rr, rc = follow_side(e.right, r, j1, inward=-1)
+    for t in find_tops(e):
+        lr, lc = follow_side(e.left, t.row, t.j0, inward=+1)
+        rr, rc = follow_side(e.right, t.end_row, t.j1, inward=-1)
         if lr != rr or rc <= lc:
             continue  # the sides do not terminate at the same height: not a can
-        width = j1 - j0
-        aspect = (lr - r + 1) * ROW_STRETCH / width
+        aspect = (lr - t.min_row + 1) * ROW_STRETCH / t.width
         disp = int(round((int(disparity[lr, lc]) + int(disparity[rr, rc - 1])) / 2))
-        cands.append(Candidate(r, j0, j1, lr, lc, rc, disp, aspect))
+        cands.append(Candidate(t.min_row, t.j0, t.j1, lr, lc, rc, disp, aspect))
     admissible = [c for c in cands if aspect_window[0] <= c.aspect <= aspect_window[1]]
     if not admissible:
         return CanReport(0, 0, 0, 0, None, tuple(cands), e)

@@ -126,9 +126,48 @@ def _to_robot(pose: Pose, pts: np.ndarray) -> np.ndarray:
     return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
 
 
-def _scene(solids: Sequence[Solid], pose: Pose) -> _Scene:
+def _near_view(fp: np.ndarray | None, c: np.ndarray | None, r: float, reach: float, half_fov: float) -> bool:
+    """Conservative cull: could any of this footprint be within `reach` of the sensor
+    (robot frame origin ~ the laser tube) and inside the view wedge (+- half_fov)?"""
+    if fp is None:
+        d = float(np.hypot(*c))
+        if d - r > reach:
+            return False
+        if d <= r:
+            return True
+        return abs(math.atan2(c[1], c[0])) <= half_fov + math.asin(min(1.0, r / d))
+    # polygon: sample its edges densely enough for the cull
+    n = len(fp)
+    pts = []
+    for i in range(n):
+        a, b = fp[i], fp[(i + 1) % n]
+        k = max(2, int(np.hypot(*(b - a)) / 0.05))
+        pts.append(a + np.linspace(0, 1, k, endpoint=False)[:, None] * (b - a))
+    p = np.concatenate(pts)
+    d = np.hypot(p[:, 0], p[:, 1])
+    ang = np.abs(np.arctan2(p[:, 1], p[:, 0]))
+    if np.any((d <= reach) & (ang <= half_fov)):
+        return True
+    # a footprint containing the sensor, or straddling the wedge only between samples
+    x, y = p[:, 0], p[:, 1]
+    inside = False
+    for i in range(n):
+        (x0, y0), (x1, y1) = fp[i], fp[(i + 1) % n]
+        if (y0 > 0) != (y1 > 0) and 0 < x0 + (0 - y0) * (x1 - x0) / (y1 - y0):
+            inside = not inside
+    return inside and bool(np.min(d) <= reach)
+
+
+def _scene(solids: Sequence[Solid], pose: Pose, reach: float = 3.5, half_fov: float = math.radians(36)) -> _Scene:
     polys, pz, pm, circ, cz, cm = [], [], [], [], [], []
     for s in solids:
+        if s.footprint is None:
+            c = _to_robot(pose, np.array([s.center], dtype=float))[0]
+            if not _near_view(None, c, float(s.radius), reach, half_fov):
+                continue
+        else:
+            if not _near_view(_to_robot(pose, np.array(s.footprint, dtype=float)), None, 0.0, reach, half_fov):
+                continue
         mat = (s.material.albedo, 1.0 if s.material.glossy else 0.0,
                1.0 if (s.material.glossy or s.material.top_glossy) else 0.0)
         if s.footprint is None:
@@ -316,7 +355,7 @@ class Striper:
                  * (g.max_range / rl) ** g.range_exp)
         bright = inten >= 1.0 + g.spike_band
         near = (inten > 1.0 - g.spike_band) & ~bright
-        p = (inten - (1.0 - g.spike_band)) / (2 * g.spike_band)
+        p = (inten - (1.0 - g.spike_band)) / max(2 * g.spike_band, 1e-9)
         lucky = self.rng.random(inten.shape) < p
         valid &= (bright | (near & lucky)) & (cos_c >= g.slant_cos_min)
         # first bright spot from the bottom of the scan line = smallest disparity

@@ -403,8 +403,21 @@ class HandWorld:
         c.body.each_arbiter(visit)
         return total / dt
 
-    def ir_targets(self) -> list[Cylinder | Prism]:
-        out: list[Cylinder | Prism] = list(self._static_targets)
+    def ir_targets(self, near: float = 12.0 * INCH) -> list[Cylinder | Prism]:
+        """3D primitives (arm frame) within `near` of the hand: what the crossed IRs can see."""
+        hx, hz = self.hand_body.position
+
+        def close(t: Cylinder | Prism) -> bool:
+            if t.z0 > hz + near or t.z1 < hz - near:
+                return False
+            if isinstance(t, Cylinder):
+                return math.hypot(t.u - hx, t.w) - t.r < near
+            lo, hi = t.poly.min(axis=0), t.poly.max(axis=0)
+            du = max(lo[0] - hx, 0.0, hx - hi[0])
+            dw = max(lo[1], 0.0, -hi[1])
+            return math.hypot(du, dw) < near
+
+        out: list[Cylinder | Prism] = [t for t in self._static_targets if close(t)]
         for c in self.cans:
             if c.grasped:
                 continue

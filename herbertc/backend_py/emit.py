@@ -59,8 +59,8 @@ class PyPrinter:
             s = self.e(inner)
             if signed:
                 half = 1 << (w - 1)
-                return f"((({s}) + {half}) & {mask}) - {half}"
-            return f"({s}) & {mask}"
+                return f"(((({s}) + {half}) & {mask}) - {half})"
+            return f"(({s}) & {mask})"
         if tag == "bin":
             _, op, a, b = x
             pa, pb = self.e(a), self.e(b)

@@ -46,12 +46,18 @@ def select(m: Model, level: str | None = None, actuator: str | None = None) -> M
     out.clusters = {lv: a for lv, a in m.clusters.items() if level is None or lv == level}
     for vid in keep:
         out.add(m.vertices[vid])
-    for e in m.edges.values():
-        if e.dst in keep and (e.src in keep or not e.src.startswith(("sensor:", "signal:", "mono:"))):
-            if e.src not in keep:
-                v = m.vertices[e.src]
-                out.add(Vertex(v.id, dict(v.attrs, **GHOST), None, None))
-            out.edges[e.key] = e
+    targets = set(keep)
+    while targets:  # ghost the outside inputs of kept vertices (and of ghosted split points)
+        nxt: set[str] = set()
+        for e in m.edges.values():
+            if e.dst in targets and (e.src in keep or not e.src.startswith(("sensor:", "signal:", "mono:"))):
+                if e.src not in keep and e.src not in out.vertices:
+                    v = m.vertices[e.src]
+                    out.add(Vertex(v.id, dict(v.attrs, **GHOST), None, None))
+                    if v.id.startswith(("split:", "join:")):
+                        nxt.add(v.id)
+                out.edges[e.key] = e
+        targets = nxt
     return out
 
 
@@ -72,6 +78,11 @@ def _style(attrs: dict[str, str], status: dict[str, str], vertex: bool) -> dict[
     return a
 
 
+def _shown(v: Vertex) -> dict[str, str]:
+    """What a vertex says (layout hints such as `group` excluded)."""
+    return {k: x for k, x in v.attrs.items() if k != "group"}
+
+
 def merge(old: Model, new: Model, changed: dict[str, str]) -> Model:
     """Both versions in one drawing.  `changed`: vertex ids reported changed by semdiff."""
     out = Model(new.name, f"{old.title} → {new.title}" if old.title != new.title else new.title)
@@ -88,7 +99,7 @@ def merge(old: Model, new: Model, changed: dict[str, str]) -> Model:
             out.add(Vertex(vid, _style(a.attrs, REMOVED, True), a.cluster, a.rank))  # type: ignore[union-attr]
         elif a is None:
             out.add(Vertex(vid, _style(b.attrs, ADDED, True), b.cluster, b.rank))
-        elif a.attrs != b.attrs or changed.get(vid) == "~" or a.cluster != b.cluster:
+        elif _shown(a) != _shown(b) or changed.get(vid) == "~" or (a.cluster != b.cluster and vid.startswith("module:")):
             out.add(Vertex(vid, _style(b.attrs, CHANGED, True), b.cluster, b.rank))
         else:
             out.add(b)

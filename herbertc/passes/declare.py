@@ -279,6 +279,10 @@ def _module(ctx: PassContext, d: A.ModuleDecl) -> None:
         m.mode = mono
         c.monostables[mono.name] = mono
     local: set[str] = set()
+    for item in list(d.params) + list(d.lets):
+        if "__" in item.name or item.name.endswith("_"):
+            ctx.diags.error("E0110", f"'{item.name}' is reserved: names may not contain '__' or end with '_'", item.name_span,
+                            help="generated code uses these to keep every name distinct")
     for p in d.params:
         if p.name in local or p.name in RESERVED:
             ctx.diags.error("E0102", f"duplicate name '{p.name}' in module '{d.name}'", p.name_span)

@@ -52,13 +52,33 @@ def test_tops_must_be_shorter_than_40_pixels():
     assert len(find_tops(classify_edges(img > 0))) == 1
 
 
-def test_a_top_touching_something_above_is_not_a_top():
+def test_a_top_merged_with_a_long_object_above_is_not_a_top():
     img = blank()
     img[10:14, 100:110] = 80
-    img[5:10, 95:100] = 80          # 4-connected above-left? no: diagonal only -> still a top
-    img[9, 105:120] = 80            # touches the top edge from above
+    img[5:10, 93:100] = 80          # diagonal neighbour only: not 4-connected, still a top
+    assert any(t.row == 10 and t.j0 == 100 and t.j1 == 110 for t in find_tops(classify_edges(img > 0)))
+    img[9, 105:160] = 80            # a long shelf resting on it from above (4-connected)
     tops = find_tops(classify_edges(remove_narrow(img > 0)))
-    assert all(not (r == 10 and j0 == 100) for r, j0, _ in tops)
+    assert all(not (t.row == 10 and t.j0 == 100) for t in tops)
+
+
+def test_a_top_notched_by_the_tilted_laser_plane_is_still_one_top():
+    """The plane can clear a can's near rim in the middle but not at the sides."""
+    img = blank()
+    img[10:13, 100:122] = 80
+    img[10, 106:116] = 0            # notch in the top row, 6 px of rim left each side
+    tops = find_tops(classify_edges(remove_narrow(img > 0)))
+    assert [(t.row, t.j0, t.j1, t.min_row) for t in tops] == [(10, 100, 122, 10)]
+    rep = find_cans(img)
+    assert rep.seen == 1 and rep.best.width == 22 and (rep.x, rep.y) == (110, 12)
+
+
+def test_a_top_may_not_wander_more_than_a_row():
+    img = blank()
+    img[10:14, 100:120] = 80
+    img[10:12, 106:112] = 0         # two-row-deep notch: not a can top
+    tops = find_tops(classify_edges(img > 0))
+    assert all(t.width < 20 for t in tops)
 
 
 def test_sides_must_terminate_at_the_same_height():
@@ -72,12 +92,12 @@ def test_sides_must_terminate_at_the_same_height():
 
 def test_crooked_sides_break_the_chain():
     img = blank()
-    img[5:8, 100:110] = 80
-    img[8:11, 94:110] = 80          # left side jumps out by 6 px (> 4 bump)
+    img[5:7, 100:110] = 80
+    img[7:9, 94:110] = 80           # left side jumps out by 6 px (> 4 bump)
     assert find_cans(img).seen == 0
     img = blank()
-    img[5:8, 100:110] = 80
-    img[8:11, 97:110] = 80          # 3 px: still "more or less straight"
+    img[5:7, 100:110] = 80
+    img[7:9, 97:110] = 80           # 3 px: still "more or less straight"
     assert find_cans(img).seen == 1
 
 

@@ -61,17 +61,22 @@ def test_pressing_the_can_down_on_the_table_opens_the_hand():
     run_hand_loop(hw, ctl, 4.0)
     run_hand_loop(hw, ctl, 3.0, arm_command="up")
     tr: list[dict[str, int]] = []
-    run_hand_loop(hw, ctl, 6.0, arm_command="down", trace=tr)
+    # DIAGONAL/DESCEND bring the held can down onto the table
+    run_hand_loop(hw, ctl, 4.0, arm_command=lambda s: "stop" if s["hand.wrist"] or not s["hand.beam"] else "down",
+                  trace=tr)
     wrist_at = next(i for i, r in enumerate(tr) if r["hand.wrist"])
     assert tr[wrist_at]["hand.tip"] == 0          # the fingertips cannot reach the table
     assert tr[wrist_at + 1]["cmd"] == OPEN       # DEPOSIT
+    # within DEPOSIT's monostable the hand opens fully and lets go of the can
+    run_hand_loop(hw, ctl, 1.0, trace=tr)
     assert not hw.cans[0].grasped
-    assert max(r["hand.sep"] for r in tr[wrist_at:]) >= 64   # fully open again
+    assert tr[-1]["hand.sep"] >= 64
     c = hw.cans[0]
     assert c.upright and abs(c.body.position.y - c.height / 2 - TABLE_H) < 0.2 * INCH  # set down
-    # the monostable keeps opening after the wrist relaxes, despite the beam still broken
+    # the opening continued after the wrist relaxed, although the beam is still broken
     relaxed = next(i for i in range(wrist_at, len(tr)) if not tr[i]["hand.wrist"])
-    assert tr[relaxed]["hand.beam"] == 1 and tr[relaxed + 1]["cmd"] in (OPEN, CLOSE | OPEN)
+    assert tr[relaxed]["hand.beam"] == 1
+    assert all(r["cmd"] & OPEN for r in tr[relaxed:relaxed + 8])
 
 
 def test_an_empty_hand_pressed_on_the_table_opens():

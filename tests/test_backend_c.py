@@ -1,0 +1,293 @@
+"""The C backend on the circuits in circuits/: identical traces to the reference evaluator
+and the Python backend, warning-clean C, sanitizer-clean runs, the standalone program,
+the cache and the no-compiler path."""
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from herbertc.backend_c.build import WARN_FLAGS, build_shared, cache_dir, find_compiler
+from herbertc.backend_c.emit import generate, write_c
+from herbertc.backend_c.loader import CController
+from herbertc.driver import compile_file
+from herbertc.interface_of import interface
+from herbertc.lower import lower
+from herbertc.runtime.backends import BACKENDS
+from herbertc.runtime.errors import UserError
+from herbertc.runtime.stimulus import fields_of, load_stimulus
+from strategies import (CIRCUITS, HAVE_CC, REPO, csv_text, first_difference, run_backend, stimuli_of,
+                        stimulus_csv)
+
+pytestmark = pytest.mark.skipif(not HAVE_CC, reason="no C compiler on this machine (install gcc)")
+
+CASES = [(c, s) for c in CIRCUITS for s in stimuli_of(c)]
+CASE_IDS = [s.name for _, s in CASES]
+
+
+def _circuit(path: Path):
+    res = compile_file(str(path))
+    assert res.ok, res.diags.render()
+    return res.circuit
+
+
+def _ticks(circuit, stim_path: Path) -> list[dict[str, int]]:
+    stim = load_stimulus(str(stim_path), interface(circuit))
+    return [dict(d) for d in stim.ticks(stim.length)]
+
+
+def test_every_circuit_has_a_stimulus():
+    assert CASES, "no circuit/stimulus pairs found"
+    for c in CIRCUITS:
+        assert stimuli_of(c), f"{c.name} has no stimulus in circuits/stimuli/"
+
+
+@pytest.mark.parametrize("circuit_path,stim_path", CASES, ids=CASE_IDS)
+def test_traces_identical_on_every_backend(circuit_path, stim_path):
+    c = _circuit(circuit_path)
+    ticks = _ticks(c, stim_path)
+    runs = {b: run_backend(c, b, ticks) for b in BACKENDS}
+    cols = CController(c).columns
+    ref_outs, ref_rows = runs["ref"]
+    for b in ("py", "c"):
+        outs, rows = runs[b]
+        assert first_difference(cols, ref_rows, rows, ("ref", b)) is None
+        assert outs == ref_outs
+    texts = {b: csv_text(cols, runs[b][1]) for b in BACKENDS}
+    assert texts["c"] == texts["py"] == texts["ref"]
+    assert texts["c"].count("\n") == len(ticks) + 1
+
+
+@pytest.mark.parametrize("circuit_path,stim_path", CASES, ids=CASE_IDS)
+def test_run_many_matches_single_steps(circuit_path, stim_path):
+    c = _circuit(circuit_path)
+    ticks = _ticks(c, stim_path)
+    ctl = CController(c)
+    steps = [(ctl.step(t), ctl.probe()) for t in ticks]
+    ctl.reset()
+    outs, rows = ctl.run_many(ticks)
+    assert outs == [o for o, _ in steps]
+    assert rows == [r for _, r in steps]
+    assert ctl.probe() == steps[-1][1]  # the state's wires are the last tick's
+    ctl.reset()
+    outs2, rows2 = ctl.run_many(ticks, trace=False)
+    assert outs2 == outs and rows2 == []
+
+
+@pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
+def test_params_and_disabled_modules_match_python(circuit_path):
+    c = _circuit(circuit_path)
+    stim = stimuli_of(circuit_path)[0]
+    ticks = _ticks(c, stim)
+    mods = sorted(c.modules)
+    levels = sorted(c.levels)
+    variants = [((), None), ((mods[0],), None), ((mods[-1],), None)] + [((lv,), None) for lv in levels]
+    params = {n: max(1, v // 2) for n, v in c.param_values.items()}
+    variants.append(((), params))
+    for disabled, prm in variants:
+        want = run_backend(c, "py", ticks, prm, disabled)
+        got = run_backend(c, "c", ticks, prm, disabled)
+        ref = run_backend(c, "ref", ticks, prm, disabled)
+        assert got == want == ref, (disabled, prm)
+
+
+def test_unknown_param_and_module_are_rejected():
+    c = _circuit(CIRCUITS[0])
+    with pytest.raises(KeyError):
+        CController(c, {"no.such": 1})
+    with pytest.raises(KeyError):
+        CController(c, None, {"no_such_module"})
+
+
+def _cc(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([find_compiler(), *args], cwd=cwd, capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
+def test_generated_c_is_warning_clean(circuit_path, tmp_path):
+    c = _circuit(circuit_path)
+    paths = write_c(lower(c), str(tmp_path), standalone=True, sources=[circuit_path.name])
+    assert [Path(p).name for p in paths] == [f"{c.name}.h", f"{c.name}.c", "main.c"]
+    step_c = tmp_path / f"{c.name}.c"
+    r = _cc([*WARN_FLAGS, "-c", "-o", "step.o", str(step_c)], tmp_path)
+    assert r.returncode == 0 and not r.stderr, r.stderr
+    r = _cc([*WARN_FLAGS, "-o", "prog", *[str(p) for p in sorted(tmp_path.glob("*.c"))]], tmp_path)
+    assert r.returncode == 0 and not r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
+def test_step_code_is_freestanding(circuit_path):
+    c = _circuit(circuit_path)
+    files = generate(lower(c), [circuit_path.name])
+    for name, text in files.items():
+        includes = {ln.split()[1] for ln in text.splitlines() if ln.startswith("#include")}
+        assert includes <= {"<stdint.h>", "<stdbool.h>", "<string.h>", f'"{c.name}.h"'}, (name, includes)
+        for banned in ("malloc", "printf", "FILE", "stdio"):
+            assert banned not in text, (name, banned)
+
+
+def _sanitizer_works(tmp_path: Path) -> str | None:
+    tmp_path = tmp_path / "sanitizer-probe"
+    tmp_path.mkdir()
+    (tmp_path / "probe.c").write_text("int main(void) { return 0; }\n")
+    r = _cc(["-fsanitize=address,undefined", "-o", "probe", "probe.c"], tmp_path)
+    if r.returncode != 0:
+        return f"the compiler cannot build with -fsanitize=address,undefined: {r.stderr.strip()[:200]}"
+    r2 = subprocess.run([str(tmp_path / "probe")], capture_output=True, text=True)
+    if r2.returncode != 0:
+        return f"sanitizer runtime does not run here: {r2.stderr.strip()[:200]}"
+    return None
+
+
+def _standalone(c, circuit_path: Path, tmp_path: Path, flags: list[str]) -> Path:
+    write_c(lower(c), str(tmp_path), standalone=True, sources=[circuit_path.name])
+    r = _cc([*flags, "-o", "prog", *[p.name for p in sorted(tmp_path.glob("*.c"))]], tmp_path)
+    assert r.returncode == 0, r.stderr
+    return tmp_path / "prog"
+
+
+def _stdin_of(c, stim_path: Path) -> str:
+    if stim_path.suffix == ".csv":
+        return stim_path.read_text()
+    stim = load_stimulus(str(stim_path), interface(c))
+    text = stimulus_csv(stim.changes, {f: t for f, t in fields_of(interface(c)).items()})
+    last = stim.length - 1
+    if stim.changes[-1][0] != last:  # a TOML stimulus lasts to the end of its last phase
+        text += f"{last}," + "," * (len(fields_of(interface(c))) - 1) + "\n"
+    return text
+
+
+@pytest.mark.parametrize("circuit_path,stim_path", CASES, ids=CASE_IDS)
+def test_sanitizers_and_standalone_trace(circuit_path, stim_path, tmp_path):
+    """main.c + the step code under ASan/UBSan (any report aborts): the full trace it
+    prints equals the Python backend's `simulate --trace` CSV byte for byte."""
+    why = _sanitizer_works(tmp_path)
+    if why:
+        pytest.skip(why)
+    c = _circuit(circuit_path)
+    prog = _standalone(c, circuit_path, tmp_path,
+                       ["-std=c99", "-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+                        "-fno-omit-frame-pointer"])
+    stdin = _stdin_of(c, stim_path)
+    r = subprocess.run([str(prog), "--trace"], input=stdin, capture_output=True, text=True,
+                       env={**os.environ, "UBSAN_OPTIONS": "halt_on_error=1:print_stacktrace=1"})
+    assert r.returncode == 0 and not r.stderr, r.stderr
+    ticks = _ticks(c, stim_path)
+    _, rows = run_backend(c, "py", ticks)
+    assert r.stdout == csv_text(CController(c).columns, rows)
+
+
+@pytest.mark.parametrize("stim_path", [s for s in stimuli_of(REPO / "circuits" / "hand.hb")], ids=lambda p: p.name)
+def test_standalone_hand_actuators_match_python(stim_path, tmp_path):
+    """`cc *.c` alone builds the standalone program; its actuator rows equal the Python backend's."""
+    circuit_path = REPO / "circuits" / "hand.hb"
+    c = _circuit(circuit_path)
+    write_c(lower(c), str(tmp_path), standalone=True, sources=["hand.hb"])
+    r = subprocess.run(f"{find_compiler()} -o hand *.c", shell=True, cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    out = subprocess.run([str(tmp_path / "hand")], input=_stdin_of(c, stim_path), capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    ticks = _ticks(c, stim_path)
+    outs, _ = run_backend(c, "py", ticks)
+    from herbertc.types import fmt_value
+    want = "tick,hand\n" + "".join(f"{t},{fmt_value(o['hand'], c.actuators['hand'].type)}\n" for t, o in enumerate(outs))
+    assert out.stdout == want
+
+
+def test_standalone_flags_and_errors(tmp_path):
+    circuit_path = REPO / "circuits" / "hand.hb"
+    c = _circuit(circuit_path)
+    prog = _standalone(c, circuit_path, tmp_path, ["-std=c99", "-O1"])
+    stdin = "tick,beam,force\n0,1,10\n200,0,100\n"
+    ticks = [{"beam": 1, "force": 10}] * 200 + [{"beam": 0, "force": 100}] * 100
+    for args, disabled, prm in ([], (), None), (["--kill", "grab"], ("grab",), None), \
+            (["--disable-level", "Cradle"], ("Cradle",), None), (["-P", "excess.hold=5"], (), {"excess.hold": 5}):
+        r = subprocess.run([str(prog), "--ticks", "300", *args], input=stdin, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        outs, _ = run_backend(c, "py", ticks, prm, disabled)
+        from herbertc.types import fmt_value
+        assert r.stdout.splitlines()[1:] == [f"{t},{fmt_value(o['hand'], c.actuators['hand'].type)}" for t, o in enumerate(outs)]
+    for bad_stdin, msg in (("tock,beam\n", "first column"), ("tick,bean\n", "not a sensor field"),
+                           ("tick,force\n0,300\n", "out of range"), ("tick,force\n5,1\n3,1\n", "not after"),
+                           ("tick,force\n0,x\n", "not an integer"), ("", "empty")):
+        r = subprocess.run([str(prog)], input=bad_stdin, capture_output=True, text=True)
+        assert r.returncode == 1 and msg in r.stderr, (bad_stdin, r.stderr)
+    r = subprocess.run([str(prog), "--kill", "nobody"], input="tick\n", capture_output=True, text=True)
+    assert r.returncode == 2 and "no such module" in r.stderr
+
+
+def test_no_compiler_is_a_clear_user_error(monkeypatch):
+    monkeypatch.setenv("CC", "/nonexistent/herbertc-test-cc")
+    with pytest.raises(UserError) as e:
+        find_compiler()
+    assert "no C compiler found" in e.value.message and "apt-get install gcc" in e.value.hint
+    monkeypatch.delenv("CC")
+    monkeypatch.setenv("PATH", "/nonexistent")
+    with pytest.raises(UserError) as e:
+        find_compiler()
+    assert "no C compiler found" in e.value.message
+
+
+def test_cli_without_compiler_exits_1(monkeypatch, capsys):
+    from herbertc.cli import main
+    monkeypatch.setenv("CC", "/nonexistent/herbertc-test-cc")
+    stim = REPO / "circuits" / "stimuli" / "hand-crush.csv"
+    assert main(["simulate", str(REPO / "circuits" / "hand.hb"), "--stimulus", str(stim), "--backend", "c"]) == 1
+    err = capsys.readouterr().err
+    assert "no C compiler found" in err and "help: install gcc or clang" in err
+
+
+def test_cli_compile_c_writes_files(tmp_path, capsys):
+    from herbertc.cli import main
+    assert main(["compile", str(REPO / "circuits" / "snail.hb"), "--backend", "c", "-o", str(tmp_path / "out")]) == 0
+    printed = capsys.readouterr().out.split()
+    assert [Path(p).name for p in printed] == ["snail.h", "snail.c"]
+    assert all(Path(p).exists() for p in printed)
+
+
+def test_cli_simulate_c_trace_is_byte_identical_to_py(tmp_path):
+    from herbertc.cli import main
+    stim = REPO / "circuits" / "stimuli" / "hand-grasp.toml"
+    for b in ("py", "c"):
+        assert main(["simulate", str(REPO / "circuits" / "hand.hb"), "--stimulus", str(stim), "--backend", b,
+                     "--trace", str(tmp_path / f"{b}.csv")]) == 0
+    assert (tmp_path / "c.csv").read_bytes() == (tmp_path / "py.csv").read_bytes()
+
+
+def test_cache_key_and_reuse(tmp_path, monkeypatch):
+    monkeypatch.setenv("HERBERTC_CACHE", str(tmp_path / "cache"))
+    assert cache_dir() == tmp_path / "cache"
+    files = {"x.c": "int hb_test_x(void) { return 1; }\n"}
+    a = build_shared(files)
+    mtime = a.stat().st_mtime_ns
+    assert build_shared(files) == a and a.stat().st_mtime_ns == mtime  # a hit: not rebuilt
+    b = build_shared(files, ("-std=c99", "-O1", "-fPIC", "-shared"))
+    c = build_shared({"x.c": files["x.c"] + "\n"})
+    assert len({a, b, c}) == 3
+    assert not [p for p in (tmp_path / "cache").iterdir() if p.name.startswith(".build-")]  # temp dirs cleaned up
+    monkeypatch.delenv("HERBERTC_CACHE")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache_dir() == tmp_path / "xdg" / "herbertc"
+
+
+def test_concurrent_builds_are_safe(tmp_path):
+    """Several processes building the same library at once all succeed and load it."""
+    env = {**os.environ, "HERBERTC_CACHE": str(tmp_path / "cache")}
+    code = ("import ctypes; from herbertc.backend_c.build import build_shared; "
+            "p = build_shared({'y.c': 'int hb_test_y(void) { return 7; }\\n'}); "
+            "print(ctypes.CDLL(str(p)).hb_test_y())")
+    procs = [subprocess.Popen(["python", "-c", code], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for _ in range(4)]
+    results = [p.communicate(timeout=120) for p in procs]
+    assert all(p.returncode == 0 for p in procs), results
+    assert [o.strip() for o, _ in results] == ["7"] * 4
+    assert len(list((tmp_path / "cache").glob("*.so"))) == 1
+
+
+def test_build_error_reports_compiler_message(tmp_path, monkeypatch):
+    from herbertc.backend_c.build import BuildError
+    monkeypatch.setenv("HERBERTC_CACHE", str(tmp_path / "cache"))
+    with pytest.raises(BuildError, match="failed"):
+        build_shared({"bad.c": "this is not C\n"})
