@@ -197,7 +197,7 @@ def cmd_simulate(args) -> int:
     n = args.ticks if args.ticks is not None else stim.length
     if n < 1:
         raise UsageError("--ticks must be at least 1")
-    ctl = make_controller(c, args.backend, getattr(c, "param_values", None), disabled)
+    ctl = make_controller(c, args.backend, c.param_values, disabled)
     rows = []
     outs = {}
     for inputs in stim.ticks(n):

@@ -65,7 +65,7 @@ class Evaluator:
     def __init__(self, circuit: ir.Circuit, params: Mapping[str, int] | None = None,
                  disabled: set[str] | frozenset = frozenset()):
         self.c = circuit
-        self.params = dict(getattr(circuit, "param_values", {p: v.default for p, v in circuit.params.items()}))
+        self.params = dict(circuit.param_values or {p: v.default for p, v in circuit.params.items()})
         self.params.update(params or {})
         self.disabled = set(disabled)
         self.columns = trace_columns(circuit)
@@ -180,7 +180,7 @@ class Evaluator:
             self.locks[n.id] = max(lnow - 1, 0)
         t = n.type
         mask = (1 << t.width) - 1
-        bundle = getattr(n, "bundle", None)
+        bundle = n.bundle
         wmask = bundle.wire_mask(n.wire) if (bundle is not None and n.wire) else 0
         present, value = kind.evaluate(views, mask, wmask, locked)
         return bool(present), (wrap(value, t) if present else 0)

@@ -69,6 +69,7 @@ class Const:
     span: Span
     type: Type
     value: int
+    decl: A.ConstDecl | None = field(default=None, repr=False)
 
     @property
     def key(self) -> str:
@@ -106,6 +107,7 @@ class Monostable:
     clear_when: A.Expr | None
     refractory: Dur | None
     module: str | None = None
+    spec: A.ModeSpec | None = field(default=None, repr=False)  # as written (durations converted later)
 
     @property
     def key(self) -> str:
@@ -122,6 +124,7 @@ class Output:
     expr: A.Expr
     type: Type
     span: Span
+    target_span: Span | None = None  # where `-> ACTUATOR[.wire]` is written
 
     @property
     def target(self) -> str:
@@ -151,6 +154,7 @@ class Module:
     params: list[Param] = field(default_factory=list)
     array: str | None = None  # array base name for generated modules (veer[3] -> "veer")
     index: int | None = None
+    decl: A.ModuleDecl | None = field(default=None, repr=False)
 
     @property
     def key(self) -> str:
@@ -182,7 +186,9 @@ class Node:
     ports: list[Port]
     hold: Dur
     lock: Dur | None = None
-    wire: str | None = None  # partial suppression: the wire replaced
+    wire: str | None = None  # partial suppression / wire tap: the wire concerned
+    bundle: Type | None = None  # the two-wire type that `wire` belongs to
+    hold_explicit: bool = False  # written in the source (else the default rule)
 
     @property
     def key(self) -> str:
@@ -202,6 +208,8 @@ class Actuator:
     expire: Dur
     driver: Source | None = None  # whole-bundle driver
     wire_drivers: dict[str, Source] = field(default_factory=dict)  # per-wire drivers (split bundle)
+    decl: A.ActuatorDecl | None = field(default=None, repr=False)
+    expire_explicit: bool = False
 
     @property
     def key(self) -> str:
@@ -228,6 +236,7 @@ class Circuit:
     graph: nx.DiGraph = field(default_factory=nx.DiGraph)
     schedule: list[str] = field(default_factory=list)  # entity keys in evaluation order
     types: dict[str, Type] = field(default_factory=dict)
+    param_values: dict[str, int] = field(default_factory=dict)  # defaults with -P overrides applied
 
     def outputs(self) -> Iterator[Output]:
         for m in self.modules.values():

@@ -108,7 +108,7 @@ class Lowerer:
         for name, prm in sorted(c.params.items()):
             var = mangle("p", name)
             self.param_var[name] = var
-            default = getattr(c, "param_values", {}).get(name, prm.default)
+            default = c.param_values.get(name, prm.default)
             unit = " ticks" if prm.kind == "duration" else ""
             self.p.params.append((name, var, default, f"{name} = {prm.source_text}{'' if not unit else f' ({default}{unit})'}"))
         for m in sorted(c.modules.values(), key=lambda m: m.name):
@@ -313,7 +313,7 @@ class Lowerer:
             else:
                 views.append((pres, val, pres, val))
         mask = ("const", (1 << n.type.width) - 1)
-        bundle = getattr(n, "bundle", None)
+        bundle = n.bundle
         wmask = ("const", bundle.wire_mask(n.wire) if bundle is not None and n.wire else 0)
         locked = C0
         if n.kind == "lock":

@@ -23,7 +23,7 @@ def parse_overrides(items: list[str], diags: Diagnostics) -> dict[str, str]:
 
 
 def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -> None:
-    c.param_values = {name: p.default for name, p in c.params.items()}  # type: ignore[attr-defined]
+    c.param_values = {name: p.default for name, p in c.params.items()}
     for name, text in overrides.items():
         p = c.params.get(name)
         if p is None:
@@ -45,7 +45,7 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
             if ticks >= 1 << 32:
                 diags.error("E0601", f"-P {name}={text}: too long", None)
                 continue
-            c.param_values[name] = ticks  # type: ignore[attr-defined]
+            c.param_values[name] = ticks
         else:
             try:
                 v = int(text, 0)
@@ -55,4 +55,4 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
             if isinstance(p.type, IntT) and not p.type.fits(v) or not isinstance(p.type, IntT) and v not in (0, 1):
                 diags.error("E0203", f"-P {name}={text}: {v} does not fit {p.type}", None)
                 continue
-            c.param_values[name] = v  # type: ignore[attr-defined]
+            c.param_values[name] = v

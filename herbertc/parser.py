@@ -365,6 +365,16 @@ def _expected_words(expected: set[str]) -> list[str]:
     return sorted(set(words))
 
 
+def _summarise(words: list[str]) -> list[str]:
+    ops = [w for w in words if w.strip("'") in _OPERATORS]
+    if len(ops) >= 4:  # "expected '!=', '%', '&', ..." says less than "an operator"
+        words = ["an operator"] + [w for w in words if w not in ops]
+    return words
+
+
+_OPERATORS = {"!=", "%", "&", "*", "+", "-", "/", "<", "<<", "<=", "==", ">", ">=", ">>", "^", "|", "and", "or", "."}
+
+
 def _hint(found: str, expected: list[str]) -> str | None:
     if found == "=" and "'=='" in expected:
         return "comparison is written '==' ('=' only appears in declarations)"
@@ -404,7 +414,8 @@ def parse(src: SourceFile, diags: Diagnostics) -> A.Program | None:
             expected = _expected_words(set(getattr(e, "expected", ()) or ()))
         msg = f"unexpected {found if found == 'end of file' else repr(found)}"
         if expected:
-            shown = expected if len(expected) <= 6 else expected[:6] + ["..."]
+            summary = _summarise(expected)
+            shown = summary if len(summary) <= 6 else summary[:6] + ["..."]
             msg += "; expected " + ", ".join(shown)
         diags.error("E0001", msg, Span(src.path, line, col, line, col + width),
                     help=_hint(found, expected) or "see docs/language.md for the syntax of each declaration")

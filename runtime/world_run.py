@@ -14,7 +14,7 @@ class WorldController:
 
     def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str]):
         self.c = circuit
-        self.impl = make_controller(circuit, backend, getattr(circuit, "param_values", None), disabled)
+        self.impl = make_controller(circuit, backend, circuit.param_values, disabled)
         self.interface = interface(circuit)
         self.columns = trace_columns(circuit)
         self.index = {col.key if col.group in ("node", "module") else col.name: i for i, col in enumerate(self.columns)}

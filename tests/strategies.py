@@ -183,6 +183,7 @@ class Gen:
         self.unit = draw(st.sampled_from(["1 deg", "0.25 in"]))
         self.atoms: list[tuple[str, T]] = []  # readable values at circuit scope
         self.dur_params: list[str] = []
+        self.consts: set[str] = set()  # folded at compile time: not a run-time index
         self.lines: list[str] = []
 
     # -- basics ------------------------------------------------------------------
@@ -341,7 +342,9 @@ class Gen:
         if form == 5:
             src = self.pick(["bits", "int"])
             v, tv = self.bits_expr(scope, depth - 1) if src == "bits" else self.int_expr(scope, depth - 1)
-            idx = str(self.i(0, tv.w - 1)) if self.p(0.5) else self.int_expr(scope, 0)[0]
+            idx = self.int_expr(scope, 0)[0]
+            if self.p(0.5) or idx in self.consts:
+                idx = str(self.i(0, tv.w - 1))
             return f"{v}[{idx}]", BIT_T
         if form == 6:
             return f"{self.pick(['any', 'all'])}({self.bits_expr(scope, depth - 1)[0]})", BIT_T
@@ -416,6 +419,7 @@ class Gen:
             # non-negative: `const K : s8 = -5` is rejected as not computable (reported to the lead)
             self.lines.append(f"const {nm} : {t.hb()} = {max(0, self.lit(t))}")
             self.atoms.append((nm, t))
+            self.consts.add(nm)
         for _ in range(self.i(0, 2)):
             nm = self.name("G")
             if self.p(0.5):

@@ -15,7 +15,8 @@ local) but keep the row-to-row chaining explicit.
   LOVP 3  sides: from each end of a top, chains of left (right) edges that are more or
           less straight -- from one row to the next the edge may dent in by at most 4 px
           or bump out by at most 4 px.
-  LOVP 4  side ends: two sides that terminate at the same height are a can; record the
+  LOVP 4  side ends: two sides that terminate at the same height (to within one row:
+          the plane cuts the round base unevenly too) are a can; record the
           centre of its bottom, its aspect ratio (length, stretched x8 to true angular
           proportion, over width) and the mean disparity at the two terminations.
   LOVP 5  keep the candidate whose aspect ratio is closest to 2.7 and report it.
@@ -40,6 +41,7 @@ MAX_TOP = 40          # px: "length of a proposed top be less than 40 pixels"
 MAX_DENT = 4          # px
 MAX_BUMP = 4          # px
 TOP_WANDER = 1        # rows a top's fragments may step from the corner's row
+END_TOLERANCE = 1     # rows by which "the same height" of the two side ends may differ
 ROW_STRETCH = 8       # figure 4-6: rows are 8x coarser than columns
 CAN_ASPECT = 2.7
 ASPECT_MIN = 0.4      # a can one deflection tall at arm's length on the floor
@@ -193,11 +195,12 @@ def find_cans(disparity: np.ndarray, aspect_target: float = CAN_ASPECT,
     for t in find_tops(e):
         lr, lc = follow_side(e.left, t.row, t.j0, inward=+1)
         rr, rc = follow_side(e.right, t.end_row, t.j1, inward=-1)
-        if lr != rr or rc <= lc:
+        if abs(lr - rr) > END_TOLERANCE or rc <= lc:
             continue  # the sides do not terminate at the same height: not a can
-        aspect = (lr - t.min_row + 1) * ROW_STRETCH / t.width
+        bottom = max(lr, rr)
+        aspect = (bottom - t.min_row + 1) * ROW_STRETCH / t.width
         disp = int(round((int(disparity[lr, lc]) + int(disparity[rr, rc - 1])) / 2))
-        cands.append(Candidate(t.min_row, t.j0, t.j1, lr, lc, rc, disp, aspect))
+        cands.append(Candidate(t.min_row, t.j0, t.j1, bottom, lc, rc, disp, aspect))
     admissible = [c for c in cands if aspect_window[0] <= c.aspect <= aspect_window[1]]
     if not admissible:
         return CanReport(0, 0, 0, 0, None, tuple(cands), e)

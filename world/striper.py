@@ -64,10 +64,10 @@ class StriperGeometry:
     #   (albedo / ref_albedo)^albedo_exp * cos(incidence)^slant_exp * (max_range / r)^range_exp
     # The steep range law makes returns from a light surface stop just beyond 6 ft while a
     # can at 6 ft still returns across most of its width (>= 8 px, §4.2).
-    max_range: float = 79.0 * INCH
+    max_range: float = 80.0 * INCH
     ref_albedo: float = 0.6                  # a painted can
     albedo_exp: float = 3.0
-    slant_exp: float = 0.5
+    slant_exp: float = 0.25
     range_exp: float = 4.0
     slant_cos_min: float = 0.35              # camera-side incidence limit (~70 degrees)
     spike_band: float = 0.15

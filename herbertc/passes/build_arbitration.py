@@ -187,8 +187,8 @@ class Builder:
             period = max((m.period for m in (timed_mods or mods)), default=1)
             hold = ir.Dur(period, None, "")
         node = ir.Node(nid, span, kind, self.target, t, ports, hold, lock, wire)
-        node.hold_explicit = explicit  # type: ignore[attr-defined]
-        node.bundle = bundle  # type: ignore[attr-defined]
+        node.hold_explicit = explicit
+        node.bundle = bundle
         self.c.nodes[nid] = node
         self.c.graph.add_node(node.key, entity=node)
         for p in ports:
@@ -260,7 +260,7 @@ def run(ctx: PassContext) -> None:
                 continue  # its statement failed; already reported
             if not outs:
                 if not any(o.actuator == a.name for o in c.outputs()):
-                    ctx.diags.error("E0401", f"actuator '{a.name}' is driven by no module", a.decl.name_span,  # type: ignore[attr-defined]
+                    ctx.diags.error("E0401", f"actuator '{a.name}' is driven by no module", a.decl.name_span,
                                     help=f"add a module with `-> {a.name}`, or remove the actuator")
                 continue
             whole = [o for o in outs if o.wire is None]
@@ -270,19 +270,19 @@ def run(ctx: PassContext) -> None:
                 _edge(c, outs[0], a)
                 continue
             names = ", ".join(o.module.name for o in outs)
-            ctx.diags.error("E0402", f"actuator '{a.name}' has {len(outs)} drivers ({names}) and no arbitration", a.decl.name_span,  # type: ignore[attr-defined]
+            ctx.diags.error("E0402", f"actuator '{a.name}' has {len(outs)} drivers ({names}) and no arbitration", a.decl.name_span,
                             help=f"order them: {a.name} <- {' > '.join(o.module.name for o in reversed(outs))}")
             continue
         if a.wire_drivers and isinstance(a.type, TwoWireT):
             for w in a.type.wires:
                 if w not in a.wire_drivers:
-                    ctx.diags.error("E0401", f"wire '{a.name}.{w}' is driven by nothing", a.decl.name_span,  # type: ignore[attr-defined]
+                    ctx.diags.error("E0401", f"wire '{a.name}.{w}' is driven by nothing", a.decl.name_span,
                                     help=f"a split bundle needs both wires: add `{a.name}.{w} <- ...`")
         for o in unwired:
             ctx.diags.error("E0403", f"module '{o.module.name}' drives {o.target} but is not in {a.name}'s arbitration",
-                            getattr(o, "target_span", o.span),
+                            (o.target_span or o.span),
                             help=f"add it to the `{a.name} <- ...` statement at the priority it should have")
-        if not getattr(a, "expire_explicit", False):
+        if not a.expire_explicit:
             mods = [o.module for o in outs]
             a.expire = ir.Dur(max((m.period for m in mods), default=1), None, "")
 

@@ -386,7 +386,7 @@ class Checker:
             t = self.check(e.args[0], BIT)
             if t not in (BIT, ERR):
                 return self.err("E0201", f"held() needs a bit, not {t}", e.args[0].span)
-            e.ticks = self._duration(e.args[1], "held()'s duration")  # type: ignore[attr-defined]
+            e.ticks = self._duration(e.args[1], "held()'s duration")
             e.args[1].ty = None
             return BIT
         if f in ("rise", "fall"):
@@ -466,12 +466,12 @@ class Checker:
 
     # ------------------------------------------------------------- declarations
     def _const(self, k: ir.Const) -> None:
-        d = k.decl  # type: ignore[attr-defined]
+        d = k.decl
         if getattr(k, "checking", False):
             self.err("E0501", f"constant '{k.name}' is defined in terms of itself", d.name_span)
             k.type = ERR
             return
-        k.checking = True  # type: ignore[attr-defined]
+        k.checking = True
         saved = (self.module, self.owner)
         self.module, self.owner = None, k.name
         declared = k.type
@@ -493,7 +493,7 @@ class Checker:
         if getattr(s, "checking", False):
             s.type = ERR  # cycle: reported by the causality pass with the whole loop
             return
-        s.checking = True  # type: ignore[attr-defined]
+        s.checking = True
         saved = (self.module, self.owner)
         self.module, self.owner = s.module, s.name
         declared = s.type
@@ -574,14 +574,14 @@ def run(ctx: PassContext) -> None:
             a = c.actuators.get(o.actuator)
             if a is None:
                 close = difflib.get_close_matches(o.actuator, list(c.actuators), n=1)
-                ch.err("E0101", f"unknown actuator '{o.actuator}'", getattr(o, "target_span", o.span),
+                ch.err("E0101", f"unknown actuator '{o.actuator}'", (o.target_span or o.span),
                        help=f"did you mean '{close[0]}'?" if close else "declare it: actuator NAME : TYPE idle LABEL")
                 o.type = ERR
                 continue
             want: Type | None = a.type
             if o.wire is not None:
                 if not isinstance(a.type, TwoWireT) or o.wire not in a.type.wires:
-                    ch.err("E0406", f"'{o.actuator}.{o.wire}' is not a wire: {o.actuator} is {a.type}", getattr(o, "target_span", o.span),
+                    ch.err("E0406", f"'{o.actuator}.{o.wire}' is not a wire: {o.actuator} is {a.type}", (o.target_span or o.span),
                            help=f"{a.type} has wires {', '.join(a.type.wires)}" if isinstance(a.type, TwoWireT) else
                            "only two-wire bundles split into wires")
                     o.type = ERR

@@ -15,13 +15,13 @@ from .context import PassContext
 def run(ctx: PassContext) -> None:
     c = ctx.circuit
     for m in c.monostables.values():
-        spec = m.spec  # type: ignore[attr-defined]
+        spec = m.spec
         what = f"{'mode memory of ' + m.module if m.module else 'monostable ' + m.name}"
         m.duration = to_dur(ctx, spec.duration, f"duration of the {what}", m.module)
         if spec.refractory is not None:
             m.refractory = to_dur(ctx, spec.refractory, f"refractory period of the {what}", m.module)
     for mod in c.modules.values():
-        d = mod.decl  # type: ignore[attr-defined]
+        d = mod.decl
         if d.every is not None:
             every, phase = d.every
             mod.every = to_dur(ctx, every, f"packet period of {mod.name}", mod.name)
@@ -31,10 +31,10 @@ def run(ctx: PassContext) -> None:
                     ctx.diags.error("E0302", f"packet phase {mod.phase} of {mod.name} is not shorter than its period {mod.every}",
                                     phase.span, help="the phase is an offset within one period")
     for a in c.actuators.values():
-        d = a.decl  # type: ignore[attr-defined]
+        d = a.decl
         if d.expire is not None:
             a.expire = to_dur(ctx, d.expire, f"expiry of actuator {a.name}", None)
-            a.expire_explicit = True  # type: ignore[attr-defined]
+            a.expire_explicit = True
         if d.idle is None:
             ctx.diags.error("E0206", f"actuator '{a.name}' does not say what it does when no valid command arrives",
                             d.name_span, help=_idle_help(a))

@@ -56,7 +56,7 @@ def run(ctx: PassContext) -> None:
         if isinstance(d, A.ConstDecl) and claim(d.name, d.name_span, "constant"):
             t = resolve_type(ctx, d.type_expr, d.name) if d.type_expr else None
             c.consts[d.name] = ir.Const(d.name, d.span, t, 0)  # value set by check_types
-            c.consts[d.name].decl = d  # type: ignore[attr-defined]
+            c.consts[d.name].decl = d
         elif isinstance(d, A.ParamDecl) and claim(d.name, d.name_span, "parameter"):
             declare_param(ctx, d, d.name)
         elif isinstance(d, A.SensorDecl) and claim(d.name, d.name_span, "sensor"):
@@ -67,7 +67,7 @@ def run(ctx: PassContext) -> None:
                 ctx.diags.error("E0201", f"actuator '{d.name}' has type {t}; a command is an enumeration, "
                                 "a two-wire bundle, a bit or an integer", d.type_expr.span)
             a = ir.Actuator(d.name, d.span, t, None, "", ir.Dur(1))
-            a.decl = d  # type: ignore[attr-defined]
+            a.decl = d
             c.actuators[d.name] = a
         elif isinstance(d, A.SignalDecl) and claim(d.name, d.name_span, "signal"):
             t = resolve_type(ctx, d.type_expr, d.name) if d.type_expr else None
@@ -251,7 +251,7 @@ def _sensor(ctx: PassContext, d: A.SensorDecl) -> None:
 
 def _monostable(name: str, m: A.ModeSpec, module: str | None) -> ir.Monostable:
     mono = ir.Monostable(name, m.span, m.kind, ir.Dur(1), m.set_when, m.clear_when, None, module)
-    mono.spec = m  # type: ignore[attr-defined]  durations converted by convert_durations
+    mono.spec = m  # durations are converted by convert_durations
     return mono
 
 
@@ -270,7 +270,7 @@ def _module(ctx: PassContext, d: A.ModuleDecl) -> None:
         ctx.diags.error("E0109", f"module '{d.name}' has no `output` (its transfer function)", d.name_span,
                         help="add e.g. `output open`; a fixed action pattern is a constant output")
     m = ir.Module(d.name, d.span, d.level, d.when, None, once=d.once)
-    m.decl = d  # type: ignore[attr-defined]
+    m.decl = d
     if d.array is not None:
         m.array = d.name.split("[")[0]
         m.index = d.index
@@ -328,7 +328,7 @@ def _module(ctx: PassContext, d: A.ModuleDecl) -> None:
             ctx.diags.error("E0109", f"module '{d.name}' has two outputs for '{tgt.actuator}'", o.span)
             continue
         out = ir.Output(m, tgt.actuator, tgt.wire, o.value, None, o.span)
-        out.target_span = tgt.span  # type: ignore[attr-defined]
+        out.target_span = tgt.span
         m.outputs.append(out)
     for t in targets:
         if d.outputs and not any(x.actuator == t.actuator for x in m.outputs) and len(targets) > 1:

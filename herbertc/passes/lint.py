@@ -50,7 +50,7 @@ def run(ctx: PassContext) -> None:
                     ctx.diags.warning("W0003", f"module '{m.name}' can never win arbitration on {n.target}: "
                                       f"'{blockers[0].name}' is always applicable and dominates it", m.span,
                                       help=f"give '{blockers[0].name}' an applicability predicate, or put it below '{m.name}'")
-        if getattr(n, "hold_explicit", False):
+        if n.hold_explicit:
             for port in n.ports:
                 for m in _modules_under(port.source):
                     if port.role in ("dominant", "blocker") and m.period > n.hold.ticks:

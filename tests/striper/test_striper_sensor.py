@@ -40,7 +40,7 @@ def test_same_pose_and_seed_give_the_same_image():
     assert not np.array_equal(a, sweep(scene, (0.1, 0.0, 0.15), seed=11))
 
 
-@pytest.mark.parametrize("d_in", list(range(20, 73, 4)))
+@pytest.mark.parametrize("d_in", list(range(16, 73, 3)))
 def test_a_can_is_found_at_every_distance_up_to_six_feet(d_in):
     d = d_in * INCH
     img = sweep(table_can(d), (0.0, 0.0, 0.0), seed=d_in)

@@ -1,0 +1,120 @@
+# Herbert's tactical navigation (AI-TR 1151 §5.2, figure 5-5, lower three levels):
+# Stall (TREK, STUCK, TWIST), Avoid (BLOCK, VEER) and Thigmo (LIMBO, RETRACE, HUG).
+# Between the urge to avoid obstacles and the urge to stay within sight of them the
+# robot follows walls at a set distance (figures 5-9, 5-10).  See docs/navigation.md.
+circuit navigation
+clock 20 Hz
+
+# The body IR rings (§5.1).  Bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise
+# from straight ahead: bits 0 and 15 are the forward pair, 0..7 the left side, 8..15
+# the right.  The top ring's 0 and 15 are behind the hand (always 0).
+sensor ir_bottom : bits[16]   # ~2 ft
+sensor ir_top : bits[16]      # ~1 ft
+sensor stalled : bit          # the base is driving but the robot is not moving (§5.1)
+
+type Drive = enum { forward, back, hold }
+type Turn = enum { left, right, hold }
+actuator translate : Drive idle hold
+actuator rotate : Turn idle hold
+
+# ------------------------------------------------------------------ IR clean-up (fig. 5-7)
+# OR the vertically aligned pairs: the top ring fills in what the bottom ring misses.
+signal raw = ir_bottom | ir_top
+# A reading counts only when an adjacent sensor corroborates it: bright-light false
+# triggers and cosine drop-outs are angularly localised (figure 5-7 right).
+signal seen = raw & (rotl(raw, 1) | rotr(raw, 1))
+
+# Sectors of figure 5-9 (bit masks of `seen`).
+const FRONT4 = 0b1100000000000011    # sensors 0, 1, 14, 15: the front quadrant (VEER)
+const FRONT6 = 0b1110000000000111    # ... plus the gray pair 2 and 13
+const FRONT_HALF = 0b1111000000001111  # sensors 0..3, 12..15
+signal in_quadrant = (seen & FRONT4) != 0
+signal in_front6 = (raw & FRONT6) != 0
+signal in_front_half = (raw & FRONT_HALF) != 0
+signal open_zone = raw == 0
+
+# VEER's free-space map (§5.2): grow every obstacle by one sensor position on each side,
+# then remove lone pixels of free space; what is left are gaps the robot fits through.
+signal grown = grow(seen)
+signal gaps = ~grown
+signal free = gaps & (rotl(gaps, 1) | rotr(gaps, 1))
+
+level Stall {
+  # TREK: the primary source of motion; constantly urges the robot forward.
+  module trek -> translate {
+    output forward
+  }
+
+  # STUCK: the base exerts itself but the robot does not move (an obstacle the IRs
+  # missed, figure 5-2): back up for a while.
+  module stuck -> translate {
+    param backup = 1500 ms
+    mode retrig for backup set when stalled
+    when mode
+    output back
+  }
+
+  # TWIST: waits for the robot to start backing up, then turns it briefly right so the
+  # next advance misses the barricade.  It cannot read STUCK (§1.3); it sees the backing
+  # start through the world: the stall clears the moment the drive reverses.  A pulse:
+  # not retriggerable, a fixed jog.
+  module twist -> rotate {
+    param jog = 800 ms
+    mode pulse for jog set when fall(stalled)
+    when mode
+    output right
+  }
+}
+
+level Avoid {
+  # BLOCK: the robot cannot pass an aperture less than 3 IR readings wide, so it stops
+  # when either forward sensor, or both of the adjacent ones, are blocked.
+  module block -> translate {
+    when seen[0] or seen[15] or (seen[1] and seen[14])
+    output hold
+  }
+
+  # VEER: applicable when anything is in the front quadrant; the transfer function is a
+  # space table (figure 5-6): one turning agent per pixel of the free-space map, those on
+  # the left saying "go left", those on the right "go right".  The fixed suppression
+  # network below lets the free pixel nearest the front win.
+  module veer[i in 0..15] -> rotate {
+    when in_quadrant and free[i]
+    output if i < 8 then left else right
+  }
+}
+
+level Thigmo {
+  # LIMBO: nothing in the front half: the robot is driving away from the only thing in
+  # sight.  Stop before it is lost.
+  module limbo -> translate {
+    when not in_front_half
+    output hold
+  }
+
+  # RETRACE: all readings vanished at once (a sharply convex corner): back up for a
+  # while to re-establish contact.
+  module retrace -> translate {
+    param backup = 1 s
+    mode pulse for backup set when rise(open_zone)
+    when mode
+    output back
+  }
+
+  # HUG: nothing in the front portion (the front 6 sensors): turn toward the closest
+  # object, a space table over the back 10 sensors whose agents are active where
+  # something is seen; the leading edge (nearest the front) wins.
+  module hug[i in 3..12] -> rotate {
+    when not in_front6 and raw[i]
+    output if i < 8 then left else right
+  }
+}
+
+# Figure 5-5's suppressor network.  The Stall level's recovery reflexes (STUCK, TWIST)
+# act only after the base has physically met something the IR levels missed, so they
+# dominate; above TREK, Thigmo subsumes Avoid on translation (RETRACE must back the robot
+# out through LIMBO's stop).  On rotation VEER and HUG are never applicable together.
+# Space tables: nearest the front first, the right-hand agent of each symmetric pair
+# first (figure 5-6: agents 2 and 14 both free, the right turn wins).
+translate <- stuck > retrace > limbo > block > trek
+rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]
