@@ -58,6 +58,19 @@ def main() -> None:
         ("sweep + LOVP, cluttered bench", timed(lambda: find_cans(sweep(bench, (0, 0, 0), seed=0)), a.repeat), 32 / 30),
         ("1 s of arm + hand sim (grasping)", timed(lambda: run_hand_loop(hw, ctl, 1.0), a.repeat), 1.0),
     ]
+    try:  # a whole scenario from the loader, if it is there (the cull keeps ~10 of ~60 solids)
+        import math
+
+        from herbertc.world.scenario import load_scenario
+
+        sc = load_scenario(ROOT / "world" / "scenarios" / "office.toml")
+        office = sc.solids(0.0)
+        x, y = sc.cans[0].at
+        pose = (x - 0.9 * math.cos(math.pi), y, math.pi)
+        rows.append((f"sweep + LOVP, office.toml ({len(office)} solids)",
+                     timed(lambda: find_cans(sweep(office, pose, seed=0)), a.repeat), 32 / 30))
+    except (ImportError, OSError):
+        pass
     w = max(len(r[0]) for r in rows)
     print(f"{'what':<{w}}  {'median ms':>10}  {'x real time':>11}")
     for name, t, real in rows:

@@ -291,3 +291,60 @@ def test_build_error_reports_compiler_message(tmp_path, monkeypatch):
     monkeypatch.setenv("HERBERTC_CACHE", str(tmp_path / "cache"))
     with pytest.raises(BuildError, match="failed"):
         build_shared({"bad.c": "this is not C\n"})
+
+
+# ---------------------------------------------------------------- names and strings in C
+
+MANGLE_SEED = REPO / "tests" / "regressions" / "000.hb"
+
+
+def test_mangling_stress_circuit_is_clean_and_identical(tmp_path):
+    """C keywords and library names as entity names (`int`, `while`, `return`, `NULL`,
+    `errno`, `strlen`), `a`/`A`, `x_y`/`xy`, a 200-character name: warning-clean C whose
+    trace equals the Python backend's."""
+    import re
+    c = _circuit(MANGLE_SEED)
+    assert c.name == "while"
+    prog = lower(c)
+    files = generate(prog, ["000.hb"], standalone=True)
+    assert set(files) == {"hb_while.h", "hb_while.c", "main.c"}
+    for text in files.values():
+        for ident in re.findall(r"[A-Za-z_][A-Za-z0-9_]*", re.sub(r'"(\\.|[^"\\])*"|/\*.*?\*/', "", text, flags=re.S)):
+            assert len(ident) <= 63, ident  # C99's guaranteed significant length
+    write_c(prog, str(tmp_path), standalone=True, sources=["000.hb"])
+    r = _cc([*WARN_FLAGS, "-o", "prog", "hb_while.c", "main.c"], tmp_path)
+    assert r.returncode == 0 and not r.stderr, r.stderr
+    stdin = (REPO / "tests" / "regressions" / "000.csv").read_text()
+    out = subprocess.run([str(tmp_path / "prog"), "--trace"], input=stdin, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    stim = load_stimulus(str(MANGLE_SEED.with_suffix(".csv")), interface(c))
+    _, rows = run_backend(c, "py", [dict(t) for t in stim.ticks(stim.length)])
+    assert out.stdout == csv_text(CController(c).columns, rows)
+    assert "x" * 199 in out.stdout.splitlines()[0]  # the long name survives in the trace header
+
+
+def test_circuit_prefixes_cannot_collide_or_clash():
+    from herbertc.backend_c.names import c_prefix
+    assert c_prefix("hand") == "hand"
+    for bad in ("int", "while", "main", "strlen", "memo", "isx", "EDOM", "INT_MAX", "hb_x", "tokens"):
+        assert c_prefix(bad).startswith("hb_"), bad
+    assert c_prefix("hb_int") != c_prefix("int")
+    long_a, long_b = "n" + "x" * 199, "n" + "x" * 198 + "y"
+    assert c_prefix(long_a) != c_prefix(long_b) and len(c_prefix(long_a)) <= 40
+    assert c_prefix("a") != c_prefix("A")
+
+
+def test_c_strings_and_comments_are_escaped(tmp_path):
+    """Every byte of a string survives as a C literal (quotes, backslashes, trigraphs,
+    non-ASCII, control characters), and comment text cannot end the comment."""
+    from herbertc.backend_c.names import c_comment, c_string
+    samples = ['plain', 'q"uote', 'back\\slash', 'tri??=graph??/', 'new\nline\ttab', 'caf\u00e9 \u2192', '*/ end', '\x01\x7f7']
+    prog = ["#include <stdio.h>", "int main(void) {"]
+    for s in samples:
+        prog.append(f"    /* {c_comment(s)} */ fputs({c_string(s)}, stdout); putchar(0);")
+    prog.append("    return 0;\n}\n")
+    (tmp_path / "s.c").write_text("\n".join(prog))
+    r = _cc([*WARN_FLAGS, "-trigraphs", "-o", "s", "s.c"], tmp_path)
+    assert r.returncode == 0 and not r.stderr, r.stderr
+    out = subprocess.run([str(tmp_path / "s")], capture_output=True).stdout
+    assert out.split(b"\0")[:-1] == [s.encode() for s in samples]

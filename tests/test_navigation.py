@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-CIRCUIT = ROOT / "circuits" / "navigation.hb"
+CIRCUIT = Path(os.environ.get("NAV_CIRCUIT", ROOT / "circuits" / "navigation.hb"))
 SCENARIOS = ROOT / "world" / "scenarios"
 SEEDS = tuple(range(1, 21))
 FT = 0.3048

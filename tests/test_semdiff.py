@@ -17,6 +17,7 @@ from herbertc.semdiff import TEXTCONV_HEADER
 ROOT = Path(__file__).resolve().parent.parent
 HAND = (ROOT / "circuits" / "hand.hb").read_text()
 KINDS = (ROOT / "tests" / "golden" / "samples" / "kinds.hb").read_text()
+MISC = (ROOT / "tests" / "golden" / "samples" / "misc.hb").read_text()
 
 
 def _diff(tmp_path: Path, old: str, new: str, capsys, *extra: str) -> tuple[int, str]:
@@ -72,6 +73,13 @@ CASES = {  # name: (base, edits, lines expected in the summary)
                       ["- level Top (flash, block, shut, pinch, hold, hi, lo)", "~ module hi: level Top → (none)"]),
     "actuator": (HAND, [("expire 150 ms", "expire 200 ms")], ["~ actuator hand: expire 150 ms → 200 ms"]),
     "clock": (HAND, [("clock 100 Hz", "clock 50 Hz")], ["~ circuit: clock 100 Hz → 50 Hz"]),
+    "monostable": (KINDS, [("refractory 1 s", "refractory 2 s")],
+                   ["~ monostable startle: spec retrig for gate set when a and b clear when not a refractory 1 s → "
+                    "retrig for gate set when a and b clear when not a refractory 2 s"]),
+    "global-param": (KINDS, [("param gate = 200 ms", "param gate = 250 ms")], ["~ param gate: value 200 ms → 250 ms"]),
+    "let": (MISC, [("let side : bit = pose.y > 0", "let side : bit = pose.y >= 0")],
+            ["~ module avoid: let side pose.y > 0 → pose.y >= 0"]),
+    "one-of-two-outputs": (MISC, [("output horn = 1", "output horn = 0")], ["~ module avoid: output horn 1 → 0"]),
     "packets": (KINDS, [("packets every 100 ms phase 10 ms", "packets every 200 ms phase 10 ms")],
                 ["~ module veer[0]: packets every 100 ms phase 10 ms → every 200 ms phase 10 ms"]),
 }

@@ -135,6 +135,8 @@ class HandWorld:
         self._static_targets: list[Cylinder | Prism] = []
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
+        self._tips: list[bool] = [False] * 4   # LF LB RF RB, from the last physics step
+        self._wrist = False
         self._build_hand()
         self._build_statics()
         for s in self.solids:
@@ -348,7 +350,7 @@ class HandWorld:
         def visit(arb: pymunk.Arbiter) -> None:
             nonlocal torque
             a, b = arb.shapes
-            mine, other = (a, b) if a.body is self.hand_body else (b, a)
+            mine = a if a.body is self.hand_body else b
             if mine is not self.finger_shape:
                 return
             J = arb.total_impulse
@@ -451,12 +453,12 @@ class HandWorld:
         self.motion.update(self.time, hand_uz)
         if force or self.time >= self._next_hand:
             self._next_hand += 1.0 / HAND_SENSOR_HZ
-            tips = getattr(self, "_tips", [False] * 4)
+            tips = self._tips
             left, right = crossed_ir(self.hand_geometry, tuple(hand_uz), self.ir_targets())
             bits = sum(1 << k for k, on in enumerate(tips) if on)
             self._sampled.update({
                 "hand.beam": int(self._beam()), "hand.tips": bits, "hand.tip": int(bits != 0),
-                "hand.wrist": int(getattr(self, "_wrist", False)),
+                "hand.wrist": int(self._wrist),
                 "hand.ir_left": int(left), "hand.ir_right": int(right),
             })
         if force or self.time >= self._next_mutant:

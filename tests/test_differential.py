@@ -1,0 +1,178 @@
+"""Differential testing: random valid circuits (tests/strategies.py) with random stimuli,
+every wire compared on every tick across the reference evaluator, the Python backend
+and the C backend.
+
+Regular run: 500 circuits x 1000 ticks.  A longer campaign (any size):
+
+    HERBERTC_DIFF_EXAMPLES=10000 python -m pytest tests/test_differential.py -k agree -x
+
+(HERBERTC_DIFF_TICKS changes the ticks per circuit.)  A failure is shrunk by hypothesis
+and the shrunk case is saved as tests/regressions/NNN.hb + NNN.csv (stimulus), which
+test_regressions replays forever after.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis.control import current_build_context
+
+from herbertc.backend_c.build import WARN_FLAGS, find_compiler
+from herbertc.backend_c.emit import write_c
+from herbertc.backend_c.loader import CController, load_programs
+from herbertc.interface_of import interface
+from herbertc.lower import lower
+from herbertc.runtime.backends import make_controller
+from herbertc.runtime.stimulus import load_stimulus
+from strategies import HAVE_CC, REPO, Case, cases, compile_text, csv_text, first_difference
+
+pytestmark = pytest.mark.skipif(not HAVE_CC, reason="no C compiler on this machine (install gcc)")
+
+EXAMPLES = int(os.environ.get("HERBERTC_DIFF_EXAMPLES", "500"))
+TICKS = int(os.environ.get("HERBERTC_DIFF_TICKS", "1000"))
+REGRESSIONS = REPO / "tests" / "regressions"
+TEST_FLAGS = ("-std=c99", "-O1", "-fPIC", "-shared")  # -O1: half the build time of -O2, same code paths
+SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                                      HealthCheck.filter_too_much])
+
+
+@pytest.fixture(scope="module", autouse=True)
+def private_cache(tmp_path_factory):
+    """Random circuits are built once: keep their libraries out of the user's cache."""
+    old = os.environ.get("HERBERTC_CACHE")
+    os.environ["HERBERTC_CACHE"] = str(tmp_path_factory.mktemp("herbertc-cache"))
+    yield
+    if old is None:
+        os.environ.pop("HERBERTC_CACHE", None)
+    else:
+        os.environ["HERBERTC_CACHE"] = old
+
+
+def compare(circuit, ticks: list[dict[str, int]], disabled=()) -> str | None:
+    """None if ref, py and C agree on every wire and command of every tick, else the first difference."""
+    prog = lower(circuit)
+    runs = {}
+    for b in ("ref", "py"):
+        ctl = make_controller(circuit, b, None, disabled)
+        outs, rows = [], []
+        for t in ticks:
+            outs.append(dict(ctl.step(t)))
+            rows.append(tuple(ctl.probe()))
+        runs[b] = (outs, rows)
+    (ct,) = load_programs([prog], circuit.files[-1:], TEST_FLAGS)
+    c_ctl = CController(circuit, None, disabled, prog=prog, ctypes_=ct)
+    runs["c"] = c_ctl.run_many(ticks)
+    cols = c_ctl.columns
+    for b in ("py", "c"):
+        diff = first_difference(cols, runs["ref"][1], runs[b][1], ("ref", b))
+        if diff is None and runs[b][0] != runs["ref"][0]:
+            diff = f"actuator commands differ between ref and {b}"
+        if diff:
+            return diff
+    return None
+
+
+def save_regression(case: Case, why: str) -> Path | None:
+    """Write a shrunk failing case as tests/regressions/NNN.hb (+ .csv); None if already saved."""
+    REGRESSIONS.mkdir(exist_ok=True)
+    src = case.source("regression")
+    header = f"# found by tests/test_differential.py: {why.splitlines()[0][:200]}\n# ticks: {case.ticks}\n"
+    if case.disabled:
+        header += f"# disabled: {' '.join(case.disabled)}\n"
+    text = header + src
+    digest = hashlib.sha1(text.encode()).hexdigest()
+    for old in REGRESSIONS.glob("*.hb"):
+        if hashlib.sha1(old.read_bytes()).hexdigest() == digest:
+            return None
+    nums = [int(p.stem) for p in REGRESSIONS.glob("*.hb") if p.stem.isdigit()]
+    stem = f"{max(nums, default=-1) + 1:03d}"
+    (REGRESSIONS / f"{stem}.csv").write_text(_stimulus_for(case), encoding="utf-8")
+    (REGRESSIONS / f"{stem}.hb").write_text(text, encoding="utf-8")
+    return REGRESSIONS / f"{stem}.hb"
+
+
+def _stimulus_for(case: Case) -> str:
+    text = case.stimulus_csv()
+    if case.changes[-1][0] != case.ticks - 1:  # the CSV runs to its last row's tick
+        text += f"{case.ticks - 1}," + "," * (len(case.fields) - 1) + "\n"
+    return text
+
+
+@settings(max_examples=EXAMPLES, **SETTINGS)
+@given(case=cases(TICKS))
+def test_random_circuits_agree_on_every_wire(case: Case):
+    circuit = compile_text(case.source("rnd"))  # the strategy only writes valid circuits
+    diff = compare(circuit, case.inputs(), case.disabled)
+    if diff is not None:
+        ctx = current_build_context()
+        saved = save_regression(case, diff) if getattr(ctx, "is_final", True) else None
+        raise AssertionError(f"{diff}\n(saved as {saved})\n--- circuit ---\n{case.source('rnd')}")
+
+
+def _regressions() -> list[Path]:
+    return sorted(REGRESSIONS.glob("*.hb"))
+
+
+@pytest.mark.parametrize("path", _regressions(), ids=lambda p: p.name)
+def test_regressions(path: Path):
+    text = path.read_text(encoding="utf-8")
+    circuit = compile_text(text, path.name)
+    m = re.search(r"^# ticks: (\d+)", text, re.M)
+    d = re.search(r"^# disabled: (.*)$", text, re.M)
+    stim = load_stimulus(str(path.with_suffix(".csv")), interface(circuit))
+    n = int(m.group(1)) if m else stim.length
+    ticks = [dict(t) for t in stim.ticks(n)]
+    assert compare(circuit, ticks, tuple(d.group(1).split()) if d else ()) is None
+
+
+def test_regressions_exist():
+    assert _regressions(), "tests/regressions/ holds hand-written seeds and shrunk failures"
+
+
+@settings(max_examples=25, **SETTINGS)
+@given(case=cases(50))
+def test_random_circuits_compile_warning_clean(case: Case, tmp_path_factory):
+    d = tmp_path_factory.mktemp("warn")
+    circuit = compile_text(case.source("rnd"))
+    write_c(lower(circuit), str(d), standalone=True, sources=["rnd.hb"])
+    r = subprocess.run([find_compiler(), *WARN_FLAGS, "-o", "prog", *sorted(str(p) for p in d.glob("*.c"))],
+                       cwd=d, capture_output=True, text=True)
+    assert r.returncode == 0 and not r.stderr, f"{r.stderr}\n--- circuit ---\n{case.source('rnd')}"
+
+
+def _sanitizers_ok(d: Path) -> bool:
+    (d / "probe.c").write_text("int main(void) { return 0; }\n")
+    r = subprocess.run([find_compiler(), "-fsanitize=address,undefined", "-o", "probe", "probe.c"], cwd=d,
+                       capture_output=True)
+    return r.returncode == 0 and subprocess.run([str(d / "probe")], capture_output=True).returncode == 0
+
+
+@settings(max_examples=10, **SETTINGS)
+@given(case=cases(300))
+def test_random_circuits_under_sanitizers(case: Case, tmp_path_factory):
+    """Standalone program + step code under ASan/UBSan on a random stimulus: no report,
+    and the trace it prints is the Python backend's, byte for byte."""
+    d = tmp_path_factory.mktemp("san")
+    if not _sanitizers_ok(d):
+        pytest.skip("the sanitizer runtime is missing (-fsanitize=address,undefined does not build or run)")
+    (d / "probe.c").unlink()
+    circuit = compile_text(case.source("rnd"))
+    write_c(lower(circuit), str(d), standalone=True, sources=["rnd.hb"])
+    flags = ["-std=c99", "-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+    r = subprocess.run([find_compiler(), *flags, "-o", "prog", *sorted(p.name for p in d.glob("*.c"))],
+                       cwd=d, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    args = ["--trace", *[a for m in case.disabled for a in (("--kill", m) if m in case.modules else ("--disable-level", m))]]
+    run = subprocess.run([str(d / "prog"), *args], input=_stimulus_for(case), capture_output=True, text=True)
+    assert run.returncode == 0 and not run.stderr, run.stderr
+    ctl = make_controller(circuit, "py", None, case.disabled)
+    rows = []
+    for t in case.inputs():
+        ctl.step(t)
+        rows.append(ctl.probe())
+    assert run.stdout == csv_text(ctl.columns, rows)
