@@ -3,7 +3,7 @@
     python bench/step.py [--ticks N] [--repeat R]
 
 For each circuit the first stimulus in circuits/stimuli/ (CIRCUIT-*) is cycled to N
-ticks.  Columns (ticks per second, best of R):
+ticks (a seeded random one if it has none).  Columns (ticks per second, best of R):
   ref      reference evaluator, Evaluator.step
   py       generated Python, Circuit.step
   c step   generated C, one ctypes call per tick (CController.step)
@@ -47,8 +47,11 @@ def bench_circuit(path: Path, ticks: int, repeat: int) -> dict[str, float]:
         raise SystemExit(res.diags.render())
     c = res.circuit
     stims = sorted((REPO / "circuits" / "stimuli").glob(f"{c.name}-*"))
-    stim = load_stimulus(str(stims[0]), interface(c))
-    base = [dict(t) for t in stim.ticks(stim.length)]
+    if stims:
+        stim = load_stimulus(str(stims[0]), interface(c))
+        base = [dict(t) for t in stim.ticks(stim.length)]
+    else:
+        base = _synthetic(c, 1000)
     inputs = [base[k % len(base)] for k in range(ticks)]
     rates: dict[str, float] = {}
     for backend in ("ref", "py"):
@@ -84,6 +87,26 @@ def bench_circuit(path: Path, ticks: int, repeat: int) -> dict[str, float]:
         cc.t.run(st, raw_ticks, flat_long.buffer_info()[0], outs_long.buffer_info()[0])
     rates["c raw"] = raw_ticks / _best(c_raw, repeat)
     return rates
+
+
+def _synthetic(c, n: int) -> list[dict[str, int]]:
+    """Seeded random sensor values (new values every 1..50 ticks) for a circuit without a stimulus."""
+    import random
+    from herbertc.interface_of import interface
+    from herbertc.runtime.stimulus import _range, fields_of
+    rnd = random.Random(c.name)
+    fields = fields_of(interface(c))
+    cur = {f: 0 for f in fields}
+    out, hold = [], 0
+    for _ in range(n):
+        if hold == 0:
+            f = rnd.choice(list(fields)) if fields else None
+            if f is not None:
+                cur[f] = rnd.randint(*_range(fields[f]))
+            hold = rnd.randint(1, 50)
+        hold -= 1
+        out.append(dict(cur))
+    return out
 
 
 def _fmt(x: float) -> str:

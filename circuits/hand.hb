@@ -8,13 +8,13 @@ type Fingers = twowire { open, close }  # open/close wires: 01 squeeze, 10 draw 
 sensor beam : bit @ 9.8 Hz      # infrared beam across the back of the fingers
 sensor tips : bits[4] @ 9.8 Hz  # the four fingertip switches
 sensor wrist : bit @ 9.8 Hz     # backward torque on the finger assembly
-sensor force : s8 @ 14.3 Hz     # grip force from the finger servo error: + squeezing, - forcing apart
+sensor force : s8 @ 14.3 Hz     # grip force from the finger servo error, 0.1 lb a count: + squeezing
 
-actuator hand : Fingers idle none expire 150 ms
+actuator hand : Fingers idle none
 
 # figure 3-7: only these coarse regions are above the noise
-const LO = 24
-const HI = 96
+const LO = 20                  # 2 lb
+const HI = 60                  # 6 lb
 signal force_hi = force > LO   # squeezing noticeably
 signal force_lo = force < -LO  # forcing apart noticeably
 signal abs_force_hi = force > HI or force < -HI
@@ -45,24 +45,24 @@ level Cradle {
   # EXCESS: dangerous force: drive the fingers the way that relieves it, and keep
   # driving past the threshold (monostable)
   module excess -> hand {
-    param hold = 300 ms
+    param hold = 100 ms
     mode retrig for hold set when abs_force_hi
     when abs_force_hi or mode
     output if force > 0 then open else close
   }
 
-  # CRUSH: squeezing for a while: assert `open` too, so a close becomes stay (11)
+  # CRUSH: squeezing for a while (200 ms): assert `open` too, so a close becomes stay (11)
   # while an open command passes through unaltered
   module crush -> hand.open {
-    when held(force_hi, 500 ms)
+    when held(force_hi, 200 ms)
     output 1
   }
 
   # SPREAD: the same for the opening force, on the `close` wire
   module spread -> hand.close {
-    when held(force_lo, 500 ms)
+    when held(force_lo, 200 ms)
     output 1
   }
 }
 
-hand <- excess > crush > spread > deposit > grab > claw hold 120 ms
+hand <- excess > crush > spread > deposit > grab > claw

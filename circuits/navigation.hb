@@ -8,9 +8,9 @@ clock 20 Hz
 # The body IR rings (§5.1).  Bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise
 # from straight ahead: bits 0 and 15 are the forward pair, 0..7 the left side, 8..15
 # the right.  The top ring's 0 and 15 are behind the hand (always 0).
-sensor ir_bottom : bits[16]   # ~2 ft
-sensor ir_top : bits[16]      # ~1 ft
-sensor stalled : bit          # the base is driving but the robot is not moving (§5.1)
+sensor ir_bottom : bits[16]  # ~2 ft
+sensor ir_top : bits[16]     # ~1 ft
+sensor stalled : bit         # the base is driving but the robot is not moving (§5.1)
 
 type Drive = enum { forward, back, hold }
 type Turn = enum { left, right, hold }
@@ -25,8 +25,8 @@ signal raw = ir_bottom | ir_top
 signal seen = raw & (rotl(raw, 1) | rotr(raw, 1))
 
 # Sectors of figure 5-9 (bit masks of `seen`).
-const FRONT4 = 0b1100000000000011    # sensors 0, 1, 14, 15: the front quadrant (VEER)
-const FRONT6 = 0b1110000000000111    # ... plus the gray pair 2 and 13
+const FRONT4 = 0b1100000000000011      # sensors 0, 1, 14, 15: the front quadrant (VEER)
+const FRONT6 = 0b1110000000000111      # ... plus the gray pair 2 and 13
 const FRONT_HALF = 0b1111000000001111  # sensors 0..3, 12..15
 signal in_quadrant = (seen & FRONT4) != 0
 signal in_front6 = (raw & FRONT6) != 0

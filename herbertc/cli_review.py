@@ -116,8 +116,8 @@ def _materialise(arg: str, into: Path) -> Path:
     under `into`, keeping their repository-relative layout so imports resolve."""
     from .diagnostics import Diagnostics
     from .parser import parse
-    from .source import decode_source
     from . import ast as A
+    from .source import SourceLoadError, decode_source
     rev, path = arg.split(":", 1)
     top = _git("rev-parse", "--show-toplevel")
     if top.returncode != 0:
@@ -142,8 +142,8 @@ def _materialise(arg: str, into: Path) -> Path:
         dest.write_bytes(got.stdout)
         try:
             prog = parse(decode_source(str(dest), got.stdout), Diagnostics())
-        except Exception:
-            prog = None
+        except SourceLoadError:
+            prog = None  # the compiler reports it
         for item in prog.items if prog else []:
             if isinstance(item, A.ImportDecl):
                 todo.append(_norm(str(PurePosixPath(rel).parent / item.path)))

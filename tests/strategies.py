@@ -492,11 +492,12 @@ class Gen:
             e = f"(if {self.bit_expr(scope, 2)[0]} then {lab()} else {e})"
         return e
 
-    def module(self, a: dict, wire: str | None, level_modules: list) -> tuple[str, list[str]]:
-        """One module (maybe an array) driving a (or one wire of it); returns (ref, element names)."""
+    def module(self, targets: list[tuple[dict, str | None]], level_modules: list) -> tuple[str, list[str]]:
+        """One module (maybe an array) driving actuators (or one wire of one); returns (ref, element names)."""
         nm = self.name("m")
         array = None
-        if wire is None and self.p(0.15):
+        wire = targets[0][1]
+        if wire is None and len(targets) == 1 and self.p(0.15):
             array = self.i(1, 3)
         scope: list[tuple[str, T]] = []
         durs: list[str] = []
@@ -533,9 +534,12 @@ class Gen:
             body.append(f"packets every {every * self.tick_ms} ms{ph}")
         elif r == 2:
             body.append("packets once")
-        body.append(f"output {self.output_expr(a, scope, wire)}")
+        if len(targets) == 1:
+            body.append(f"output {self.output_expr(targets[0][0], scope, wire)}")
+        else:
+            body += [f"output {a['name']} = {self.output_expr(a, scope, None)}" for a, _ in targets]
         head = f"module {nm}" + (f"[ix in 0..{array}]" if array is not None else "")
-        target = a["name"] + (f".{wire}" if wire else "")
+        target = ", ".join(a["name"] + (f".{w}" if w else "") for a, w in targets)
         level_modules.append(f"{head} -> {target} {{\n  " + "\n  ".join(body) + "\n}")
         names = [f"{nm}[{k}]" for k in range(array + 1)] if array is not None else [nm]
         return nm, names
@@ -657,21 +661,27 @@ def cases(draw, ticks: int = 1000) -> Case:
         levels[ln] = []
     modules: list[str] = []
     arbs: list[str] = []
+    full: dict[str, list] = {a["name"]: [] for a in acts}
     for a in acts:
-        full = []
         for _ in range(g.i(1, 3)):
-            lv = g.pick([None] + level_names)
-            full.append(g.module(a, None, levels[lv]))
+            full[a["name"]].append(g.module([(a, None)], levels[g.pick([None] + level_names)]))
+    if len(acts) >= 2 and g.p(0.3):  # one module driving two actuators (trace columns `m>act`)
+        a1, a2 = g.d(st.permutations(acts))[:2]
+        ref = g.module([(a1, None), (a2, None)], levels[g.pick([None] + level_names)])
+        full[a1["name"]].append(ref)
+        full[a2["name"]].append(ref)
+        modules += ref[1]
+    for a in acts:
         if a["kind"] == "twowire":
             for w in a["wires"]:
                 for _ in range(g.i(0, 1)):
-                    lv = g.pick([None] + level_names)
-                    nm, names = g.module(a, w, levels[lv])
+                    nm, names = g.module([(a, w)], levels[g.pick([None] + level_names)])
                     a["one"][w].append(nm)
                     modules += names
-        for _, names in full:
-            modules += names
-        stmt = g.arbitration(a, full)
+        for ref in full[a["name"]]:
+            if ref[1] not in [[m] for m in modules] and not set(ref[1]) <= set(modules):
+                modules += ref[1]
+        stmt = g.arbitration(a, full[a["name"]])
         if stmt:
             arbs.append(stmt)
     for m in monos:
@@ -697,3 +707,23 @@ def cases(draw, ticks: int = 1000) -> Case:
     used_levels = [ln for ln in level_names if levels[ln]]
     disabled = tuple(sorted(set(g.d(st.lists(st.sampled_from(modules + used_levels), max_size=2))))) if g.p(0.2) else ()
     return Case("\n".join(g.lines) + "\n", fields, changes, ticks, disabled, tuple(modules))
+
+
+def synthetic_changes(circuit, ticks: int = 600, seed: int = 1) -> list[tuple[int, dict[str, int]]]:
+    """A seeded random stimulus for any circuit (extremes favoured), for circuits without
+    a hand-written one in circuits/stimuli/ and as extra coverage for those with one."""
+    import random
+    from herbertc.interface_of import interface
+    from herbertc.runtime.stimulus import _range, fields_of
+    rnd = random.Random(f"{circuit.name}:{seed}")
+    fields = fields_of(interface(circuit))
+    changes, t = [], 0
+    while t < ticks:
+        vals = {}
+        for f, pt in fields.items():
+            if rnd.random() < 0.5:
+                lo, hi = _range(pt)
+                vals[f] = rnd.choice([lo, hi, 0, min(1, hi), rnd.randint(lo, hi), rnd.randint(lo, hi)])
+        changes.append((t, vals))
+        t += rnd.choice([1, 3, 10, 40, 120])
+    return changes

@@ -19,12 +19,14 @@ from herbertc.runtime.backends import BACKENDS
 from herbertc.runtime.errors import UserError
 from herbertc.runtime.stimulus import fields_of, load_stimulus
 from strategies import (CIRCUITS, HAVE_CC, REPO, csv_text, first_difference, run_backend, stimuli_of,
-                        stimulus_csv)
+                        stimulus_csv, synthetic_changes)
 
 pytestmark = pytest.mark.skipif(not HAVE_CC, reason="no C compiler on this machine (install gcc)")
 
-CASES = [(c, s) for c in CIRCUITS for s in stimuli_of(c)]
-CASE_IDS = [s.name for _, s in CASES]
+SYNTHETIC = Path("synthetic")  # a seeded random stimulus (strategies.synthetic_changes), for every circuit
+SYNTHETIC_TICKS = 600
+CASES = [(c, s) for c in CIRCUITS for s in [*stimuli_of(c), SYNTHETIC]]
+CASE_IDS = [f"{c.stem}-synthetic" if s == SYNTHETIC else s.name for c, s in CASES]
 
 
 def _circuit(path: Path):
@@ -34,14 +36,16 @@ def _circuit(path: Path):
 
 
 def _ticks(circuit, stim_path: Path) -> list[dict[str, int]]:
+    if stim_path == SYNTHETIC:
+        from herbertc.runtime.stimulus import Stimulus
+        stim = Stimulus("synthetic", synthetic_changes(circuit, SYNTHETIC_TICKS))
+        return [dict(d) for d in stim.ticks(SYNTHETIC_TICKS)]
     stim = load_stimulus(str(stim_path), interface(circuit))
     return [dict(d) for d in stim.ticks(stim.length)]
 
 
-def test_every_circuit_has_a_stimulus():
-    assert CASES, "no circuit/stimulus pairs found"
-    for c in CIRCUITS:
-        assert stimuli_of(c), f"{c.name} has no stimulus in circuits/stimuli/"
+def test_the_hand_written_stimuli_are_used():
+    assert CIRCUITS and len([s for _, s in CASES if s != SYNTHETIC]) >= 5
 
 
 @pytest.mark.parametrize("circuit_path,stim_path", CASES, ids=CASE_IDS)
@@ -79,8 +83,7 @@ def test_run_many_matches_single_steps(circuit_path, stim_path):
 @pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
 def test_params_and_disabled_modules_match_python(circuit_path):
     c = _circuit(circuit_path)
-    stim = stimuli_of(circuit_path)[0]
-    ticks = _ticks(c, stim)
+    ticks = _ticks(c, ([*stimuli_of(circuit_path), SYNTHETIC])[0])
     mods = sorted(c.modules)
     levels = sorted(c.levels)
     variants = [((), None), ((mods[0],), None), ((mods[-1],), None)] + [((lv,), None) for lv in levels]
@@ -149,6 +152,11 @@ def _standalone(c, circuit_path: Path, tmp_path: Path, flags: list[str]) -> Path
 
 
 def _stdin_of(c, stim_path: Path) -> str:
+    if stim_path == SYNTHETIC:
+        changes = synthetic_changes(c, SYNTHETIC_TICKS)
+        if changes[-1][0] != SYNTHETIC_TICKS - 1:  # the CSV runs to its last row's tick
+            changes = [*changes, (SYNTHETIC_TICKS - 1, {})]
+        return stimulus_csv(changes, fields_of(interface(c)))
     if stim_path.suffix == ".csv":
         return stim_path.read_text()
     stim = load_stimulus(str(stim_path), interface(c))
@@ -348,3 +356,45 @@ def test_c_strings_and_comments_are_escaped(tmp_path):
     assert r.returncode == 0 and not r.stderr, r.stderr
     out = subprocess.run([str(tmp_path / "s")], capture_output=True).stdout
     assert out.split(b"\0")[:-1] == [s.encode() for s in samples]
+
+
+TICK_WRAP = """
+circuit wrap
+clock 100 Hz
+sensor go : bit
+type Mode = enum { idle, a, b }
+actuator m : Mode idle idle
+module fast -> m {
+  param period = 70 ms
+  packets every period phase 20 ms
+  when go
+  output a
+}
+module slow -> m {
+  packets every 30 ms phase 10 ms
+  output b
+}
+m <- fast > slow
+"""
+
+
+def test_tick_counter_wraps_at_64_bits_like_python():
+    """`packets every` reads the 64-bit tick counter (StateVar.wide): near 2**64 the C
+    uint64_t and Python's masked integer must agree through the wrap."""
+    from strategies import compile_text
+    from herbertc.runtime.backends import make_controller
+    c = compile_text(TICK_WRAP)
+    start = (1 << 64) - 11
+    ctls = {b: make_controller(c, b) for b in BACKENDS}
+    ctls["ref"].ev.t = start
+    ctls["py"].impl.S.tick = start
+    ctls["c"].state.tick = start
+    rows = {b: [] for b in BACKENDS}
+    for k in range(40):
+        for b, ctl in ctls.items():
+            ctl.step({"go": k % 7 != 0})
+            rows[b].append(ctl.probe())
+    assert rows["c"] == rows["py"], first_difference(ctls["c"].columns, rows["py"], rows["c"], ("py", "c"))
+    assert ctls["c"].state.tick == ctls["py"].impl.S.tick == 29
+    # the reference evaluator's counter is unbounded: it agrees until the wrap only
+    assert rows["ref"][:11] == rows["c"][:11]

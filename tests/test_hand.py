@@ -27,15 +27,15 @@ def test_grab_closes_on_the_beam_and_opens_without_it(backend):
     assert r.at("hand", 150) == "close"    # the beam is broken: GRAB squeezes
 
 
-def test_crush_turns_close_into_stay_after_half_a_second(backend):
+def test_crush_turns_close_into_stay_after_200_ms(backend):
     r, s = run_stimulus(hand(), CIRCUITS / "stimuli" / "hand-grasp.toml", backend)
     start = next(p.start for p in s.phases if p.name == "squeeze")
     first_force = start + next(i for i in range(20) if r.at("force", start + i) == "40")
-    assert r.at("hand", first_force + 45) == "close"  # not yet held for 500 ms
-    assert r.at("hand", first_force + 55) == "stay"   # CRUSH holds the force
-    assert r.raw("crush", first_force + 55) == 1
-    assert r.at("grab", first_force + 55) == "close"  # GRAB still asks to close ...
-    assert r.at("hand.P_crush", first_force + 55) == "stay"  # ... and the open wire is added
+    assert r.at("hand", first_force + 18) == "close"  # not yet held for 200 ms
+    assert r.at("hand", first_force + 20) == "stay"   # CRUSH holds the force
+    assert r.raw("crush", first_force + 20) == 1
+    assert r.at("grab", first_force + 20) == "close"  # GRAB still asks to close ...
+    assert r.at("hand.P_crush", first_force + 20) == "stay"  # ... and the open wire is added
 
 
 def test_excess_opens_and_keeps_opening_past_the_threshold(backend):
@@ -44,8 +44,8 @@ def test_excess_opens_and_keeps_opening_past_the_threshold(backend):
     rel = next(p for p in s.phases if p.name == "relieved")
     assert r.at("hand", ex.start + 20) == "open"
     drop = rel.start + next(i for i in range(20) if r.at("force", rel.start + i) == "10")
-    assert r.at("hand", drop + 20) == "open"  # 200 ms after the force fell: the monostable holds
-    assert r.at("hand", drop + 60) == "close"  # 600 ms after: EXCESS has let go, GRAB closes
+    assert r.at("hand", drop + 8) == "open"  # 80 ms after the force fell: the monostable holds
+    assert r.at("hand", drop + 12) == "close"  # 120 ms after: EXCESS has let go, GRAB closes
 
 
 def test_deposit_keeps_opening_after_the_wrist_clears(backend):

@@ -15,7 +15,7 @@ from herbertc.diagram import have_dot
 from herbertc.semdiff import TEXTCONV_HEADER
 
 ROOT = Path(__file__).resolve().parent.parent
-HAND = (ROOT / "circuits" / "hand.hb").read_text()
+HAND = (ROOT / "tests" / "golden" / "samples" / "hand_fig36.hb").read_text()  # frozen: circuits/hand.hb gets tuned
 KINDS = (ROOT / "tests" / "golden" / "samples" / "kinds.hb").read_text()
 MISC = (ROOT / "tests" / "golden" / "samples" / "misc.hb").read_text()
 
@@ -120,7 +120,7 @@ def test_formatter_output_means_the_same(tmp_path: Path, capsys) -> None:
 
 
 def test_usage_errors(tmp_path: Path, capsys) -> None:
-    hand = str(ROOT / "circuits" / "hand.hb")
+    hand = str(ROOT / "tests" / "golden" / "samples" / "hand_fig36.hb")
     assert main(["diff", hand]) == 2
     assert main(["diff", hand, hand, hand]) == 2
     assert main(["diff", "--textconv", hand, hand]) == 2
@@ -220,7 +220,7 @@ def test_textconv_of_a_broken_file_shows_its_text(tmp_path: Path, capsys) -> Non
 
 
 def test_textconv_outline(capsys) -> None:
-    assert main(["diff", "--textconv", str(ROOT / "circuits" / "hand.hb")]) == 0
+    assert main(["diff", "--textconv", str(ROOT / "tests" / "golden" / "samples" / "hand_fig36.hb")]) == 0
     out = capsys.readouterr().out
     assert out.startswith(TEXTCONV_HEADER)
     for line in ("module deposit: param hold = 1 s", "module crush -> hand.open  (level Cradle)",

@@ -70,16 +70,16 @@ class CPrinter:
     # ------------------------------------------------------------------ NAME.h
     def header(self) -> str:
         p, L, X = self.p, self.L, self.L.prefix
-        g = f"HB_{X.upper()}_H"
+        g = f"HB_{X}_H"  # case kept: circuits `a` and `A` must not share a guard
         o: list[str] = [self.banner("Interface")]
         w = o.append
         w(f"""/*
  * Usage (all state lives in one {X}_state; nothing is allocated):
  *
  *     {X}_state s;  {X}_inputs in;  {X}_outputs out;
- *     {X}_reset(&s);                      registers to their reset values, params to defaults
- *     s.params.<member> = ...;            optional: override a parameter or switch a module off
- *     for (;;) {{ fill in; {X}_step(&s, &in, &out); use out; }}     one call per tick ({p.clock_hz:g} Hz)
+ *     {X}_reset(&s);             registers to their reset values, params to defaults
+ *     s.params.<member> = ...;   optional: override a parameter or switch a module off
+ *     for (;;) {{ fill in; {X}_step(&s, &in, &out); use out; }}   one call per tick ({p.clock_hz:g} Hz)
  *
  * Parameters live in s.params ({X}_params): durations in ticks, integer params as
  * values, one enable flag per module (false: the module never sends a packet, as

@@ -9,6 +9,7 @@ differential tests use to keep compiler start-up out of the loop.
 from __future__ import annotations
 
 import ctypes
+import operator
 import struct
 from array import array
 from typing import Iterable, Mapping, Sequence
@@ -131,18 +132,25 @@ class CController:
         return self._row(self._wire_fmt.unpack(bytes(self.state.wires)[:self._wire_fmt.size]))
 
     def _pack_inputs(self, inputs: Iterable[Mapping[str, int]]) -> tuple[array, int]:
+        """Input dicts -> one flat int64 array laid out as NAME_inputs[n] (missing fields: 0)."""
         fields = [f for f, _ in self._fields]
+        if not fields:
+            flat = array("q", [0] * sum(1 for _ in inputs))
+            return flat, len(flat)
         flat = array("q")
+        getter = operator.itemgetter(*fields)
+        single = len(fields) == 1
         n = 0
-        if fields:
-            for d in inputs:
-                get = d.get
-                flat.extend([get(f, 0) for f in fields])
-                n += 1
-        else:
-            for _ in inputs:
-                flat.append(0)
-                n += 1
+        for d in inputs:
+            try:
+                vals = getter(d)
+            except KeyError:
+                vals = tuple(d.get(f, 0) for f in fields)
+            if single and not isinstance(vals, tuple):
+                flat.append(vals)
+            else:
+                flat.extend(vals)
+            n += 1
         return flat, n
 
     def run_many(self, inputs: Iterable[Mapping[str, int]], trace: bool = True):
