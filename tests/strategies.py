@@ -670,7 +670,6 @@ def cases(draw, ticks: int = 1000) -> Case:
         ref = g.module([(a1, None), (a2, None)], levels[g.pick([None] + level_names)])
         full[a1["name"]].append(ref)
         full[a2["name"]].append(ref)
-        modules += ref[1]
     for a in acts:
         if a["kind"] == "twowire":
             for w in a["wires"]:
@@ -678,9 +677,7 @@ def cases(draw, ticks: int = 1000) -> Case:
                     nm, names = g.module([(a, w)], levels[g.pick([None] + level_names)])
                     a["one"][w].append(nm)
                     modules += names
-        for ref in full[a["name"]]:
-            if ref[1] not in [[m] for m in modules] and not set(ref[1]) <= set(modules):
-                modules += ref[1]
+        modules += [m for _, names in full[a["name"]] for m in names if m not in modules]
         stmt = g.arbitration(a, full[a["name"]])
         if stmt:
             arbs.append(stmt)

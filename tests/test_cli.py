@@ -116,3 +116,14 @@ def test_dump_ir(monkeypatch):
     monkeypatch.chdir(ROOT)
     rc, out, _ = run_cli("compile", "circuits/hand.hb", "--dump-ir")
     assert rc == 0 and "node hand.P_crush: partial(dominant=crush, inferior=hand.P_spread)" in out
+
+
+def test_striper_command_finds_the_can_on_the_bench(tmp_path: Path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "bench.png"
+    rc, text, err = run_cli("striper", "world/scenarios/bench.toml", "--pose", "0,0,0", "-o", str(out))
+    assert rc == 0, err
+    assert "can at x=" in text and "rejected" in text
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    rc, _, err = run_cli("striper", "world/scenarios/bench.toml", "--pose", "0,0", "-o", str(out))
+    assert rc == 2 and "X,Y,HEADING" in err

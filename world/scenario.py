@@ -11,6 +11,8 @@ above the IR rings), chairs (legs + seat + back), cans, and people's legs at tim
 """
 from __future__ import annotations
 
+import dataclasses
+
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -68,7 +70,7 @@ class Door:
 
 @dataclass(frozen=True)
 class Block:
-    """A box or bookcase: a rectangular prism standing on the floor."""
+    """A box or bookcase: a rectangular prism on the floor, or (a box) on a table."""
 
     name: str
     kind: str
@@ -77,6 +79,8 @@ class Block:
     rotation: float
     height: float
     material: Material
+    on: str | None = None  # a table's name (clutter on a bench, figure 4-16)
+    z_bottom: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -268,7 +272,7 @@ def _static_solids(sc: Scenario) -> list[Solid]:
         for d in doors_by_wall.get(wi, []):
             out.append(_door_leaf(w, d, ux, uy))
     for b in sc.boxes + sc.bookcases:
-        out.append(Solid(b.name, b.kind, 0.0, b.height, b.material,
+        out.append(Solid(b.name, b.kind, b.z_bottom, b.z_bottom + b.height, b.material,
                          footprint=_rect(b.center, b.size, b.rotation)))
     for t in sc.tables:
         out += _legged(t.name, "table", t.center, t.size, t.rotation, t.leg_size,
@@ -403,12 +407,12 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
     for kind, plural, height, albedo in (("box", "boxes", "2 ft", LIGHT), ("bookcase", "bookcases", "6 ft", DARK)):
         for i, t in enumerate(r.array(data, plural)):
             k = f"{plural}[{i}]"
-            r.table(t, k, {"name", "center", "size", "rotation", "height", "material", "finish"},
-                    {"center", "size"})
+            r.table(t, k, {"name", "center", "size", "rotation", "height", "material", "finish"}
+                    | ({"on"} if plural == "boxes" else set()), {"center", "size"})
             getattr(sc, plural).append(Block(
                 r.name(t, k, kind, i), kind, r.point(t["center"], f"{k}.center"), r.size(t["size"], f"{k}.size"),
                 r.angle(t.get("rotation", "0 deg"), f"{k}.rotation"),
-                r.length(t.get("height", height), f"{k}.height"), r.material(t, k, albedo)))
+                r.length(t.get("height", height), f"{k}.height"), r.material(t, k, albedo), t.get("on")))
 
     for i, t in enumerate(r.array(data, "tables")):
         k = f"tables[{i}]"
@@ -436,6 +440,14 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
             r.length(t.get("seat_thickness", "1 in"), f"{k}.seat_thickness"),
             r.length(t.get("back_height", "34 in"), f"{k}.back_height", False),
             r.length(t.get("leg_size", "1 in"), f"{k}.leg_size"), r.material(t, k, DARK)))
+
+    for i, b in enumerate(sc.boxes):  # boxes standing on tables, now the tables are known
+        if b.on is None:
+            continue
+        if b.on not in table_by_name:
+            raise r.fail(f"boxes[{i}].on", f"no table named {b.on!r}",
+                         hint="tables: " + (", ".join(table_by_name) or "(none)") + "; omit `on` for the floor")
+        sc.boxes[i] = dataclasses.replace(b, z_bottom=table_by_name[b.on].height)
 
     for i, t in enumerate(r.array(data, "cans")):
         k = f"cans[{i}]"

@@ -1,0 +1,72 @@
+"""World subcommands: `herbertc plot` (trajectories on a map) and `herbertc striper`
+(a disparity image with the LOVP chain's can and rejected candidates)."""
+from __future__ import annotations
+
+import math
+
+from .cli import UsageError
+
+
+def register(sub) -> None:
+    p = sub.add_parser("plot", help="draw one or more trajectory CSVs on their scenario's map")
+    p.add_argument("runs", nargs="+", metavar="RUN.csv")
+    p.add_argument("--world", required=True, metavar="SCENARIO", help="the scenario the runs were made in")
+    p.add_argument("-o", dest="output", required=True, metavar="OUT.png")
+    p.set_defaults(func=cmd_plot)
+    p = sub.add_parser("striper", help="one laser-striper sweep from a pose, with the LOVP chain's verdict")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--pose", required=True, metavar="X,Y,HEADING",
+                   help="metres, metres, degrees counter-clockwise from east (units allowed: 3ft,2ft,90deg)")
+    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--time", type=float, default=0.0, metavar="S", help="scenario time (people move)")
+    p.add_argument("-o", dest="output", required=True, metavar="IMAGE.png")
+    p.set_defaults(func=cmd_striper)
+
+
+def _pose(text: str) -> tuple[float, float, float]:
+    from .units import dimension, parse_quantity, si
+    parts = [t.strip() for t in text.split(",")]
+    if len(parts) != 3:
+        raise UsageError(f"--pose {text}: expected X,Y,HEADING (e.g. --pose 1.5,2,90 or --pose 5ft,3ft,90deg)")
+    out = []
+    for k, (part, dim) in enumerate(zip(parts, ("length", "length", "angle"))):
+        q = parse_quantity(part)
+        if q is None:
+            try:
+                v = float(part)
+            except ValueError:
+                raise UsageError(f"--pose {text}: '{part}' is not a number")
+            out.append(math.radians(v) if dim == "angle" else v)
+        elif dimension(q[1]) != dim:
+            raise UsageError(f"--pose {text}: '{part}' is not a{'n' if dim == 'angle' else ''} {dim}")
+        else:
+            out.append(float(si(*q)))
+    return out[0], out[1], out[2]
+
+
+def cmd_plot(args) -> int:
+    from herbertc.world.plot import plot_runs
+    from herbertc.world.scenario import load_scenario
+    sc = load_scenario(args.world)
+    for r in args.runs:
+        try:
+            with open(r, encoding="utf-8") as f:
+                head = f.readline()
+        except OSError as e:
+            raise UsageError(f"cannot read {r}: {e.strerror}")
+        if not head.startswith("time_s,x_m,y_m,heading_deg"):
+            raise UsageError(f"{r} is not a trajectory CSV (write one with simulate --world ... --trajectory)")
+    plot_runs(sc, args.runs, args.output)
+    print(args.output)
+    return 0
+
+
+def cmd_striper(args) -> int:
+    from herbertc.world.scenario import load_scenario
+    from herbertc.world.striper_image import render_striper_image
+    pose = _pose(args.pose)
+    sc = load_scenario(args.scenario, args.seed)
+    rep = render_striper_image(sc.solids(args.time), pose, args.output, seed=sc.seed if hasattr(sc, "seed") else 0)
+    found = f"can at x={rep.x}, y={rep.y}, disparity={rep.disparity}" if rep.seen else "no can"
+    print(f"{args.output}: {found}; {len(rep.rejected)} rejected candidate(s)")
+    return 0
