@@ -24,12 +24,12 @@ signal raw = ir_bottom | ir_top
 # triggers and cosine drop-outs are angularly localised (figure 5-7 right).
 signal seen = raw & (rotl(raw, 1) | rotr(raw, 1))
 
-# Sectors of figure 5-9 (bit masks of `seen`).
+# Sectors of figure 5-9.  Avoid reads the cleaned map `seen`; Thigmo reads `raw` (the
+# plain OR of figure 5-7 left, "adequate for most purposes"): seeking needs every hint
+# of an edge, and a wall's end is often seen by one sensor only.
 const FRONT4 = 0b1100000000000011      # sensors 0, 1, 14, 15: the front quadrant (VEER)
-const FRONT6 = 0b1110000000000111      # ... plus the gray pair 2 and 13
 const FRONT_HALF = 0b1111000000001111  # sensors 0..3, 12..15
 signal in_quadrant = (seen & FRONT4) != 0
-signal in_front6 = (raw & FRONT6) != 0
 signal in_front_half = (raw & FRONT_HALF) != 0
 signal open_zone = raw == 0
 
@@ -77,18 +77,27 @@ level Avoid {
   # VEER: applicable when anything is in the front quadrant; the transfer function is a
   # space table (figure 5-6): one turning agent per pixel of the free-space map, those on
   # the left saying "go left", those on the right "go right".  The fixed suppression
-  # network below lets the free pixel nearest the front win.
+    # network below lets the free pixel nearest the front win.  Each agent stretches its
+  # own vote for `hold` (a retriggerable mode memory, figure 2-4) unless its pixel is
+  # blocked: a wall seen at a glancing angle "sparkles" in and out of the front beams,
+  # and a 0.2 s jog per flash (the base's 5 deg minimum turn) does not turn the robot
+  # off a converging course.
   module veer[i in 0..15] -> rotate {
-    when in_quadrant and free[i]
+    param hold = 1 s
+    mode retrig for hold set when in_quadrant and free[i] clear when not free[i]
+    when mode or (in_quadrant and free[i])
+
     output if i < 8 then left else right
   }
 }
 
 level Thigmo {
-  # LIMBO: nothing in the front half: the robot is driving away from the only thing in
-  # sight.  Stop before it is lost.
+    # LIMBO: something in sight but nothing in the front half: the robot is driving away
+  # from the only thing in sight.  Stop before it is lost.  (With nothing in sight at
+  # all RETRACE backs up once, then TREK bumbles on until something turns up.)
   module limbo -> translate {
-    when not in_front_half
+    when not open_zone and not in_front_half
+
     output hold
   }
 
@@ -101,11 +110,15 @@ level Thigmo {
     output back
   }
 
-  # HUG: nothing in the front portion (the front 6 sensors): turn toward the closest
-  # object, a space table over the back 10 sensors whose agents are active where
-  # something is seen; the leading edge (nearest the front) wins.
-  module hug[i in 3..12] -> rotate {
-    when not in_front6 and raw[i]
+    # HUG: nothing in the front portion: turn toward the closest object, a space table
+  # over the back sensors whose agents are active where something is seen; the leading
+  # edge (nearest the front) wins.  The seed's front portion is 6 sensors (HUG over the
+  # back 10, moving while it turns); here it is the front half, so HUG turns only while
+  # LIMBO holds the robot still: turning toward an edge at sensor 3 or 12 while driving
+  # spiralled the robot into convex corners it could not see (docs/navigation.md).
+  module hug[i in 4..11] -> rotate {
+    when not in_front_half and raw[i]
+
     output if i < 8 then left else right
   }
 }
@@ -115,6 +128,8 @@ level Thigmo {
 # dominate; above TREK, Thigmo subsumes Avoid on translation (RETRACE must back the robot
 # out through LIMBO's stop).  On rotation VEER and HUG are never applicable together.
 # Space tables: nearest the front first, the right-hand agent of each symmetric pair
-# first (figure 5-6: agents 2 and 14 both free, the right turn wins).
+# first.  Figure 5-6 (agents 2 and 14 free, agent 2 wins, the robot turns right) numbers
+# the ring the other way round; in this ring's numbering agent 14 is 34 deg off the
+# nose and agent 2 is 56 deg off, so 14 wins and the robot turns right, as in the seed.
 translate <- stuck > retrace > limbo > block > trek
-rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]
+rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > hug[11, 4, 10, 5, 9, 6, 8, 7]

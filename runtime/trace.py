@@ -79,9 +79,9 @@ def write_plot(path: str, columns: Sequence[Column], rows: Sequence[Sequence[int
         t = c.type
         color = {"sensor": "#1f5fa8", "mono": "#7a3fa0", "module": "#222222", "node": "#b05a00", "actuator": "#157a3a"}.get(c.group, "#555")
         if c.group in ("module", "node"):
-            for x, v in zip(xs, vals):
-                if v is not None:
-                    ax.vlines(x, y0, y0 + 0.7, color=color, linewidth=0.8)
+            blips = [x for x, v in zip(xs, vals) if v is not None]  # one blip per packet (figure 2-2)
+            if blips:
+                ax.vlines(blips, y0, y0 + 0.7, color=color, linewidth=0.8)
             ax.hlines(y0, 0, xs[-1] if xs else 0, color="#bbbbbb", linewidth=0.5)
         elif isinstance(t, BitT):
             ax.step(xs, [y0 + 0.7 * (v or 0) for v in vals], where="post", color=color, linewidth=1.0)

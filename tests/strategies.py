@@ -255,7 +255,8 @@ class Gen:
         if form == 3:
             a, ta = self.int_expr(scope, depth - 1)
             op = self.pick(["+", "-", "*", "/", "%", "&", "|", "^"])
-            return f"({a} {op} {self.lit(ta)})", ta if op in "+-&|^" else T(ta.kind, ta.w, ta.unit)
+            # check_types fits the literal first, so `x * 2` counts as typed * typed: no unit
+            return f"({a} {op} {self.lit(ta)})", ta if op in "+-&|^" else T(ta.kind, ta.w, False)
         if form == 4:
             a, ta = self.int_expr(scope, depth - 1)
             n = self.int_expr(scope, 0)[0] if self.p(0.5) else str(self.pick([0, 1, 3, 31, 62, 63, 64, 100]))
