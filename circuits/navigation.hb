@@ -77,7 +77,7 @@ level Avoid {
   # VEER: applicable when anything is in the front quadrant; the transfer function is a
   # space table (figure 5-6): one turning agent per pixel of the free-space map, those on
   # the left saying "go left", those on the right "go right".  The fixed suppression
-    # network below lets the free pixel nearest the front win.  Each agent stretches its
+  # network below lets the free pixel nearest the front win.  Each agent stretches its
   # own vote for `hold` (a retriggerable mode memory, figure 2-4) unless its pixel is
   # blocked: a wall seen at a glancing angle "sparkles" in and out of the front beams,
   # and a 0.2 s jog per flash (the base's 5 deg minimum turn) does not turn the robot
@@ -92,7 +92,7 @@ level Avoid {
 }
 
 level Thigmo {
-    # LIMBO: something in sight but nothing in the front half: the robot is driving away
+  # LIMBO: something in sight but nothing in the front half: the robot is driving away
   # from the only thing in sight.  Stop before it is lost.  (With nothing in sight at
   # all RETRACE backs up once, then TREK bumbles on until something turns up.)
   module limbo -> translate {
@@ -110,7 +110,7 @@ level Thigmo {
     output back
   }
 
-    # HUG: nothing in the front portion: turn toward the closest object, a space table
+  # HUG: nothing in the front portion: turn toward the closest object, a space table
   # over the back sensors whose agents are active where something is seen; the leading
   # edge (nearest the front) wins.  The seed's front portion is 6 sensors (HUG over the
   # back 10, moving while it turns); here it is the front half, so HUG turns only while

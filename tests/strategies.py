@@ -99,7 +99,7 @@ def fmt_row(values, types) -> str:
 # expression is generated for a known type following passes/check_types.py's rules, so
 # the front end accepts it (`Case.check()` asserts that); and a random stimulus.
 
-from dataclasses import dataclass, field as dc_field  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
 
 from hypothesis import strategies as st  # noqa: E402
 
@@ -330,7 +330,7 @@ class Gen:
             return self.pick(["true", "false"]), BIT_T
         form = self.i(0, 13)
         if form <= 2:
-            (a, ta), (b, tb) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
+            (a, ta), (b, _) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
             op = self.pick(["==", "!=", "<", "<=", ">", ">="])
             if self.p(0.4):
                 return f"({a} {op} {self.lit(ta)})", BIT_T
@@ -437,11 +437,13 @@ class Gen:
             nm = self.name("sig")
             t = self.value_type()
             body = self.expr_of(t, [], self.i(0, 4))
-            if self.p(0.5) or t.kind != "u":
-                decl = t.hb() if t.kind != "s" or True else ""
-                self.lines.append(f"signal {nm} : {decl} = {body}")
+            if self.p(0.5):
+                self.lines.append(f"signal {nm} : {t.hb()} = {body}")
                 self.atoms.append((nm, t))
-            else:  # untyped: its type is the expression's
+            elif not t.is_int:  # untyped bit / bits[N]: the expression's type
+                self.lines.append(f"signal {nm} = {body}")
+                self.atoms.append((nm, t))
+            else:  # untyped integer: the expression's type, unit included
                 e, te = self.int_expr([], self.i(1, 4))
                 self.lines.append(f"signal {nm} = {e}")
                 self.atoms.append((nm, T(te.kind, te.w, te.unit)))

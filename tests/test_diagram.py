@@ -79,15 +79,16 @@ def test_svg_byte_identical_across_runs(src: Path, tmp_path: Path) -> None:
 
 
 def _param_edits() -> list[tuple[Path, str, str]]:
-    """(circuit, module, param) for every module parameter of every circuit."""
-    out = []
+    """(circuit, declared module, param) for every module parameter of every circuit;
+    an array (`module veer[i in 0..15]`) is one declaration."""
+    out: set[tuple[Path, str, str]] = set()
     for src in ALL:
         res = compile_file(str(src))
         if not res.ok:
             continue  # test_golden_dot reports it
         for m in res.circuit.modules.values():
-            out += [(src, m.name, p.name.split(".")[-1]) for p in m.params]
-    return out
+            out |= {(src, m.array or m.name, p.name.split(".")[-1]) for p in m.params}
+    return sorted(out)
 
 
 @pytest.mark.parametrize("src,module,param", _param_edits(), ids=lambda x: getattr(x, "stem", x))
@@ -102,12 +103,15 @@ def test_param_edit_changes_only_that_modules_lines(src: Path, module: str, para
         pytest.skip(f"{module}.{param} is not a numeric literal")
     edited = tmp_path / src.name
     edited.write_text(text.replace(body, new_body, 1))
-    old_lines = circuit_dot(_compile(src)).splitlines()
+    old_c = _compile(src)
+    elements = {m.key for m in old_c.modules.values() if (m.array or m.name) == module}
+    old_lines = circuit_dot(old_c).splitlines()
     new_lines = circuit_dot(_compile(edited)).splitlines()
     changed = [ln for ln in difflib.unified_diff(old_lines, new_lines, lineterm="", n=0)
                if ln[:1] in "+-" and not ln.startswith(("+++", "---"))]
-    assert len(changed) == 2, changed  # one line out, one line in
-    assert all(ln[1:].lstrip().startswith(quote(f"module:{module}")) for ln in changed), changed
+    assert len(changed) == 2 * len(elements), changed  # each element: one line out, one line in
+    assert {ln[1:].strip().split(" ", 1)[0] for ln in changed} == \
+        {quote(k) for k in elements}, changed
 
 
 def test_hand_reads_like_figure_3_6() -> None:

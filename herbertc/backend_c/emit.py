@@ -183,7 +183,7 @@ extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
         w(f"void {X}_reset({X}_state *s)\n{{\n    {X}_params params;\n    {X}_params_default(&params);\n"
           f"    {X}_reset_with(s, &params);\n}}\n")
         w(f"void {X}_step({X}_state *s, const {X}_inputs *in, {X}_outputs *out)\n{{")
-        w("    const " + f"{X}_params *p = &s->params;")
+        w(f"    const {X}_params *p = &s->params;")
         body = self.body()
         text = "\n".join(body)
         if "in->" not in text:

@@ -101,11 +101,9 @@ class CController:
         self._in, self._out = self.t.Inputs(), self.t.Outputs()
         self._fields = [(f, m) for f, m in L.inputs]
         self._acts = [(a, m) for a, m in L.outputs]
-        present = dict(L.wire_present)
         self._wire_fmt = struct.Struct("@" + "q" * len(L.wire_values) + "?" * len(L.wire_present))
         n = len(L.wire_values)
-        self._silent = [(i, n + k) for k, (i, _) in enumerate(L.wire_present)]
-        self._present_of = present
+        self._silent = [(i, n + k) for k, (i, _) in enumerate(L.wire_present)]  # (column, its flag's slot)
         self.reset()
 
     def reset(self) -> None:
