@@ -8,7 +8,7 @@ TIME = {"ms": Fraction(1, 1000), "s": Fraction(1), "min": Fraction(60)}
 FREQ = {"Hz": Fraction(1)}
 LENGTH = {"in": Fraction(254, 10000), "ft": Fraction(3048, 10000), "m": Fraction(1),
           "cm": Fraction(1, 100), "mm": Fraction(1, 1000)}
-ANGLE = {"deg": Fraction(314159265358979, 180 * 10**14), "rad": Fraction(1)}
+ANGLE = {"deg": Fraction(math.pi) / 180, "rad": Fraction(1)}
 
 
 def dimension(unit: str) -> str | None:

@@ -97,15 +97,14 @@ def _value(raw, t: PortType, where: str) -> int:
 
 
 def _duration_ticks(raw, clock_hz: float, where: str) -> int:
-    from fractions import Fraction
-    m = re.fullmatch(r"\s*(\d+(?:\.\d+)?)\s*(ms|s|min)\s*", str(raw))
-    if not m:
+    from herbertc.units import dimension, parse_quantity, si, to_ticks
+    q = parse_quantity(str(raw))
+    if q is None or dimension(q[1]) != "time":
         raise ValueError(f"{where}: expected a duration such as \"2 s\" or \"150 ms\"")
-    secs = Fraction(m.group(1)) * {"ms": Fraction(1, 1000), "s": 1, "min": 60}[m.group(2)]
-    ticks = round(secs * Fraction(clock_hz).limit_denominator(10**6))
-    if ticks < 1:
+    ticks, exact = to_ticks(si(*q), Fraction(clock_hz).limit_denominator(10**6))
+    if exact < 1:
         raise ValueError(f"{where}: shorter than one tick")
-    return int(ticks)
+    return ticks
 
 
 def _line_of(text: str, pattern: str, start_line: int = 1) -> tuple[int | None, int | None]:

@@ -4,13 +4,16 @@ from __future__ import annotations
 import math
 import re
 
+from herbertc import units as _hb
+
 from .solids import FOOT, INCH
 
-LENGTH = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": INCH, "inch": INCH, "inches": INCH,
-          '"': INCH, "ft": FOOT, "foot": FOOT, "feet": FOOT, "'": FOOT}
-ANGLE = {"deg": math.pi / 180, "degrees": math.pi / 180, "°": math.pi / 180, "rad": 1.0}
+# the compiler's unit tables (one definition), plus the spellings world files allow
+LENGTH = {k: float(v) for k, v in _hb.LENGTH.items()} | {"ft": FOOT, "inch": INCH, "inches": INCH, '"': INCH,
+                                                         "foot": FOOT, "feet": FOOT, "'": FOOT}
+ANGLE = {k: float(v) for k, v in _hb.ANGLE.items()} | {"degrees": math.pi / 180, "°": math.pi / 180}
 SPEED = {f"{u}/s": f for u, f in (("m", 1.0), ("cm", 0.01), ("in", INCH), ("ft", FOOT))}
-TIME = {"s": 1.0, "ms": 0.001, "min": 60.0}
+TIME = {k: float(v) for k, v in _hb.TIME.items()}
 
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S+)\s*$")
 
