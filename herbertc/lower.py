@@ -79,6 +79,7 @@ class Lowerer:
         self.regs: dict[str, str] = {}  # held/rise/fall register state var per Call.state
         self.param_var: dict[str, str] = {}
         self.node_index = {n.id: i for i, n in enumerate(sorted(c.nodes.values(), key=lambda n: n.id))}
+        self.pending_regs: dict[str, tuple[tuple, str]] = {}  # held/rise/fall: state -> next value
 
     # helpers -----------------------------------------------------------------
     def let(self, name: str, e, comment: str = "") -> tuple:
@@ -156,8 +157,6 @@ class Lowerer:
                 self.p.probes.append((pr[1], v[1]))
         return self.p
 
-    pending_regs: dict
-
     def sensor(self, s: ir.Sensor) -> None:
         fields = [(f"{s.name}.{n}", t) for n, t in s.type.fields] if isinstance(s.type, RecordT) else [(s.name, s.type)]
         update = None
@@ -199,7 +198,7 @@ class Lowerer:
         if isinstance(e, A.Unary):
             v = self.expr(e.operand)
             if e.op == "not":
-                return ("bin", "-", C1, v) if False else ("un", "not", v)
+                return ("un", "not", v)
             return W(e.ty, ("un", e.op, v))
         if isinstance(e, A.Binary):
             a, b = self.expr(e.left), self.expr(e.right)
@@ -322,7 +321,7 @@ class Lowerer:
             locked = self.let(self.fresh("locked"), ("bin", ">", lnow, C0))
             self.nxt(f"{tag}_lock", ("call", "max", ("bin", "-", lnow, C1), C0))
         pres, val = LOWER_KIND[n.kind](views, mask, wmask, locked)
-        p = self.let(mangle("np", n.id.replace("#", "_")) if False else f"{tag}_present", pres, f"{n.id} sends a packet")
+        p = self.let(f"{tag}_present", pres, f"{n.id} sends a packet")
         v = self.let(f"{tag}_value", ("sel", p, W(n.type, val), C0), f"{n.id}'s packet")
         self.node_vals[n.id] = (p, v)
 
@@ -434,6 +433,4 @@ LOWER_KIND = {"suppress": _l_suppress, "inhibit": _l_inhibit, "partial": _l_part
 
 
 def lower(c: ir.Circuit) -> Program:
-    lw = Lowerer(c)
-    lw.pending_regs = {}
-    return lw.run()
+    return Lowerer(c).run()

@@ -77,10 +77,8 @@ def run(ctx: PassContext) -> None:
         elif isinstance(d, A.ModuleDecl) and claim(d.name, d.name_span, "module"):
             _module(ctx, d)
         elif isinstance(d, A.LevelDecl) and claim(d.name, d.name_span, "level"):
-            c.levels[d.name] = [m.name for m in d.modules_expanded] if hasattr(d, "modules_expanded") else []
-        elif isinstance(d, A.CircuitDecl) and d is not None:
-            pass
-    # levels list the expanded module names
+            c.levels[d.name] = []
+    # levels list their (expanded) modules in declaration order
     for m in c.modules.values():
         if m.level is not None and m.level in c.levels:
             c.levels[m.level].append(m.name)
