@@ -23,9 +23,14 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def c_available() -> str | None:
-    sys.path.insert(0, str(ROOT / "tests"))
-    from conftest import c_backend_available
-    return c_backend_available()
+    """None when the C backend can run here, else why not (as tests/conftest.py decides)."""
+    import importlib.util
+    import shutil
+    if importlib.util.find_spec("herbertc.backend_c.loader") is None:
+        return "the C backend is not built into this checkout"
+    if not (shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")):
+        return "no C compiler on this machine"
+    return None
 
 
 def main() -> None:

@@ -29,6 +29,7 @@ signal seen = raw & (rotl(raw, 1) | rotr(raw, 1))
 # of an edge, and a wall's end is often seen by one sensor only.
 const FRONT4 = 0b1100000000000011      # sensors 0, 1, 14, 15: the front quadrant (VEER)
 const FRONT_HALF = 0b1111000000001111  # sensors 0..3, 12..15
+param hug_front : u16 = 0xf00f         # HUG's "front portion" as a mask (see HUG)
 signal in_quadrant = (seen & FRONT4) != 0
 signal in_front_half = (raw & FRONT_HALF) != 0
 signal open_zone = raw == 0
@@ -68,9 +69,11 @@ level Stall {
 
 level Avoid {
   # BLOCK: the robot cannot pass an aperture less than 3 IR readings wide, so it stops
-  # when either forward sensor, or both of the adjacent ones, are blocked.
+  # when either forward sensor, or both of the adjacent ones, are blocked.  The forward
+  # pair is read uncorroborated: a stop costs little, and an obstacle dead ahead that
+  # only one beam catches (a wall's end, a door's edge) is exactly what must stop it.
   module block -> translate {
-    when seen[0] or seen[15] or (seen[1] and seen[14])
+    when raw[0] or raw[15] or (seen[1] and seen[14])
     output hold
   }
 
@@ -102,22 +105,26 @@ level Thigmo {
   }
 
   # RETRACE: all readings vanished at once (a sharply convex corner): back up for a
-  # while to re-establish contact.
+  # while to re-establish contact.  Entering an open zone means losing contact that had
+  # lasted a while: a bright-light false trigger that comes and goes in open space is
+  # not contact, and backing up after each one left the robot rocking on the spot.
   module retrace -> translate {
     param backup = 1 s
-    mode pulse for backup set when rise(open_zone)
+    mode pulse for backup set when fall(held(not open_zone, 500 ms))
     when mode
     output back
   }
 
   # HUG: nothing in the front portion: turn toward the closest object, a space table
-  # over the back sensors whose agents are active where something is seen; the leading
-  # edge (nearest the front) wins.  The seed's front portion is 6 sensors (HUG over the
-  # back 10, moving while it turns); here it is the front half, so HUG turns only while
-  # LIMBO holds the robot still: turning toward an edge at sensor 3 or 12 while driving
-  # spiralled the robot into convex corners it could not see (docs/navigation.md).
-  module hug[i in 4..11] -> rotate {
-    when not in_front_half and raw[i]
+  # over the back 10 sensors whose agents are active where something is seen; the
+  # leading edge (nearest the front) wins.  The seed's front portion is the front 6
+  # sensors (-P hug_front=0xe007: HUG also turns while TREK drives, when
+  # the edge is at sensor 3 or 12).  By default it is the front half, so HUG turns only
+  # while LIMBO holds the robot still and agents 3 and 12 never fire: turning toward an
+  # edge while driving spiralled the robot into convex corners it could not see
+  # (docs/navigation.md has both sets of figures).
+  module hug[i in 3..12] -> rotate {
+    when (raw & bits16(hug_front)) == 0 and raw[i]
 
     output if i < 8 then left else right
   }
@@ -129,7 +136,8 @@ level Thigmo {
 # out through LIMBO's stop).  On rotation VEER and HUG are never applicable together.
 # Space tables: nearest the front first, the right-hand agent of each symmetric pair
 # first.  Figure 5-6 (agents 2 and 14 free, agent 2 wins, the robot turns right) numbers
-# the ring the other way round; in this ring's numbering agent 14 is 34 deg off the
-# nose and agent 2 is 56 deg off, so 14 wins and the robot turns right, as in the seed.
+# its ring differently; here the two nearest free pixels either side of the nose are
+# 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
+# seed (tests/test_navigation_tables.py).
 translate <- stuck > retrace > limbo > block > trek
-rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > hug[11, 4, 10, 5, 9, 6, 8, 7]
+rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]

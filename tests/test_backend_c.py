@@ -108,16 +108,28 @@ def _cc(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
     return subprocess.run([find_compiler(), *args], cwd=cwd, capture_output=True, text=True)
 
 
+def _compilers() -> list[str]:
+    """The system compiler, and clang as well where it is installed (gcc and clang warn differently)."""
+    import shutil
+    found = [find_compiler()] if HAVE_CC else []
+    clang = shutil.which("clang")
+    if clang and os.path.realpath(clang) not in map(os.path.realpath, found):
+        found.append(clang)
+    return found
+
+
 @pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
 def test_generated_c_is_warning_clean(circuit_path, tmp_path):
     c = _circuit(circuit_path)
     paths = write_c(lower(c), str(tmp_path), standalone=True, sources=[circuit_path.name])
     assert [Path(p).name for p in paths] == [f"{c.name}.h", f"{c.name}.c", "main.c"]
     step_c = tmp_path / f"{c.name}.c"
-    r = _cc([*WARN_FLAGS, "-c", "-o", "step.o", str(step_c)], tmp_path)
-    assert r.returncode == 0 and not r.stderr, r.stderr
-    r = _cc([*WARN_FLAGS, "-o", "prog", *[str(p) for p in sorted(tmp_path.glob("*.c"))]], tmp_path)
-    assert r.returncode == 0 and not r.stderr, r.stderr
+    for cc in _compilers():
+        r = subprocess.run([cc, *WARN_FLAGS, "-c", "-o", "step.o", str(step_c)], cwd=tmp_path, capture_output=True, text=True)
+        assert r.returncode == 0 and not r.stderr, (cc, r.stderr)
+        r = subprocess.run([cc, *WARN_FLAGS, "-o", "prog", *[str(p) for p in sorted(tmp_path.glob("*.c"))]],
+                           cwd=tmp_path, capture_output=True, text=True)
+        assert r.returncode == 0 and not r.stderr, (cc, r.stderr)
 
 
 @pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
@@ -398,3 +410,11 @@ def test_tick_counter_wraps_at_64_bits_like_python():
     assert ctls["c"].state.tick == ctls["py"].impl.S.tick == 29
     # the reference evaluator's counter is unbounded: it agrees until the wrap only
     assert rows["ref"][:11] == rows["c"][:11]
+
+
+def test_unwritable_cache_is_a_user_error(tmp_path, monkeypatch):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    monkeypatch.setenv("HERBERTC_CACHE", str(blocker / "cache"))
+    with pytest.raises(UserError, match="cannot write the C build cache"):
+        build_shared({"z.c": "int hb_test_z(void) { return 0; }\n"})

@@ -176,3 +176,21 @@ def test_random_circuits_under_sanitizers(case: Case, tmp_path_factory):
         ctl.step(t)
         rows.append(ctl.probe())
     assert run.stdout == csv_text(ctl.columns, rows)
+
+
+def test_save_regression_writes_a_replayable_case(tmp_path, monkeypatch):
+    import test_differential as me
+    from strategies import T
+    monkeypatch.setattr(me, "REGRESSIONS", tmp_path)
+    src = ("circuit @NAME@\nclock 10 Hz\nsensor x : u4\nactuator a : u4 idle 0\n"
+           "module m -> a {\n  when x > 3\n  output x + 1\n}\n")
+    case = Case(src, {"x": T("u", 4)}, [(0, {"x": 2}), (5, {"x": 9})], 20, ("m",), ("m",))
+    path = me.save_regression(case, "tick 5: example difference")
+    assert path == tmp_path / "000.hb" and (tmp_path / "000.csv").exists()
+    assert me.save_regression(case, "tick 5: example difference") is None  # not saved twice
+    text = path.read_text()
+    assert "# ticks: 20" in text and "# disabled: m" in text
+    circuit = compile_text(text)
+    stim = load_stimulus(str(tmp_path / "000.csv"), interface(circuit))
+    assert stim.length == 20
+    assert [dict(t) for t in stim.ticks(20)] == case.inputs()

@@ -85,11 +85,15 @@ def build_shared(files: dict[str, str], flags: tuple[str, ...] = SIM_FLAGS, cc: 
     """Path of a shared library built from `files` (name -> text), from the cache when possible."""
     cc = cc or find_compiler()
     root = cache_dir()
-    root.mkdir(parents=True, exist_ok=True)
     dest = root / f"{build_key(files, cc, flags)}.so"
     if dest.exists():
         return dest
-    work = Path(tempfile.mkdtemp(prefix=".build-", dir=root))
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+        work = Path(tempfile.mkdtemp(prefix=".build-", dir=root))
+    except OSError as e:
+        raise UserError(None, f"cannot write the C build cache {root}: {e.strerror}",
+                        hint="set HERBERTC_CACHE (or XDG_CACHE_HOME) to a writable directory")
     try:
         tmp_lib = work / "lib.so"
         compile_files(files, tmp_lib, cc, flags, work)

@@ -217,6 +217,8 @@ class ExprPrinter:
             return f"hb_uabs({self.exact(x[2])[0]})"
         if tag == "sel":
             return f"({self.truth(x[1])} ? {self.modular(x[2])} : {self.modular(x[3])})"
+        if tag == "wrap" and not x[1] and x[2] < 64:  # an unsigned wrap is a mask, also mod 2**64
+            return f"({self.modular(x[3])} & {c_uint((1 << x[2]) - 1)})"
         p, k = self.exact(x)
         return p if k == "u" else f"(uint64_t){p}" if x[0] == "var" else f"(uint64_t)({p})"
 

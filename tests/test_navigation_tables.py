@@ -1,0 +1,121 @@
+"""navigation.hb tick by tick on scripted IR patterns (circuits/stimuli/navigation-space.toml),
+on every backend: the IR clean-up, VEER's and HUG's space tables (figure 5-6), BLOCK, LIMBO,
+RETRACE, STUCK and TWIST.
+
+Ring numbering: bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise from ahead
+(0..7 left, 8..15 right).  Figure 5-6 numbers its ring differently; its agents 2 and 14
+are the two nearest free pixels either side of the nose, and the right-hand one wins.
+Here those are agents 2 (56 deg left) and 13 (56 deg right).
+"""
+from __future__ import annotations
+
+import pytest
+
+from helpers import CIRCUITS, compile_path, run_stimulus
+
+STIM = CIRCUITS / "stimuli" / "navigation-space.toml"
+
+
+@pytest.fixture(scope="module")
+def nav():
+    return compile_path(CIRCUITS / "navigation.hb")
+
+
+@pytest.fixture
+def bench(nav, backend):
+    r, stim = run_stimulus(nav, STIM, backend)
+    phases = {p.name: p for p in stim.phases}
+    return r, phases
+
+
+def mid(phases, name, into=5):
+    return phases[name].start + into
+
+
+def active(r, t, table, n=16):
+    return sorted(i for i in range(n) if r.raw(f"{table}[{i}]", t) is not None)
+
+
+def bits(r, name, t):
+    return {i for i, ch in enumerate(reversed(r.at(name, t))) if ch == "1"}
+
+
+def test_clean_up_prunes_a_lone_reading_grows_obstacles_and_drops_lone_free_pixels(bench):
+    r, ph = bench
+    t = mid(ph, "fig5-6")
+    assert bits(r, "raw", t) == {0, 7, 8, 11, 15}
+    assert bits(r, "seen", t) == {0, 7, 8, 15}          # 11 has no corroborating neighbour
+    assert bits(r, "grown", t) == {14, 15, 0, 1, 6, 7, 8, 9}  # two forbidden regions
+    assert bits(r, "free", t) == {2, 3, 4, 5, 10, 11, 12, 13}
+    t = mid(ph, "narrow-gap")
+    # a 3-reading gap (sensors 0..2) shrinks to the lone free pixel 1, which is removed
+    assert 1 in bits(r, "gaps", t) and 1 not in bits(r, "free", t)
+
+
+def test_figure_5_6_both_nearest_agents_active_the_right_one_wins(bench):
+    r, ph = bench
+    t = mid(ph, "fig5-6")
+    assert {2, 13} <= set(active(r, t, "veer"))
+    assert r.at("rotate", t) == "right"                 # agent 13's "go right"
+    assert r.at("veer[13]", t) == "right" and r.at("veer[2]", t) == "left"
+    assert r.at("translate", t) == "hold"               # BLOCK: a forward sensor is blocked
+
+
+@pytest.mark.parametrize("phase, winner, turn", [
+    ("left-front", 14, "right"),    # obstacle at 0,1: nearest free 14
+    ("right-front", 1, "left"),     # obstacle at 14,15: nearest free 1
+    ("narrow-gap", 12, "right"),    # the too-narrow gap at 1 is not chosen
+])
+def test_veer_turns_toward_the_nearest_free_space(bench, phase, winner, turn):
+    r, ph = bench
+    t = mid(ph, phase)
+    agents = active(r, t, "veer")
+    assert winner in agents
+    assert r.at("rotate", t) == turn
+    assert r.at(f"veer[{winner}]", t) == turn
+
+
+def test_veer_keeps_its_vote_for_a_while_after_the_pattern_goes(bench):
+    r, ph = bench
+    after = ph["clear-3"].start
+    assert r.at("rotate", after + 5) == "right"    # 250 ms later, still turning
+    assert r.at("rotate", after + 25) == "hold"    # 1.25 s later, done
+
+
+def test_block(bench):
+    r, ph = bench
+    assert r.raw("block", mid(ph, "left-front")) is not None     # forward sensor 0
+    assert r.raw("block", mid(ph, "right-front")) is not None    # forward sensor 15
+    assert r.raw("block", mid(ph, "hug-left")) is None
+
+
+@pytest.mark.parametrize("phase, agent, turn", [
+    ("hug-left", 5, "left"),
+    ("hug-right", 9, "right"),
+    ("hug-tie", 10, "right"),
+])
+def test_limbo_stops_and_hug_turns_toward_what_is_behind(bench, phase, agent, turn):
+    r, ph = bench
+    t = mid(ph, phase)
+    assert r.at("translate", t) == "hold"
+    assert r.raw("limbo", t) is not None
+    assert r.at("rotate", t) == turn
+    assert r.at(f"hug[{agent}]", t) == turn
+
+
+def test_retrace_backs_up_once_on_entering_an_open_zone(bench):
+    r, ph = bench
+    t = ph["clear-2"].start
+    assert r.at("translate", t + 5) == "back" and r.raw("retrace", t + 5) is not None
+    assert r.at("translate", t + 30) == "forward"       # after RETRACE's 1 s, TREK
+
+
+def test_stuck_backs_up_and_twist_jogs_right_once_the_backing_starts(bench):
+    r, ph = bench
+    stall, back = ph["stall"].start, ph["backing"].start
+    assert r.at("translate", stall + 5) == "back"       # STUCK, while still stalled
+    assert r.at("rotate", stall + 5) == "hold"          # TWIST waits for the backing to start
+    assert r.at("rotate", back + 5) == "right"          # the stall cleared: TWIST
+    assert r.at("translate", back + 5) == "back"
+    assert r.at("rotate", back + 20) == "hold"          # 0.8 s jog only
+    assert r.at("translate", back + 40) == "forward"    # 1.5 s after the stall, TREK again
