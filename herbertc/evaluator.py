@@ -135,7 +135,7 @@ class Evaluator:
         for m in c.monostables.values():
             self._commit_mono(m, env)
         self.regs.update(pending)
-        self.t += 1
+        self.t = (self.t + 1) & 0xFFFFFFFFFFFFFFFF  # the tick counter is 64 bits in every backend
         self.values = self._wires(env, out_vals, node_vals)
         return {a.name: env[a.key] for a in c.actuators.values()}
 

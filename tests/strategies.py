@@ -573,8 +573,8 @@ class Gen:
             return f"augment({', '.join(args)}{extra})"
         parts = self.split(items, 2)
         a, b = (self.term(pt) for pt in parts)
-        if op == "lock":
-            return f"lock({a}, {b}, lock {self.dur()})"
+        if op == "lock":  # Brooks' packet model
+            return f"suppress({a}, {b}, lock {self.dur()})"
         extra = ""
         if op == "suppress" and self.p(0.3):
             extra = f", lock {self.dur()}"
@@ -585,8 +585,7 @@ class Gen:
     def term(self, part: list[tuple[str, object]]) -> str:
         """A chain term / call argument standing for exactly one source.  A lone group
         (`m[0..2]`) would still expand into several arguments, even in parentheses, so it is
-        spelt out as a chain; a nested lock() is parenthesised (`lock` is also the keyword
-        of `lock DURATION` inside an argument list)."""
+        spelt out as a chain."""
         if len(part) == 1 and part[0][1]:
             return "(" + " > ".join(part[0][1]) + ")"
         t = self.tree(part)

@@ -145,3 +145,16 @@ def test_edges_held_pulse_and_packet_phase(backend):
     # a pulse is not retriggerable: 4 ticks, then (x still high) it fires again
     assert [t for t in range(20) if r.raw("m.mode", t)] == [4, 5, 6, 7, 9, 10, 11, 12, 14, 15, 16, 17, 19]
     assert r.present("m") == [t for t in range(40) if r.raw("m.mode", t) and t % 2 == 1]
+
+
+def test_negative_constants_fit_their_type(backend):
+    src = HEAD + """sensor x : s8
+const K : s8 = -5
+signal lowest = x == -128
+signal below = x < K
+module m -> rotate { when lowest or below output left }
+"""
+    c = compile_text(src)
+    r = run(c, [{"x": -128}, {"x": -6}, {"x": -5}, {"x": 127}], backend)
+    assert [r.raw("lowest", t) for t in range(4)] == [1, 0, 0, 0]
+    assert [r.raw("below", t) for t in range(4)] == [1, 1, 0, 0]

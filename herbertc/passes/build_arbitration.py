@@ -18,7 +18,7 @@ from ..types import BIT, TwoWireT, Type
 from .check_types import ERR, to_dur
 from .context import PassContext
 
-CALLS = {"suppress", "inhibit", "augment", "andnot", "lock"}
+CALLS = {"suppress", "inhibit", "augment", "andnot"}  # the packet model is suppress(a, b, lock T)
 
 
 class Builder:
@@ -150,15 +150,13 @@ class Builder:
                 args.append(b)
         hold = to_dur(self.ctx, e.hold, f"hold of {e.func}()", None) if e.hold is not None else None
         lock = to_dur(self.ctx, e.lock, f"lock of {e.func}()", None) if e.lock is not None else None
-        if e.lock is not None and e.func not in ("suppress", "lock"):
+        if e.lock is not None and e.func != "suppress":
             return self.fail("E0404", "only suppress() takes a lock (the packet model)", e.span)
-        if e.func == "lock" and lock is None:
-            return self.fail("E0404", "lock() needs `lock DURATION`", e.span)
-        if e.func in ("suppress", "inhibit", "andnot", "lock") and len(args) != 2:
+        if e.func in ("suppress", "inhibit", "andnot") and len(args) != 2:
             return self.fail("E0404", f"{e.func}() takes two inputs, {'dominant then inferior' if e.func != 'andnot' else 'the input then its blocker'}; got {len(args)}", e.span)
         if e.func == "augment" and len(args) < 2:
             return self.fail("E0404", "augment() takes two or more inputs", e.span)
-        if e.func in ("suppress", "lock"):
+        if e.func == "suppress":
             return self.suppress(args[0], args[1], e.span, hold, lock)
         types = {a[1] for a in args}
         if len(types) != 1:

@@ -246,7 +246,20 @@ class Checker:
                 return self.err("E0201", f"`not` needs a bit, not {t}", e.operand.span)
             self._fold(e)
             return BIT
-        t = self.check(e.operand, exp if isinstance(exp, (IntT, BitsT)) else None)
+        if e.op == "-":  # fold a negative constant before fitting it (-128 fits s8; 128 does not)
+            t = self.check(e.operand)
+            if t is ERR:
+                return ERR
+            if isinstance(t, IntT) and t.literal:
+                e.folded = -e.operand.folded
+                e.ty = int_type_for(e.folded)
+                if isinstance(exp, (IntT, BitT, BitsT)) and not (isinstance(exp, IntT) and exp.literal):
+                    return self._fit(e, e.folded, exp)
+                return e.ty
+            if exp is not None and isinstance(exp, IntT) and not exp.literal:
+                t = self.check(e.operand, exp)
+        else:
+            t = self.check(e.operand, exp if isinstance(exp, (IntT, BitsT)) else None)
         if t is ERR:
             return ERR
         if e.op == "-":
