@@ -188,7 +188,7 @@ def door_runs() -> list[Run]:
     return run_many("door.toml")
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 17 contacts over 20 seeds, 13/20 seeds contact-free (side-swipes of "
+@pytest.mark.xfail(reason="measured: 17 contacts over 20 seeds, 13/20 seeds contact-free (side-swipes of "
                           "walls the front-diagonal sensors cannot see at a glancing angle, box corners)",
                    strict=False)
 def test_course_no_contacts(course_runs):
@@ -211,7 +211,7 @@ def test_course_walls_followed_at_a_roughly_constant_distance(course_runs):
     assert statistics.median(f.follow_spread_in for f in following) < 4.5
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the narrow corridor is reached in 5/20 runs within 120 s (most robots "
+@pytest.mark.xfail(reason="measured: the narrow corridor is reached in 5/20 runs within 120 s (most robots "
                           "keep circling the box line)", strict=False)
 def test_course_reaches_the_narrow_corridor(course_runs):
     reached = [f.seed for f in map(course_figures, course_runs) if f.corridor_samples > 20]
@@ -228,7 +228,7 @@ def test_course_centred_in_the_narrow_corridor(course_runs):
     assert statistics.median(f.corridor_offset_in for f in reached) < 3
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 0/20; the robots follow the south room's walls but pass the "
+@pytest.mark.xfail(reason="measured: 0/20; the robots follow the south room's walls but pass the "
                           "opening by, and the leaf's tip turns them away from it", strict=False)
 def test_door_passed_in_at_least_60_percent(door_runs):
     passed = [r.seed for r in door_runs if door_passed(r)]
