@@ -190,7 +190,7 @@ def door_runs() -> list[Run]:
 
 @pytest.mark.xfail(reason="measured: 17 contacts over 20 seeds, 13/20 seeds contact-free (side-swipes of "
                           "walls the front-diagonal sensors cannot see at a glancing angle, box corners)",
-                   strict=False)
+                   strict=True)
 def test_course_no_contacts(course_runs):
     contacts = {r.seed: r.contacts for r in course_runs if r.contacts}
     assert not contacts, f"contacts by seed: {contacts}"
@@ -212,7 +212,7 @@ def test_course_walls_followed_at_a_roughly_constant_distance(course_runs):
 
 
 @pytest.mark.xfail(reason="measured: the narrow corridor is reached in 5/20 runs within 120 s (most robots "
-                          "keep circling the box line)", strict=False)
+                          "keep circling the box line)", strict=True)
 def test_course_reaches_the_narrow_corridor(course_runs):
     reached = [f.seed for f in map(course_figures, course_runs) if f.corridor_samples > 20]
     assert len(reached) >= 16, reached
@@ -229,7 +229,7 @@ def test_course_centred_in_the_narrow_corridor(course_runs):
 
 
 @pytest.mark.xfail(reason="measured: 0/20; the robots follow the south room's walls but pass the "
-                          "opening by, and the leaf's tip turns them away from it", strict=False)
+                          "opening by, and the leaf's tip turns them away from it", strict=True)
 def test_door_passed_in_at_least_60_percent(door_runs):
     passed = [r.seed for r in door_runs if door_passed(r)]
     assert len(passed) >= 0.6 * len(door_runs), f"passed {len(passed)}/{len(door_runs)}: {passed}"
