@@ -97,7 +97,7 @@ class Diagnostics:
                 out.append(d)
         return out
 
-    def render(self, color: bool = False) -> str:
+    def render(self) -> str:
         return "".join(render(d, self.sources) for d in self.sorted())
 
 

@@ -2,13 +2,8 @@
 from __future__ import annotations
 
 from . import ir
+from .runtime.interface import CircuitInterface, Port, PortType
 from .types import BitT, BitsT, EnumT, IntT, RecordT, TwoWireT, Type
-from .wires import Column
-
-try:
-    from herbertc.runtime.interface import CircuitInterface, Port, PortType
-except ImportError:  # pragma: no cover
-    raise
 
 
 def port_type(t: Type) -> PortType:

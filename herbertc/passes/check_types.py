@@ -467,9 +467,8 @@ class Checker:
                 close = difflib.get_close_matches(e.name, [n for n, _ in bt.fields], n=1)
                 return self.err("E0107", f"{bt} has no field '{e.name}'", e.span,
                                 help=f"did you mean '{close[0]}'?" if close else f"its fields are: {', '.join(n for n, _ in bt.fields)}")
-            if isinstance(e.base, A.NameRef) and isinstance(e.base.ref, ir.Sensor):
-                s = e.base.ref
-                return ft
+            if not (isinstance(e.base, A.NameRef) and isinstance(e.base.ref, ir.Sensor)):
+                return self.err("E0201", "fields are read from a record sensor by name (can.seen)", e.base.span)
             return ft
         if isinstance(bt, TwoWireT):
             if e.name not in bt.wires:
@@ -563,8 +562,8 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     ch = Checker(ctx)
     for k in c.consts.values():
-        if k.type is None or not getattr(k, "checking", False):
-            ch._const(k) if not getattr(k, "checking", False) else None
+        if not getattr(k, "checking", False):  # not already checked through a reference
+            ch._const(k)
     for s in list(c.signals.values()):
         if not getattr(s, "checking", False):
             ch.signal(s)
