@@ -10,7 +10,12 @@ clock 20 Hz
 # the right.  The top ring's 0 and 15 are behind the hand (always 0).
 sensor ir_bottom : bits[16]  # ~2 ft
 sensor ir_top : bits[16]     # ~1 ft
-sensor stalled : bit         # the base is driving but the robot is not moving (§5.1)
+# The same rings' nearest range bin (signal at least 4x the detection level: about a
+# quarter of a sensor's range, closer for dark surfaces).  The seed uses only the
+# outermost limit; SHY below is the one reader of these (docs/navigation.md).
+sensor ir_bottom_near : bits[16]
+sensor ir_top_near : bits[16]
+sensor stalled : bit  # the base is driving but the robot is not moving (§5.1)
 
 type Drive = enum { forward, back, hold }
 type Turn = enum { left, right, hold }
@@ -29,10 +34,11 @@ signal seen = raw & (rotl(raw, 1) | rotr(raw, 1))
 # of an edge, and a wall's end is often seen by one sensor only.
 const FRONT4 = 0b1100000000000011      # sensors 0, 1, 14, 15: the front quadrant (VEER)
 const FRONT_HALF = 0b1111000000001111  # sensors 0..3, 12..15
-param hug_front : u16 = 0xf00f         # HUG's "front portion" as a mask (see HUG)
+param hug_front : u16 = 0xe007         # HUG's "front portion": the front 6 sensors (see HUG)
 signal in_quadrant = (seen & FRONT4) != 0
 signal in_front_half = (raw & FRONT_HALF) != 0
 signal open_zone = raw == 0
+signal near = ir_bottom_near | ir_top_near
 
 # VEER's free-space map (§5.2): grow every obstacle by one sensor position on each side,
 # then remove lone pixels of free space; what is left are gaps the robot fits through.
@@ -69,11 +75,10 @@ level Stall {
 
 level Avoid {
   # BLOCK: the robot cannot pass an aperture less than 3 IR readings wide, so it stops
-  # when either forward sensor, or both of the adjacent ones, are blocked.  The forward
-  # pair is read uncorroborated: a stop costs little, and an obstacle dead ahead that
-  # only one beam catches (a wall's end, a door's edge) is exactly what must stop it.
+  # when either forward sensor, or both of the adjacent ones, are blocked -- in the
+  # cleaned map, like VEER: a stop that VEER cannot see is a deadlock nothing breaks.
   module block -> translate {
-    when raw[0] or raw[15] or (seen[1] and seen[14])
+    when seen[0] or seen[15] or (seen[1] and seen[14])
     output hold
   }
 
@@ -81,16 +86,31 @@ level Avoid {
   # space table (figure 5-6): one turning agent per pixel of the free-space map, those on
   # the left saying "go left", those on the right "go right".  The fixed suppression
   # network below lets the free pixel nearest the front win.  Each agent stretches its
-  # own vote for `hold` (a retriggerable mode memory, figure 2-4) unless its pixel is
-  # blocked: a wall seen at a glancing angle "sparkles" in and out of the front beams,
-  # and a 0.2 s jog per flash (the base's 5 deg minimum turn) does not turn the robot
-  # off a converging course.
+  # own vote for `hold` (a retriggerable mode memory, figure 2-4): a wall seen at a
+  # glancing angle "sparkles" in and out of the front beams, and a 0.2 s jog per flash
+  # (the base's 5 deg minimum turn) does not turn the robot off a converging course.
+  # The vote is kept even if its pixel fills meanwhile: at a door's mouth, with a jamb
+  # flickering on each side, votes cleared that way had the robot swing left and right
+  # on the spot for the rest of the run.
   module veer[i in 0..15] -> rotate {
     param hold = 1 s
-    mode retrig for hold set when in_quadrant and free[i] clear when not free[i]
+    mode retrig for hold set when in_quadrant and free[i]
     when mode or (in_quadrant and free[i])
 
     output if i < 8 then left else right
+  }
+
+  # SHY: "if the robot is too close, VEER will reorient it outward" (figure 5-10: it
+  # "shies away").  VEER sees only the front quadrant.  Following the leading edge at
+  # the gray sensors (56 deg) is an inward spiral round a convex corner (a box line's
+  # end, a door jamb), and the corner passes along the flank in the dead zones between
+  # beams.  So a flank sensor 1..4 (left) or 11..14 (right) at its nearest range bin
+  # turns the robot away from that side.  Agent i watches the pair i, 15 - i; the pair
+  # nearest the nose wins, and within a pair the left flank (turn right, as VEER).
+  module shy[i in 1..4] -> rotate {
+    when near[i] or near[15 - i]
+
+    output if near[i] then right else left
   }
 }
 
@@ -115,14 +135,13 @@ level Thigmo {
     output back
   }
 
-  # HUG: nothing in the front portion: turn toward the closest object, a space table
-  # over the back 10 sensors whose agents are active where something is seen; the
-  # leading edge (nearest the front) wins.  The seed's front portion is the front 6
-  # sensors (-P hug_front=0xe007: HUG also turns while TREK drives, when
-  # the edge is at sensor 3 or 12).  By default it is the front half, so HUG turns only
-  # while LIMBO holds the robot still and agents 3 and 12 never fire: turning toward an
-  # edge while driving spiralled the robot into convex corners it could not see
-  # (docs/navigation.md has both sets of figures).
+  # HUG: nothing in the front portion (the front 6 sensors): turn toward the closest
+  # object, a space table over the back 10 sensors whose agents are active where
+  # something is seen; the leading edge (nearest the front) wins.  With the edge at
+  # sensor 3 or 12 HUG turns while TREK drives, so a robot too far from a wall
+  # "spirals inward" (figure 5-10); behind that LIMBO stops it and HUG turns in place.
+  # (-P hug_front=0xf00f makes the front portion the front half: HUG then turns only
+  # in place; docs/navigation.md has both sets of figures.)
   module hug[i in 3..12] -> rotate {
     when (raw & bits16(hug_front)) == 0 and raw[i]
 
@@ -133,11 +152,12 @@ level Thigmo {
 # Figure 5-5's suppressor network.  The Stall level's recovery reflexes (STUCK, TWIST)
 # act only after the base has physically met something the IR levels missed, so they
 # dominate; above TREK, Thigmo subsumes Avoid on translation (RETRACE must back the robot
-# out through LIMBO's stop).  On rotation VEER and HUG are never applicable together.
+# out through LIMBO's stop).  On rotation VEER and HUG are never applicable together;
+# SHY sits between them: turning away from a flank that close beats turning toward it.
 # Space tables: nearest the front first, the right-hand agent of each symmetric pair
 # first.  Figure 5-6 (agents 2 and 14 free, agent 2 wins, the robot turns right) numbers
 # its ring differently; here the two nearest free pixels either side of the nose are
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
 translate <- stuck > retrace > limbo > block > trek
-rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]
+rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3, 4] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]

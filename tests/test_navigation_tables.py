@@ -1,6 +1,6 @@
 """navigation.hb tick by tick on scripted IR patterns (circuits/stimuli/navigation-space.toml),
 on every backend: the IR clean-up, VEER's and HUG's space tables (figure 5-6), BLOCK, LIMBO,
-RETRACE, STUCK and TWIST.
+RETRACE, SHY, STUCK and TWIST.
 
 Ring numbering: bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise from ahead
 (0..7 left, 8..15 right).  Figure 5-6 numbers its ring differently; its agents 2 and 14
@@ -101,6 +101,22 @@ def test_limbo_stops_and_hug_turns_toward_what_is_behind(bench, phase, agent, tu
     assert r.raw("limbo", t) is not None
     assert r.at("rotate", t) == turn
     assert r.at(f"hug[{agent}]", t) == turn
+
+
+@pytest.mark.parametrize("phase, rotate, driver", [
+    ("gray", "hold", None),          # the wall's edge where it should be: straight on
+    ("hug-moving", "left", "hug[3]"),  # too far: spiral in while driving (figure 5-10 left)
+    ("shy-left", "right", "shy[3]"),   # too close on the left: shy away (figure 5-10 right)
+    ("shy-right", "left", "shy[3]"),   # too close on the right
+])
+def test_wall_following_gray_sector_hug_and_shy(bench, phase, rotate, driver):
+    r, ph = bench
+    t = mid(ph, phase)
+    assert r.at("translate", t) == "forward"        # none of these stops the robot
+    assert r.at("rotate", t) == rotate
+    if driver:
+        assert r.raw(driver, t) is not None
+    assert r.raw("veer[0]", t) is None and r.raw("veer[15]", t) is None
 
 
 def test_retrace_backs_up_once_on_entering_an_open_zone(bench):

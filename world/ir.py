@@ -7,8 +7,8 @@ further away than white ones.  The signal passes 3 logarithmically spaced thresh
 (each a factor `threshold_ratio` apart) giving 4 range bins: 0 nothing, 1 far .. 3 near.
 
 The flaws are the specification (figure 5-3):
-  * per-sensor range spread: each sensor's white-paper range is drawn with std
-    `range_spread` (~40%) about the ring's nominal range (bottom 2 ft, top 1 ft);
+  * per-sensor range spread: each sensor's white-paper range is drawn (lognormal) with
+    std `range_spread` (~40%) about the ring's nominal range (bottom 2 ft, top 1 ft);
   * radial misalignment: each beam points off its radial by a random angle whose mean
     absolute value is `misalign` (~5 deg);
   * dead sensors (bottom ring: two near 4 o'clock) and blocked ones (top ring: the front
@@ -183,7 +183,13 @@ class IRRing:
         self.rngs = [np.random.default_rng([seed, IR_COMPONENT + ring_id, i]) for i in range(n)]
         sigma = spec.misalign * math.sqrt(math.pi / 2)  # mean |N(0, s)| = s * sqrt(2/pi)
         draws = np.array([[g.standard_normal(), g.standard_normal()] for g in self.rngs])
-        self.ranges = spec.range * np.clip(1.0 + spec.range_spread * draws[:, 0], 0.15, 2.5)
+        # A sensor's range is its gain (emitter power x detector sensitivity), a product of
+        # positive factors: lognormal, with mean `range` and standard deviation
+        # `range_spread` of it.  (A normal draw needs a floor, and at 40% it put 1 working
+        # sensor in 60 below 15% of nominal -- a blind sensor figure 5-3 does not show;
+        # the seed lists exactly two non-operational ones.)
+        ln_sigma = math.sqrt(math.log1p(spec.range_spread ** 2))
+        self.ranges = spec.range * np.exp(ln_sigma * draws[:, 0] - ln_sigma ** 2 / 2)
         self.misalignment = sigma * draws[:, 1]
         self.bearings = spec.offset + (np.arange(n) + 0.5) * (2 * math.pi / n)
         self.working = np.array([i not in spec.dead and i not in spec.blocked for i in range(n)])
