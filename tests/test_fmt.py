@@ -19,7 +19,8 @@ ROOT = Path(__file__).resolve().parent.parent
 CIRCUITS = sorted((ROOT / "circuits").glob("*.hb"))
 SAMPLES = sorted((ROOT / "tests" / "golden" / "samples").glob("*.hb"))
 ALL = CIRCUITS + SAMPLES
-HYP = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+HYP = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
+                                                                    HealthCheck.large_base_example])
 
 
 def _comments(text: str) -> list[str]:
