@@ -1,5 +1,6 @@
 # Herbert's tactical navigation (AI-TR 1151 §5.2, figure 5-5, lower three levels):
-# Stall (TREK, STUCK, TWIST), Avoid (BLOCK, VEER) and Thigmo (LIMBO, RETRACE, HUG).
+# Stall (TREK, STUCK, TWIST), Avoid (BLOCK, VEER; BRAKE and SHY added) and Thigmo
+# (LIMBO, RETRACE, HUG).
 # Between the urge to avoid obstacles and the urge to stay within sight of them the
 # robot follows walls at a set distance (figures 5-9, 5-10).  See docs/navigation.md.
 circuit navigation
@@ -12,7 +13,8 @@ sensor ir_bottom : bits[16]  # ~2 ft
 sensor ir_top : bits[16]     # ~1 ft
 # The same rings' nearest range bin (signal at least 4x the detection level: about a
 # quarter of a sensor's range, closer for dark surfaces).  The seed uses only the
-# outermost limit; SHY below is the one reader of these (docs/navigation.md).
+# outermost limit; BRAKE and SHY below are the only readers of these
+# (docs/navigation.md).
 sensor ir_bottom_near : bits[16]
 sensor ir_top_near : bits[16]
 sensor stalled : bit  # the base is driving but the robot is not moving (§5.1)
@@ -39,6 +41,11 @@ signal in_quadrant = (seen & FRONT4) != 0
 signal in_front_half = (raw & FRONT_HALF) != 0
 signal open_zone = raw == 0
 signal near = ir_bottom_near | ir_top_near
+# A face close on one flank and ahead of abeam: sensor 1 or 2 at the nearest bin, or 3
+# when 2 sees the same thing (a face running forward, not a jamb or a corner abeam).
+signal near_left = near[1] or near[2] or (near[3] and raw[2])
+signal near_right = near[14] or near[13] or (near[12] and raw[13])
+signal between = near_left and near_right  # in a doorway: both jambs close
 
 # VEER's free-space map (§5.2): grow every obstacle by one sensor position on each side,
 # then remove lone pixels of free space; what is left are gaps the robot fits through.
@@ -100,14 +107,25 @@ level Avoid {
     output if i < 8 then left else right
   }
 
+  # BRAKE: a face that close on one flank, ahead of abeam, is one the robot would
+  # scrape driving on while SHY (or VEER) turns it away, so it stops and turns in place
+  # (a disc turning on the spot touches nothing).  Not with both flanks close: that is
+  # a doorway, and the way through is forward.
+  module brake -> translate {
+    when (near_left or near_right) and not between
+    output hold
+  }
+
   # SHY: "if the robot is too close, VEER will reorient it outward" (figure 5-10: it
   # "shies away").  VEER sees only the front quadrant.  Following the leading edge at
   # the gray sensors (56 deg) is an inward spiral round a convex corner (a box line's
   # end, a door jamb), and the corner passes along the flank in the dead zones between
-  # beams.  So a flank sensor 1..4 (left) or 11..14 (right) at its nearest range bin
-  # turns the robot away from that side.  Agent i watches the pair i, 15 - i; the pair
-  # nearest the nose wins, and within a pair the left flank (turn right, as VEER).
-  module shy[i in 1..4] -> rotate {
+  # beams.  So a front-half flank sensor 1..3 (left) or 12..14 (right) at its nearest
+  # range bin turns the robot away from that side.  (Not 4 and 11: what is behind
+  # abeam recedes as the robot drives, and shying from it fought HUG.)  Agent i watches
+  # the pair i, 15 - i; the pair nearest the nose wins, and within a pair the left flank
+  # (turn right, as VEER).
+  module shy[i in 1..3] -> rotate {
     when near[i] or near[15 - i]
 
     output if near[i] then right else left
@@ -152,12 +170,13 @@ level Thigmo {
 # Figure 5-5's suppressor network.  The Stall level's recovery reflexes (STUCK, TWIST)
 # act only after the base has physically met something the IR levels missed, so they
 # dominate; above TREK, Thigmo subsumes Avoid on translation (RETRACE must back the robot
-# out through LIMBO's stop).  On rotation VEER and HUG are never applicable together;
+# out through LIMBO's stop; BLOCK and BRAKE both only stop it).  On rotation VEER and
+# HUG are never applicable together;
 # SHY sits between them: turning away from a flank that close beats turning toward it.
 # Space tables: nearest the front first, the right-hand agent of each symmetric pair
 # first.  Figure 5-6 (agents 2 and 14 free, agent 2 wins, the robot turns right) numbers
 # its ring differently; here the two nearest free pixels either side of the nose are
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
-translate <- stuck > retrace > limbo > block > trek
-rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3, 4] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]
+translate <- stuck > retrace > limbo > block > brake > trek
+rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]

@@ -1,6 +1,6 @@
 """navigation.hb tick by tick on scripted IR patterns (circuits/stimuli/navigation-space.toml),
 on every backend: the IR clean-up, VEER's and HUG's space tables (figure 5-6), BLOCK, LIMBO,
-RETRACE, SHY, STUCK and TWIST.
+RETRACE, BRAKE, SHY, STUCK and TWIST.
 
 Ring numbering: bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise from ahead
 (0..7 left, 8..15 right).  Figure 5-6 numbers its ring differently; its agents 2 and 14
@@ -117,6 +117,15 @@ def test_wall_following_gray_sector_hug_and_shy(bench, phase, rotate, driver):
     if driver:
         assert r.raw(driver, t) is not None
     assert r.raw("veer[0]", t) is None and r.raw("veer[15]", t) is None
+
+
+def test_brake_stops_for_a_close_face_on_one_flank_but_not_in_a_doorway(bench):
+    r, ph = bench
+    t = mid(ph, "brake-left")
+    assert r.at("translate", t) == "hold" and r.raw("brake", t) is not None
+    assert r.at("rotate", t) == "right"              # SHY turns it away, on the spot
+    t = mid(ph, "doorway")
+    assert r.raw("brake", t) is None and r.at("translate", t) == "forward"
 
 
 def test_retrace_backs_up_once_on_entering_an_open_zone(bench):

@@ -311,16 +311,29 @@ def _legged(name: str, kind: str, center: Point, size: Point, rotation: float, l
 
 
 def _door_leaf(w: Wall, d: Door, ux: float, uy: float) -> Solid:
-    """The leaf: hinged at one jamb, rotated `swing` out of the wall towards `side`."""
+    """The leaf: hinged at one jamb, rotated `swing` out of the wall towards `side`.
+
+    As in a real frame, the hinge sits on the face of the wall the leaf swings out of,
+    and the leaf's inner face (the one towards the opening) starts at the jamb's corner:
+    the leaf leaves the full `width` clear at that face.
+    """
     sign = 1.0 if d.hinge == "start" else -1.0
     hinge_at = d.at - sign * d.width / 2
-    hx, hy = w.start[0] + ux * hinge_at, w.start[1] + uy * hinge_at
+    towards_left = (d.side == "left")
+    nx, ny = (-uy, ux) if towards_left else (uy, -ux)  # unit normal into the swing side
+    hx = w.start[0] + ux * hinge_at + nx * w.thickness / 2
+    hy = w.start[1] + uy * hinge_at + ny * w.thickness / 2
     base = math.atan2(uy, ux) if d.hinge == "start" else math.atan2(-uy, -ux)
     # left of the wall direction is +90 deg; the leaf turns from `base` towards that side
-    towards_left = (d.side == "left")
     turn = d.swing if towards_left == (d.hinge == "start") else -d.swing
     ang = base + turn
-    tip = (hx + math.cos(ang) * d.width, hy + math.sin(ang) * d.width)
+    lx, ly = math.cos(ang), math.sin(ang)
+    # shift the slab's centre line half a thickness away from the opening
+    px, py = -ly, lx
+    if px * ux * sign + py * uy * sign > 0:
+        px, py = -px, -py
+    hx, hy = hx + px * d.thickness / 2, hy + py * d.thickness / 2
+    tip = (hx + lx * d.width, hy + ly * d.width)
     return Solid(d.name, "door", 0.0, d.height, d.material, footprint=_slab((hx, hy), tip, d.thickness))
 
 

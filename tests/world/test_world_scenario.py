@@ -8,7 +8,7 @@ import pytest
 
 from herbertc.world.errors import ScenarioError
 from herbertc.world.scenario import load_scenario, parse_scenario
-from herbertc.world.solids import INCH
+from herbertc.world.solids import FOOT as FT, INCH
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "world" / "scenarios"
 HEAD = '[scenario]\nseed = 3\n[robot]\nstart = { x = "1 ft", y = "1 ft" }\n'
@@ -99,9 +99,12 @@ def test_a_door_cuts_its_wall_and_hangs_ajar():
     gap = min(p[0] for p in pieces[1].footprint) - max(p[0] for p in pieces[0].footprint)
     assert math.isclose(gap, 26 * INCH, rel_tol=1e-6)
     leaf = next(s for s in sc.solids() if s.kind == "door")
-    ys = [p[1] for p in leaf.footprint]
-    # hinged at the start-side jamb, swung 30 deg to the left (north) of the wall: tip at 26" sin 30
-    assert math.isclose(max(ys), 26 * INCH * math.sin(math.radians(30)), abs_tol=0.02)
+    # hinged at the start-side jamb on the north face (the wall is 4" thick), swung 30 deg
+    # to the left (north): the inner face runs from the jamb's corner, leaving 26" clear
+    corner = (5 * FT - 13 * INCH, 2 * INCH)
+    tip = (corner[0] + 26 * INCH * math.cos(math.radians(30)), corner[1] + 26 * INCH * math.sin(math.radians(30)))
+    for want in (corner, tip):
+        assert min(math.dist(want, p) for p in leaf.footprint) < 1e-9, (want, leaf.footprint)
 
 
 def test_people_walk_their_paths():
