@@ -1,6 +1,6 @@
 # Herbert's tactical navigation (AI-TR 1151 §5.2, figure 5-5, lower three levels):
 # Stall (TREK, STUCK, TWIST), Avoid (BLOCK, VEER; BRAKE and SHY added) and Thigmo
-# (LIMBO, RETRACE, HUG).
+# (LIMBO, RETRACE, HUG; SEEK added).
 # Between the urge to avoid obstacles and the urge to stay within sight of them the
 # robot follows walls at a set distance (figures 5-9, 5-10).  See docs/navigation.md.
 circuit navigation
@@ -36,6 +36,8 @@ signal seen = raw & (rotl(raw, 1) | rotr(raw, 1))
 # of an edge, and a wall's end is often seen by one sensor only.
 const FRONT4 = 0b1100000000000011      # sensors 0, 1, 14, 15: the front quadrant (VEER)
 const FRONT_HALF = 0b1111000000001111  # sensors 0..3, 12..15
+const LEFT_SIDE = 0b0000000011111111   # sensors 0..7
+const RIGHT_SIDE = 0b1111111100000000  # sensors 8..15
 param hug_front : u16 = 0xe007         # HUG's "front portion": the front 6 sensors (see HUG)
 signal in_quadrant = (seen & FRONT4) != 0
 signal in_front_half = (raw & FRONT_HALF) != 0
@@ -165,12 +167,40 @@ level Thigmo {
 
     output if i < 8 then left else right
   }
+
+  # SEEK: all readings gone (an open zone) though something was in sight a moment ago:
+  # stand still and turn toward the side it was on.  RETRACE's backing up alone seldom
+  # brought a wall's end back into view: a jamb is a 4 in face and two corners, and
+  # the robots drove on past the doorway with nothing in sight.  Two monostables
+  # remember which side saw something last (as QUENCH's pair does, §3.6); with both,
+  # the right-hand one wins, as in VEER's ties.
+  module seek_stop -> translate {
+    param memory = 2 s
+    mode retrig for memory set when not open_zone
+    when mode and open_zone
+    output hold
+  }
+
+  module seek_left -> rotate {
+    param memory = 2 s
+    mode retrig for memory set when (raw & LEFT_SIDE) != 0
+    when mode and open_zone
+    output left
+  }
+
+  module seek_right -> rotate {
+    param memory = 2 s
+    mode retrig for memory set when (raw & RIGHT_SIDE) != 0
+    when mode and open_zone
+    output right
+  }
 }
 
 # Figure 5-5's suppressor network.  The Stall level's recovery reflexes (STUCK, TWIST)
 # act only after the base has physically met something the IR levels missed, so they
 # dominate; above TREK, Thigmo subsumes Avoid on translation (RETRACE must back the robot
-# out through LIMBO's stop; BLOCK and BRAKE both only stop it).  On rotation VEER and
+# out through LIMBO's stop, and SEEK waits for its backing to end; the rest only stop
+# it).  On rotation VEER and
 # HUG are never applicable together;
 # SHY sits between them: turning away from a flank that close beats turning toward it.
 # Space tables: nearest the front first, the right-hand agent of each symmetric pair
@@ -178,5 +208,5 @@ level Thigmo {
 # its ring differently; here the two nearest free pixels either side of the nose are
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
-translate <- stuck > retrace > limbo > block > brake > trek
-rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7]
+translate <- stuck > retrace > limbo > block > brake > seek_stop > trek
+rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

@@ -1,6 +1,6 @@
 """navigation.hb tick by tick on scripted IR patterns (circuits/stimuli/navigation-space.toml),
 on every backend: the IR clean-up, VEER's and HUG's space tables (figure 5-6), BLOCK, LIMBO,
-RETRACE, BRAKE, SHY, STUCK and TWIST.
+RETRACE, SEEK, BRAKE, SHY, STUCK and TWIST.
 
 Ring numbering: bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise from ahead
 (0..7 left, 8..15 right).  Figure 5-6 numbers its ring differently; its agents 2 and 14
@@ -79,7 +79,9 @@ def test_veer_keeps_its_vote_for_a_while_after_the_pattern_goes(bench):
     r, ph = bench
     after = ph["clear-3"].start
     assert r.at("rotate", after + 5) == "right"    # 250 ms later, still turning
-    assert r.at("rotate", after + 25) == "hold"    # 1.25 s later, done
+    assert r.raw("veer[14]", after + 5) is not None
+    assert r.raw("veer[14]", after + 25) is None   # 1.25 s later, done: SEEK now turns
+    assert r.at("rotate", after + 25) == "left"    # toward where the obstacle was (left)
 
 
 def test_block(bench):
@@ -128,11 +130,14 @@ def test_brake_stops_for_a_close_face_on_one_flank_but_not_in_a_doorway(bench):
     assert r.raw("brake", t) is None and r.at("translate", t) == "forward"
 
 
-def test_retrace_backs_up_once_on_entering_an_open_zone(bench):
+def test_retrace_backs_up_once_on_entering_an_open_zone_then_seek_turns_toward_the_last_side(bench):
     r, ph = bench
     t = ph["clear-2"].start
     assert r.at("translate", t + 5) == "back" and r.raw("retrace", t + 5) is not None
-    assert r.at("translate", t + 30) == "forward"       # after RETRACE's 1 s, TREK
+    assert r.at("translate", t + 30) == "hold"          # after RETRACE's 1 s, SEEK waits ...
+    assert r.raw("seek_stop", t + 30) is not None
+    assert r.at("rotate", t + 30) == "right"            # ... turning toward the last side seen
+    assert r.at("translate", t + 50) == "forward"       # 2 s after the last reading, TREK
 
 
 def test_stuck_backs_up_and_twist_jogs_right_once_the_backing_starts(bench):
