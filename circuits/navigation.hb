@@ -209,4 +209,5 @@ level Thigmo {
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
 translate <- stuck > retrace > limbo > block > brake > seek_stop > trek
-rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3] > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left
+rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
+    > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

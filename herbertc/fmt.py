@@ -5,8 +5,10 @@ indentation per block (`level`, `module`); single spaces between tokens except a
 `.`/`..`, inside brackets, before `,` and after unary `-`/`~`; quantities as `1.5 s`;
 at most one blank line between statements and none just inside a block; statements
 are joined onto one line unless a comment sits inside them (the statement then
-continues on the next line, indented 4 more).  Trailing comments in a run of adjacent
-lines are aligned 2 spaces past the longest line of the run.  Every comment is kept.
+continues on the next line, indented 4 more).  An arbitration chain longer than
+`WIDTH` columns is wrapped before a `>`, the continuation indented 4 more.  Trailing
+comments in a run of adjacent lines are aligned 2 spaces past the longest line of the
+run.  Every comment is kept.
 
 The parse uses a second Lark instance over the same grammar (keep_all_tokens, with a
 COMMENT lexer callback), so `parser.parse` is untouched; `format_text` re-lexes its
@@ -25,6 +27,7 @@ from lark import Lark, Token, Tree
 _BLOCKS = ("level_decl", "module_decl")
 _QUANTITY = re.compile(r"(\d+(?:\.\d+)?|\.\d+)[ \t]*([A-Za-z]+)")
 CONT = 4  # extra indentation of a statement's continuation lines
+WIDTH = 100  # an arbitration chain longer than this is wrapped before a `>`
 
 
 class FormatError(Exception):
@@ -98,6 +101,7 @@ class _Line:
     code: str
     comment: str | None = None
     blank: bool = False
+    breaks: tuple[int, ...] = ()  # offsets in `code` where a wrap may go (before a `>`)
 
 
 class _Printer:
@@ -107,14 +111,21 @@ class _Printer:
         self.cur: list[str] | None = None  # pieces of the line being built
         self.cur_indent = 0
         self.cur_blank = False
+        self.cur_breaks: list[int] = []
         self.last = ("", "")
         self.src_line = 0  # source line of the last token/comment printed
         self.fresh = True  # at the start of the file or just inside a '{'
 
     def end_line(self) -> None:
         if self.cur is not None:
-            self.lines.append(_Line(self.cur_indent, "".join(self.cur), None, self.cur_blank))
-            self.cur = None
+            self.lines.append(self._line(None))
+
+    def _line(self, comment: str | None) -> _Line:
+        """The line being built, as a _Line (and no line is being built any more)."""
+        assert self.cur is not None
+        ln = _Line(self.cur_indent, "".join(self.cur), comment, self.cur_blank, tuple(self.cur_breaks))
+        self.cur, self.cur_breaks = None, []
+        return ln
 
     def _gap(self, line: int) -> bool:
         return not self.fresh and line - self.src_line >= 2
@@ -125,8 +136,7 @@ class _Printer:
             c = self.comments.popleft()
             text = str(c).rstrip()
             if c.line == self.src_line and self.cur is not None:
-                self.lines.append(_Line(self.cur_indent, "".join(self.cur), text, self.cur_blank))
-                self.cur = None
+                self.lines.append(self._line(text))
             elif c.line == self.src_line and self.lines and self.lines[-1].comment is None and self.lines[-1].code:
                 self.lines[-1].comment = text
             else:
@@ -146,6 +156,8 @@ class _Printer:
             self.cur, self.cur_indent = [text], cont
             self.cur_blank = first and blank_ok and self._gap(tok.line)
         else:
+            if text == ">" and parent == "arb":
+                self.cur_breaks.append(sum(map(len, self.cur)))
             self.cur.append(_space(self.last, (text, parent)) + text)
         self.fresh = False
         self.last = (text, parent)
@@ -180,7 +192,30 @@ class _Printer:
         return _render(self.lines)
 
 
+def _wrap(lines: list[_Line]) -> list[_Line]:
+    """Lines longer than WIDTH with wrap points, filled greedily up to WIDTH."""
+    out: list[_Line] = []
+    for ln in lines:
+        tail = len(ln.comment) + 2 if ln.comment else 0
+        if not ln.breaks or ln.indent + len(ln.code) + tail <= WIDTH:
+            out.append(ln)
+            continue
+        pieces, start, cut = [], 0, 0
+        for b in (*ln.breaks, len(ln.code)):
+            indent = ln.indent + (CONT if pieces else 0)
+            if b > cut and indent + len(ln.code[start:b].strip()) > WIDTH and cut > start:
+                pieces.append(ln.code[start:cut].strip())
+                start = cut
+            cut = b
+        pieces.append(ln.code[start:].strip())
+        out.append(_Line(ln.indent, pieces[0], None, ln.blank))
+        out += [_Line(ln.indent + CONT, p) for p in pieces[1:]]
+        out[-1].comment = ln.comment
+    return out
+
+
 def _render(lines: list[_Line]) -> str:
+    lines = _wrap(lines)
     width: dict[int, int] = {}  # line index -> aligned comment column (relative to indent)
     i = 0
     while i < len(lines):

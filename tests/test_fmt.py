@@ -62,6 +62,23 @@ def test_canonical_layout() -> None:
         "m <- k >  # first\n    # second\n    e hold 10 ms\n\nsignal q = -(1 + 2) * 3\n")
 
 
+def test_long_arbitration_chains_wrap_before_a_suppressor(tmp_path: Path) -> None:
+    from herbertc.fmt import CONT, WIDTH
+    names = [f"behaviour_{i:02d}" for i in range(30)]
+    head = "circuit w\nclock 10 Hz\nsensor s : bit\nactuator m : u8 idle 0\n"
+    mods = "".join(f"module {n} -> m {{\n  when s\n  output {i}\n}}\n" for i, n in enumerate(names))
+    chain = "m <- " + " > ".join(names) + " hold 200 ms  # the whole network\n"
+    out = format_text(head + mods + chain)
+    lines = out[out.index("m <- "):].splitlines()
+    assert len(lines) > 3 and all(len(ln) <= WIDTH for ln in lines), lines
+    assert all(ln.startswith(" " * CONT + "> ") for ln in lines[1:]), lines
+    assert lines[-1].endswith("hold 200 ms  # the whole network")
+    assert format_text(out) == out
+    assert _ir(out, tmp_path, "a.hb") == _ir(head + mods + chain, tmp_path, "b.hb")
+    short = head + mods + "m <- " + " > ".join(names[:3]) + "\n"
+    assert format_text(short).endswith("m <- behaviour_00 > behaviour_01 > behaviour_02\n")
+
+
 def test_syntax_error_raises() -> None:
     with pytest.raises(FormatError):
         format_text("module {\n")
