@@ -262,7 +262,38 @@ def compare(old: Outline, new: Outline) -> list[Change]:
 
 
 def diff_circuits(old: ir.Circuit, new: ir.Circuit) -> list[Change]:
-    return compare(outline(old), outline(new))
+    return fold_rewiring(compare(outline(old), outline(new)))
+
+
+def fold_rewiring(changes: list[Change]) -> list[Change]:
+    """A new priority order re-wires every node of that actuator's chain.  The order says
+    it all, so a node of that actuator whose only change is its inputs is folded into the
+    priority line (which counts them) instead of listed on its own."""
+    reordered = {ch.entity.split(" ", 1)[1] for ch in changes
+                 if ch.op == "~" and ch.entity.startswith("actuator ") and ch.attr.startswith("priority")}
+    if not reordered:
+        return changes
+    by_node: dict[str, list[Change]] = {}
+    for ch in changes:
+        if ch.entity.startswith("node "):
+            by_node.setdefault(ch.entity, []).append(ch)
+    folded: dict[str, int] = {}
+    drop: set[str] = set()
+    for ent, chs in by_node.items():
+        act = ent.split(" ", 1)[1].split(".", 1)[0]
+        if act in reordered and all(c.op == "~" and c.attr == "inputs" for c in chs):
+            drop.add(ent)
+            folded[act] = folded.get(act, 0) + 1
+    out: list[Change] = []
+    for ch in changes:
+        if ch.entity in drop:
+            continue
+        act = ch.entity.split(" ", 1)[1] if ch.entity.startswith("actuator ") else ""
+        if ch.op == "~" and ch.attr.startswith("priority") and folded.get(act):
+            n = folded.pop(act)
+            ch = Change(ch.op, ch.entity, ch.attr, ch.old, f"{ch.new} ({n} node{'s' if n != 1 else ''} re-wired)")
+        out.append(ch)
+    return out
 
 
 def changed_keys(changes: list[Change]) -> dict[str, str]:

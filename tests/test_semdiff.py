@@ -94,6 +94,16 @@ def test_each_kind_of_change(name: str, tmp_path: Path, capsys) -> None:
         assert any(ln.strip().startswith(line) for ln in out.splitlines()), f"{line!r} not in\n{out}"
 
 
+def test_a_reorder_is_one_change_not_one_per_rewired_node(tmp_path: Path, capsys) -> None:
+    rc, out = _diff(tmp_path, HAND, _edit(HAND, ("> deposit > grab >", "> grab > deposit >")), capsys)
+    assert rc == 1 and "1 semantic change\n" in out, out
+    assert "nodes re-wired)" in out and "~ node " not in out, out
+    # a node change the order does not explain is still listed
+    rc, out = _diff(tmp_path, HAND, _edit(HAND, ("> deposit > grab >", "> grab > deposit >"),
+                                          ("claw hold 120 ms", "claw hold 200 ms")), capsys)
+    assert "~ node hand.S_grab: hold 120 ms → 200 ms" in out, out
+
+
 SAME = {
     "layout": [("module grab -> hand {\n    output if beam then close else open\n  }",
                 "module   grab->hand{output if(beam)then close else open}"),
