@@ -20,6 +20,8 @@ def register(sub) -> None:
     p.add_argument("-o", dest="output", metavar="OUT", help="OUT.dot, OUT.svg, OUT.png or OUT.pdf (default: DOT on stdout)")
     p.add_argument("--level", metavar="NAME", help="draw only this level of competence (and what it feeds)")
     p.add_argument("--actuator", metavar="NAME", help="draw only what drives this actuator")
+    p.add_argument("--agents", action="store_true",
+                   help="draw every agent of a space table (default: one box per table, as figure 5-5)")
 
     p = sub.add_parser("diff", help="the semantic difference of two circuits (files or REV:path)")
     p.set_defaults(func=cmd_diff)
@@ -93,7 +95,7 @@ def cmd_diagram(args) -> int:
     _check_choice(args.level, list(c.levels), "--level", "level")
     _check_choice(args.actuator, list(c.actuators), "--actuator", "actuator")
     from .diagram import circuit_dot
-    return _write_diagram(circuit_dot(c, args.level, args.actuator), args.output)
+    return _write_diagram(circuit_dot(c, args.level, args.actuator, args.agents), args.output)
 
 
 # ------------------------------------------------------------------ diff

@@ -104,7 +104,8 @@ def test_param_edit_changes_only_that_modules_lines(src: Path, module: str, para
     edited = tmp_path / src.name
     edited.write_text(text.replace(body, new_body, 1))
     old_c = _compile(src)
-    elements = {m.key for m in old_c.modules.values() if (m.array or m.name) == module}
+    drawn = build(old_c).aliases  # an array's agents are drawn as one space-table box
+    elements = {drawn.get(m.key, m.key) for m in old_c.modules.values() if (m.array or m.name) == module}
     old_lines = circuit_dot(old_c).splitlines()
     new_lines = circuit_dot(_compile(edited)).splitlines()
     changed = [ln for ln in difflib.unified_diff(old_lines, new_lines, lineterm="", n=0)
@@ -143,7 +144,7 @@ def test_hand_reads_like_figure_3_6() -> None:
 
 
 def test_every_node_kind_has_its_mark() -> None:
-    m = build(_compile(GOLDEN / "samples" / "kinds.hb"))
+    m = build(_compile(GOLDEN / "samples" / "kinds.hb"), agents=True)
     labels = {v.attrs["label"] for k, v in m.vertices.items() if k.startswith("node:")}
     assert {"S", "I", "OR", "AN"} <= labels and any(lb.startswith("W") for lb in labels)
     assert "packets every 100 ms" in m.vertices["module:veer[0]"].attrs["label"]
@@ -152,6 +153,35 @@ def test_every_node_kind_has_its_mark() -> None:
     edges = {(e.src, e.dst): e.attrs for e in m.edges.values()}
     assert edges[("module:block", "node:lamp.AN_block")]["headport"] == "n"  # the blocker from the side
     assert {edges[(s, "actuator:grip")]["label"] for s, d in edges if d == "actuator:grip"} == {"open", "close"}
+
+
+def test_a_space_table_is_one_box_with_one_node_per_actuator() -> None:
+    c = _compile(ROOT / "circuits" / "navigation.hb")
+    m = build(c)
+    assert not any(k.startswith("module:veer[") or k.startswith("node:rotate.S_veer[") for k in m.vertices)
+    assert "VEER[0..15]" in m.vertices["table:veer"].attrs["label"]
+    assert "space table: 16 agents" in m.vertices["table:veer"].attrs["label"]
+    edges = {(e.src, e.dst) for e in m.edges.values()}
+    assert ("table:veer", "tablenode:rotate.veer") in edges and ("signal:free", "table:veer") in edges
+    # the chain stays one wire: VEER's node feeds SHY's, whose inferior is HUG's
+    assert ("tablenode:rotate.shy", "tablenode:rotate.veer") in edges
+    assert ("tablenode:rotate.hug", "tablenode:rotate.shy") in edges
+    assert m.aliases["module:veer[3]"] == "table:veer"
+    full = build(c, agents=True)
+    assert "module:veer[3]" in full.vertices and not any(k.startswith("table:") for k in full.vertices)
+
+
+def test_a_changed_agent_colours_its_table(tmp_path: Path, capsys) -> None:
+    from herbertc.diagram import merge
+    old = _compile(ROOT / "circuits" / "navigation.hb")
+    src = (ROOT / "circuits" / "navigation.hb").read_text().replace("param hold = 1 s", "param hold = 2 s")
+    p = tmp_path / "navigation.hb"
+    p.write_text(src)
+    new = _compile(p)
+    from herbertc.semdiff import changed_keys, diff_circuits
+    m = merge(build(old), build(new), changed_keys(diff_circuits(old, new)))
+    assert m.vertices["table:veer"].attrs.get("fillcolor") == "#fdebd0"   # amber: changed
+    assert "fillcolor" not in m.vertices["table:hug"].attrs
 
 
 def test_select_actuator_draws_only_its_tree() -> None:

@@ -1,6 +1,7 @@
 """`herbertc diagram`: subsumption diagrams of circuits (and of the difference of two).
 
-    build(circuit) -> Model       (model.py: what is drawn)
+    build(circuit) -> Model       (model.py: what is drawn; tables.py: a space table
+                                   drawn as one box unless agents=True)
     select(model, level, actuator) one part of a big circuit
     merge(old, new, changes)       one model, additions green, removals red, changes amber
     to_dot(model) -> str           (dot.py: deterministic DOT text)
@@ -11,7 +12,9 @@ from __future__ import annotations
 import networkx as nx
 
 from .dot import INSTALL_HINT, GraphvizMissing, have_dot, render, to_dot
-from .model import Edge, Model, Vertex, build
+from . import model as _model
+from .model import Edge, Model, Vertex
+from .tables import collapse
 
 __all__ = ["build", "select", "merge", "to_dot", "render", "have_dot", "GraphvizMissing", "INSTALL_HINT",
            "Model", "Vertex", "Edge", "circuit_dot"]
@@ -20,6 +23,12 @@ GHOST = {"color": "gray60", "fontcolor": "gray50", "style": "dashed"}
 ADDED = {"color": "#1e8449", "fillcolor": "#d5f5e3", "fontcolor": "#145a32"}
 REMOVED = {"color": "#c0392b", "fillcolor": "#fdedec", "fontcolor": "#c0392b"}
 CHANGED = {"color": "#b9770e", "fillcolor": "#fdebd0"}
+
+
+def build(c, agents: bool = False) -> Model:
+    """The drawing of circuit `c`; agents=True draws every agent of a space table."""
+    m = _model.build(c)
+    return m if agents else collapse(m, c)
 
 
 def _graph(m: Model) -> nx.DiGraph:
@@ -86,6 +95,10 @@ def _shown(v: Vertex) -> dict[str, str]:
 def merge(old: Model, new: Model, changed: dict[str, str]) -> Model:
     """Both versions in one drawing.  `changed`: vertex ids reported changed by semdiff."""
     out = Model(new.name, f"{old.title} → {new.title}" if old.title != new.title else new.title)
+    for k, op in list(changed.items()):  # an agent's change colours its space table
+        for m in (old, new):
+            if k in m.aliases:
+                changed.setdefault(m.aliases[k], "~")
     out.clusters = dict(old.clusters)
     out.clusters.update(new.clusters)
     for lv in out.clusters:
@@ -114,8 +127,8 @@ def merge(old: Model, new: Model, changed: dict[str, str]) -> Model:
     return out
 
 
-def circuit_dot(c, level: str | None = None, actuator: str | None = None) -> str:
-    m = build(c)
+def circuit_dot(c, level: str | None = None, actuator: str | None = None, agents: bool = False) -> str:
+    m = build(c, agents)
     if level is not None or actuator is not None:
         m = select(m, level, actuator)
     return to_dot(m)

@@ -45,6 +45,7 @@ class Model:
     vertices: dict[str, Vertex] = field(default_factory=dict)
     edges: dict[tuple[str, str, str], Edge] = field(default_factory=dict)
     clusters: dict[str, dict[str, str]] = field(default_factory=dict)  # level -> cluster attrs
+    aliases: dict[str, str] = field(default_factory=dict)  # IR key -> the vertex drawing it (tables.py)
 
     def add(self, v: Vertex) -> None:
         self.vertices[v.id] = v
