@@ -137,7 +137,8 @@ level Avoid {
 level Thigmo {
   # LIMBO: something in sight but nothing in the front half: the robot is driving away
   # from the only thing in sight.  Stop before it is lost.  (With nothing in sight at
-  # all RETRACE backs up once, then TREK bumbles on until something turns up.)
+  # all RETRACE backs up once, SEEK turns toward where something was, and then TREK
+  # bumbles on until something turns up.)
   module limbo -> translate {
     when not open_zone and not in_front_half
 
@@ -200,9 +201,9 @@ level Thigmo {
 # act only after the base has physically met something the IR levels missed, so they
 # dominate; above TREK, Thigmo subsumes Avoid on translation (RETRACE must back the robot
 # out through LIMBO's stop, and SEEK waits for its backing to end; the rest only stop
-# it).  On rotation VEER and
-# HUG are never applicable together;
-# SHY sits between them: turning away from a flank that close beats turning toward it.
+# it).  On rotation VEER and HUG are never applicable together; SHY sits between them:
+# turning away from a flank that close beats turning toward it; SEEK acts only when
+# nothing at all is in sight.
 # Space tables: nearest the front first, the right-hand agent of each symmetric pair
 # first.  Figure 5-6 (agents 2 and 14 free, agent 2 wins, the robot turns right) numbers
 # its ring differently; here the two nearest free pixels either side of the nose are
