@@ -158,13 +158,16 @@ level Thigmo {
 
   # HUG: nothing in the front portion (the front 6 sensors): turn toward the closest
   # object, a space table over the back 10 sensors whose agents are active where
-  # something is seen; the leading edge (nearest the front) wins.  With the edge at
+  # something is seen; the leading edge (nearest the front) wins.  "Nothing in the front
+  # portion" is judged on the cleaned map, as the Avoid level judges: one beam reaching
+  # through a doorway to the far side is not an object ahead, and when it kept HUG
+  # quiet the robots followed the far side past the door (door 38 -> 51 of 60 seeds).  With the edge at
   # sensor 3 or 12 HUG turns while TREK drives, so a robot too far from a wall
   # "spirals inward" (figure 5-10); behind that LIMBO stops it and HUG turns in place.
   # (-P hug_front=0xf00f makes the front portion the front half: HUG then turns only
   # in place; docs/navigation.md has both sets of figures.)
   module hug[i in 3..12] -> rotate {
-    when (raw & bits16(hug_front)) == 0 and raw[i]
+    when (seen & bits16(hug_front)) == 0 and raw[i]
 
     output if i < 8 then left else right
   }
