@@ -22,17 +22,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def c_available() -> str | None:
-    """None when the C backend can run here, else why not (as tests/conftest.py decides)."""
-    import importlib.util
-    import shutil
-    if importlib.util.find_spec("herbertc.backend_c.loader") is None:
-        return "the C backend is not built into this checkout"
-    if not (shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")):
-        return "no C compiler on this machine"
-    return None
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--circuit", default=str(ROOT / "circuits" / "navigation.hb"))
@@ -47,6 +36,7 @@ def main() -> None:
     from herbertc.passes.context import Options
     from herbertc.runtime.cosim import run
     from herbertc.runtime.world_run import WorldController
+    from herbertc.backend_c.build import unavailable
     from herbertc.world.scenario import load_scenario
 
     res = compile_file(a.circuit, Options())
@@ -55,7 +45,7 @@ def main() -> None:
     circuit = res.circuit
     rows = []
     for backend in a.backends.split(","):
-        if backend == "c" and (why := c_available()):
+        if backend == "c" and (why := unavailable()):
             print(f"c: skipped ({why})")
             continue
         best = None

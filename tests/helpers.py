@@ -15,13 +15,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def c_backend_available() -> str | None:
     """None when the C backend can run here, else the reason it cannot."""
-    import importlib.util
-    import shutil
-    if importlib.util.find_spec("herbertc.backend_c.loader") is None:
-        return "the C backend is not built into this checkout"
-    if not (shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")):
-        return "no C compiler on this machine"
-    return None
+    from herbertc.backend_c.build import unavailable
+    return unavailable()
+
+
 CIRCUITS = ROOT / "circuits"
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
 from herbertc.driver import compile_file
+from herbertc.backend_c.build import unavailable
 from herbertc.runtime.backends import make_controller
 from herbertc.types import BitsT
 from herbertc.wires import format_cell
@@ -19,7 +20,7 @@ from herbertc.wires import format_cell
 REPO = Path(__file__).resolve().parent.parent
 CIRCUITS = sorted((REPO / "circuits").glob("*.hb"))
 STIMULI = sorted(p for p in (REPO / "circuits" / "stimuli").iterdir() if p.suffix in (".toml", ".csv"))
-HAVE_CC = shutil.which("cc") is not None or shutil.which("gcc") is not None or shutil.which("clang") is not None
+HAVE_CC = unavailable() is None
 
 
 def compile_text(src: str, name: str = "t.hb"):

@@ -33,13 +33,9 @@ RADIUS = 9 * INCH  # Herbert is an 18" disc
 
 
 def fast_backend() -> str:
-    """The C backend when it is built and a compiler is there (tests/conftest.py's test),
-    else the Python one."""
-    import importlib.util
-    import shutil
-    if importlib.util.find_spec("herbertc.backend_c.loader") is None:
-        return "py"
-    return "c" if (shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")) else "py"
+    """The C backend when it can build here (tests/conftest.py's test), else the Python one."""
+    from herbertc.backend_c.build import unavailable
+    return "py" if unavailable() else "c"
 
 
 # ------------------------------------------------------------------------------ running

@@ -40,6 +40,15 @@ def find_compiler() -> str:
                     hint="install gcc or clang (apt-get install gcc)")
 
 
+def unavailable() -> str | None:
+    """None when `--backend c` can build here, else why not (find_compiler's message)."""
+    try:
+        find_compiler()
+    except UserError as e:
+        return e.message
+    return None
+
+
 @functools.lru_cache(maxsize=None)
 def compiler_identity(cc: str) -> str:
     try:

@@ -95,7 +95,8 @@ def _shown(v: Vertex) -> dict[str, str]:
 def merge(old: Model, new: Model, changed: dict[str, str]) -> Model:
     """Both versions in one drawing.  `changed`: vertex ids reported changed by semdiff."""
     out = Model(new.name, f"{old.title} → {new.title}" if old.title != new.title else new.title)
-    for k, op in list(changed.items()):  # an agent's change colours its space table
+    changed = dict(changed)
+    for k in list(changed):  # an agent's change colours its space table
         for m in (old, new):
             if k in m.aliases:
                 changed.setdefault(m.aliases[k], "~")
