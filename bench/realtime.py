@@ -61,8 +61,8 @@ def main() -> None:
     print(f"{Path(a.circuit).name} on {Path(a.scenario).name}: {a.duration:g} s simulated, physics 200 Hz, "
           f"circuit {float(circuit.clock_hz):g} Hz; Python {platform.python_version()}, "
           f"{platform.machine()}, best of {a.repeat}")
-    print(f"| backend | physics s | sensors s | step s | loop s | RTF (loop) | RTF (step only) | contacts |")
-    print(f"|---|---:|---:|---:|---:|---:|---:|---:|")
+    print("| backend | physics s | sensors s | step s | loop s | RTF (loop) | RTF (step only) | contacts |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
     for backend, wall, r in rows:
         t = r.timing
         loop = sum(t.values())
