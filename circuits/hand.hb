@@ -3,14 +3,7 @@
 circuit hand
 clock 100 Hz
 
-type Fingers = twowire { open, close }  # open/close wires: 01 squeeze, 10 draw apart, 11 stay, 00 don't care
-
-sensor beam : bit @ 9.8 Hz      # infrared beam across the back of the fingers
-sensor tips : bits[4] @ 9.8 Hz  # the four fingertip switches
-sensor wrist : bit @ 9.8 Hz     # backward torque on the finger assembly
-sensor force : s8 @ 14.3 Hz     # grip force from the finger servo error, 0.1 lb a count: + squeezing
-
-actuator hand : Fingers idle none
+import "devices/herbert.hb"  # beam, tips, wrist, force; the hand (type Fingers)
 
 # figure 3-7: only these coarse regions are above the noise
 const LO = 20                  # 2 lb

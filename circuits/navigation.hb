@@ -6,23 +6,7 @@
 circuit navigation
 clock 20 Hz
 
-# The body IR rings (§5.1).  Bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise
-# from straight ahead: bits 0 and 15 are the forward pair, 0..7 the left side, 8..15
-# the right.  The top ring's 0 and 15 are behind the hand (always 0).
-sensor ir_bottom : bits[16]  # ~2 ft
-sensor ir_top : bits[16]     # ~1 ft
-# The same rings' nearest range bin (signal at least 4x the detection level: about a
-# quarter of a sensor's range, closer for dark surfaces).  The seed uses only the
-# outermost limit; BRAKE and SHY below are the only readers of these
-# (docs/navigation.md).
-sensor ir_bottom_near : bits[16]
-sensor ir_top_near : bits[16]
-sensor stalled : bit  # the base is driving but the robot is not moving (§5.1)
-
-type Drive = enum { forward, back, hold }
-type Turn = enum { left, right, hold }
-actuator translate : Drive idle hold
-actuator rotate : Turn idle hold
+import "devices/herbert.hb"  # the IR rings, stalled; translate (Drive), rotate (Turn)
 
 # ------------------------------------------------------------------ IR clean-up (fig. 5-7)
 # OR the vertically aligned pairs: the top ring fills in what the bottom ring misses.

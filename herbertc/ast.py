@@ -256,6 +256,9 @@ class Arbitration:
     target: Target
     arb: ArbExpr
     hold: Expr | None
+    add: bool = False  # `<+`: added to an imported chain (subsumption by addition)
+    place: tuple[str, str, Span] | None = None  # ("above" | "below", module or level, span)
+    kind: tuple[str, Span] | None = None  # `as suppressor` / `as inhibitor`
 
 
 @dataclass(eq=False)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from .diagnostics import Diagnostics
 from .ir import Circuit
 from .passes import (build_arbitration, check_causality, check_types, convert_durations, declare,
-                     expand_arrays, lint, load_imports, resolve_names, schedule)
+                     expand_arrays, lint, load_imports, prune_unused, resolve_names, schedule)
 from .passes.context import Options, PassContext
 
 # (name, module, stop after this pass if errors so far)
@@ -23,6 +23,7 @@ PASSES = [
     ("check-types", check_types, True),
     ("build-arbitration", build_arbitration, True),
     ("check-causality", check_causality, True),
+    ("prune-unused", prune_unused, False),
     ("schedule", schedule, True),
     ("lint", lint, False),
 ]

@@ -17,6 +17,7 @@ from typing import Iterator, Union
 import networkx as nx
 
 from . import ast as A
+from .namespaces import Namespaces
 from .source import Span
 from .types import Type, Unit
 
@@ -189,6 +190,7 @@ class Node:
     wire: str | None = None  # partial suppression / wire tap: the wire concerned
     bundle: Type | None = None  # the two-wire type that `wire` belongs to
     hold_explicit: bool = False  # written in the source (else the default rule)
+    origin: str = ""  # the file whose arbitration statement made this node
 
     @property
     def key(self) -> str:
@@ -237,6 +239,7 @@ class Circuit:
     schedule: list[str] = field(default_factory=list)  # entity keys in evaluation order
     types: dict[str, Type] = field(default_factory=dict)
     param_values: dict[str, int] = field(default_factory=dict)  # defaults with -P overrides applied
+    names: Namespaces = field(default_factory=Namespaces)  # which file declared what (namespaces.py)
 
     def outputs(self) -> Iterator[Output]:
         for m in self.modules.values():

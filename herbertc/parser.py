@@ -235,6 +235,19 @@ class _Builder(Transformer):
         return c[0]
 
     @v_args(meta=True)
+    def arbitration_add(self, meta, c):
+        return A.Arbitration(self._span(meta), c[0], c[1], c[4], add=True, place=c[2], kind=c[3])
+
+    def place_above(self, c):
+        return ("above", str(c[0]), self._tok(c[0]))
+
+    def place_below(self, c):
+        return ("below", str(c[0]), self._tok(c[0]))
+
+    def arb_as(self, c):
+        return (str(c[0]), self._tok(c[0]))
+
+    @v_args(meta=True)
     def arb(self, meta, c):
         return c[0] if len(c) == 1 else A.ArbChain(self._span(meta), list(c))
 

@@ -15,6 +15,7 @@ from .. import ast as A
 from .. import ir
 from ..nodes import KINDS
 from ..types import BIT, TwoWireT, Type
+from ..namespaces import Ambiguous
 from .check_types import ERR, to_dur
 from .context import PassContext
 
@@ -72,6 +73,10 @@ class Builder:
             names = [f"{r.name}[{i}]" for i in idx]
         out = []
         for n in names:
+            found = self.c.names.resolve(n, r.span.file)
+            if isinstance(found, Ambiguous):
+                return self.fail("E0111", found.message(), r.span, help="write the qualified name of the one you mean")
+            n = found or n
             m = self.c.modules.get(n)
             if m is None:
                 if n in self.c.sensors or n in self.c.signals:
@@ -186,6 +191,7 @@ class Builder:
             hold = ir.Dur(period, None, "")
         node = ir.Node(nid, span, kind, self.target, t, ports, hold, lock, wire)
         node.hold_explicit = explicit
+        node.origin = self.stmt.span.file
         node.bundle = bundle
         self.c.nodes[nid] = node
         self.c.graph.add_node(node.key, entity=node)
@@ -204,7 +210,7 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     seen: dict[str, A.Arbitration] = {}
     wired: dict[ir.Output, A.Arbitration] = {}
-    for stmt in ctx.arbitrations:
+    for stmt in [s for s in ctx.arbitrations if not s.add]:
         tgt = stmt.target
         a = c.actuators.get(tgt.actuator)
         if a is None:
@@ -222,7 +228,9 @@ def run(ctx: PassContext) -> None:
             (s for k, s in seen.items() if k.startswith(tgt.actuator + ".")), None))
         if clash is not None:
             d = ctx.diags.error("E0402", f"{key} has two drivers", stmt.span,
-                                help="merge them into one arbitration statement that orders all the modules")
+                                help="merge them into one arbitration statement that orders all the modules"
+                                if clash.span.file == stmt.span.file else
+                                f"to add modules to {clash.span.file}'s chain without editing it, write `{key} <+ ...`")
             d.notes.append(("the other driver is here", clash.span))
             continue
         seen[key] = stmt
@@ -249,6 +257,9 @@ def run(ctx: PassContext) -> None:
         else:
             a.driver = ent
         _edge(c, ent, a)
+    adds = [s for s in ctx.arbitrations if s.add]
+    for stmt in adds:
+        add_to_chain(ctx, stmt, wired, adds)
     # implicit wiring and driver checks
     for a in c.actuators.values():
         outs = [o for o in c.outputs() if o.actuator == a.name and o.type not in (ERR, None)]
@@ -257,6 +268,8 @@ def run(ctx: PassContext) -> None:
             if any(k == a.name or k.startswith(a.name + ".") for k in seen):
                 continue  # its statement failed; already reported
             if not outs:
+                if a.span.file != c.names.root or not c.modules:
+                    continue  # an imported device this circuit does not use (dropped by prune_unused), or a device file
                 if not any(o.actuator == a.name for o in c.outputs()):
                     ctx.diags.error("E0401", f"actuator '{a.name}' is driven by no module", a.decl.name_span,
                                     help=f"add a module with `-> {a.name}`, or remove the actuator")
@@ -287,3 +300,163 @@ def run(ctx: PassContext) -> None:
 
 def _edge(c: ir.Circuit, ent, a: ir.Actuator) -> None:
     c.graph.add_edge(ent.module.key if isinstance(ent, ir.Output) else ent.key, a.key, register=False)
+
+
+def _arb_names(e: A.ArbExpr) -> list[str]:
+    if isinstance(e, A.ArbRef):
+        return [e.name]
+    if isinstance(e, A.ArbChain):
+        return [n for t in e.terms for n in _arb_names(t)]
+    if isinstance(e, A.ArbCall):
+        return [n for a in e.args if isinstance(a, A.ArbExpr) for n in _arb_names(a)]
+    return []
+
+
+def _slots(root, parent=None, port=None):
+    """Every place a source enters the tree, dominant first (priority order):
+    (source, parent node or None for the actuator, port index)."""
+    yield root, parent, port
+    if isinstance(root, ir.Node):
+        for i, p in enumerate(root.ports):
+            yield from _slots(p.source, root, i)
+
+
+def _module_of(src) -> ir.Module | None:
+    """The module a leaf stands for: its output, or a wire tap of its output."""
+    if isinstance(src, ir.Output):
+        return src.module
+    if isinstance(src, ir.Node) and src.kind == "wire" and isinstance(src.ports[0].source, ir.Output):
+        return src.ports[0].source.module
+    return None
+
+
+def add_to_chain(ctx: PassContext, stmt: A.Arbitration, wired: dict, adds: list[A.Arbitration]) -> None:
+    """`ACT <+ NEW [above X | below Y] [as suppressor | as inhibitor] [hold T]`: a higher level
+    adds one node to an imported chain (subsumption by addition, §2.2): NEW suppresses (or
+    inhibits) the part of the chain at the named point and everything below it, and the
+    lower file's nodes are left exactly as they were."""
+    c = ctx.circuit
+    tgt = stmt.target
+    a = c.actuators.get(tgt.actuator)
+    if a is None:
+        ctx.diags.error("E0101" if tgt.actuator not in c.modules else "E0406",
+                        f"unknown actuator '{tgt.actuator}'", tgt.span)
+        return
+    key = tgt.actuator + (f".{tgt.wire}" if tgt.wire else "")
+    root = a.wire_drivers.get(tgt.wire) if tgt.wire else a.driver
+    if root is None and not tgt.wire:
+        # a lower file's lone module drives the actuator without a statement
+        added = {c.names.resolve(n, s.span.file) for s in adds if s.target.actuator == a.name for n in _arb_names(s.arb)}
+        outs = [o for o in c.outputs() if o.actuator == a.name and o not in wired and o.type not in (ERR, None)
+                and o.module.name not in added and (o.module.array or o.module.name) not in added]
+        if len(outs) == 1 and outs[0].wire is None:
+            root = a.driver = outs[0]
+            wired[outs[0]] = stmt
+            _edge(c, root, a)
+    if root is None:
+        ctx.diags.error("E0407", f"{key} has no chain to add to", tgt.span,
+                        help=f"`<+` adds to an imported arbitration; to write the whole chain, use `{key} <- ...`")
+        return
+    kind = "suppressor"
+    if stmt.kind is not None:
+        kind = stmt.kind[0]
+        if kind not in ("suppressor", "inhibitor"):
+            ctx.diags.error("E0407", f"'{kind}' is not a node kind for `<+`", stmt.kind[1],
+                            help="write `as suppressor` (the default) or `as inhibitor`")
+            return
+    b = Builder(ctx, stmt)
+    new = b.build(stmt.arb)
+    for used in b.used:
+        o = used[0]
+        if used[1] is None and used in wired:
+            d = ctx.diags.error("E0405", f"module '{o.module.name}' is wired into {o.actuator}'s arbitration twice",
+                                stmt.span, help="a module's output enters one place in the network")
+            if wired[used] is not None:
+                d.notes.append(("also wired here", wired[used].span))
+        wired[used] = stmt
+        wired[o] = stmt
+    if new is None:
+        return
+    slot, below_bottom = _find_slot(ctx, c, root, stmt)
+    if slot is None:
+        return
+    old, parent, port = slot
+    old_src = (old, old.type, _modules_under(old))
+    if below_bottom:  # `below Y` where Y is the last of the chain: Y keeps its place over NEW
+        made = b.suppress(old_src, new, stmt.span, None, None)
+    elif kind == "inhibitor":
+        if new[1] != old.type:
+            ctx.diags.error("E0201", f"cannot inhibit {old.type} with {new[1]}", stmt.span)
+            return
+        made = b.new_node("inhibit", stmt.span, old.type, [ir.Port("dominant", new[0]), ir.Port("inferior", old)],
+                          new[2] + old_src[2], timed_mods=new[2])
+    else:
+        made = b.suppress(new, old_src, stmt.span, None, None)
+    if made is None:
+        return
+    node = made[0]
+    g = c.graph
+    old_key = old.module.key if isinstance(old, ir.Output) else old.key
+    if parent is None:
+        if tgt.wire:
+            a.wire_drivers[tgt.wire] = node
+        else:
+            a.driver = node
+        if g.has_edge(old_key, a.key):
+            g.remove_edge(old_key, a.key)
+        _edge(c, node, a)
+    else:
+        parent.ports[port].source = node
+        still = any((p.source.module.key if isinstance(p.source, ir.Output) else p.source.key) == old_key
+                    for p in parent.ports)
+        if not still and g.has_edge(old_key, parent.key):
+            g.remove_edge(old_key, parent.key)
+        g.add_edge(node.key, parent.key, register=False)
+
+
+def _modules_under(src) -> list[ir.Module]:
+    if isinstance(src, ir.Output):
+        return [src.module]
+    return [m for p in src.ports for m in _modules_under(p.source)]
+
+
+def _find_slot(ctx: PassContext, c: ir.Circuit, root, stmt: A.Arbitration):
+    """The slot NEW takes: ((source, parent, port), below_bottom) or (None, False) after an error."""
+    slots = list(_slots(root))
+    if stmt.place is None:
+        return slots[0], False
+    where, name, span = stmt.place
+    found = c.names.resolve(name, stmt.span.file)
+    if isinstance(found, Ambiguous):
+        ctx.diags.error("E0111", found.message(), span, help="write the qualified name of the one you mean")
+        return None, False
+    found = found or name
+    if found in c.levels:
+        wanted = set(c.levels[found])
+    elif found in c.modules or any(m.array == found for m in c.modules.values()):
+        wanted = {m.name for m in c.modules.values() if m.name == found or m.array == found}
+    else:
+        ctx.diags.error("E0101", f"unknown module or level '{name}'", span)
+        return None, False
+    # leaves in priority order; a leaf that is a node's dominant stands for that node
+    leaves = [(i, sl) for i, sl in enumerate(slots) if _module_of(sl[0]) is not None
+              and not (isinstance(sl[0], ir.Output) and sl[1] is not None and sl[1].kind == "wire")]
+    hits = [(i, sl) for i, sl in leaves if _module_of(sl[0]).name in wanted]
+    if not hits:
+        names = ", ".join(dict.fromkeys(_module_of(sl[0]).name for _, sl in leaves))
+        ctx.diags.error("E0407", f"'{name}' is not in {stmt.target.actuator}'s chain", span,
+                        help=f"the chain is: {names}")
+        return None, False
+    i, (src, parent, port) = hits[0] if where == "above" else hits[-1]
+    dominant = parent is not None and parent.ports[port].role == "dominant" and parent.kind != "wire"
+    if where == "above":
+        if dominant:  # the node X dominates: NEW goes over X and everything X suppresses
+            return _slot_of(slots, parent), False
+        return (src, parent, port), False
+    if dominant:  # below Y: NEW goes over what Y suppresses
+        return (parent.ports[1 - port].source, parent, 1 - port), False
+    return (src, parent, port), True
+
+
+def _slot_of(slots, node):
+    return next(sl for sl in slots if sl[0] is node)

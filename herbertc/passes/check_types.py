@@ -547,7 +547,7 @@ def to_dur(ctx: PassContext, e: A.Expr, what: str, module: str | None, minimum: 
     if isinstance(e, A.QuantityLit):
         return ir.Dur(duration_ticks(ctx, e, what, minimum), None, _q(e))
     if isinstance(e, A.NameRef):
-        p = scope_lookup(ctx.circuit, module, e.name)
+        p = scope_lookup(ctx.circuit, module, e.name, e.span.file)
         if isinstance(p, ir.Param) and p.kind == "duration":
             e.ref = p
             return ir.Dur(p.default, p, e.name)

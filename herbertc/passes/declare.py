@@ -1,7 +1,9 @@
 """Pass 3: collect declarations into the circuit: the clock, types, constants, parameters,
-sensors, actuators, signals, monostables, modules and levels.  Names share one
-namespace (a module-local `let` or `param` is qualified by its module); duplicates are
-errors that point at both places.
+sensors, actuators, signals, monostables, modules and levels.  Devices (sensors,
+actuators, types) are global; everything else is named by the file that declares it
+(herbertc/namespaces.py: `twist`, or `navigation::twist` when another file has a
+`twist` too); a module-local `let` or `param` is qualified by its module.  Duplicates
+are errors that point at both places.
 """
 from __future__ import annotations
 
@@ -9,6 +11,7 @@ from fractions import Fraction
 
 from .. import ast as A
 from .. import ir
+from ..namespaces import SEP, short
 from ..source import Span
 from ..types import (BIT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, Unit,
                      parse_int_type)
@@ -16,6 +19,52 @@ from ..units import dimension, si
 from .context import PassContext
 
 RESERVED = {"mode", "true", "false", "stay", "none", "last"}
+DEVICES = (A.TypeDecl, A.SensorDecl, A.ActuatorDecl)
+NAMESPACED = (A.ConstDecl, A.ParamDecl, A.SignalDecl, A.MonostableDecl, A.ModuleDecl, A.LevelDecl)
+
+
+def qualify(ctx: PassContext) -> None:
+    """Name every file's namespace and give each namespaced declaration its entity name:
+    the short name, or `NS::name` when more than one file declares that short name."""
+    ns = ctx.circuit.names
+    first: dict[str, A.Program] = {}
+    for prog in ctx.programs:
+        decl = next((i for i in prog.items if isinstance(i, A.CircuitDecl)), None)
+        from pathlib import Path
+        name = decl.name if decl is not None else Path(prog.path).stem.replace("-", "_")
+        if name in first:
+            span = decl.name_span if decl is not None else Span(prog.path, 1, 1, 1, 2)
+            d = ctx.diags.error("E0112", f"two files are both circuit '{name}': {first[name].path} and {prog.path}", span,
+                                help="every file is a namespace; give each its own `circuit NAME`")
+            d.notes.append(("the other file", Span(first[name].path, 1, 1, 1, 2)))
+        first.setdefault(name, prog)
+        ns.ns_of_file[prog.path] = name
+    files: dict[str, set[str]] = {}
+    for d in ctx.decls:
+        if isinstance(d, A.Decl) and SEP in d.name:
+            ctx.diags.error("E0110", f"'{d.name}': a declaration's name is never qualified", d.name_span,
+                            help=f"write `{short(d.name)}`; the file it is in is its namespace")
+            d.name = short(d.name)
+    for d in ctx.decls:
+        if isinstance(d, NAMESPACED):
+            files.setdefault(_base(d.name), set()).add(d.span.file)
+    for d in ctx.decls:
+        if not isinstance(d, NAMESPACED):
+            continue
+        base = _base(d.name)
+        if len(files[base]) > 1:
+            d.name = f"{ns.namespace(d.span.file)}{SEP}{d.name}"
+        if isinstance(d, A.ModuleDecl) and d.level is not None and len(files.get(d.level, ())) > 1:
+            d.level = f"{ns.namespace(d.span.file)}{SEP}{d.level}"
+    done: set[tuple[str, str]] = set()
+    for d in ctx.decls:
+        if isinstance(d, NAMESPACED) and (_base(short(d.name)), d.span.file) not in done:
+            done.add((_base(short(d.name)), d.span.file))
+            ns.add(_base(short(d.name)), d.span.file, _base(d.name))
+
+
+def _base(name: str) -> str:
+    return name.split("[")[0]
 
 
 def run(ctx: PassContext) -> None:
@@ -23,6 +72,8 @@ def run(ctx: PassContext) -> None:
     root = ctx.programs[-1] if ctx.programs else None
     c.files = [p.path for p in ctx.programs]
     seen: dict[str, Span] = {}
+    devices: dict[str, Span] = {}
+    qualify(ctx)
     _clock(ctx, root)
     if root is not None:
         names = [i for i in root.items if isinstance(i, A.CircuitDecl)]
@@ -33,17 +84,23 @@ def run(ctx: PassContext) -> None:
             c.name = Path(root.path).stem.replace("-", "_")
 
     def claim(name: str, span: Span, what: str) -> bool:
-        base = name.split("[")[0]
+        base = short(name).split("[")[0]
         if "__" in base or base.endswith("_"):
             ctx.diags.error("E0110", f"'{name}' is reserved: names may not contain '__' or end with '_'", span,
                             help="generated code uses these to keep every name distinct")
             return False
-        if name in seen:
-            d = ctx.diags.error("E0102", f"duplicate name '{name}' ({what})", span,
-                                help="every sensor, signal, module, actuator, constant and type needs its own name")
-            d.notes.append(("first declared here", seen[name]))
+        if name in seen or short(name) in devices and what not in ("sensor", "actuator", "type"):
+            first_span = seen.get(name) or devices[short(name)]
+            elsewhere = first_span.file != span.file and what in ("sensor", "actuator", "type")
+            d = ctx.diags.error("E0102", f"duplicate name '{short(name)}' ({what})", span,
+                                help="declare the robot's devices once, in a file every subsystem imports"
+                                if elsewhere else
+                                "every sensor, signal, module, actuator, constant and type needs its own name")
+            d.notes.append(("first declared here", first_span))
             return False
         seen[name] = span
+        if what in ("sensor", "actuator", "type"):
+            devices[name] = span
         return True
 
     for d in ctx.decls:

@@ -1,4 +1,4 @@
-"""Pass 10: warnings that do not stop compilation: unused sensors and declarations,
+"""Pass 11: warnings that do not stop compilation: unused sensors and declarations,
 modules that can never win arbitration, node holds shorter than packet periods.
 """
 from __future__ import annotations
@@ -6,6 +6,7 @@ from __future__ import annotations
 from .. import ast as A
 from .. import ir
 from .context import PassContext
+from .prune_unused import imported
 
 
 def _modules_under(src) -> list[ir.Module]:
@@ -30,12 +31,12 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     g = c.graph
     for s in c.sensors.values():
-        if g.out_degree(s.key) == 0:
+        if g.out_degree(s.key) == 0 and not imported(c, s) and c.modules:  # (no modules: a device file)
             ctx.diags.warning("W0001", f"sensor '{s.name}' is not used", s.span,
                               help="remove it, or use it in a predicate")
     for table, what in ((c.signals, "signal"), (c.consts, "constant"), (c.monostables, "monostable")):
         for e in table.values():
-            if getattr(e, "module", None) is not None:
+            if getattr(e, "module", None) is not None or imported(c, e):
                 continue
             if g.out_degree(e.key) == 0:
                 ctx.diags.warning("W0002", f"{what} '{e.name}' is not used", e.span)

@@ -3,6 +3,8 @@
 Scopes: a module sees its own params, lets and `mode`, then the global sensors,
 signals, monostables, constants and parameters.  A module can never see another
 module (the seed's independence principle, §1.3): naming one is E0103.
+A short name written in a file means that file's own declaration, else the only one
+among the files it imports (herbertc/namespaces.py); several is E0111.
 Names that resolve to nothing are left for check_types, which knows the expected type
 and may read them as enumeration or two-wire labels.
 """
@@ -10,12 +12,15 @@ from __future__ import annotations
 
 from .. import ast as A
 from .. import ir
+from ..namespaces import SEP, Ambiguous
 from .context import PassContext
 from .walk import entity_exprs, subexprs
 
 
-def scope_lookup(c: ir.Circuit, module: str | None, name: str):
-    if module is not None:
+def scope_lookup(c: ir.Circuit, module: str | None, name: str, file: str | None = None):
+    """What `name`, written in `file` (inside `module`, if any), refers to; an
+    `Ambiguous` when several files declare it and none is nearer."""
+    if module is not None and SEP not in name:
         mod = c.modules.get(module)
         if mod is not None:
             if name == "mode" and mod.mode is not None:
@@ -26,6 +31,12 @@ def scope_lookup(c: ir.Circuit, module: str | None, name: str):
             for p in mod.params:
                 if p.name.split(".")[-1] == name:
                     return p
+    if file is not None or SEP in name:
+        found = c.names.resolve(name, file)
+        if isinstance(found, Ambiguous):
+            return found
+        if found is not None:
+            name = found
     for table in (c.consts, c.params, c.sensors, c.monostables):
         if name in table:
             ent = table[name]
@@ -54,7 +65,11 @@ def run(ctx: PassContext) -> None:
         for e in subexprs(expr):
             if not isinstance(e, A.NameRef):
                 continue
-            found = scope_lookup(c, module, e.name)
+            found = scope_lookup(c, module, e.name, e.span.file)
+            if isinstance(found, Ambiguous):
+                ctx.diags.error("E0111", found.message(), e.span, help="write the qualified name of the one you mean")
+                e.ref = ("ambiguous", found)
+                continue
             if isinstance(found, tuple):
                 e.ref = found  # a type, or a module/actuator/level: check_types decides (it may be a label)
                 continue

@@ -1,4 +1,4 @@
-"""Pass 9: the order in which one tick evaluates the circuit: a topological order of
+"""Pass 10: the order in which one tick evaluates the circuit: a topological order of
 the combinational graph, ties broken by name so the generated code is stable.
 Registers (monostables, node and actuator hold timers, held/rise/fall) commit after
 the whole tick has been computed (docs/semantics.md, "One tick").
