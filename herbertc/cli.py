@@ -165,14 +165,23 @@ def _atomic_write(path: str, text: str) -> None:
     os.replace(tmp, p)
 
 
-def _check_disabled(c, names: list[str], kind: str) -> None:
+def _check_disabled(c, names: list[str], kind: str) -> list[str]:
+    """The levels or modules named on the command line, as entity names (namespaces.py)."""
     import difflib
+    from .namespaces import Ambiguous, resolve_in
     pool = list(c.levels) if kind == "level" else list(c.modules)
+    flag = "disable-level" if kind == "level" else "kill"
+    out = []
     for n in names:
-        if n not in pool:
+        found = resolve_in(c.names, n, pool)
+        if isinstance(found, Ambiguous):
+            raise UsageError(f"--{flag} {n}: {found.message()}")
+        if found is None:
             close = difflib.get_close_matches(n, pool, n=1)
-            raise UsageError(f"--{'disable-level' if kind == 'level' else 'kill'} {n}: the circuit has no {kind} '{n}'"
+            raise UsageError(f"--{flag} {n}: the circuit has no {kind} '{n}'"
                              + (f"; did you mean '{close[0]}'?" if close else f"; {kind}s: {', '.join(pool) or 'none'}"))
+        out.append(found)
+    return out
 
 
 def cmd_simulate(args) -> int:
@@ -180,9 +189,7 @@ def cmd_simulate(args) -> int:
     if res is None or not res.ok:
         return 1
     c = res.circuit
-    _check_disabled(c, args.disable_level, "level")
-    _check_disabled(c, args.kill, "module")
-    disabled = set(args.disable_level) | set(args.kill)
+    disabled = set(_check_disabled(c, args.disable_level, "level")) | set(_check_disabled(c, args.kill, "module"))
     if args.world:
         from herbertc.runtime.world_run import simulate_world
         return simulate_world(c, args, disabled)

@@ -27,10 +27,11 @@ NEVER = 1 << 30  # reset value of "ticks since the last packet": longer than any
 
 
 def mangle(prefix: str, name: str) -> str:
-    """A collision-free identifier for an .hb name: `.` and `[` become `__`, `]` vanishes.
-    .hb names cannot contain `__` or end in `_` (E0110), so the mapping is injective;
-    the prefix keeps every identifier clear of C and Python keywords."""
-    body = name.replace(".", "__").replace("[", "__").replace("]", "")
+    """A collision-free identifier for an .hb name: `.` and `[` become `__`, `]` vanishes,
+    the namespace separator `::` becomes `__9` (after `__` an index is all digits and a
+    name never starts with one).  .hb names cannot contain `__` or end in `_` (E0110), so
+    the mapping is injective; the prefix keeps every identifier clear of C and Python keywords."""
+    body = name.replace("::", "__9").replace(".", "__").replace("[", "__").replace("]", "")
     ident = f"{prefix}_{body}"
     if len(ident) > MAX_IDENT:
         digest = hashlib.sha1(name.encode()).hexdigest()[:10]

@@ -88,3 +88,16 @@ def _split(written: str) -> tuple[str, str]:
 def short(name: str) -> str:
     """The part after the namespace: `navigation::twist` -> `twist`."""
     return name.split(SEP, 1)[1] if SEP in name else name
+
+
+def resolve_in(names: Namespaces, written: str, pool) -> str | Ambiguous | None:
+    """A name given on the command line (`--kill`, `-P`, `--disable-level`): the entity
+    name as written when `pool` has it, else what the short or qualified name means."""
+    if written in pool:
+        return written
+    found = names.resolve(written)
+    if isinstance(found, Ambiguous):
+        return Ambiguous(found.name, tuple(c for c in found.candidates if c in pool)) \
+            if sum(c in pool for c in found.candidates) > 1 else next(
+                (c for c in found.candidates if c in pool), None)
+    return found if found in pool else None

@@ -24,7 +24,13 @@ def parse_overrides(items: list[str], diags: Diagnostics) -> dict[str, str]:
 
 def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -> None:
     c.param_values = {name: p.default for name, p in c.params.items()}
-    for name, text in overrides.items():
+    from .namespaces import Ambiguous, resolve_in
+    for written, text in overrides.items():
+        name = resolve_in(c.names, written, c.params)
+        if isinstance(name, Ambiguous):
+            diags.error("E0601", f"-P {written}: {name.message()}", None, help="write the qualified name of the one you mean")
+            continue
+        name = name or written
         p = c.params.get(name)
         if p is None:
             import difflib

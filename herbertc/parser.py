@@ -239,10 +239,10 @@ class _Builder(Transformer):
         return A.Arbitration(self._span(meta), c[0], c[1], c[4], add=True, place=c[2], kind=c[3])
 
     def place_above(self, c):
-        return ("above", str(c[0]), self._tok(c[0]))
+        return ("above", str(c[0]) + (f"[{_int(c[1])}]" if c[1] is not None else ""), self._tok(c[0]))
 
     def place_below(self, c):
-        return ("below", str(c[0]), self._tok(c[0]))
+        return ("below", str(c[0]) + (f"[{_int(c[1])}]" if c[1] is not None else ""), self._tok(c[0]))
 
     def arb_as(self, c):
         return (str(c[0]), self._tok(c[0]))

@@ -3,7 +3,7 @@
 # (hand.hb, navigation.hb, ...) imports this file and uses the devices it needs; the
 # ones it does not use are not part of its circuit (docs/language.md, "Composing a
 # robot").  No clock here: the importing circuit's clock governs.
-circuit herbert
+circuit devices
 
 # ------------------------------------------------------------------ hand (§3.3)
 type Fingers = twowire { open, close }  # open/close wires: 01 squeeze, 10 draw apart, 11 stay, 00 don't care
@@ -33,3 +33,6 @@ type Drive = enum { forward, back, hold }
 type Turn = enum { left, right, hold }
 actuator translate : Drive idle hold
 actuator rotate : Turn idle hold
+
+# ------------------------------------------------------------------ compass (§5.3)
+sensor compass : u8 unit 1.40625 deg @ 10 Hz  # bearing clockwise from north, 256 counts a turn

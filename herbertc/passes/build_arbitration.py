@@ -210,6 +210,7 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     seen: dict[str, A.Arbitration] = {}
     wired: dict[ir.Output, A.Arbitration] = {}
+    rejected: set = set()  # modules of a statement already reported as a second driver
     for stmt in [s for s in ctx.arbitrations if not s.add]:
         tgt = stmt.target
         a = c.actuators.get(tgt.actuator)
@@ -232,6 +233,7 @@ def run(ctx: PassContext) -> None:
                                 if clash.span.file == stmt.span.file else
                                 f"to add modules to {clash.span.file}'s chain without editing it, write `{key} <+ ...`")
             d.notes.append(("the other driver is here", clash.span))
+            rejected.update(c.names.resolve(n, stmt.span.file) or n for n in _arb_names(stmt.arb))
             continue
         seen[key] = stmt
         b = Builder(ctx, stmt)
@@ -290,6 +292,8 @@ def run(ctx: PassContext) -> None:
                     ctx.diags.error("E0401", f"wire '{a.name}.{w}' is driven by nothing", a.decl.name_span,
                                     help=f"a split bundle needs both wires: add `{a.name}.{w} <- ...`")
         for o in unwired:
+            if o.module.name in rejected or o.module.array in rejected:
+                continue
             ctx.diags.error("E0403", f"module '{o.module.name}' drives {o.target} but is not in {a.name}'s arbitration",
                             (o.target_span or o.span),
                             help=f"add it to the `{a.name} <- ...` statement at the priority it should have")

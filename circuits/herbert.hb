@@ -1,0 +1,48 @@
+# The whole creature, composed: the hand (hand.hb) and navigation (navigation.hb) as
+# their files leave them, and one more level that adds nodes to both chains without
+# editing either (subsumption by addition, §2.2; docs/language.md, "Composing a robot").
+# Strategic (§5.3), in part: ORIENT and BALK bring the robot home through doors once it
+# holds a can; LOST closes the hand when a door is approached from the wrong side, which
+# makes the robot behave as if it had a can.  The door detector is simplified (see
+# `door`) and TAIL, which turns the robot round, is not here yet.
+circuit herbert
+clock 100 Hz  # the hand's; navigation.hb's durations are re-derived at this clock
+
+import "hand.hb"
+import "navigation.hb"
+
+param home : u8 = 0  # the home vector, in compass counts (0: north)
+
+# heading relative to home, -128..127 counts (1.40625 deg each): + is clockwise of home
+signal off = s8(compass - home)
+# "a narrow aperture (3-5 readings) and a wide aperture (> 8 readings)"; here: something
+# on both flanks while the front quadrant is open (not in the seed's form)
+signal door = any(raw & 0b0000000001111000) and any(raw & 0b0001111000000000) and not in_quadrant
+signal aligned = off >= -21 and off <= 21   # within 30 deg of home (BALK's loose threshold)
+signal from_home = off > 88 or off < -88    # heading more than 125 deg away from home
+
+level Strategic {
+  # ORIENT: at a door, with a can in the hand, turn toward home
+  module orient -> rotate {
+    when door and beam and not aligned
+    output if off > 0 then left else right
+  }
+
+  # BALK: at a door, with a can, do not move until roughly in line with home
+  module balk -> translate {
+    when door and beam and not aligned
+    output hold
+  }
+
+  # LOST: a door approached from the wrong direction: close the hand for a while
+  module lost -> hand {
+    param hold = 5 s
+    mode retrig for hold set when door and from_home
+    when mode
+    output close
+  }
+}
+
+rotate <+ orient above Thigmo      # overrides Thigmo, defers to Avoid (§5.3)
+translate <+ balk below Avoid
+hand <+ lost below deposit         # between DEPOSIT and GRAB
