@@ -18,8 +18,8 @@ signal off = s8(compass - home)
 # "a narrow aperture (3-5 readings) and a wide aperture (> 8 readings)"; here: something
 # on both flanks while the front quadrant is open (not in the seed's form)
 signal door = any(raw & 0b0000000001111000) and any(raw & 0b0001111000000000) and not in_quadrant
-signal aligned = off >= -21 and off <= 21   # within 30 deg of home (BALK's loose threshold)
-signal from_home = off > 88 or off < -88    # heading more than 125 deg away from home
+signal aligned = off >= -21 and off <= 21  # within 30 deg of home (BALK's loose threshold)
+signal from_home = off > 88 or off < -88   # heading more than 125 deg away from home
 
 level Strategic {
   # ORIENT: at a door, with a can in the hand, turn toward home
@@ -43,6 +43,6 @@ level Strategic {
   }
 }
 
-rotate <+ orient above Thigmo      # overrides Thigmo, defers to Avoid (§5.3)
+rotate <+ orient above Thigmo  # overrides Thigmo, defers to Avoid (§5.3)
 translate <+ balk below Avoid
-hand <+ lost below deposit         # between DEPOSIT and GRAB
+hand <+ lost below deposit  # between DEPOSIT and GRAB

@@ -262,7 +262,44 @@ def compare(old: Outline, new: Outline) -> list[Change]:
 
 
 def diff_circuits(old: ir.Circuit, new: ir.Circuit) -> list[Change]:
-    return fold_rewiring(compare(outline(old), outline(new)))
+    return fold_levels(fold_rewiring(compare(outline(old), outline(new))), old, new)
+
+
+def fold_levels(changes: list[Change], old: ir.Circuit, new: ir.Circuit) -> list[Change]:
+    """A level added on top of or inside existing chains (subsumption by addition, `<+`)
+    is one change: its modules, their params and mode memories, the nodes they dominate,
+    and each chain whose only change is the level's modules appearing in it."""
+    out = changes
+    for lv in [ch.entity.split(" ", 1)[1] for ch in changes if ch.op == "+" and ch.entity.startswith("level ")]:
+        mods = set(new.levels.get(lv, []))
+        if not mods or mods & set(old.modules):
+            continue
+        parts: set[str] = {f"level {lv}"} | {f"module {m}" for m in mods}
+        parts |= {f"monostable {m}.mode" for m in mods}
+        for n in new.nodes.values():
+            dom = next((p for p in n.ports if p.role in ("dominant", "blocker", "input")), None)
+            if dom is not None and isinstance(dom.source, ir.Output) and dom.source.module.name in mods \
+                    and n.id not in old.nodes:
+                parts.add(f"node {n.id}")
+        where = []
+        for ch in out:
+            if ch.op == "~" and ch.entity.startswith("actuator ") and ch.attr.startswith("priority"):
+                before = ch.old.split(" > ")
+                after = ch.new.split(" (")[0].split(" > ")
+                if [m for m in after if m not in mods] == before:
+                    parts.add(f"{ch.entity}|{ch.attr}")
+                    idx = [i for i, m in enumerate(after) if m in mods]
+                    window = after[max(idx[0] - 1, 0): idx[-1] + 2]
+                    where.append(f"{ch.entity.split(' ', 1)[1]} ({' > '.join(window)})")
+        kept = [ch for ch in out if ch.entity not in parts and f"{ch.entity}|{ch.attr}" not in parts
+                and not (ch.op == "+" and ch.entity.startswith("param ") and ch.entity.split(" ", 1)[1].split(".")[0] in mods)]
+        summary = ", ".join(sorted(mods, key=new.levels[lv].index))
+        if where:
+            summary += "; inserted into " + "; ".join(where)
+        at = next(i for i, ch in enumerate(out) if ch.entity == f"level {lv}")
+        kept.insert(min(at, len(kept)), Change("+", f"level {lv}", new=summary))
+        out = kept
+    return out
 
 
 def fold_rewiring(changes: list[Change]) -> list[Change]:

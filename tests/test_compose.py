@@ -210,3 +210,11 @@ def test_robot_file_draws(tmp_path):
     assert rc == 0, err
     dot = out.read_text()
     assert "S_lost" in dot or "lost" in dot
+
+
+def test_diff_reports_an_inserted_level_as_one_change(tmp_path):
+    up = upper_file(tmp_path, "hand", HAND_LEVELS["below deposit"])
+    rc, out, err = cli("diff", str(CIRCUITS / "hand.hb"), str(up))
+    lines = [ln.strip() for ln in out.splitlines()[1:]]
+    assert lines == ["~ circuit: name hand → upper",
+                     "+ level Added (lost; inserted into hand (deposit > lost > grab))"], out

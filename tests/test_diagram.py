@@ -5,6 +5,7 @@ from __future__ import annotations
 import difflib
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -28,6 +29,15 @@ needs_dot = pytest.mark.skipif(not have_dot(), reason="graphviz `dot` is not ins
 def _golden(src: Path) -> Path:
     sub = "samples/" if src.parent.name == "samples" else ""
     return GOLDEN / "dot" / f"{sub}{src.stem}.dot"
+
+
+def _copy_imports(src: Path, dest: Path) -> None:
+    """An edited copy of a circuit still finds what it imports (its neighbours, circuits/devices/)."""
+    if (src.parent / "devices").is_dir():
+        shutil.copytree(src.parent / "devices", dest / "devices", dirs_exist_ok=True)
+    for other in src.parent.glob("*.hb"):
+        if other.name != src.name:
+            shutil.copy(other, dest / other.name)
 
 
 def _compile(path: Path | str):
@@ -87,7 +97,8 @@ def _param_edits() -> list[tuple[Path, str, str]]:
         if not res.ok:
             continue  # test_golden_dot reports it
         for m in res.circuit.modules.values():
-            out |= {(src, m.array or m.name, p.name.split(".")[-1]) for p in m.params}
+            if m.span.file == str(src):  # declared in this file (not in one it imports)
+                out |= {(src, m.array or m.name, p.name.split(".")[-1]) for p in m.params}
     return sorted(out)
 
 
@@ -103,6 +114,7 @@ def test_param_edit_changes_only_that_modules_lines(src: Path, module: str, para
         pytest.skip(f"{module}.{param} is not a numeric literal")
     edited = tmp_path / src.name
     edited.write_text(text.replace(body, new_body, 1))
+    _copy_imports(src, tmp_path)
     old_c = _compile(src)
     drawn = build(old_c).aliases  # an array's agents are drawn as one space-table box
     elements = {drawn.get(m.key, m.key) for m in old_c.modules.values() if (m.array or m.name) == module}
@@ -177,6 +189,7 @@ def test_a_changed_agent_colours_its_table(tmp_path: Path, capsys) -> None:
     src = (ROOT / "circuits" / "navigation.hb").read_text().replace("param hold = 1 s", "param hold = 2 s")
     p = tmp_path / "navigation.hb"
     p.write_text(src)
+    _copy_imports(ROOT / "circuits" / "navigation.hb", tmp_path)
     new = _compile(p)
     from herbertc.semdiff import changed_keys, diff_circuits
     m = merge(build(old), build(new), changed_keys(diff_circuits(old, new)))

@@ -134,12 +134,14 @@ def _partial_chains(c: ir.Circuit) -> list[list[ir.Node]]:
     return chains
 
 
-def _node_vertex(n: ir.Node, level: str | None) -> Vertex:
+def _node_vertex(n: ir.Node, level: str | None, origin: str | None = None) -> Vertex:
     sym = "S" if n.kind == "partial" else KINDS[n.kind].symbol if n.kind in KINDS else n.kind
     kind = KINDS.get(n.kind)
     tip = f"{n.id}: {kind.doc if kind else n.kind}; hold {n.hold}" + (f"; lock {n.lock}" if n.lock else "")
     attrs = {"label": sym, "shape": "circle", "fixedsize": "true", "width": "0.3" if len(sym) == 1 else "0.4",
              "fontsize": "10", "tooltip": tip}
+    if origin is not None:  # a composed circuit: the file whose statement added this node
+        attrs.update(xlabel=origin, tooltip=f"{tip}; added by {origin}")
     if n.kind == "wire":
         attrs.update(label=f"W\n{n.wire}", shape="circle", width="0.45", fontsize="8")
     if n.kind == "lock":
@@ -153,8 +155,10 @@ _DOMINANT = {"dominant", "blocker"}
 def build(c: ir.Circuit) -> Model:
     m = Model(c.name, f"{c.name} ({num_text(c.clock_hz)} Hz)")
     level_of = {mod: lv for lv, mods in c.levels.items() for mod in mods}
+    composed = len({mod.span.file for mod in c.modules.values()}) > 1
     for lv in c.levels:
-        m.clusters[lv] = {"label": lv}
+        ns = c.names.namespace(c.modules[c.levels[lv][0]].span.file) if composed and c.levels[lv] else ""
+        m.clusters[lv] = {"label": f"{lv} ({ns})" if ns and ns not in lv else lv}
     for s in c.sensors.values():
         m.add(Vertex(s.key, {"label": _label(s.name, f"{s.type}" + (f" @ {s.rate_text}" if s.rate_hz else "")),
                              "shape": "plaintext"}, rank="source"))
@@ -185,6 +189,7 @@ def build(c: ir.Circuit) -> Model:
 def _arbitration(c: ir.Circuit, m: Model, level_of: dict[str, str]) -> None:
     chains = _partial_chains(c)
     in_chain = {n.id for ch in chains for n in ch}
+    composed = len({n.origin for n in c.nodes.values()}) > 1
     joined = {ch[-1].id: f"join:{ch[0].id}" for ch in chains}
 
     def source(s: ir.Source) -> str:
@@ -198,7 +203,7 @@ def _arbitration(c: ir.Circuit, m: Model, level_of: dict[str, str]) -> None:
         dom = next((p for p in n.ports if p.role in _DOMINANT), None)
         feeder = dom.source if dom is not None else n.ports[0].source
         lv = level_of.get(feeder.module.name) if isinstance(feeder, ir.Output) else None
-        m.add(_node_vertex(n, lv))
+        m.add(_node_vertex(n, lv, c.names.namespace(n.origin) if composed else None))
         for p in n.ports:
             if n.id in in_chain and p.role == "inferior":
                 continue  # drawn by the split below
