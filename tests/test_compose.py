@@ -218,3 +218,16 @@ def test_diff_reports_an_inserted_level_as_one_change(tmp_path):
     lines = [ln.strip() for ln in out.splitlines()[1:]]
     assert lines == ["~ circuit: name hand → upper",
                      "+ level Added (lost; inserted into hand (deposit > lost > grab))"], out
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_documented_example(backend, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert diags_of(COMPOSE / "homing.hb") == ""
+    rc, out, _ = cli("diff", "circuits/hand.hb", "tests/compose/homing.hb")
+    assert "+ level Homing (lost; inserted into hand (deposit > lost > grab))" in out
+    up, low = compile_path(COMPOSE / "homing.hb"), compile_path(CIRCUITS / "hand.hb")
+    inputs = random_inputs(low, 2000, 5)
+    base, off = run(low, inputs, backend), run(up, inputs, backend, disabled={"Homing"})
+    assert all(off.series(c) == base.series(c) for c in base.cols)
+    assert run(up, inputs, backend).present("lost")

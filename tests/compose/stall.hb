@@ -4,9 +4,17 @@ sensor stalled : bit
 type Turn = enum { left, right, hold }
 actuator rotate : Turn idle hold
 signal jammed = stalled
-module twist -> rotate { when jammed output right }
+module twist -> rotate {
+  when jammed
+  output right
+}
 type Drive = enum { forward, back, hold }
 actuator translate : Drive idle hold
-module trek -> translate { output forward }
-module backup -> translate { when stalled output back }
+module trek -> translate {
+  output forward
+}
+module backup -> translate {
+  when stalled
+  output back
+}
 translate <- backup > trek

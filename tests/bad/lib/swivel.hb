@@ -4,4 +4,7 @@ import "stall.hb"
 sensor torque : bit
 actuator swivel_motor : Turn idle hold
 signal jammed = torque
-module twist -> swivel_motor { when jammed output left }
+module twist -> swivel_motor {
+  when jammed
+  output left
+}
