@@ -664,6 +664,7 @@ def cases(draw, ticks: int = 1000) -> Case:
         levels[ln] = []
     modules: list[str] = []
     arbs: list[str] = []
+    chains: dict[str, list[str]] = {}  # actuator -> the modules of its whole-bundle chain
     full: dict[str, list] = {a["name"]: [] for a in acts}
     for a in acts:
         for _ in range(g.i(1, 3)):
@@ -684,6 +685,22 @@ def cases(draw, ticks: int = 1000) -> Case:
         stmt = g.arbitration(a, full[a["name"]])
         if stmt:
             arbs.append(stmt)
+        if stmt is None or stmt.startswith(f"{a['name']} <- "):
+            chains[a["name"]] = [e for _, el in full[a["name"]] for e in el] + [nm for w in a["one"].values() for nm in w]
+    if chains and g.p(0.35):  # a level added to a chain (`<+`, subsumption by addition)
+        a = g.pick([x for x in acts if x["name"] in chains])
+        ln = g.name("Add")
+        level_names.append(ln)
+        levels[ln] = []
+        base, names = g.module([(a, None)], levels[ln])
+        new = names[0] if len(names) == 1 else f"{base}[0..{len(names) - 1}]"
+        where = g.pick(["", "", " above", " below"])
+        if where:
+            where += " " + g.pick(chains[a["name"]])
+        kind = g.pick(["", "", " as suppressor", " as inhibitor"])
+        hold = f" hold {g.dur()}" if g.p(0.3) else ""
+        arbs.append(f"{a['name']} <+ {new}{where}{kind}{hold}")
+        modules += names
     for m in monos:
         g.lines.append(f"monostable {m} {g.mode_spec([], [])}")
     for ln, mods in levels.items():
