@@ -10,7 +10,7 @@ from typing import Mapping
 
 from . import ast as A
 from . import ir
-from .nodes import KINDS, PortView
+from .nodes import KINDS, PortView, valid_only
 from .types import BitsT, EnumT, IntT, RecordT, TwoWireT, Type, wrap
 from .wires import trace_columns
 
@@ -170,6 +170,8 @@ class Evaluator:
             last = value if present else st[1]
             st[0], st[1] = since, last
             active = since < hold if p.role in kind.timed else present
+            if valid_only(n.kind, isinstance(n.type, TwoWireT), p.role):
+                present, active = present and value != 0, active and last != 0
             views.append(PortView(present, value, active, last if p.role in kind.timed else value))
         locked = False
         if n.kind == "lock":

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 from . import ast as A
 from . import ir
-from .nodes import KINDS
+from .nodes import KINDS, valid_only
 from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type
 from .wires import Column, trace_columns
 
@@ -309,6 +309,9 @@ class Lowerer:
                 self.nxt(since_s, since)
                 self.nxt(last_s, last)
                 active = self.let(self.fresh("active"), ("bin", "<", since, hold))
+                if valid_only(n.kind, isinstance(n.type, TwoWireT), port.role):  # §6.4: only a valid command dominates
+                    pres = self.let(self.fresh("valid"), ("bin", "and", pres, ("bin", "!=", val, C0)))
+                    active = self.let(self.fresh("active"), ("bin", "and", active, ("bin", "!=", last, C0)))
                 views.append((pres, val, active, last))
             else:
                 views.append((pres, val, pres, val))

@@ -80,6 +80,17 @@ def _lock(ports, mask, wire_mask, locked):
     return (i.present and not locked), i.value
 
 
+VALID_ONLY = ("suppress", "inhibit", "lock")
+
+
+def valid_only(kind: str, two_wire: bool, role: str) -> bool:
+    """A two-wire dominant acts only while its command is valid (§6.4, figure 6-2): a
+    `none` (00) packet is received (it restarts the hold timer and becomes the last
+    value) but neither suppresses, inhibits nor seizes; the port counts as present
+    only with a valid packet and as active only while its last packet was valid."""
+    return two_wire and kind in VALID_ONLY and role == "dominant"
+
+
 KINDS: dict[str, NodeKind] = {k.name: k for k in (
     NodeKind("suppress", "S", ("dominant", "inferior"), ("dominant",),
              "the dominant's packets replace the inferior's (figure 2-2)", _suppress),
