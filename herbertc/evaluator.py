@@ -300,8 +300,8 @@ class Evaluator:
             return min(args)
         if f == "max":
             return max(args)
-        if f == "abs":
-            return wrap(abs(args[0]), t)
+        if f == "abs":  # saturates: abs(-128) on s8 is 127
+            return wrap(min(abs(args[0]), t.hi), t)
         w = e.args[0].ty.width
         m = (1 << w) - 1
         v = args[0]

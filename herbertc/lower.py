@@ -251,8 +251,8 @@ class Lowerer:
             return W(t, args[0])
         if f in ("min", "max"):
             return ("call", f, args[0], args[1])
-        if f == "abs":
-            return W(t, ("call", "abs", args[0]))
+        if f == "abs":  # saturates: abs(-128) on s8 is 127 (semantics.md, "Arithmetic")
+            return W(t, ("call", "min", ("call", "abs", args[0]), ("const", t.hi)))
         w = ("const", e.args[0].ty.width)
         if f == "count":
             return ("call", "popcount", args[0])

@@ -51,6 +51,9 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
             if ticks >= 1 << 32:
                 diags.error("E0601", f"-P {name}={text}: too long", None)
                 continue
+            if exact != ticks:  # as W0005 says for the same value in the source
+                diags.warning("W0005", f"-P {name}={text} is {float(exact):.3g} ticks; rounded to {ticks}", None,
+                              help="choose a duration that is a whole number of ticks")
             c.param_values[name] = ticks
         else:
             try:

@@ -402,6 +402,34 @@ def _hint(found: str, expected: list[str]) -> str | None:
     return None
 
 
+_KEYWORDS = {"and", "or", "not", "then", "else", "if", "hold", "lock", "phase", "unit", "idle", "expire", "set",
+             "when", "clear", "refractory", "for", "in", "above", "below", "as", "output", "module", "level"}
+
+
+def _unknown_unit(text: str, e) -> tuple[str, int, int] | None:
+    """A number followed by a word that is no unit (`clock 1 kHz`, `15 degrees`): the word
+    and its position, when the syntax error is at the number or at the word."""
+    import re
+    if not isinstance(e, lark.exceptions.UnexpectedToken) or e.token.type not in ("INT", "NAME"):
+        return None
+    tok = e.token
+    pos = tok.start_pos
+    if tok.type == "INT":
+        m = re.compile(r"[ \t]*([A-Za-z_][A-Za-z0-9_]*)").match(text, tok.end_pos)
+        if m is None:
+            return None
+        word, start = m.group(1), m.start(1)
+    else:
+        if re.search(r"(\d+(\.\d+)?|\.\d+)[ \t]*$", text[max(0, pos - 40):pos]) is None:
+            return None
+        word, start = str(tok), pos
+    if word in _KEYWORDS:
+        return None
+    line = text.count("\n", 0, start) + 1
+    col = start - (text.rfind("\n", 0, start) + 1) + 1
+    return word, line, col
+
+
 def parse(src: SourceFile, diags: Diagnostics) -> A.Program | None:
     """Parse one file; on a syntax error report E0001 and return None."""
     diags.add_source(src)
@@ -425,6 +453,14 @@ def parse(src: SourceFile, diags: Diagnostics) -> A.Program | None:
         else:  # UnexpectedEOF
             found = "end of file"
             expected = _expected_words(set(getattr(e, "expected", ()) or ()))
+        unit = _unknown_unit(src.text, e)
+        if unit is not None:
+            word, uline, ucol = unit
+            from .units import ANGLE, FREQ, LENGTH, TIME
+            units = ", ".join([*TIME, *FREQ, *LENGTH, *ANGLE])
+            diags.error("E0301", f"unknown unit '{word}'", Span(src.path, uline, ucol, uline, ucol + len(word)),
+                        help=f"units are {units} (docs/language.md)")
+            return None
         msg = f"unexpected {found if found == 'end of file' else repr(found)}"
         if expected:
             summary = _summarise(expected)

@@ -163,7 +163,7 @@ def outline(c: ir.Circuit) -> Outline:
     for s in c.sensors.values():
         o[f"sensor {s.name}"] = {"type": _a(type_text(s.type)),
                                  "rate": Attr(s.rate_text, num_text(s.rate_hz) if s.rate_hz else ""),
-                                 "unit": _a(str(s.unit) if s.unit else "")}
+                                 "unit": Attr(str(s.unit), f"{s.unit.dimension} {s.unit.scale}") if s.unit else _a("")}
     for k in c.consts.values():
         o[f"const {k.name}"] = {"value": _a(str(k.value)), "type": _a(type_text(k.type))}
     for p in c.params.values():

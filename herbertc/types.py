@@ -5,7 +5,7 @@ high (hand {open, close}: open = 0b10, close = 0b01, both = 0b11 "stay", 0b00 in
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 MAX_WIDTH = 32
@@ -17,9 +17,10 @@ class Unit:
 
     dimension: str  # "length" | "angle"
     scale: Fraction  # metres or radians per count
+    written: str = field(default="", compare=False)  # as declared ("1.40625 deg"), for messages
 
     def __str__(self) -> str:
-        return f"{float(self.scale):g} {'m' if self.dimension == 'length' else 'rad'}"
+        return self.written or f"{float(self.scale):g} {'m' if self.dimension == 'length' else 'rad'}"
 
 
 class Type:

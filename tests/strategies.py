@@ -562,7 +562,10 @@ class Gen:
         group (`m[0..2]`, with its elements in chain order) stands for several sources."""
         if len(items) == 1:
             return items[0][0]
-        op = self.pick(["chain", "chain", "suppress", "inhibit", "lock", "augment", "andnot"])
+        ops = ["chain", "chain", "suppress", "inhibit", "lock", "andnot"]
+        if getattr(self, "_or_ok", True):  # augment ORs wires: never enumerations (E0201)
+            ops.append("augment")
+        op = self.pick(ops)
         if op == "chain":
             parts = self.split(items, self.i(2, len(items)))
             terms = [self.term(pt) for pt in parts]
@@ -596,6 +599,7 @@ class Gen:
 
     def arbitration(self, a: dict, full: list[tuple[str, list[str]]]) -> str | None:
         """The arbitration statement(s) for actuator a; None when one module drives it implicitly."""
+        self._or_ok = a["kind"] != "enum"
         ones = [(nm, w) for w, mods in a["one"].items() for nm in mods]
         if len(full) == 1 and not ones and len(full[0][1]) == 1 and self.p(0.5):
             return None

@@ -14,7 +14,7 @@ from __future__ import annotations
 from .. import ast as A
 from .. import ir
 from ..nodes import KINDS
-from ..types import BIT, TwoWireT, Type
+from ..types import BIT, EnumT, TwoWireT, Type
 from ..namespaces import Ambiguous
 from .check_types import ERR, to_dur
 from .context import PassContext
@@ -167,6 +167,10 @@ class Builder:
         if len(types) != 1:
             return self.fail("E0201", f"{e.func}() inputs must share one type, not {', '.join(sorted(map(str, types)))}", e.span)
         t = args[0][1]
+        if e.func == "augment" and isinstance(t, EnumT):
+            return self.fail("E0201", f"augment() ORs wires; on the enumeration {t} it would make codes that are "
+                             "no command (1 | 2 = 3)", e.span,
+                             help="augment bits or two-wire bundles; order other commands with `>` (suppression)")
         mods = [m for a in args for m in a[2]]
         if e.func == "inhibit":
             return self.new_node("inhibit", e.span, t, [ir.Port("dominant", args[0][0]), ir.Port("inferior", args[1][0])],

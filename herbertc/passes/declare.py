@@ -298,7 +298,7 @@ def _sensor(ctx: PassContext, d: A.SensorDecl) -> None:
         elif not isinstance(t, IntT):
             ctx.diags.error("E0301", "only integer sensors can carry a unit", d.unit.span)
         else:
-            s.unit = Unit(dim, si(d.unit.value, d.unit.unit))
+            s.unit = Unit(dim, si(d.unit.value, d.unit.unit), _text(d.unit))
             t = IntT(t.signed, t.width, s.unit)
     s.type = t
     ctx.circuit.sensors[d.name] = s
