@@ -4,6 +4,7 @@ Two formats, both piecewise constant (a sensor keeps its value until told otherw
 everything starts at 0):
   TOML:  [[phase]] tables, each with `name`, `duration = "2 s"` (or `ticks = 20`) and
          sensor values (`beam = 1`, `tips = "0b0001"`, `can = { seen = 1, x = 3 }`).
+         Phase boundaries are placed on cumulative time, each at the nearest tick.
   CSV:   a header `tick,SENSOR,...`; each row sets values from that tick on; an empty
          cell keeps the previous value.
 Errors point at file:line:col with the offending line.
@@ -96,15 +97,19 @@ def _value(raw, t: PortType, where: str) -> int:
     return v
 
 
-def _duration_ticks(raw, clock_hz: float, where: str) -> int:
-    from herbertc.units import dimension, parse_quantity, si, to_ticks
+def _duration_seconds(raw, where: str) -> Fraction:
+    from herbertc.units import dimension, parse_quantity, si
     q = parse_quantity(str(raw))
     if q is None or dimension(q[1]) != "time":
         raise ValueError(f"{where}: expected a duration such as \"2 s\" or \"150 ms\"")
-    ticks, exact = to_ticks(si(*q), Fraction(clock_hz).limit_denominator(10**6))
-    if exact < 1:
-        raise ValueError(f"{where}: shorter than one tick")
-    return ticks
+    return si(*q)
+
+
+def _tick_at(seconds: Fraction, clock_hz: float) -> int:
+    """The tick nearest a point in time: phase boundaries sit on cumulative time, so
+    15/25/14/50 ms phases at 100 Hz last 2/2/1/5 ticks (104 ms in 10 ticks, not 11)."""
+    from herbertc.units import to_ticks
+    return to_ticks(seconds, Fraction(clock_hz).limit_denominator(10**6))[0] if seconds > 0 else 0
 
 
 def _line_of(text: str, pattern: str, start_line: int = 1) -> tuple[int | None, int | None]:
@@ -154,6 +159,8 @@ def _load_toml(path: str, text: str, iface: CircuitInterface) -> Stimulus:
                         hint='add e.g.\n[[phase]]\nname = "start"\nduration = "1 s"\nbeam = 0')
     changes, phases = [], []
     t = 0
+    elapsed = Fraction(0)  # seconds from the start to this phase's start
+    clock = Fraction(iface.clock_hz).limit_denominator(10**6)
     header_line = 0
     for i, ph in enumerate(phases_raw):
         header_line, _ = _line_of(text, r"^\s*\[\[\s*phase\s*\]\]", header_line + 1)
@@ -168,8 +175,12 @@ def _load_toml(path: str, text: str, iface: CircuitInterface) -> Stimulus:
                 n = ph["ticks"]
                 if not isinstance(n, int) or isinstance(n, bool) or n < 1:
                     raise ValueError("`ticks` must be a positive integer")
+                elapsed = Fraction(t + n) / clock
             elif "duration" in ph:
-                n = _duration_ticks(ph["duration"], iface.clock_hz, "duration")
+                elapsed += _duration_seconds(ph["duration"], "duration")
+                n = _tick_at(elapsed, iface.clock_hz) - t
+                if n < 1:
+                    raise ValueError("shorter than one tick at this point of the stimulus")
             else:
                 raise ValueError("missing `duration` (e.g. duration = \"2 s\") or `ticks`")
         except ValueError as e:

@@ -49,3 +49,15 @@ def test_an_imported_files_durations_are_rederived_at_the_importers_clock():
     assert float(nav.clock_hz) == 20 and float(robot.clock_hz) == 100
     assert nav.params["stuck.backup"].default == 30  # 1500 ms at 20 Hz
     assert robot.params["stuck.backup"].default == 150  # the same 1500 ms at 100 Hz
+
+
+def test_stimulus_phase_boundaries_sit_on_cumulative_time(tmp_path):
+    from herbertc.interface_of import interface
+    from herbertc.runtime.stimulus import load_stimulus
+    hand = compile_path(CIRCUITS / "hand.hb")
+    p = tmp_path / "s.toml"
+    p.write_text("".join(f'[[phase]]\nname = "p{i}"\nduration = "{ms} ms"\nbeam = {i % 2}\n'
+                         for i, ms in enumerate([15, 25, 14, 50])))
+    stim = load_stimulus(str(p), interface(hand))
+    assert [ph.ticks for ph in stim.phases] == [2, 2, 1, 5]  # boundaries at 1.5, 4, 5.4, 10.4 ticks
+    assert stim.length == 10  # 104 ms; phase by phase rounding made it 11
