@@ -243,7 +243,7 @@ class Evaluator:
                 return env[r.name]
             if isinstance(r, ir.Param):
                 return self.params[r.name]
-            if isinstance(r, (ir.Signal, ir.Monostable)):
+            if isinstance(r, (ir.Signal, ir.Monostable, ir.Actuator)):  # an actuator: its command (a tap)
                 return env[r.key]
             if isinstance(r, ir.Const):
                 return r.value

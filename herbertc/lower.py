@@ -191,7 +191,7 @@ class Lowerer:
                 return self.env[f"field:{r.name}"]
             if isinstance(r, ir.Param):
                 return ("var", f"P.{self.param_var[r.name]}")
-            if isinstance(r, (ir.Signal, ir.Monostable)):
+            if isinstance(r, (ir.Signal, ir.Monostable, ir.Actuator)):  # an actuator: its command (a tap)
                 return self.env[r.key]
             if isinstance(r, ir.Const):
                 return ("const", r.value)

@@ -662,6 +662,20 @@ def cases(draw, ticks: int = 1000) -> Case:
     g.atoms += [(m, BIT_T) for m in monos]
     g.signals()
     acts = [g.actuator() for _ in range(g.i(1, 3))]
+    taps = []
+    for a in acts:  # a monostable set from a command on a wire (a tap): a register, so never a cycle
+        if g.p(0.25):
+            nm = g.name("tap")
+            if a["kind"] == "enum":
+                read = f"{a['name']} == {a['type']}.{g.pick(a['labels'])}"
+            elif a["kind"] == "twowire":
+                read = f"{a['name']}.{g.pick(a['wires'])}"
+            elif a["kind"] == "bit":
+                read = f"rise({a['name']} == 1)"
+            else:
+                read = f"{a['name']} != {max(0, a['t'].lo)}"
+            taps.append(f"monostable {nm} for {g.dur()} set when {read}")
+            g.atoms.append((nm, BIT_T))
     levels: dict[str | None, list[str]] = {None: []}
     level_names = [g.name("L") for _ in range(g.i(0, 2))]
     for ln in level_names:
@@ -707,6 +721,7 @@ def cases(draw, ticks: int = 1000) -> Case:
         modules += names
     for m in monos:
         g.lines.append(f"monostable {m} {g.mode_spec([], [])}")
+    g.lines += taps
     for ln, mods in levels.items():
         if ln is None:
             g.lines += mods

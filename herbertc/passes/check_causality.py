@@ -22,7 +22,17 @@ def run(ctx: PassContext) -> None:
         cycle = [u for u, _ in nx.find_cycle(sub, source=comp[0])]
         names = [k.split(":", 1)[1] for k in cycle]
         first = ctx.circuit.entity(cycle[0])
-        d = ctx.diags.error("E0501", "combinational cycle: " + " -> ".join(names + [names[0]]), first.span,
-                            help="break the loop with a monostable (a register), or compute one side from sensors only")
+        acts = [k for k in cycle if k.startswith("actuator:")]
+        readers = [cycle[(cycle.index(k) + 1) % len(cycle)] for k in acts]
+        if acts:  # a wire read (a tap) on the cycle: say who reads what
+            reader = readers[0].split(":", 1)[1]
+            msg = (f"combinational cycle: '{reader}' reads the command on {acts[0].split(':', 1)[1]}, which it drives: "
+                   + " -> ".join(names + [names[0]]))
+            help_ = ("read it through a delay: a mode memory or monostable set from it "
+                     "(`mode retrig for 100 ms set when ...`) is a register")
+        else:
+            msg = "combinational cycle: " + " -> ".join(names + [names[0]])
+            help_ = "break the loop with a monostable (a register), or compute one side from sensors only"
+        d = ctx.diags.error("E0501", msg, first.span, help=help_)
         for k in cycle[1:]:
             d.notes.append((f"'{k.split(':', 1)[1]}' is on the cycle", ctx.circuit.entity(k).span))

@@ -167,8 +167,11 @@ class Checker:
                                 help="modules communicate only through arbitration and the world; "
                                      "read the sensor the other module reacts to instead")
             elif r[0] == "actuator":
-                return self.err("E0104", f"'{e.name}' is an actuator resource, not a value", e.span,
-                                help="predicates read sensors and signals")
+                a = r[1]
+                if a.type is None:
+                    return ERR
+                e.ref = a  # the command on the actuator's wire this tick
+                return a.type
             else:
                 return self.err("E0104", f"'{e.name}' is a level of competence, not a value", e.span)
         if r is None:

@@ -55,6 +55,12 @@ def scope_lookup(c: ir.Circuit, module: str | None, name: str, file: str | None 
     return None
 
 
+def _is_label(c: ir.Circuit, name: str) -> bool:
+    from ..types import EnumT, TwoWireT
+    return any(isinstance(t, EnumT) and name in t.labels or isinstance(t, TwoWireT) and t.code(name) is not None
+               for t in c.types.values())
+
+
 def run(ctx: PassContext) -> None:
     c = ctx.circuit
     g = c.graph
@@ -72,6 +78,9 @@ def run(ctx: PassContext) -> None:
                 continue
             if isinstance(found, tuple):
                 e.ref = found  # a type, or a module/actuator/level: check_types decides (it may be a label)
+                if found[0] == "actuator" and not _is_label(c, e.name):
+                    # a predicate reads the command on an actuator's wire (the seed's taps: TUCK, POINT)
+                    g.add_edge(found[1].key, ent.key, register=feeds_register)
                 continue
             if found is None:
                 continue
