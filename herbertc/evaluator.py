@@ -280,10 +280,12 @@ class Evaluator:
     def _call(self, e: A.Call, env, commit: bool) -> int:
         args = [self.ev(a, env, commit) for a in e.args if a.ty is not None]
         f = e.func
-        if f in ("held", "rise", "fall"):
+        if f in ("held", "rise", "fall", "prev"):
             reg = self.regs.get(e.state, 0)
             x = args[0]
-            if f == "held":
+            if f == "prev":
+                out, nxt = reg, x
+            elif f == "held":
                 n = self._ticks(e.ticks)
                 out = int(bool(x) and reg + 1 >= n)
                 nxt = min(reg + 1, n) if x else 0

@@ -232,10 +232,13 @@ class Lowerer:
     def call(self, e: A.Call) -> tuple:
         f = e.func
         args = [self.expr(a) for a in e.args if a.ty is not None]
-        if f in ("held", "rise", "fall"):
+        if f in ("held", "rise", "fall", "prev"):
             state = mangle("reg", e.state.replace("$", "."))
             reg = self.state(state, 0, f"{f}() register in {e.state.split('$')[0]}")
             x = self.let(self.fresh(f), args[0])
+            if f == "prev":
+                self.pending_regs[state] = (x, state)
+                return reg
             if f == "held":
                 n = self.ticks(e.ticks)
                 inc = ("call", "min", ("bin", "+", reg, C1), n)

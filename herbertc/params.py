@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from .diagnostics import Diagnostics
 from .ir import Circuit
-from .types import IntT
+from .types import BitsT, IntT
 from .units import dimension, parse_quantity, si, to_ticks
 
 
@@ -61,7 +61,8 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
             except ValueError:
                 diags.error("E0601", f"-P {name}={text}: {name} is an integer ({p.type})", None)
                 continue
-            if isinstance(p.type, IntT) and not p.type.fits(v) or not isinstance(p.type, IntT) and v not in (0, 1):
+            if isinstance(p.type, IntT) and not p.type.fits(v) or isinstance(p.type, BitsT) and not 0 <= v < 1 << p.type.width \
+                    or not isinstance(p.type, (IntT, BitsT)) and v not in (0, 1):
                 diags.error("E0203", f"-P {name}={text}: {v} does not fit {p.type}", None)
                 continue
             c.param_values[name] = v

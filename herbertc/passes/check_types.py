@@ -25,9 +25,9 @@ class _Err(Type):
 
 
 ERR = _Err()
-BUILTINS = {"held": 2, "rise": 1, "fall": 1, "count": 1, "any": 1, "all": 1, "rotl": 2, "rotr": 2,
+BUILTINS = {"held": 2, "rise": 1, "fall": 1, "prev": 1, "count": 1, "any": 1, "all": 1, "rotl": 2, "rotr": 2,
             "shl": 2, "shr": 2, "grow": 1, "erode": 1, "first": 1, "min": 2, "max": 2, "abs": 1}
-STATEFUL = {"held", "rise", "fall"}
+STATEFUL = {"held", "rise", "fall", "prev"}
 
 
 class Checker:
@@ -405,6 +405,14 @@ class Checker:
             e.ticks = self._duration(e.args[1], "held()'s duration")
             e.args[1].ty = None
             return BIT
+        if f == "prev":  # the value on the previous tick (a register, 0 at reset), of any type
+            t = self.check(e.args[0], exp)
+            if t is ERR:
+                return ERR
+            if isinstance(t, RecordT) or isinstance(t, IntT) and t.literal:
+                return self.err("E0201", f"prev() needs a typed value, not {t}", e.args[0].span,
+                                help="read a field (prev(can.x)) or give the constant a type")
+            return t
         if f in ("rise", "fall"):
             t = self.check(e.args[0], BIT)
             if t not in (BIT, ERR):

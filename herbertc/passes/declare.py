@@ -224,11 +224,13 @@ def declare_param(ctx: PassContext, d: A.ParamDecl, qualified: str) -> ir.Param 
     else:
         t = resolve_type(ctx, d.type_expr, qualified) if d.type_expr else None
         val = _const_int(v)
-        if t is None or not isinstance(t, (IntT,)) and t != BIT or val is None:
-            ctx.diags.error("E0201", f"parameter '{qualified}' must be a duration (1 s) or a typed integer", d.value.span,
-                            help=f"write `param {d.name} = 1 s` or `param {d.name} : u8 = 20`")
+        if t is None or not isinstance(t, (IntT, BitsT)) and t != BIT or val is None:
+            ctx.diags.error("E0201", f"parameter '{qualified}' must be a duration (1 s), a typed integer or a bit vector",
+                            d.value.span, help=f"write `param {d.name} = 1 s`, `param {d.name} : u8 = 20` or "
+                            f"`param {d.name} : bits[16] = 0xe007`")
             return None
-        if isinstance(t, IntT) and not t.fits(val) or t == BIT and val not in (0, 1):
+        if isinstance(t, IntT) and not t.fits(val) or t == BIT and val not in (0, 1) \
+                or isinstance(t, BitsT) and not 0 <= val < 1 << t.width:
             ctx.diags.error("E0203", f"parameter value {val} does not fit {t}", d.value.span)
             val = 0
         p = ir.Param(qualified, d.span, "int", t, val, text)

@@ -1,0 +1,57 @@
+"""prev(x): x's value on the previous tick (0 at reset), for every type but records; on every backend."""
+from __future__ import annotations
+
+import pytest
+
+from helpers import c_backend_available, compile_text, run
+
+BACKENDS = ["ref", "py", pytest.param("c", marks=pytest.mark.skipif(c_backend_available() is not None,
+                                                                    reason=str(c_backend_available())))]
+
+SRC = """
+circuit prevs
+type Turn = enum { left, right, hold }
+sensor f : s8
+sensor v : bits[4]
+sensor w : u32
+actuator rotate : Turn idle hold
+actuator big : u32 idle 0
+signal pf = prev(f)
+signal pv = prev(v)
+signal pw = prev(w)
+signal turned = prev(rotate) != rotate
+module steer -> rotate { output if f < 0 then left else if f > 0 then right else hold }
+module copy -> big { output pw }
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_prev_of_every_type(backend):
+    c = compile_text(SRC, "prevs")
+    fs = [-128, 5, 0, 127, -1]
+    vs = [0b1010, 0b0001, 0b1111, 0, 0b1000]
+    ws = [4294967295, 7, 0, 123456789, 1]
+    r = run(c, [{"f": a, "v": b, "w": x} for a, b, x in zip(fs, vs, ws)], backend)
+    assert r.series("pf") == ["0", "-128", "5", "0", "127"]
+    assert r.series("pv") == ["0000", "1010", "0001", "1111", "0000"]
+    assert r.series("pw") == ["0", "4294967295", "7", "0", "123456789"]
+    assert r.series("rotate") == ["left", "right", "hold", "right", "left"]
+    assert r.series("turned") == ["0", "1", "1", "1", "1"]  # prev(rotate) is 0 (left) at reset
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_bits_params(backend):
+    from helpers import compile_path  # noqa: F401  (compile_text with params below)
+    src = """
+circuit bp
+sensor ring : bits[16]
+param front : bits[16] = 0xe007
+actuator lamp : bit idle 0
+module m -> lamp { output (ring & front) != 0 }
+"""
+    c = compile_text(src, "bp")
+    assert c.params["front"].default == 0xE007
+    ins = [{"ring": 1 << 3}, {"ring": 1 << 1}, {"ring": 1 << 14}]
+    assert run(c, ins, backend).series("lamp") == ["0", "1", "1"]
+    c2 = compile_text(src, "bp", params={"front": "0x0008"})
+    assert run(c2, ins, backend, params=c2.param_values).series("lamp") == ["1", "0", "0"]
