@@ -111,6 +111,7 @@ class Evaluator:
                 acc = self.acc[s.name] + a
                 update = acc >= b
                 self.acc[s.name] = acc - b if update else acc
+            env[f"upd:{s.name}"] = int(update)
             for f, ft in _fields_typed(s):
                 if update:
                     self.latch[f] = wrap(int(inputs.get(f, 0)), ft)
@@ -280,6 +281,8 @@ class Evaluator:
     def _call(self, e: A.Call, env, commit: bool) -> int:
         args = [self.ev(a, env, commit) for a in e.args if a.ty is not None]
         f = e.func
+        if f == "updated":
+            return env[f"upd:{e.sensor}"]
         if f in ("held", "rise", "fall", "prev"):
             reg = self.regs.get(e.state, 0)
             x = args[0]

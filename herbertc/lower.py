@@ -168,6 +168,7 @@ class Lowerer:
             total = self.let(self.fresh("acc"), ("bin", "+", acc, ("const", a)))
             update = self.let(mangle("upd", s.name), ("bin", ">=", total, ("const", b)), f"{s.name} updates this tick")
             self.nxt(mangle("acc", s.name), ("sel", update, ("bin", "-", total, ("const", b)), total))
+        self.env[f"upd:{s.name}"] = update if update is not None else C1
         for f, t in fields:
             var = mangle("in", f)
             self.p.inputs.append((f, var, t))
@@ -232,6 +233,8 @@ class Lowerer:
     def call(self, e: A.Call) -> tuple:
         f = e.func
         args = [self.expr(a) for a in e.args if a.ty is not None]
+        if f == "updated":
+            return self.env[f"upd:{e.sensor}"]
         if f in ("held", "rise", "fall", "prev"):
             state = mangle("reg", e.state.replace("$", "."))
             reg = self.state(state, 0, f"{f}() register in {e.state.split('$')[0]}")

@@ -55,3 +55,21 @@ module m -> lamp { output (ring & front) != 0 }
     assert run(c, ins, backend).series("lamp") == ["0", "1", "1"]
     c2 = compile_text(src, "bp", params={"front": "0x0008"})
     assert run(c2, ins, backend, params=c2.param_values).series("lamp") == ["1", "0", "0"]
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_updated_is_true_on_the_ticks_a_sample_arrives(backend):
+    src = """
+circuit upd
+clock 10 Hz
+sensor scan : bits[4] @ 2.5 Hz
+sensor now : bit
+actuator lamp : bit idle 0
+actuator other : bit idle 0
+module align -> lamp { when updated(scan) output scan[0] }
+module always -> other { output updated(now) }
+"""
+    c = compile_text(src, "upd")
+    r = run(c, [{"scan": t % 2, "now": 0} for t in range(9)], backend)
+    assert r.present("align") == [0, 4, 8]  # 2.5 Hz at 10 Hz: every fourth tick, tick 0 first
+    assert r.series("other") == ["1"] * 9  # a sensor without a rate is sampled every tick

@@ -25,7 +25,7 @@ class _Err(Type):
 
 
 ERR = _Err()
-BUILTINS = {"held": 2, "rise": 1, "fall": 1, "prev": 1, "count": 1, "any": 1, "all": 1, "rotl": 2, "rotr": 2,
+BUILTINS = {"held": 2, "rise": 1, "fall": 1, "prev": 1, "updated": 1, "count": 1, "any": 1, "all": 1, "rotl": 2, "rotr": 2,
             "shl": 2, "shr": 2, "grow": 1, "erode": 1, "first": 1, "min": 2, "max": 2, "abs": 1}
 STATEFUL = {"held", "rise", "fall", "prev"}
 
@@ -404,6 +404,14 @@ class Checker:
                 return self.err("E0201", f"held() needs a bit, not {t}", e.args[0].span)
             e.ticks = self._duration(e.args[1], "held()'s duration")
             e.args[1].ty = None
+            return BIT
+        if f == "updated":  # a new sample of this sensor arrived this tick
+            a = e.args[0]
+            if not (isinstance(a, A.NameRef) and isinstance(a.ref, ir.Sensor)):
+                return self.err("E0201", "updated() takes a sensor's name", a.span,
+                                help="e.g. updated(ir_bottom): 1 on the ticks its samples arrive (its rate)")
+            e.sensor = a.ref.name
+            a.ty = None  # not a value here
             return BIT
         if f == "prev":  # the value on the previous tick (a register, 0 at reset), of any type
             t = self.check(e.args[0], exp)
