@@ -280,6 +280,9 @@ class Gen:
         if form == 8:
             v, tv = self.bits_expr(scope, depth - 1)
             return f"{self.pick(['count', 'first'])}({v})", T("u", max(1, tv.w.bit_length()))
+        if form == 10:
+            a, ta = self.int_expr(scope, depth - 1)
+            return f"prev({a})", ta
         if form == 9:
             c, _ = self.bit_expr(scope, depth - 1)
             (a, ta), (b, tb) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
@@ -365,7 +368,13 @@ class Gen:
         if form == 10:
             c = self.bit_expr(scope, depth - 1)[0]
             return f"(if {c} then {self.bit_expr(scope, depth - 1)[0]} else {self.bit_expr(scope, depth - 1)[0]})", BIT_T
+        if form == 11 and self.sensor_names:
+            return f"updated({self.pick(self.sensor_names)})", BIT_T
+        if form == 12:
+            return f"prev({self.bit_expr(scope, depth - 1)[0]})", BIT_T
         return self.bit_expr(scope, depth - 1)
+
+    sensor_names: list = []
 
     _scope_durs: list = []
 
@@ -411,6 +420,7 @@ class Gen:
                 t = T(t.kind, t.w, True)
             self.lines.append(f"sensor {nm} : {t.hb()}{opts}")
             self.atoms.append((nm, t))
+            self.sensor_names = self.sensor_names + [nm]
             fields[nm] = t
         return fields
 
@@ -427,6 +437,9 @@ class Gen:
             if self.p(0.5):
                 t = self.pick([BIT_T, self.int_type()])
                 v = self.i(0, 1) if t.kind == "bit" else self.lit(t)
+                if self.p(0.3):  # a bit-vector parameter
+                    t = T("bits", self.width())
+                    v = self.i(0, (1 << t.w) - 1)
                 self.lines.append(f"param {nm} : {t.hb()} = {v}")
                 self.atoms.append((nm, t))
             else:
