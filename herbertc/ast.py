@@ -69,6 +69,12 @@ class Call(Expr):
 
 
 @dataclass(eq=False)
+class TableLit(Expr):
+    """`const NEAR = [3, 5, 8]`: a constant table (docs/language.md)."""
+    items: list[Expr]
+
+
+@dataclass(eq=False)
 class Index(Expr):
     base: Expr
     index: Expr

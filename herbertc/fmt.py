@@ -84,6 +84,8 @@ def canon_token(tok: Token) -> str:
 
 def _space(prev: tuple[str, str], nxt: tuple[str, str]) -> str:
     (a, pa), (b, pb) = prev, nxt
+    if b == "[" and pb == "table":  # const NEAR = [3, 5]: a table, not an index
+        return " "
     if a in ("(", "[") or b in (")", "]", ",", "["):
         return ""
     if b == "(" and pb in ("call", "arb_call"):

@@ -60,6 +60,10 @@ class _Builder(Transformer):
         return A.ImportDecl(self._span(meta), str(c[0])[1:-1])
 
     @v_args(meta=True)
+    def table(self, meta, c):
+        return A.TableLit(self._span(meta), [x for x in c if x is not None])
+
+    @v_args(meta=True)
     def const_decl(self, meta, c):
         return A.ConstDecl(self._span(meta), str(c[0]), self._tok(c[0]), c[1], c[2])
 

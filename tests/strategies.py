@@ -283,6 +283,9 @@ class Gen:
         if form == 10:
             a, ta = self.int_expr(scope, depth - 1)
             return f"prev({a})", ta
+        if form == 11 and self.tables:
+            nm, n = self.pick(self.tables)
+            return f"{nm}[{self.i(0, n - 1)}]", T("u", 8)
         if form == 9:
             c, _ = self.bit_expr(scope, depth - 1)
             (a, ta), (b, tb) = self.int_expr(scope, depth - 1), self.int_expr(scope, depth - 1)
@@ -424,7 +427,14 @@ class Gen:
             fields[nm] = t
         return fields
 
+    tables: list = []
+
     def globals(self) -> None:
+        if self.p(0.3):  # a constant table (indexed by a constant)
+            nm = self.name("TB")
+            vals = [self.i(0, 255) for _ in range(self.i(1, 6))]
+            self.lines.append(f"const {nm} : u8 = [{', '.join(map(str, vals))}]")
+            self.tables = [(nm, len(vals))]
         for _ in range(self.i(0, 2)):
             t = self.int_type()
             nm = self.name("K")

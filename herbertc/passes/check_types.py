@@ -111,6 +111,12 @@ class Checker:
             return self._unify(a, b, e.span, "the two branches of `if`")
         if isinstance(e, A.Call):
             return self._call(e, exp)
+        if isinstance(e, A.Index) and isinstance(e.base, A.NameRef) and isinstance(e.base.ref, ir.Const) \
+                and e.base.ref.decl is not None and isinstance(e.base.ref.decl.value, A.TableLit):
+            return self._table(e, exp)
+        if isinstance(e, A.TableLit):
+            return self.err("E0201", "a table ([...]) is only the value of a constant", e.span,
+                            help="write `const NAME = [a, b, c]` and index it: NAME[i]")
         if isinstance(e, A.Index):
             bt = self.check(e.base)
             it = self.check(e.index)
@@ -129,6 +135,28 @@ class Checker:
         return self.err("E0201", "unsupported expression", e.span)
 
     # ------------------------------------------------------------- pieces
+    def _table(self, e: A.Index, exp: Type | None) -> Type:
+        k = e.base.ref
+        if k.type is None:
+            self._const(k)
+        if k.type is None or k.type is ERR:
+            return ERR
+        it = self.check(e.index)
+        if it is ERR:
+            return ERR
+        i = getattr(e.index, "folded", None)
+        if i is None:
+            return self.err("E0204", f"table {k.name} is indexed by a constant: an array index or a number", e.index.span,
+                            help="in `module m[i in 0..N]`, NEAR[i] is a constant for each element")
+        if not 0 <= i < len(k.value):
+            return self.err("E0201", f"index {i} is out of range for table {k.name} (0..{len(k.value) - 1})", e.index.span)
+        e.folded = k.value[i]
+        e.base.ty = None
+        if isinstance(k.type, IntT) and k.type.literal and exp is not None:
+            e.ty = k.type
+            return self._fit(e, e.folded, exp)
+        return k.type
+
     def _unify(self, a: Type, b: Type, span, what: str) -> Type:
         if a == b:
             return a
@@ -506,6 +534,24 @@ class Checker:
         saved = (self.module, self.owner)
         self.module, self.owner = None, k.name
         declared = k.type
+        if isinstance(d.value, A.TableLit):
+            vals, types = [], []
+            for item in d.value.items:
+                ti = self.check(item, declared)
+                v = getattr(item, "folded", None)
+                if ti is ERR or v is None:
+                    if ti is not ERR:
+                        self.err("E0204", f"table {k.name}'s entries must be computable at compile time", item.span)
+                    self.module, self.owner = saved
+                    k.type = ERR
+                    return
+                vals.append(v)
+                types.append(ti)
+            self.module, self.owner = saved
+            widest = max((int_type_for(v) for v in vals), key=lambda t: t.width + (0 if t.signed else 1))
+            k.type = declared or widest  # untyped: a literal, fitted where an entry is used
+            k.value = tuple(vals)
+            return
         t = self.check(d.value, declared)
         self.module, self.owner = saved
         v = getattr(d.value, "folded", None)

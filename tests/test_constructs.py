@@ -1,4 +1,4 @@
-"""prev(x): x's value on the previous tick (0 at reset), for every type but records; on every backend."""
+"""New constructs of issue 10 on every backend: prev(x) of every type, bits[N] params, updated(sensor), constant tables."""
 from __future__ import annotations
 
 import pytest
@@ -73,3 +73,30 @@ module always -> other { output updated(now) }
     r = run(c, [{"scan": t % 2, "now": 0} for t in range(9)], backend)
     assert r.present("align") == [0, 4, 8]  # 2.5 Hz at 10 Hz: every fourth tick, tick 0 first
     assert r.series("other") == ["1"] * 9  # a sensor without a rate is sampled every tick
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_constant_tables_indexed_by_an_array_index(backend):
+    src = """
+circuit tab
+sensor ring : bits[4]
+sensor range : u8
+const NEAR = [3, 5, 8, 13]
+const GAIN : s8 = [-2, -1, 1, 2]
+type Turn = enum { left, right, hold }
+actuator rotate : Turn idle hold
+actuator speed : s8 idle 0
+module veer[i in 0..3] -> rotate {
+  when ring[i] and range < NEAR[i]
+  output if i < 2 then right else left
+}
+module pace -> speed { output GAIN[0] * 3 }
+rotate <- veer[0..3]
+"""
+    c = compile_text(src, "tab")
+    assert c.consts["NEAR"].value == (3, 5, 8, 13)
+    ins = [{"ring": 0b0001, "range": 2}, {"ring": 0b0100, "range": 9}, {"ring": 0b0100, "range": 7},
+           {"ring": 0b1000, "range": 12}, {"ring": 0b1000, "range": 13}]
+    r = run(c, ins, backend)
+    assert r.series("rotate") == ["right", "hold", "left", "left", "hold"]
+    assert r.series("speed") == ["-6"] * 5
