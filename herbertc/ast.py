@@ -178,6 +178,7 @@ class ActuatorDecl(Decl):
 class SignalDecl(Decl):
     type_expr: TypeExpr | None
     value: Expr
+    array: tuple[str, int, int, Span] | None = None  # signal near[i in 0..15] = ...
 
 
 @dataclass(eq=False)
@@ -193,6 +194,7 @@ class ModeSpec:
 @dataclass(eq=False)
 class MonostableDecl(Decl):
     mode: ModeSpec
+    array: tuple[str, int, int, Span] | None = None  # monostable recent[i in 0..15] for ...
 
 
 @dataclass(eq=False)

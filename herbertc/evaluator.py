@@ -238,6 +238,8 @@ class Evaluator:
         f = getattr(e, "folded", None)
         if f is not None and not isinstance(e, A.Call):
             return f
+        if isinstance(e, A.Index) and isinstance(getattr(e, "ref", None), (ir.Signal, ir.Monostable)):
+            return env[e.ref.key]  # an element of an array of signals or monostables
         if isinstance(e, A.NameRef):
             r = e.ref
             if isinstance(r, ir.Sensor):

@@ -186,6 +186,8 @@ class Lowerer:
         f = getattr(e, "folded", None)
         if f is not None and not isinstance(e, A.Call):
             return ("const", f)
+        if isinstance(e, A.Index) and isinstance(getattr(e, "ref", None), (ir.Signal, ir.Monostable)):
+            return self.env[e.ref.key]  # an element of an array of signals or monostables
         if isinstance(e, A.NameRef):
             r = e.ref
             if isinstance(r, ir.Sensor):

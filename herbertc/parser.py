@@ -135,11 +135,11 @@ class _Builder(Transformer):
 
     @v_args(meta=True)
     def signal_decl(self, meta, c):
-        return A.SignalDecl(self._span(meta), str(c[0]), self._tok(c[0]), c[1], c[2])
+        return A.SignalDecl(self._span(meta), str(c[0]), self._tok(c[0]), c[2], c[3], array=c[1])
 
     @v_args(meta=True)
     def monostable_decl(self, meta, c):
-        return A.MonostableDecl(self._span(meta), str(c[0]), self._tok(c[0]), c[1])
+        return A.MonostableDecl(self._span(meta), str(c[0]), self._tok(c[0]), c[2], array=c[1])
 
     @v_args(meta=True)
     def mode_spec(self, meta, c):

@@ -683,6 +683,11 @@ def cases(draw, ticks: int = 1000) -> Case:
     g.globals()
     monos = [g.name("mono") for _ in range(g.i(0, 2))]
     g.atoms += [(m, BIT_T) for m in monos]
+    mono_arrays = []
+    if g.p(0.25):  # an array of monostables, read element by element
+        nm, n = g.name("mar"), g.i(1, 3)
+        mono_arrays.append((nm, n))
+        g.atoms += [(f"{nm}[{k}]", BIT_T) for k in range(n + 1)]
     g.signals()
     acts = [g.actuator() for _ in range(g.i(1, 3))]
     taps = []
@@ -744,6 +749,8 @@ def cases(draw, ticks: int = 1000) -> Case:
         modules += names
     for m in monos:
         g.lines.append(f"monostable {m} {g.mode_spec([], [])}")
+    for nm, n in mono_arrays:
+        g.lines.append(f"monostable {nm}[jx in 0..{n}] {g.mode_spec([], [])}")
     g.lines += taps
     for ln, mods in levels.items():
         if ln is None:

@@ -100,3 +100,28 @@ rotate <- veer[0..3]
     r = run(c, ins, backend)
     assert r.series("rotate") == ["right", "hold", "left", "left", "hold"]
     assert r.series("speed") == ["-6"] * 5
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_arrays_of_signals_and_monostables(backend):
+    src = """
+circuit arr
+sensor ir : bits[4]
+sensor k : u8
+signal near[i in 0..3] = ir[i] and k < 10
+monostable recent[i in 0..3] for 30 ms set when near[i]   # QUENCH's memories, one per sensor
+type Turn = enum { left, right, hold }
+actuator rotate : Turn idle hold
+module quench[i in 0..3] -> rotate {
+  when recent[i] and not near[i]
+  output if i < 2 then right else left
+}
+rotate <- quench[0..3]
+"""
+    c = compile_text(src, "arr")
+    assert [s for s in c.signals] == ["near[0]", "near[1]", "near[2]", "near[3]"]
+    assert sorted(c.monostables) == ["recent[0]", "recent[1]", "recent[2]", "recent[3]"]
+    ir = [0b0001] * 2 + [0] * 4 + [0b1000] + [0] * 5
+    r = run(c, [{"ir": v, "k": 3} for v in ir], backend)
+    assert r.series("recent[0]")[:6] == ["0", "1", "1", "1", "1", "0"]
+    assert r.series("rotate") == ["hold"] * 2 + ["right"] * 3 + ["hold"] * 2 + ["left"] * 3 + ["hold"] * 2

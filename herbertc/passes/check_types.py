@@ -111,6 +111,17 @@ class Checker:
             return self._unify(a, b, e.span, "the two branches of `if`")
         if isinstance(e, A.Call):
             return self._call(e, exp)
+        if isinstance(e, A.Index) and isinstance(getattr(e, "ref", None), (ir.Signal, ir.Monostable)):
+            e.base.ty = e.index.ty = None  # an element of an array of signals or monostables
+            if isinstance(e.ref, ir.Monostable):
+                return BIT
+            if e.ref.type is None:
+                self.signal(e.ref)
+            return e.ref.type or ERR
+        if isinstance(e, A.Index) and isinstance(e.base, A.NameRef) and e.base.ref is None \
+                and scope_lookup_any(self.c, e.base.name, e.span.file):
+            return self.err("E0204", f"'{e.base.name}' is an array; its elements are named by a constant index "
+                            f"({e.base.name}[3], or {e.base.name}[i] inside an array)", e.index.span)
         if isinstance(e, A.Index) and isinstance(e.base, A.NameRef) and isinstance(e.base.ref, ir.Const) \
                 and e.base.ref.decl is not None and isinstance(e.base.ref.decl.value, A.TableLit):
             return self._table(e, exp)
@@ -604,6 +615,11 @@ def _assignable(t: Type, declared: Type) -> bool:
 def _q(e: A.QuantityLit) -> str:
     v = e.value
     return f"{v.numerator if v.denominator == 1 else float(v):g} {e.unit}" if v.denominator != 1 else f"{v.numerator} {e.unit}"
+
+
+def scope_lookup_any(c: ir.Circuit, base: str, file: str) -> bool:
+    from .resolve_names import scope_lookup
+    return isinstance(scope_lookup(c, None, f"{base}[0]", file), (ir.Signal, ir.Monostable))
 
 
 def to_dur(ctx: PassContext, e: A.Expr, what: str, module: str | None, minimum: int = 1) -> ir.Dur:

@@ -2,6 +2,8 @@
 
 `module veer[i in 0..15] -> rotate { ... }` becomes veer[0] ... veer[15], each with
 `i` replaced by its index, so a space table is an ordinary circuit of modules.
+Arrays of signals and monostables (`monostable recent[i in 0..15] for 2 s set when
+ir[i]`) expand the same way; `recent[3]` (or `recent[i]` inside an array) names one.
 """
 from __future__ import annotations
 
@@ -23,6 +25,8 @@ def run(ctx: PassContext) -> None:
                 ctx.decls.extend(_expand(ctx, item))
             elif isinstance(item, A.Arbitration):
                 ctx.arbitrations.append(item)
+            elif isinstance(item, (A.SignalDecl, A.MonostableDecl)) and item.array is not None:
+                ctx.decls.extend(_expand(ctx, item))  # arrays of signals and monostables
             elif isinstance(item, A.TypeDecl):
                 ctx.decls.append(item)
             elif not isinstance(item, A.ImportDecl):
@@ -32,7 +36,8 @@ def run(ctx: PassContext) -> None:
                 ctx.decls.append(item)  # levels after their modules
 
 
-def _expand(ctx: PassContext, m: A.ModuleDecl) -> list[A.ModuleDecl]:
+def _expand(ctx: PassContext, m):
+    """A module, signal or monostable array -> its elements, `NAME[k]`."""
     if m.array is None:
         return [m]
     var, lo, hi, span = m.array

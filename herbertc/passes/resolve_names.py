@@ -69,6 +69,13 @@ def run(ctx: PassContext) -> None:
             g.add_node(ent.key, entity=ent)
     for ent, module, expr, feeds_register in entity_exprs(c):
         for e in subexprs(expr):
+            if isinstance(e, A.Index) and isinstance(e.base, A.NameRef) and isinstance(e.index, A.IntLit):
+                elem = scope_lookup(c, module, f"{e.base.name}[{e.index.value}]", e.span.file)
+                if isinstance(elem, (ir.Signal, ir.Monostable)):  # one element of an array of them
+                    e.ref = elem
+                    if elem is not ent:
+                        g.add_edge(elem.key, ent.key, register=feeds_register)
+                continue
             if not isinstance(e, A.NameRef):
                 continue
             found = scope_lookup(c, module, e.name, e.span.file)
