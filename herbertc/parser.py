@@ -196,6 +196,10 @@ class _Builder(Transformer):
 
     @v_args(meta=True)
     def array_spec(self, meta, c):
+        return c[0] if len(c) == 1 else list(c)  # one dimension: (var, lo, hi, span); more: a list of them
+
+    @v_args(meta=True)
+    def array_dim(self, meta, c):
         return (str(c[0]), _int(c[1]), _int(c[2]), self._span(meta))
 
     @v_args(meta=True)

@@ -378,6 +378,7 @@ class Gen:
         return self.bit_expr(scope, depth - 1)
 
     sensor_names: list = []
+    grids: set = set()
 
     _scope_durs: list = []
 
@@ -566,9 +567,14 @@ class Gen:
         else:
             body += [f"output {a['name']} = {self.output_expr(a, scope, None)}" for a, _ in targets]
         head = f"module {nm}" + (f"[ix in 0..{array}]" if array is not None else "")
+        names = [f"{nm}[{k}]" for k in range(array + 1)] if array is not None else [nm]
+        if array is not None and self.p(0.4):  # a 2-D array (figure 4-13), arbitrated as a whole
+            rows = self.i(1, 2)
+            head = f"module {nm}[ix in 0..{array}, jx in 0..{rows}]"
+            names = [f"{nm}[{k}][{j}]" for k in range(array + 1) for j in range(rows + 1)]
+            self.grids = self.grids | {nm}
         target = ", ".join(a["name"] + (f".{w}" if w else "") for a, w in targets)
         level_modules.append(f"{head} -> {target} {{\n  " + "\n  ".join(body) + "\n}")
-        names = [f"{nm}[{k}]" for k in range(array + 1)] if array is not None else [nm]
         return nm, names
 
     # -- arbitration -----------------------------------------------------------------
@@ -589,6 +595,8 @@ class Gen:
         if getattr(self, "_or_ok", True):  # augment ORs wires: never enumerations (E0201)
             ops.append("augment")
         op = self.pick(ops)
+        if any(text in self.grids for text, _ in items):
+            op = "chain"  # a 2-D array stands for all its elements: only a chain keeps the count
         if op == "chain":
             parts = self.split(items, self.i(2, len(items)))
             terms = [self.term(pt) for pt in parts]
@@ -613,6 +621,8 @@ class Gen:
         """A chain term / call argument standing for exactly one source.  A lone group
         (`m[0..2]`) would still expand into several arguments, even in parentheses, so it is
         spelt out as a chain."""
+        if len(part) == 1 and part[0][0] in self.grids:
+            return part[0][0]
         if len(part) == 1 and part[0][1]:
             return "(" + " > ".join(part[0][1]) + ")"
         t = self.tree(part)
@@ -632,6 +642,8 @@ class Gen:
             w1, w2 = a["wires"]
             fixed: dict[str, list[tuple[str, object]]] = {w1: [(nm, None) for nm in a["one"][w1]],
                                                           w2: [(nm, None) for nm in a["one"][w2]]}
+            if any(base in self.grids for base, _ in full):
+                return self._whole(a, full, ones, hold)
             for base, elems in full:
                 for e in elems:  # a full module enters one wire's network through a tap `m.WIRE`
                     w = self.pick([w1, w2])
@@ -645,6 +657,9 @@ class Gen:
     def _whole(self, a: dict, full, ones, hold: str) -> str:
         items: list[tuple[str, bool]] = []
         for base, elems in full:
+            if base in self.grids:
+                items.append((base, list(elems)))  # row-major: the order `rotate <- base` gives
+                continue
             if len(elems) > 1 and self.p(0.5):
                 k = len(elems) - 1
                 form = self.i(0, 2)
@@ -739,10 +754,11 @@ def cases(draw, ticks: int = 1000) -> Case:
         level_names.append(ln)
         levels[ln] = []
         base, names = g.module([(a, None)], levels[ln])
-        new = names[0] if len(names) == 1 else f"{base}[0..{len(names) - 1}]"
+        new = names[0] if len(names) == 1 else base if base in g.grids else f"{base}[0..{len(names) - 1}]"
         where = g.pick(["", "", " above", " below"])
         if where:
-            where += " " + g.pick(chains[a["name"]])
+            pt = g.pick(chains[a["name"]])
+            where += " " + (pt.split("[")[0] if pt.count("[") > 1 else pt)  # a grid: named as a whole
         kind = g.pick(["", "", " as suppressor", " as inhibitor"])
         hold = f" hold {g.dur()}" if g.p(0.3) else ""
         arbs.append(f"{a['name']} <+ {new}{where}{kind}{hold}")

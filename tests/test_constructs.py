@@ -125,3 +125,26 @@ rotate <- quench[0..3]
     r = run(c, [{"ir": v, "k": 3} for v in ir], backend)
     assert r.series("recent[0]")[:6] == ["0", "1", "1", "1", "1", "0"]
     assert r.series("rotate") == ["hold"] * 2 + ["right"] * 3 + ["hold"] * 2 + ["left"] * 3 + ["hold"] * 2
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_2d_module_arrays_arbitrated_as_a_whole(backend):
+    src = """
+circuit grid
+sensor pix : bits[6]
+type Turn = enum { left, right, hold }
+actuator rotate : Turn idle hold
+module approach[i in 0..2, j in 0..1] -> rotate {   # figure 4-13: one agent per pixel
+  when pix[j * 3 + i]
+  output if i == 0 then left else if i == 2 then right else hold
+}
+rotate <- approach   # all six, row-major: approach[0][0] > approach[0][1] > approach[1][0] > ...
+"""
+    c = compile_text(src, "grid")
+    assert list(c.modules) == [f"approach[{i}][{j}]" for i in range(3) for j in range(2)]
+    from herbertc.semdiff import priority
+    assert priority(c.actuators["rotate"].driver) == list(c.modules)
+    ins = [{"pix": 0b000001}, {"pix": 0b000100}, {"pix": 0b100000}, {"pix": 0b100001}, {"pix": 0}]
+    r = run(c, ins, backend)
+    assert r.series("rotate") == ["left", "right", "right", "left", "hold"]
+    assert r.present("approach[2][1]") == [2, 3]

@@ -78,6 +78,16 @@ class Builder:
                 return self.fail("E0111", found.message(), r.span, help="write the qualified name of the one you mean")
             n = found or n
             m = self.c.modules.get(n)
+            if m is None and r.select is None and any(x.array == n for x in self.c.modules.values()):
+                # a whole array (a space table, 1-D or 2-D): its elements in order, the first dominant
+                elems = [x for x in self.c.modules.values() if x.array == n]
+                sub = [A.ArbRef(r.span, x.name, None, r.wire) for x in elems]
+                for s in sub:
+                    one = self.refs(s)
+                    if one is None:
+                        return None
+                    out.extend(one)
+                continue
             if m is None:
                 if n in self.c.sensors or n in self.c.signals:
                     return self.fail("E0404", f"'{n}' is not a module: only modules' outputs enter arbitration", r.span,

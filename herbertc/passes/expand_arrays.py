@@ -8,6 +8,7 @@ ir[i]`) expand the same way; `recent[3]` (or `recent[i]` inside an array) names 
 from __future__ import annotations
 
 import copy
+import itertools
 
 from .. import ast as A
 from .context import PassContext
@@ -37,21 +38,33 @@ def run(ctx: PassContext) -> None:
 
 
 def _expand(ctx: PassContext, m):
-    """A module, signal or monostable array -> its elements, `NAME[k]`."""
+    """A module, signal or monostable array -> its elements, `NAME[k]` (2-D: `NAME[i][j]`,
+    row-major; `index` counts the elements in that order)."""
     if m.array is None:
         return [m]
-    var, lo, hi, span = m.array
-    if hi < lo or hi - lo + 1 > MAX_ARRAY:
-        ctx.diags.error("E0108", f"array range {lo}..{hi} is empty or larger than {MAX_ARRAY}", span,
-                        help="write the range low..high with low <= high")
+    dims = m.array if isinstance(m.array, list) else [m.array]
+    total = 1
+    for var, lo, hi, span in dims:
+        if hi < lo or hi - lo + 1 > MAX_ARRAY:
+            ctx.diags.error("E0108", f"array range {lo}..{hi} is empty or larger than {MAX_ARRAY}", span,
+                            help="write the range low..high with low <= high")
+            return []
+        total *= hi - lo + 1
+    if len({d[0] for d in dims}) != len(dims):
+        ctx.diags.error("E0108", "an array's index variables need distinct names", dims[-1][3])
+        return []
+    if total > MAX_ARRAY:
+        ctx.diags.error("E0108", f"array of {total} elements is larger than {MAX_ARRAY}", dims[-1][3],
+                        help="a space table of this size is better a smaller grid")
         return []
     out = []
-    for i in range(lo, hi + 1):
+    for k, combo in enumerate(itertools.product(*(range(lo, hi + 1) for _, lo, hi, _ in dims))):
         e = copy.deepcopy(m)
-        e.name = f"{m.name}[{i}]"
-        e.index = i
-        e.array = (var, lo, hi, span)
-        _substitute(e, var, i)
+        e.name = m.name + "".join(f"[{v}]" for v in combo)
+        e.index = combo[0] if len(combo) == 1 else k
+        e.array = m.array
+        for (var, *_), v in zip(dims, combo):
+            _substitute(e, var, v)
         out.append(e)
     return out
 
