@@ -1,19 +1,48 @@
-"""The `herbertc` command line.  Exit codes: 0 success (warnings allowed), 1 errors in
-the input, 2 usage errors.  Bad input never produces a Python traceback (set
-HERBERTC_DEBUG=1 to see one for an internal error)."""
+"""The `herbertc` command line.
+
+Exit codes (herbertc.errors.Exit; docs/cli.md): 0 success (warnings allowed), 1 errors in
+the input (a circuit, stimulus, scenario or binding; `diff`: the circuits differ), 2 usage
+errors (the command line is wrong, including an output path that cannot be written),
+3 an internal error (a bug in herbertc), 130 interrupted by Ctrl-C (no partial output is
+left).  Bad input never produces a Python traceback (set HERBERTC_DEBUG=1 to see one for
+an internal error).
+"""
 from __future__ import annotations
 
 import argparse
+import importlib
+import math
 import os
 import sys
 from pathlib import Path
 
 from . import __version__
 from .diagnostics import Diagnostics
+from .errors import Exit, UsageError, UserError
+from .cli_args import output_path, positive_int, positive_seconds, seed
+from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
+from .suggest import did_you_mean
 
+# Modules that add subcommands, each with register(subparsers) setting `func` on its parsers.
+# Add a subcommand module by adding its name here.
+SUBCOMMANDS = (
+    "herbertc.cli_review",
+    "herbertc.cli_world",
+)
 
-class UsageError(Exception):
-    pass
+EXIT_CODES = """exit codes:
+  0    success (warnings allowed); diff: no semantic difference
+  1    errors in the input (circuit, stimulus, scenario, binding); diff: the circuits differ
+  2    usage error: a wrong flag or value, an output path that cannot be written
+  3    internal error: a bug in herbertc (HERBERTC_DEBUG=1 shows the traceback)
+  130  interrupted (Ctrl-C); no partial output is left behind
+see docs/cli.md for every command and flag"""
+
+# --ticks / --seconds beyond this many controller ticks are refused unless --max-ticks is raised:
+# a typo such as --ticks 10000000000 would otherwise run for hours with its trace in memory.
+MAX_TICKS = 1_000_000
+
+PLOT_FORMATS = (".png", ".svg", ".pdf")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -30,7 +59,8 @@ def _add_run_flags(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="herbertc", description="Compiler and simulator for Connell's colony architecture (.hb circuits).")
+    ap = _Parser(prog="herbertc", description="Compiler and simulator for Connell's colony architecture (.hb circuits).",
+                 epilog=EXIT_CODES, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--version", action="version", version=f"herbertc {__version__}")
     sub = ap.add_subparsers(dest="cmd", parser_class=_Parser)
     p = sub.add_parser("check", help="check circuits and report every problem")
@@ -42,39 +72,37 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE")
     p.add_argument("--backend", choices=["py", "c"], default="py")
     p.add_argument("-o", dest="output", metavar="PATH", help="output file (py) or directory (c); default: stdout (py)")
-    p.add_argument("--standalone", action="store_true", help="(c) also write main.c: sensor rows on stdin, actuator rows on stdout")
+    p.add_argument("--standalone", action="store_true",
+                   help="(c only) also write main.c: sensor rows on stdin, actuator rows on stdout")
     p.add_argument("--dump-ir", action="store_true", help="print the IR (entities, schedule) instead of code")
     p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE")
-    p = sub.add_parser("simulate", help="run a circuit against a stimulus or a world")
+    p = sub.add_parser("simulate", help="run a circuit against a stimulus or a world",
+                       epilog=f"--ticks and --seconds are limited to {MAX_TICKS:,} controller ticks "
+                              "(--max-ticks raises the limit)")
     p.set_defaults(func=cmd_simulate)
     p.add_argument("file", metavar="CIRCUIT")
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--stimulus", metavar="STIM", help="scripted sensor values (.toml phases or .csv rows)")
     src.add_argument("--world", metavar="SCENARIO", help="a world scenario (.toml)")
-    p.add_argument("--ticks", type=int, metavar="N", help="ticks to run (default: the stimulus' length)")
-    p.add_argument("--seconds", type=float, metavar="S", help="(world) simulated seconds")
-    p.add_argument("--seed", type=int, metavar="N", help="(world) override the scenario's seed")
+    p.add_argument("--ticks", type=positive_int, metavar="N", help="(stimulus) ticks to run (default: the stimulus' length)")
+    p.add_argument("--seconds", type=positive_seconds, metavar="S", help="(world) simulated seconds (default: the scenario's)")
+    p.add_argument("--max-ticks", type=positive_int, default=MAX_TICKS, metavar="N",
+                   help=f"refuse runs longer than N controller ticks (default {MAX_TICKS:,})")
+    p.add_argument("--seed", type=seed, metavar="N", help="(world) override the scenario's seed (an integer >= 0)")
     p.add_argument("--backend", choices=["ref", "py", "c"], default="py")
-    p.add_argument("--trace", metavar="OUT.csv")
-    p.add_argument("--vcd", metavar="OUT.vcd")
-    p.add_argument("--plot", metavar="OUT.png")
-    p.add_argument("--trajectory", metavar="OUT.csv", help="(world) pose per step")
-    p.add_argument("--animate", metavar="OUT.gif", help="(world) top-down animation")
-    p.add_argument("--robot", metavar="BINDING.toml", help="(world) robot binding (default: herbert)")
+    p.add_argument("--trace", type=output_path(".csv"), metavar="OUT.csv", help="every wire, one row per tick")
+    p.add_argument("--vcd", type=output_path(".vcd"), metavar="OUT.vcd", help="every wire as a waveform (GTKWave)")
+    p.add_argument("--plot", type=output_path(*PLOT_FORMATS), metavar="OUT.png",
+                   help="stimulus: a timing diagram; world: the path on the map (.png, .svg or .pdf)")
+    p.add_argument("--trajectory", type=output_path(".csv"), metavar="OUT.csv", help="(world) pose per tick")
+    p.add_argument("--animate", type=output_path(".gif"), metavar="OUT.gif", help="(world) top-down animation")
+    p.add_argument("--robot", metavar="BINDING.toml",
+                   help="(world) robot binding: which device drives each sensor and actuator "
+                        "(default: herbert; see docs/world.md, \"Binding a circuit to the robot\")")
     _add_run_flags(p)
-    for extra in _EXTENSIONS:
-        try:
-            mod = __import__(f"herbertc.{extra}", fromlist=["register"])
-        except ModuleNotFoundError as e:
-            if e.name != f"herbertc.{extra}":
-                raise
-            continue
-        mod.register(sub)
+    for name in SUBCOMMANDS:
+        importlib.import_module(name).register(sub)
     return ap
-
-
-# Modules that add subcommands: each has register(subparsers) and sets `func` on its parsers.
-_EXTENSIONS = ("cli_review", "cli_world")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -83,28 +111,42 @@ def main(argv: list[str] | None = None) -> int:
         args = ap.parse_args(argv)
         if args.cmd is None:
             ap.print_help()
-            return 2
-        return args.func(args)
+            return Exit.USAGE
+        return int(args.func(args))
     except UsageError as e:
         print(f"herbertc: error: {e}", file=sys.stderr)
-        return 2
+        return Exit.USAGE
+    except UserError as e:
+        print(e.format(), end="", file=sys.stderr)
+        return Exit.INPUT
     except KeyboardInterrupt:
-        return 130
+        print("herbertc: interrupted; no partial output written", file=sys.stderr)
+        return Exit.INTERRUPTED
     except BrokenPipeError:
-        return 1
+        return Exit.INPUT
     except Exception as e:  # an internal error: still no traceback unless asked
-        from herbertc.runtime.errors import UserError
-        if isinstance(e, UserError):
-            print(e.format(), end="", file=sys.stderr)
-            return 1
         if os.environ.get("HERBERTC_DEBUG"):
             raise
         print(f"herbertc: internal error: {type(e).__name__}: {e}\n  help: this is a bug in herbertc; "
               "rerun with HERBERTC_DEBUG=1 for the traceback and report it", file=sys.stderr)
-        return 3
+        return Exit.INTERNAL
+
+
+class CompileFailed(Exception):
+    """The diagnostics are printed; exit with `status`."""
+
+    def __init__(self, status: int):
+        super().__init__(status)
+        self.status = status
+
+
+def _flag_error(d) -> bool:
+    """A -P override the circuit rejects (no position in a file): a usage error, like --kill's."""
+    return d.span is None and d.message.startswith("-P ")
 
 
 def _compile(path: str, params: list[str]):
+    """The compiled circuit's Result; CompileFailed (diagnostics printed) when it has errors."""
     from .driver import compile_file
     from .params import parse_overrides
     from .passes.context import Options
@@ -112,82 +154,110 @@ def _compile(path: str, params: list[str]):
     overrides = parse_overrides(params, pre)
     if pre.has_errors:
         print(pre.render(), end="", file=sys.stderr)
-        return None
+        raise CompileFailed(Exit.USAGE)
     res = compile_file(path, Options(params=overrides))
     text = res.diags.render()
     if text:
         print(text, end="", file=sys.stderr)
+    if not res.ok:
+        errors = [d for d in res.diags.items if d.is_error]
+        raise CompileFailed(Exit.USAGE if errors and all(map(_flag_error, errors)) else Exit.INPUT)
     return res
 
 
+def _failing(func):
+    """Turn CompileFailed into its exit status (the command's return value)."""
+    def run(args) -> int:
+        try:
+            return func(args)
+        except CompileFailed as e:
+            return e.status
+    run.__name__ = func.__name__
+    return run
+
+
+@_failing
 def cmd_check(args) -> int:
-    status = 0
+    status = Exit.OK
     for f in args.files:
-        res = _compile(f, args.params)
-        if res is None or not res.ok:
-            status = 1
+        try:
+            _compile(f, args.params)
+        except CompileFailed as e:
+            status = max(status, e.status)
     return status
 
 
+@_failing
 def cmd_compile(args) -> int:
-    res = _compile(args.file, args.params)
-    if res is None or not res.ok:
-        return 1
-    c = res.circuit
+    if args.standalone and args.backend != "c":
+        raise UsageError("--standalone writes a C main program; it needs --backend c "
+                         "(the Python module is imported, not run: see docs/cli.md)")
+    if args.output:
+        if args.backend == "c":
+            check_output_dir(args.output)
+        else:
+            check_output_path(args.output, (".py",))
+    c = _compile(args.file, args.params).circuit
     if args.dump_ir:
         from .dump import dump_ir
         sys.stdout.write(dump_ir(c))
-        return 0
+        return Exit.OK
     from .lower import lower
     prog = lower(c)
     if args.backend == "py":
         from .backend_py.emit import emit_python
         src = emit_python(prog, [Path(f).name for f in c.files[-1:]])
         if args.output:
-            _atomic_write(args.output, src)
+            atomic_write(args.output, src)
         else:
             sys.stdout.write(src)
-        return 0
+        return Exit.OK
     from .backend_c.emit import write_c
     if not args.output:
         raise UsageError("--backend c writes NAME.h and NAME.c into a directory: give -o DIR")
-    for path in write_c(prog, args.output, standalone=args.standalone, sources=[Path(f).name for f in c.files[-1:]]):
+    try:
+        paths = write_c(prog, args.output, standalone=args.standalone, sources=[Path(f).name for f in c.files[-1:]])
+    except OSError as e:
+        raise UsageError(f"-o {args.output}: cannot write: {e.strerror or e}") from None
+    for path in paths:
         print(path)
-    return 0
-
-
-def _atomic_write(path: str, text: str) -> None:
-    p = Path(path)
-    if p.parent and not p.parent.exists():
-        raise UsageError(f"output directory {p.parent} does not exist")
-    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, p)
+    return Exit.OK
 
 
 def _check_disabled(c, names: list[str], kind: str) -> None:
-    import difflib
     pool = list(c.levels) if kind == "level" else list(c.modules)
     for n in names:
         if n not in pool:
-            close = difflib.get_close_matches(n, pool, n=1)
-            raise UsageError(f"--{'disable-level' if kind == 'level' else 'kill'} {n}: the circuit has no {kind} '{n}'"
-                             + (f"; did you mean '{close[0]}'?" if close else f"; {kind}s: {', '.join(pool) or 'none'}"))
+            raise UsageError(f"--{'disable-level' if kind == 'level' else 'kill'} {n}: the circuit has no {kind} '{n}'; "
+                             + did_you_mean(n, pool, kind))
 
 
+def _check_length(ticks: int, clock_hz: float, limit: int, flag: str) -> None:
+    if ticks > limit:
+        raise UsageError(f"{flag}: {ticks:,} ticks ({ticks / clock_hz:,.0f} s at {clock_hz:g} Hz) is more than "
+                         f"the limit of {limit:,} ticks\n  help: a longer run needs --max-ticks {ticks}")
+
+
+@_failing
 def cmd_simulate(args) -> int:
-    res = _compile(args.file, args.params)
-    if res is None or not res.ok:
-        return 1
-    c = res.circuit
+    if args.world:
+        if args.ticks is not None:
+            raise UsageError("--ticks is for --stimulus; give --seconds with --world")
+    elif args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot:
+        raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world")
+    c = _compile(args.file, args.params).circuit
     _check_disabled(c, args.disable_level, "level")
     _check_disabled(c, args.kill, "module")
     disabled = set(args.disable_level) | set(args.kill)
+    clock = float(c.clock_hz)
     if args.world:
-        from herbertc.runtime.world_run import simulate_world
-        return simulate_world(c, args, disabled)
-    if args.seconds is not None or args.trajectory or args.animate:
-        raise UsageError("--seconds, --trajectory and --animate need --world")
+        from herbertc.runtime.world_run import WorldOutputs, simulate_world
+        if args.seconds is not None:
+            _check_length(math.ceil(args.seconds * clock), clock, args.max_ticks, f"--seconds {args.seconds:g}")
+        outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
+                            animate=args.animate)
+        return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
+                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks)
     from herbertc.interface_of import interface
     from herbertc.runtime.backends import make_controller
     from herbertc.runtime.stimulus import load_stimulus
@@ -195,24 +265,28 @@ def cmd_simulate(args) -> int:
     iface = interface(c)
     stim = load_stimulus(args.stimulus, iface)
     n = args.ticks if args.ticks is not None else stim.length
-    if n < 1:
-        raise UsageError("--ticks must be at least 1")
+    _check_length(n, clock, args.max_ticks, f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}")
     ctl = make_controller(c, args.backend, c.param_values, disabled)
+    keep = bool(args.trace or args.vcd or args.plot)  # rows only when something is written
     rows = []
     outs = {}
     for inputs in stim.ticks(n):
         outs = ctl.step(inputs)
-        rows.append(ctl.probe())
+        if keep:
+            rows.append(ctl.probe())
     if args.trace:
-        write_csv(args.trace, ctl.columns, rows)
+        with atomic_output(args.trace) as tmp:
+            write_csv(tmp, ctl.columns, rows)
     if args.vcd:
-        write_vcd(args.vcd, ctl.columns, rows, float(c.clock_hz), c.name)
+        with atomic_output(args.vcd) as tmp:
+            write_vcd(tmp, ctl.columns, rows, clock, c.name)
     if args.plot:
-        write_plot(args.plot, ctl.columns, rows, float(c.clock_hz), f"{c.name} on {Path(args.stimulus).name}")
+        with atomic_output(args.plot) as tmp:
+            write_plot(tmp, ctl.columns, rows, clock, f"{c.name} on {Path(args.stimulus).name}")
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
-    print(f"{c.name}: {n} ticks ({n / float(c.clock_hz):g} s) on {args.backend}; final commands: {final}")
-    return 0
+    print(f"{c.name}: {n} ticks ({n / clock:g} s) on {args.backend}; final commands: {final}")
+    return Exit.OK
 
 
 if __name__ == "__main__":

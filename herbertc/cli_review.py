@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 import difflib
-import os
 import subprocess
 import sys
 import tempfile
 from pathlib import Path, PurePosixPath
 
-from .cli import UsageError
+from .errors import Exit, UsageError
+from .outputs import atomic_write, check_output_path
+from .suggest import did_you_mean
 
 DIAGRAM_FORMATS = ("dot", "svg", "png", "pdf")
 
@@ -51,12 +52,8 @@ def _compile(path: str, shown: tuple[str, str] | None = None, warnings: bool = T
 
 
 def _out_format(path: str) -> str:
-    ext = Path(path).suffix.lower().lstrip(".")
-    if ext not in DIAGRAM_FORMATS:
-        raise UsageError(f"-o {path}: cannot tell the format; use a name ending in {', '.join('.' + f for f in DIAGRAM_FORMATS)}")
-    if not Path(path).parent.exists():
-        raise UsageError(f"output directory {Path(path).parent} does not exist")
-    return ext
+    check_output_path(path, tuple("." + f for f in DIAGRAM_FORMATS))
+    return Path(path).suffix.lower().lstrip(".")
 
 
 def _write_diagram(dot_text: str, path: str | None) -> int:
@@ -66,22 +63,20 @@ def _write_diagram(dot_text: str, path: str | None) -> int:
         return 0
     fmt = _out_format(path)
     if fmt == "dot":
-        Path(path).write_text(dot_text, encoding="utf-8")
+        atomic_write(path, dot_text)
         return 0
     try:
         data = render(dot_text, fmt)
     except GraphvizMissing as e:
         print(f"herbertc: error: {e}", file=sys.stderr)
         return 1
-    Path(path).write_bytes(data)
+    atomic_write(path, data)
     return 0
 
 
 def _check_choice(value: str | None, pool: list[str], flag: str, what: str) -> None:
     if value is not None and value not in pool:
-        close = difflib.get_close_matches(value, pool, n=1)
-        raise UsageError(f"{flag} {value}: the circuit has no {what} '{value}'"
-                         + (f"; did you mean '{close[0]}'?" if close else f"; {what}s: {', '.join(sorted(pool)) or 'none'}"))
+        raise UsageError(f"{flag} {value}: the circuit has no {what} '{value}'; {did_you_mean(value, pool, what)}")
 
 
 # ------------------------------------------------------------------ diagram
@@ -253,7 +248,7 @@ def cmd_fmt(args) -> int:
         if args.diff:
             sys.stdout.writelines(difflib.unified_diff(raw.splitlines(True), out.splitlines(True), f, f + " (formatted)"))
         if not args.check and not args.diff:
-            _write_atomic(f, out)
+            atomic_write(f, out)
             print(f"formatted {f}")
     if args.check or args.diff:
         for f in would:
@@ -261,10 +256,3 @@ def cmd_fmt(args) -> int:
         if would:
             status = max(status, 1)
     return status
-
-
-def _write_atomic(path: str, text: str) -> None:
-    p = Path(path)
-    tmp = p.with_name(f".{p.name}.fmt-tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, p)

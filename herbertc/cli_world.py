@@ -3,23 +3,28 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
-from .cli import UsageError
+from .errors import UsageError
+from .cli_args import finite_float, output_path, seed
+from .outputs import atomic_output
+
+IMAGE_FORMATS = (".png", ".svg", ".pdf")
 
 
 def register(sub) -> None:
     p = sub.add_parser("plot", help="draw one or more trajectory CSVs on their scenario's map")
     p.add_argument("runs", nargs="+", metavar="RUN.csv")
     p.add_argument("--world", required=True, metavar="SCENARIO", help="the scenario the runs were made in")
-    p.add_argument("-o", dest="output", required=True, metavar="OUT.png")
+    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="OUT.png")
     p.set_defaults(func=cmd_plot)
     p = sub.add_parser("striper", help="one laser-striper sweep from a pose, with the LOVP chain's verdict")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--pose", required=True, metavar="X,Y,HEADING",
                    help="metres, metres, degrees counter-clockwise from east (units allowed: 3ft,2ft,90deg)")
-    p.add_argument("--seed", type=int, default=None)
-    p.add_argument("--time", type=float, default=0.0, metavar="S", help="scenario time (people move)")
-    p.add_argument("-o", dest="output", required=True, metavar="IMAGE.png")
+    p.add_argument("--seed", type=seed, default=None, help="override the scenario's seed (an integer >= 0)")
+    p.add_argument("--time", type=finite_float, default=0.0, metavar="S", help="scenario time (people move)")
+    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="IMAGE.png")
     p.set_defaults(func=cmd_striper)
 
 
@@ -41,6 +46,8 @@ def _pose(text: str) -> tuple[float, float, float]:
             raise UsageError(f"--pose {text}: '{part}' is not a{'n' if dim == 'angle' else ''} {dim}")
         else:
             out.append(float(si(*q)))
+        if not math.isfinite(out[-1]):
+            raise UsageError(f"--pose {text}: '{part}' is not a finite number")
     return out[0], out[1], out[2]
 
 
@@ -56,7 +63,8 @@ def cmd_plot(args) -> int:
             raise UsageError(f"cannot read {r}: {e.strerror}")
         if not head.startswith("time_s,x_m,y_m,heading_deg"):
             raise UsageError(f"{r} is not a trajectory CSV (write one with simulate --world ... --trajectory)")
-    plot_runs(sc, args.runs, args.output)
+    with atomic_output(args.output) as tmp:
+        plot_runs(sc, args.runs, tmp, labels=[Path(r).stem for r in args.runs])
     print(args.output)
     return 0
 
@@ -66,7 +74,8 @@ def cmd_striper(args) -> int:
     from herbertc.world.striper_image import render_striper_image
     pose = _pose(args.pose)
     sc = load_scenario(args.scenario, args.seed)
-    rep = render_striper_image(sc.solids(args.time), pose, args.output, seed=sc.seed if hasattr(sc, "seed") else 0)
+    with atomic_output(args.output) as tmp:
+        rep = render_striper_image(sc.solids(args.time), pose, tmp, seed=sc.seed if hasattr(sc, "seed") else 0)
     found = f"can at x={rep.x}, y={rep.y}, disparity={rep.disparity}" if rep.seen else "no can"
     print(f"{args.output}: {found}; {len(rep.rejected)} rejected candidate(s)")
     return 0

@@ -15,7 +15,6 @@ device does not understand -- and raises a `BindingError` naming both sides.
 """
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
@@ -23,7 +22,8 @@ from typing import Mapping
 from ..world.devices import ActuatorDevice, Device, SensorDevice
 from ..world.robot import HERBERT, read_toml
 from ..world.errors import locate_key
-from .errors import UserError
+from herbertc.errors import UserError
+from herbertc.suggest import close_matches
 from .interface import CircuitInterface, PortType
 
 
@@ -55,6 +55,12 @@ class Binding:
         """A BindingError located at `key` (e.g. "sensors.ir_bottom") in the binding file."""
         pos = locate_key(self.source, key) if key and self.source else None
         line, col = pos if pos else (None, None)
+        if not self.path.startswith("<") and Path(self.path).resolve() == HERBERT.resolve():
+            # never tell a user to edit the installed file: say how to bring their own
+            own = ("this is herbertc's built-in binding for Herbert; for another circuit write your own: "
+                   f"`cp {self.path} mybot.toml`, edit its [sensors] and [actuators] tables, "
+                   "and run with --robot mybot.toml (docs/world.md, \"Binding a circuit to the robot\")")
+            hint = f"{hint} in your copy.\n  help: {own}" if hint else own
         return BindingError(message, hint, None if self.path.startswith("<") else self.path, line, col,
                             self.source or None)
 
@@ -128,7 +134,7 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
     err = binding.error
 
     def unknown(kind: str, name: str, device: str, key: str) -> BindingError:
-        near = difflib.get_close_matches(device, list(devices), n=3)
+        near = close_matches(device, devices, n=3)
         return err(f"circuit {kind} '{name}' is bound to '{device}', but the world has no such device", key,
                    ("did you mean " + " or ".join(repr(n) for n in near) + "?") if near
                    else "devices: " + ", ".join(sorted(d for d in devices if d.count(".") < 2)))

@@ -11,7 +11,6 @@ Errors point at file:line:col with the offending line.
 from __future__ import annotations
 
 import csv
-import difflib
 import io
 import re
 import tomllib
@@ -19,7 +18,9 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Iterator
 
-from .errors import UserError
+from herbertc.errors import UserError
+from herbertc.suggest import did_you_mean
+
 from .interface import CircuitInterface, Port, PortType
 
 
@@ -183,9 +184,8 @@ def _load_toml(path: str, text: str, iface: CircuitInterface) -> Stimulus:
             for fname, raw in items:
                 line, col = _line_of(text, rf"^\s*\"?{re.escape(k)}\"?\s*=", where_line)
                 if fname not in fields:
-                    close = difflib.get_close_matches(fname, list(fields), n=1)
                     raise UserError(path, f"phase '{name}': '{fname}' is not a sensor of {iface.name}", line, col, text=text,
-                                    hint=f"did you mean '{close[0]}'?" if close else f"sensors: {', '.join(fields)}")
+                                    hint=did_you_mean(fname, fields, "sensor"))
                 try:
                     vals[fname] = _value(raw, fields[fname], fname)
                 except ValueError as e:
@@ -205,19 +205,25 @@ def _load_csv(path: str, text: str, iface: CircuitInterface) -> Stimulus:
     if header[0] != "tick":
         raise UserError(path, f"the first column must be 'tick', not '{header[0]}'", 1, 1, text=text)
     col = 1 + len(rows[0][0]) + 1
-    for h in header[1:]:
+    first_col: dict[str, int] = {}
+    for h, raw in zip(header[1:], rows[0][1:]):
         if h not in fields:
-            close = difflib.get_close_matches(h, list(fields), n=1)
             raise UserError(path, f"'{h}' is not a sensor of {iface.name}", 1, col, text=text,
-                            hint=f"did you mean '{close[0]}'?" if close else f"sensors: {', '.join(fields)}")
-        col += len(h) + 1
+                            hint=did_you_mean(h, fields, "sensor"))
+        if h in first_col:
+            raise UserError(path, f"column '{h}' appears twice (first at column {first_col[h]})", 1, col, text=text,
+                            hint="give each sensor field one column")
+        first_col[h] = col
+        col += len(raw) + 1
     changes = []
     last = -1
     for ln, row in enumerate(rows[1:], start=2):
         if not row or all(not c.strip() for c in row):
             continue
-        if len(row) > len(header):
-            raise UserError(path, f"row has {len(row)} cells but the header has {len(header)}", ln, 1, text=text)
+        if len(row) != len(header):
+            where = sum(len(c) + 1 for c in row[:len(header)]) + 1 if len(row) > len(header) else len(",".join(row)) + 1
+            raise UserError(path, f"row has {len(row)} cell{'s' if len(row) != 1 else ''} but the header has {len(header)}",
+                            ln, where, text=text, hint="leave a cell empty to keep the previous value, but keep its comma")
         try:
             tick = int(row[0])
         except ValueError:
@@ -236,4 +242,7 @@ def _load_csv(path: str, text: str, iface: CircuitInterface) -> Stimulus:
                     raise UserError(path, str(e), ln, pos, text=text)
             pos += len(cell) + 1
         changes.append((tick, vals))
+    if not changes:
+        raise UserError(path, "the stimulus has a header but no rows", len(rows) or 1, 1, text=text,
+                        hint="add rows such as `0,1` (tick, then a value per column); a row sets values from its tick on")
     return Stimulus(path, changes)

@@ -1,6 +1,7 @@
 """`herbertc simulate CIRCUIT --world SCENARIO`: a compiled circuit driving the robot."""
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from herbertc import ir
@@ -53,33 +54,52 @@ class WorldController:
         return out
 
 
-def simulate_world(c: ir.Circuit, args, disabled: set[str]) -> int:
+@dataclass(frozen=True)
+class WorldOutputs:
+    """Where `simulate --world` writes (None: not written).  Paths are checked by the CLI."""
+
+    trace: str | None = None  # every wire per tick (CSV)
+    vcd: str | None = None  # every wire (VCD)
+    plot: str | None = None  # the path on the map (.png/.svg/.pdf)
+    trajectory: str | None = None  # pose per tick (CSV)
+    animate: str | None = None  # top-down animation (GIF)
+
+
+def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disabled: set[str] = frozenset(),
+                   seconds: float | None = None, seed: int | None = None, robot: str | None = None,
+                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None) -> int:
+    """Run circuit `c` in `scenario` for `seconds` (default: the scenario's), write `outputs`
+    (each atomically: complete or absent), print a summary; returns the exit status."""
+    from herbertc.errors import UsageError
+    from herbertc.outputs import atomic_output
     from herbertc.runtime.cosim import run
-    from herbertc.runtime.trace import write_csv, write_plot, write_vcd
+    from herbertc.runtime.trace import write_csv, write_plot, write_vcd  # noqa: F401  (write_plot: stimulus runs)
     from herbertc.world.scenario import load_scenario
-    if args.ticks is not None:
-        from herbertc.cli import UsageError
-        raise UsageError("--ticks is for --stimulus; give --seconds with --world")
-    sc = load_scenario(args.world, args.seed)
-    ctl = WorldController(c, args.backend, disabled)
-    res = run(sc, ctl, binding=args.robot, robot=args.robot, duration=args.seconds)
-    if args.trajectory:
-        res.write_trajectory(args.trajectory)
-    if args.trace:
-        write_csv(args.trace, ctl.columns, ctl.rows)
-    if args.vcd:
-        write_vcd(args.vcd, ctl.columns, ctl.rows, float(c.clock_hz), c.name)
-    if args.plot or args.animate:
-        import tempfile
+    sc = load_scenario(scenario, seed)
+    duration = seconds if seconds is not None else sc.duration
+    ticks = round(duration * float(c.clock_hz))
+    if max_ticks is not None and ticks > max_ticks:
+        raise UsageError(f"{scenario}: its duration {duration:g} s is {ticks:,} ticks, more than the limit of "
+                         f"{max_ticks:,}\n  help: give --seconds, or raise the limit with --max-ticks {ticks}")
+    ctl = WorldController(c, backend, disabled)
+    res = run(sc, ctl, binding=robot, robot=robot, duration=seconds)
+    name = Path(scenario).name
+    if outputs.trajectory:
+        with atomic_output(outputs.trajectory) as tmp:
+            res.write_trajectory(tmp)
+    if outputs.trace:
+        with atomic_output(outputs.trace) as tmp:
+            write_csv(tmp, ctl.columns, ctl.rows)
+    if outputs.vcd:
+        with atomic_output(outputs.vcd) as tmp:
+            write_vcd(tmp, ctl.columns, ctl.rows, float(c.clock_hz), c.name)
+    if outputs.plot or outputs.animate:
         from herbertc.world.plot import animate, plot_runs
-        traj = args.trajectory
-        if traj is None:
-            traj = str(Path(tempfile.mkdtemp(prefix="herbertc")) / "trajectory.csv")
-            res.write_trajectory(traj)
-        if args.plot:
-            plot_runs(sc, [traj], args.plot, title=f"{c.name} in {Path(args.world).name}")
-        if args.animate:
-            animate(sc, traj, args.animate)
-    print(f"{c.name} in {Path(args.world).name}: {res.sim_time:.1f} s simulated on {args.backend}; "
-          f"contacts {res.contacts}")
+        if outputs.plot:
+            with atomic_output(outputs.plot) as tmp:
+                plot_runs(sc, [res], tmp, title=f"{c.name} in {name}")
+        if outputs.animate:
+            with atomic_output(outputs.animate) as tmp:
+                animate(sc, res, tmp)
+    print(f"{c.name} in {name}: {res.sim_time:.1f} s simulated on {backend}; contacts {res.contacts}")
     return 0

@@ -16,7 +16,7 @@ from herbertc.driver import compile_file
 from herbertc.interface_of import interface
 from herbertc.lower import lower
 from herbertc.runtime.backends import BACKENDS
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 from herbertc.runtime.stimulus import fields_of, load_stimulus
 from strategies import (CIRCUITS, HAVE_CC, REPO, csv_text, first_difference, run_backend, stimuli_of,
                         stimulus_csv, synthetic_changes)

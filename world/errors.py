@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import re
 
-from ..runtime.errors import UserError
+from herbertc.errors import UserError
 
 
 class ScenarioError(UserError):

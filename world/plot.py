@@ -16,6 +16,7 @@ import csv
 import math
 import sys
 from pathlib import Path
+from typing import Protocol, Sequence
 
 import matplotlib
 
@@ -69,6 +70,13 @@ def draw_map(ax: plt.Axes, sc: Scenario, t: float | None = 0.0) -> None:
     ax.set_ylabel("y (m, north)")
 
 
+class Run(Protocol):
+    """A run in memory (runtime.cosim.Result): trajectory columns and one row per tick."""
+
+    columns: list[str]
+    rows: list[tuple]
+
+
 def read_csv(path: str | Path) -> dict[str, list[str]]:
     with open(path, newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
@@ -76,38 +84,52 @@ def read_csv(path: str | Path) -> dict[str, list[str]]:
     return {h: [r[i] for r in body] for i, h in enumerate(head)}
 
 
-def plot_runs(sc: Scenario, csvs: list[str | Path], out: str | Path, title: str | None = None) -> None:
-    """A map with every run's path on it (figure 5-15/5-16 style composite)."""
+def columns_of(run: str | Path | Run) -> dict[str, list]:
+    """A run's trajectory by column: read from a CSV, or taken from the run's rows."""
+    if isinstance(run, (str, Path)):
+        return read_csv(run)
+    return {h: [r[i] for r in run.rows] for i, h in enumerate(run.columns)}
+
+
+def plot_runs(sc: Scenario, runs: Sequence[str | Path | Run], out: str | Path, title: str | None = None,
+              labels: Sequence[str] | None = None) -> None:
+    """A map with every run's path on it (figure 5-15/5-16 style composite).  A run is a
+    trajectory CSV (labelled by its file name) or a run's result (labelled "run N")."""
     fig, ax = plt.subplots(figsize=(7, 7))
     draw_map(ax, sc)
-    for i, path in enumerate(csvs):
-        d = read_csv(path)
+    for i, run in enumerate(runs):
+        d = columns_of(run)
+        label = labels[i] if labels else Path(run).stem if isinstance(run, (str, Path)) else f"run {i + 1}"
         xs, ys = [float(v) for v in d["x_m"]], [float(v) for v in d["y_m"]]
-        ax.plot(xs, ys, "-", lw=1.0, color=plt.cm.tab10(i % 10), zorder=7, label=Path(path).stem)
-        hits = [j for j in range(1, len(xs)) if d["contacts"][j] != d["contacts"][j - 1]]
+        ax.plot(xs, ys, "-", lw=1.0, color=plt.cm.tab10(i % 10), zorder=7, label=label)
+        hits = [j for j in range(1, len(xs)) if int(d["contacts"][j]) != int(d["contacts"][j - 1])]
         ax.plot([xs[j] for j in hits], [ys[j] for j in hits], "x", color="red", ms=6, zorder=8)
-    if csvs:
+    if runs:
+        ax.plot([], [], "x", color="red", ms=6, label="contact")
         ax.legend(fontsize=7, loc="upper right")
-    ax.set_title(title or f"{sc.name}: {len(csvs)} run(s)")
+    ax.set_title(title or f"{sc.name}: {len(runs)} run(s)")
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)
 
 
-def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpec | None = None,
+def animate(sc: Scenario, run: str | Path | Run, out: str | Path, robot: RobotSpec | None = None,
             fps: int = 10, max_frames: int = 200) -> int:
-    """A GIF of a run: the robot, its IR beams (lit = seeing) and who drives what.
+    """A GIF of a run (a trajectory CSV or a run's result): the robot, its IR beams
+    (lit = seeing) and who drives what.
 
     Frames are subsampled to at most `max_frames`; returns the number written.
     """
     spec = robot or load_robot(HERBERT)
-    d = read_csv(csv_path)
+    d = columns_of(run)
     n = len(d["time_s"])
     every = max(1, math.ceil(n / max_frames))
     frames = list(range(0, n, every))
     radius = spec.base.diameter / 2
     rings = {r.name: IRRing(r, radius, sc.seed, i) for i, r in enumerate(spec.rings)}  # same draws as the run
-    fig, ax = plt.subplots(figsize=(6, 6))
+    drivers = [k for k in d if k.startswith("driver_")]
+    # the overlay text gets its own strip above the map, never over the walls
+    fig, ax = plt.subplots(figsize=(6, 6 + 0.14 * (len(drivers) + 1)))
     draw_map(ax, sc, None)
     body = Circle((0, 0), radius, fc="#f4d03f", ec="k", lw=0.8, zorder=9)
     ax.add_patch(body)
@@ -115,8 +137,9 @@ def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpe
     beams = {name: [ax.plot([], [], "-", lw=0.8, zorder=8)[0] for _ in range(r.spec.count)]
              for name, r in rings.items()}
     path_line, = ax.plot([], [], "-", color="0.4", lw=0.6, zorder=7)
-    label = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=7, family="monospace", zorder=11)
-    drivers = [k for k in d if k.startswith("driver_")]
+    strip = 0.14 * (len(drivers) + 1) / fig.get_figheight()
+    fig.tight_layout(rect=(0, 0, 1, 1 - strip - 0.01))
+    label = fig.text(0.01, 0.995, "", va="top", fontsize=7, family="monospace")
     legs = [Circle(s.center, s.radius, fc="#2e86c1", ec="none", zorder=9) for s in sc.people_solids(0.0)]
     for c in legs:
         ax.add_patch(c)
@@ -141,7 +164,7 @@ def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpe
         path_line.set_data([float(v) for v in d["x_m"][: i + 1]], [float(v) for v in d["y_m"][: i + 1]])
         for c, s in zip(legs, sc.people_solids(t)):
             c.center = s.center
-        text = f"t={t:6.1f} s  contacts={d['contacts'][i]}  {'STALLED' if d['stalled'][i] == '1' else ''}"
+        text = f"t={t:6.1f} s  contacts={d['contacts'][i]}  {'STALLED' if int(d['stalled'][i]) == 1 else ''}"
         for k2 in drivers:
             text += f"\n{k2[7:]:>10}: {d[k2][i]}"
         label.set_text(text)

@@ -40,11 +40,23 @@ def draw_report(ax: plt.Axes, disparity: np.ndarray, report: CanReport) -> None:
         ax.plot([c.left_end, c.right_end], [y, y], color="red", lw=1.5, solid_capstyle="butt")
     ax.set_xlim(0, N_COLS)
     ax.set_ylim(N_ROWS * ROW_STRETCH + 12, 0)
+    _legend(ax)
     ax.set_xlabel("scan line (column)")
     ax.set_ylabel(f"laser deflection (row x{ROW_STRETCH})")
     seen = report.sensors()
     ax.set_title(f"can.seen={seen['can.seen']} x={seen['can.x']} y={seen['can.y']} "
                  f"disparity={seen['can.disparity']}   ({len(report.rejected)} rejected)", fontsize=9)
+
+
+def _legend(ax: plt.Axes) -> None:
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    ax.legend(handles=[
+        Patch(fc="white", ec="0.5", label="no return"),
+        Patch(fc=str(0.85 - 0.7 * 40 / 255), ec="0.5", label="return (darker = nearer)"),
+        Line2D([], [], color="black", lw=1.5, label="rejected candidate (arch)"),
+        Line2D([], [], color="red", lw=1.5, label="chosen can (bar)"),
+    ], loc="lower right", fontsize=7, framealpha=0.9)
 
 
 def render_striper_image(solids: Sequence[Solid], pose: Pose, out_png: str | Path, seed: int = 0) -> CanReport:

@@ -17,7 +17,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 
 SIM_FLAGS = ("-std=c99", "-O2", "-fPIC", "-shared")
 WARN_FLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic")

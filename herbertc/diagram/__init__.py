@@ -125,7 +125,22 @@ def merge(old: Model, new: Model, changed: dict[str, str]) -> Model:
             out.edges[k] = Edge(eb.src, eb.dst, _style(eb.attrs, ADDED, False))
         else:
             out.edges[k] = eb
+    out.add(Vertex("legend", {"label": LEGEND, "shape": "plaintext"}, None, "sink"))
     return out
+
+
+def _legend_row(style: dict[str, str], text: str) -> str:
+    fill = style.get("fillcolor", "white")
+    color = style.get("fontcolor", style.get("color", "black"))
+    return f'<tr><td bgcolor="{fill}"><font color="{color}">{text}</font></td></tr>'
+
+
+# The key to a `diff -o` drawing (the colours above; removed and added things are dashed/bold outlines).
+LEGEND = ('<<table border="0" cellborder="1" cellspacing="0" cellpadding="3">'
+          '<tr><td><b>diff</b></td></tr>'
+          + _legend_row(ADDED, "added (new only)") + _legend_row(REMOVED, "removed (old only)")
+          + _legend_row(CHANGED, "changed") + _legend_row({"fontcolor": "black"}, "unchanged")
+          + "</table>>")
 
 
 def circuit_dot(c, level: str | None = None, actuator: str | None = None, agents: bool = False) -> str:

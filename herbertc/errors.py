@@ -1,0 +1,49 @@
+"""The errors a user can cause, and the exit codes the command line gives for them.
+
+Every package (compiler, runtime, world) raises these; herbertc/cli.py turns them into
+a message and an exit code.  This module imports nothing from herbertc, so anything
+may import it without a cycle.
+"""
+from __future__ import annotations
+
+from enum import IntEnum
+
+
+class Exit(IntEnum):
+    """`herbertc`'s exit codes (documented in docs/cli.md and `herbertc --help`)."""
+
+    OK = 0  # success; warnings allowed.  `diff`: no semantic difference
+    INPUT = 1  # errors in the input: a circuit, stimulus, scenario or binding.  `diff`: the circuits differ
+    USAGE = 2  # the command line is wrong: an unknown flag, a bad value, an unwritable output path
+    INTERNAL = 3  # a bug in herbertc (HERBERTC_DEBUG=1 shows the traceback)
+    INTERRUPTED = 130  # Ctrl-C; no partial output is left behind
+
+
+class UsageError(Exception):
+    """A wrong command line: the message names the flag and says what to give instead."""
+
+
+class UserError(Exception):
+    """An error in an input file (stimulus, scenario, binding): `FILE:LINE:COL: error: message`,
+    the line, a caret, and a help line."""
+
+    def __init__(self, path: str | None, message: str, line: int | None = None, col: int | None = None,
+                 hint: str | None = None, text: str | None = None):
+        super().__init__(message)
+        self.path, self.message, self.line, self.col, self.hint, self.text = path, message, line, col, hint, text
+
+    def format(self) -> str:
+        where = ""
+        if self.path:
+            where = self.path + (f":{self.line}" if self.line else "") + (f":{self.col}" if self.line and self.col else "") + ": "
+        out = [f"{where}error: {self.message}\n"]
+        if self.text is not None and self.line:
+            lines = self.text.split("\n")
+            if 1 <= self.line <= len(lines):
+                src = lines[self.line - 1]
+                out.append(f"  {self.line:>4} | {src}\n")
+                if self.col:
+                    out.append(f"       | {' ' * (self.col - 1)}^\n")
+        if self.hint:
+            out.append(f"  help: {self.hint}\n")
+        return "".join(out)
