@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from .diagnostics import Diagnostics
 from .ir import Circuit
+from .suggest import did_you_mean
 from .types import IntT
 from .units import dimension, parse_quantity, si, to_ticks
 
@@ -27,10 +28,8 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
     for name, text in overrides.items():
         p = c.params.get(name)
         if p is None:
-            import difflib
-            close = difflib.get_close_matches(name, list(c.params), n=1)
             diags.error("E0601", f"-P {name}: the circuit has no parameter '{name}'", None,
-                        help=f"did you mean '{close[0]}'?" if close else
+                        help=did_you_mean(name, c.params) or
                         (f"parameters: {', '.join(sorted(c.params))}" if c.params else "this circuit declares no parameters"))
             continue
         if p.kind == "duration":

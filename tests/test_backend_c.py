@@ -231,7 +231,9 @@ def test_standalone_flags_and_errors(tmp_path):
         assert r.stdout.splitlines()[1:] == [f"{t},{fmt_value(o['hand'], c.actuators['hand'].type)}" for t, o in enumerate(outs)]
     for bad_stdin, msg in (("tock,beam\n", "first column"), ("tick,bean\n", "not a sensor field"),
                            ("tick,force\n0,300\n", "out of range"), ("tick,force\n5,1\n3,1\n", "not after"),
-                           ("tick,force\n0,x\n", "not an integer"), ("", "empty")):
+                           ("tick,force\n0,x\n", "not an integer"), ("", "empty"),
+                           ("tick,force\n", "header but no rows"), ("tick,force,beam\n0,1\n", "fewer cells"),
+                           ("tick,force,force\n0,1,1\n", "appears twice")):
         r = subprocess.run([str(prog)], input=bad_stdin, capture_output=True, text=True)
         assert r.returncode == 1 and msg in r.stderr, (bad_stdin, r.stderr)
     r = subprocess.run([str(prog), "--kill", "nobody"], input="tick\n", capture_output=True, text=True)

@@ -92,9 +92,9 @@ def test_usage_errors(argv, expect, monkeypatch):
 def test_bad_parameter_override(monkeypatch):
     monkeypatch.chdir(ROOT)
     rc, _, err = run_cli("simulate", "circuits/hand.hb", "--stimulus", "circuits/stimuli/hand-grasp.toml", "-P", "deposit.hold=1.5 m")
-    assert rc == 1 and "deposit.hold is a duration" in err
+    assert rc == 2 and "deposit.hold is a duration" in err  # a flag error, like --kill's
     rc, _, err = run_cli("simulate", "circuits/hand.hb", "--stimulus", "circuits/stimuli/hand-grasp.toml", "-P", "deposit.hodl=1s")
-    assert rc == 1 and "did you mean 'deposit.hold'" in err
+    assert rc == 2 and "did you mean 'deposit.hold'" in err
 
 
 def test_compile_python_is_standalone(tmp_path: Path, monkeypatch):

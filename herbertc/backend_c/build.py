@@ -4,8 +4,8 @@ The cache lives in `$XDG_CACHE_HOME/herbertc` (default `~/.cache/herbertc`; over
 with `HERBERTC_CACHE`); a library is named by the SHA-256 of the compiler's identity
 (path and `--version`), the flags and every source file, so a changed circuit, flag or
 compiler never reuses a stale build.  Builds happen in a private temporary directory and
-are published with os.replace, so concurrent runs are safe (the loser's rename simply
-replaces an identical file).
+are published atomically (herbertc.outputs.atomic_output), so concurrent runs are safe (the
+loser's rename simply replaces an identical file).
 """
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ import tempfile
 from pathlib import Path
 
 from herbertc.errors import UserError
+from herbertc.outputs import atomic_output
 
 SIM_FLAGS = ("-std=c99", "-O2", "-fPIC", "-shared")
 WARN_FLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic")
@@ -104,9 +105,8 @@ def build_shared(files: dict[str, str], flags: tuple[str, ...] = SIM_FLAGS, cc: 
         raise UserError(None, f"cannot write the C build cache {root}: {e.strerror}",
                         hint="set HERBERTC_CACHE (or XDG_CACHE_HOME) to a writable directory")
     try:
-        tmp_lib = work / "lib.so"
-        compile_files(files, tmp_lib, cc, flags, work)
-        os.replace(tmp_lib, dest)
+        with atomic_output(dest) as tmp_lib:
+            compile_files(files, tmp_lib, cc, flags, work)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     return dest

@@ -6,11 +6,11 @@ cexpr.py for how Python's unbounded integers become int64_t/uint64_t without UB.
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from .. import __version__
 from ..lower import Program
+from ..outputs import atomic_write
 from .cexpr import HELPERS, ExprPrinter, c_int
 from .layout import Layout, layout_of
 from .names import c_comment, c_ident, c_string
@@ -264,8 +264,6 @@ def write_c(prog: Program, outdir: str, standalone: bool = False, sources: list[
     paths = []
     for fname, text in generate(prog, sources or [], standalone).items():
         path = d / fname
-        tmp = d / f".{fname}.tmp{os.getpid()}"
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
+        atomic_write(path, text)
         paths.append(str(path))
     return paths

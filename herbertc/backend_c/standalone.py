@@ -171,6 +171,8 @@ int main(int argc, char **argv)
                 if (k > N_FIELDS_MAX) fail(1, lineno, "too many columns", NULL);
                 col_of[k] = field_index(cell);
                 if (col_of[k] < 0) fail(1, lineno, NOT_A_FIELD, cell);
+                for (i = 1; i < k; i++)
+                    if (col_of[i] == col_of[k]) fail(1, lineno, "column appears twice", cell);
             }
             n_cols = k;
             fputs(trace ? TRACE_HEADER : OUT_HEADER, stdout);
@@ -202,9 +204,11 @@ int main(int argc, char **argv)
                 set_input(&in, col_of[k], v);
             }
         }
+        if (k < n_cols) fail(1, lineno, "row has fewer cells than the header", NULL);
     }
     if (ferror(stdin)) fail(1, 0, "cannot read stdin", strerror(errno));
     if (n_cols == 0) fail(1, 1, "empty CSV stimulus (the first row is a header: tick,SENSOR,...)", NULL);
+    if (!have_row) fail(1, lineno, "the stimulus has a header but no rows", NULL);
     if (limit < 0) limit = have_row ? last_tick + 1 : 0;
     for (; (int64_t)t < limit; t++) {
         @X@_step(&s, &in, &out);

@@ -14,6 +14,7 @@ from __future__ import annotations
 from .. import ast as A
 from .. import ir
 from ..nodes import KINDS
+from ..suggest import did_you_mean
 from ..types import BIT, TwoWireT, Type
 from .check_types import ERR, to_dur
 from .context import PassContext
@@ -77,10 +78,7 @@ class Builder:
                 if n in self.c.sensors or n in self.c.signals:
                     return self.fail("E0404", f"'{n}' is not a module: only modules' outputs enter arbitration", r.span,
                                      help="wrap it in a module: module m -> ACT { when SIGNAL output ... }")
-                import difflib
-                close = difflib.get_close_matches(n, list(self.c.modules), n=1)
-                return self.fail("E0101", f"unknown module '{n}'", r.span,
-                                 help=f"did you mean '{close[0]}'?" if close else None)
+                return self.fail("E0101", f"unknown module '{n}'", r.span, help=did_you_mean(n, self.c.modules))
             outs = [o for o in m.outputs if o.actuator == self.stmt.target.actuator]
             if not outs:
                 return self.fail("E0404", f"module '{n}' does not drive {self.stmt.target.actuator}", r.span,
@@ -132,10 +130,8 @@ class Builder:
 
     def call(self, e: A.ArbCall):
         if e.func not in CALLS:
-            import difflib
-            close = difflib.get_close_matches(e.func, sorted(CALLS), n=1)
             return self.fail("E0404", f"unknown arbitration node '{e.func}'", e.span,
-                             help=f"did you mean '{close[0]}'?" if close else f"nodes are: {', '.join(sorted(CALLS))}")
+                             help=did_you_mean(e.func, sorted(CALLS)) or f"nodes are: {', '.join(sorted(CALLS))}")
         args = []
         for a in e.args:
             if isinstance(a, A.ArbRef):

@@ -7,11 +7,11 @@ sensor it is compared with.  Constant sub-expressions are folded (`e.folded`).
 """
 from __future__ import annotations
 
-import difflib
 from fractions import Fraction
 
 from .. import ast as A
 from .. import ir
+from ..suggest import did_you_mean
 from ..types import (BIT, BitT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
@@ -189,8 +189,7 @@ class Checker:
             cands = self._names_in_scope() + (list(exp.labels) if isinstance(exp, EnumT) else [])
             if isinstance(exp, TwoWireT):
                 cands += list(exp.wires) + ["stay", "none"]
-            close = difflib.get_close_matches(e.name, cands, n=1)
-            hint = f"did you mean '{close[0]}'?" if close else None
+            hint = did_you_mean(e.name, cands)
             if hint is None and isinstance(exp, (EnumT, TwoWireT)):
                 labels = exp.labels if isinstance(exp, EnumT) else exp.wires + ("stay", "none")
                 hint = f"{exp} commands are: {', '.join(labels)}"
@@ -387,9 +386,8 @@ class Checker:
                 target = IntT(target.signed, target.width, t.unit)
             return target
         if f not in BUILTINS:
-            close = difflib.get_close_matches(f, list(BUILTINS), n=1)
             return self.err("E0105", f"unknown function '{f}'", e.span,
-                            help=f"did you mean '{close[0]}'?" if close else "see docs/language.md, 'Built-in functions'")
+                            help=did_you_mean(f, BUILTINS) or "see docs/language.md, 'Built-in functions'")
         if len(e.args) != BUILTINS[f]:
             return self.err("E0105", f"{f}() takes {BUILTINS[f]} argument{'s' if BUILTINS[f] > 1 else ''}, not {len(e.args)}", e.span)
         if f in STATEFUL:
@@ -464,9 +462,9 @@ class Checker:
         if isinstance(bt, RecordT):
             ft = bt.field(e.name)
             if ft is None:
-                close = difflib.get_close_matches(e.name, [n for n, _ in bt.fields], n=1)
                 return self.err("E0107", f"{bt} has no field '{e.name}'", e.span,
-                                help=f"did you mean '{close[0]}'?" if close else f"its fields are: {', '.join(n for n, _ in bt.fields)}")
+                                help=did_you_mean(e.name, [n for n, _ in bt.fields])
+                                or f"its fields are: {', '.join(n for n, _ in bt.fields)}")
             if not (isinstance(e.base, A.NameRef) and isinstance(e.base.ref, ir.Sensor)):
                 return self.err("E0201", "fields are read from a record sensor by name (can.seen)", e.base.span)
             return ft
@@ -585,9 +583,8 @@ def run(ctx: PassContext) -> None:
         for o in mod.outputs:
             a = c.actuators.get(o.actuator)
             if a is None:
-                close = difflib.get_close_matches(o.actuator, list(c.actuators), n=1)
                 ch.err("E0101", f"unknown actuator '{o.actuator}'", (o.target_span or o.span),
-                       help=f"did you mean '{close[0]}'?" if close else "declare it: actuator NAME : TYPE idle LABEL")
+                       help=did_you_mean(o.actuator, c.actuators) or "declare it: actuator NAME : TYPE idle LABEL")
                 o.type = ERR
                 continue
             want: Type | None = a.type
