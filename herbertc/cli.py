@@ -32,10 +32,11 @@ SUBCOMMANDS = (
 
 EXIT_CODES = """exit codes:
   0    success (warnings allowed); diff: no semantic difference
-  1    errors in the input (circuit, stimulus, scenario, binding); diff: the circuits differ
+  1    errors in the input (circuit, stimulus, scenario, binding)
   2    usage error: a wrong flag or value, an output path that cannot be written
   3    internal error: a bug in herbertc (HERBERTC_DEBUG=1 shows the traceback)
   130  interrupted (Ctrl-C); no partial output is left behind
+diff, like diff(1): 0 same meaning, 1 the circuits differ, 2 a circuit does not compile or a usage error
 see docs/cli.md for every command and flag"""
 
 # --ticks / --seconds beyond this many controller ticks are refused unless --max-ticks is raised:
@@ -66,16 +67,19 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("check", help="check circuits and report every problem")
     p.set_defaults(func=cmd_check)
     p.add_argument("files", nargs="+", metavar="FILE")
-    p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
+                   help="check with a parameter overridden, e.g. -P deposit.hold=1.5s")
     p = sub.add_parser("compile", help="emit a step function")
     p.set_defaults(func=cmd_compile)
     p.add_argument("file", metavar="FILE")
-    p.add_argument("--backend", choices=["py", "c"], default="py")
-    p.add_argument("-o", dest="output", metavar="PATH", help="output file (py) or directory (c); default: stdout (py)")
+    p.add_argument("--backend", choices=["py", "c"], default="py", help="py: one Python module (default); c: NAME.h and NAME.c")
+    p.add_argument("-o", dest="output", metavar="PATH",
+                   help="output file OUT.py (py) or directory, created if missing (c); default: stdout (py)")
     p.add_argument("--standalone", action="store_true",
                    help="(c only) also write main.c: sensor rows on stdin, actuator rows on stdout")
     p.add_argument("--dump-ir", action="store_true", help="print the IR (entities, schedule) instead of code")
-    p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
+                   help="compile with a parameter's default overridden")
     p = sub.add_parser("simulate", help="run a circuit against a stimulus or a world",
                        epilog=f"--ticks and --seconds are limited to {MAX_TICKS:,} controller ticks "
                               "(--max-ticks raises the limit)")
@@ -89,7 +93,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-ticks", type=positive_int, default=MAX_TICKS, metavar="N",
                    help=f"refuse runs longer than N controller ticks (default {MAX_TICKS:,})")
     p.add_argument("--seed", type=seed, metavar="N", help="(world) override the scenario's seed (an integer >= 0)")
-    p.add_argument("--backend", choices=["ref", "py", "c"], default="py")
+    p.add_argument("--backend", choices=["ref", "py", "c"], default="py",
+                   help="ref: the reference evaluator; py: generated Python (default); c: generated C (needs cc)")
     p.add_argument("--trace", type=output_path(".csv"), metavar="OUT.csv", help="every wire, one row per tick")
     p.add_argument("--vcd", type=output_path(".vcd"), metavar="OUT.vcd", help="every wire as a waveform (GTKWave)")
     p.add_argument("--plot", type=output_path(*PLOT_FORMATS), metavar="OUT.png",

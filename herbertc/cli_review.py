@@ -24,7 +24,9 @@ def register(sub) -> None:
     p.add_argument("--agents", action="store_true",
                    help="draw every agent of a space table (default: one box per table, as figure 5-5)")
 
-    p = sub.add_parser("diff", help="the semantic difference of two circuits (files or REV:path)")
+    p = sub.add_parser("diff", help="the semantic difference of two circuits (files or REV:path)",
+                       epilog="exit codes, like diff(1): 0 same meaning (only layout or comments changed), "
+                              "1 the circuits differ, 2 a circuit does not compile, a usage error, or -o cannot be drawn")
     p.set_defaults(func=cmd_diff)
     p.add_argument("files", nargs="+", metavar="OLD NEW", help="two circuits: paths, or REV:path in this git repository")
     p.add_argument("-o", dest="output", metavar="OUT", help="also draw both in one diagram (.svg/.png/.pdf/.dot)")
@@ -67,9 +69,9 @@ def _write_diagram(dot_text: str, path: str | None) -> int:
         return 0
     try:
         data = render(dot_text, fmt)
-    except GraphvizMissing as e:
+    except GraphvizMissing as e:  # the format needs a tool this machine lacks: a usage error (.dot works)
         print(f"herbertc: error: {e}", file=sys.stderr)
-        return 1
+        return Exit.USAGE
     atomic_write(path, data)
     return 0
 

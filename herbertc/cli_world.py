@@ -16,7 +16,8 @@ def register(sub) -> None:
     p = sub.add_parser("plot", help="draw one or more trajectory CSVs on their scenario's map")
     p.add_argument("runs", nargs="+", metavar="RUN.csv")
     p.add_argument("--world", required=True, metavar="SCENARIO", help="the scenario the runs were made in")
-    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="OUT.png")
+    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="OUT.png",
+                   help="the map (.png, .svg or .pdf)")
     p.set_defaults(func=cmd_plot)
     p = sub.add_parser("striper", help="one laser-striper sweep from a pose, with the LOVP chain's verdict")
     p.add_argument("scenario", metavar="SCENARIO")
@@ -24,7 +25,8 @@ def register(sub) -> None:
                    help="metres, metres, degrees counter-clockwise from east (units allowed: 3ft,2ft,90deg)")
     p.add_argument("--seed", type=seed, default=None, help="override the scenario's seed (an integer >= 0)")
     p.add_argument("--time", type=finite_float, default=0.0, metavar="S", help="scenario time (people move)")
-    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="IMAGE.png")
+    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="IMAGE.png",
+                   help="the disparity image with a legend (.png, .svg or .pdf)")
     p.set_defaults(func=cmd_striper)
 
 
