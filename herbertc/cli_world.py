@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .errors import UsageError
+from .errors import UsageError, UserError
 from .cli_args import finite_float, output_path, seed
 from .outputs import atomic_output
 
@@ -62,9 +62,11 @@ def cmd_plot(args) -> int:
             with open(r, encoding="utf-8") as f:
                 head = f.readline()
         except OSError as e:
-            raise UsageError(f"cannot read {r}: {e.strerror}")
+            raise UserError(r, f"cannot read the run: {e.strerror}") from None
+        except UnicodeDecodeError:
+            raise UserError(r, "not a trajectory CSV (not UTF-8 text)") from None
         if not head.startswith("time_s,x_m,y_m,heading_deg"):
-            raise UsageError(f"{r} is not a trajectory CSV (write one with simulate --world ... --trajectory)")
+            raise UserError(r, "not a trajectory CSV", 1, 1, hint="write one with simulate --world ... --trajectory RUN.csv")
     with atomic_output(args.output) as tmp:
         plot_runs(sc, args.runs, tmp, labels=[Path(r).stem for r in args.runs])
     print(args.output)

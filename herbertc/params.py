@@ -37,6 +37,9 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
             if q is None or dimension(q[1]) != "time":
                 diags.error("E0601", f"-P {name}={text}: {name} is a duration; write e.g. {name}=1.5s", None)
                 continue
+            if q[0] < 0:
+                diags.error("E0601", f"-P {name}={text}: a duration cannot be negative", None)
+                continue
             ticks, exact = to_ticks(si(*q), c.clock_hz)
             if exact < 1:
                 diags.error("E0302", f"-P {name}={text}: shorter than one tick ({float(1000 / c.clock_hz):g} ms)", None)

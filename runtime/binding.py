@@ -23,7 +23,7 @@ from ..world.devices import ActuatorDevice, Device, SensorDevice
 from ..world.robot import HERBERT, read_toml
 from ..world.errors import locate_key
 from herbertc.errors import UserError
-from herbertc.suggest import close_matches
+from herbertc.suggest import did_you_mean
 from .interface import CircuitInterface, PortType
 
 
@@ -134,10 +134,9 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
     err = binding.error
 
     def unknown(kind: str, name: str, device: str, key: str) -> BindingError:
-        near = close_matches(device, devices, n=3)
         return err(f"circuit {kind} '{name}' is bound to '{device}', but the world has no such device", key,
-                   ("did you mean " + " or ".join(repr(n) for n in near) + "?") if near
-                   else "devices: " + ", ".join(sorted(d for d in devices if d.count(".") < 2)))
+                   did_you_mean(device, devices, n=3)
+                   or "devices: " + ", ".join(sorted(d for d in devices if d.count(".") < 2)))
 
     sensors: list[BoundSensor] = []
     for port in interface.sensors:

@@ -102,6 +102,8 @@ def _duration_ticks(raw, clock_hz: float, where: str) -> int:
     q = parse_quantity(str(raw))
     if q is None or dimension(q[1]) != "time":
         raise ValueError(f"{where}: expected a duration such as \"2 s\" or \"150 ms\"")
+    if q[0] <= 0:
+        raise ValueError(f"{where}: {raw} is not positive")
     ticks, exact = to_ticks(si(*q), Fraction(clock_hz).limit_denominator(10**6))
     if exact < 1:
         raise ValueError(f"{where}: shorter than one tick")

@@ -280,3 +280,23 @@ def test_demo_outputs_are_ignored_by_git():
     if r.returncode == 128:
         pytest.skip(f"git cannot run here: {r.stderr.strip()}")
     assert sorted(r.stdout.split()) == sorted(names)
+
+
+def test_negative_durations_say_negative(tmp_path: Path):
+    p = tmp_path / "neg.toml"
+    p.write_text('[[phase]]\nname = "back"\nduration = "-1 s"\nslope = 20\n')
+    rc, _, err = run_cli("simulate", SNAIL, "--stimulus", str(p))
+    assert rc == Exit.INPUT and "-1 s is not positive" in err and "shorter than one tick" not in err, err
+    rc, _, err = run_cli("simulate", HAND, "--stimulus", SHORE, "-P", "deposit.hold=-1s")
+    assert rc == Exit.USAGE and "cannot be negative" in err, err
+
+
+@pytest.mark.parametrize("content", [None, "tick,beam\n0,1\n", b"\xff\xfe"])
+def test_plot_of_a_bad_run_is_an_input_error(content, tmp_path: Path):
+    run = tmp_path / "run.csv"
+    if content is not None:
+        run.write_bytes(content if isinstance(content, bytes) else content.encode())
+    rc, _, err = run_cli("plot", str(run), "--world", DOOR, "-o", str(tmp_path / "map.png"))
+    assert rc == Exit.INPUT and err.startswith(str(run)), err
+    assert_clean(err)
+    assert not (tmp_path / "map.png").exists()
