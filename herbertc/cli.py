@@ -11,15 +11,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import math
 import os
 import sys
 from pathlib import Path
 
 from . import __version__
-from .diagnostics import Diagnostics
-from .errors import Exit, UsageError, UserError
 from .cli_args import output_path, positive_int, positive_seconds, seed
+from .diagnostics import Diagnostics
+from .errors import Exit, UsageError, UserError, run_too_long
 from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
 from .suggest import did_you_mean
 
@@ -95,11 +94,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=seed, metavar="N", help="(world) override the scenario's seed (an integer >= 0)")
     p.add_argument("--backend", choices=["ref", "py", "c"], default="py",
                    help="ref: the reference evaluator; py: generated Python (default); c: generated C (needs cc)")
-    p.add_argument("--trace", type=output_path(".csv"), metavar="OUT.csv", help="every wire, one row per tick")
-    p.add_argument("--vcd", type=output_path(".vcd"), metavar="OUT.vcd", help="every wire as a waveform (GTKWave)")
+    p.add_argument("--trace", type=output_path(".csv", devices=True), metavar="OUT.csv", help="every wire, one row per tick")
+    p.add_argument("--vcd", type=output_path(".vcd", devices=True), metavar="OUT.vcd", help="every wire as a waveform (GTKWave)")
     p.add_argument("--plot", type=output_path(*PLOT_FORMATS), metavar="OUT.png",
                    help="stimulus: a timing diagram; world: the path on the map (.png, .svg or .pdf)")
-    p.add_argument("--trajectory", type=output_path(".csv"), metavar="OUT.csv", help="(world) pose per tick")
+    p.add_argument("--trajectory", type=output_path(".csv", devices=True), metavar="OUT.csv", help="(world) pose per tick")
     p.add_argument("--animate", type=output_path(".gif"), metavar="OUT.gif", help="(world) top-down animation")
     p.add_argument("--robot", metavar="BINDING.toml",
                    help="(world) robot binding: which device drives each sensor and actuator "
@@ -125,6 +124,8 @@ def main(argv: list[str] | None = None) -> int:
         print(e.format(), end="", file=sys.stderr)
         return Exit.INPUT
     except KeyboardInterrupt:
+        if sys.stderr.isatty():
+            print(file=sys.stderr)  # off the progress bar's line
         print("herbertc: interrupted; no partial output written", file=sys.stderr)
         return Exit.INTERRUPTED
     except BrokenPipeError:
@@ -201,7 +202,7 @@ def cmd_compile(args) -> int:
         if args.backend == "c":
             check_output_dir(args.output)
         else:
-            check_output_path(args.output, (".py",))
+            check_output_path(args.output, (".py",), devices=True)
     c = _compile(args.file, args.params).circuit
     if args.dump_ir:
         from .dump import dump_ir
@@ -237,12 +238,6 @@ def _check_disabled(c, names: list[str], kind: str) -> None:
                              + did_you_mean(n, pool, kind))
 
 
-def _check_length(ticks: int, clock_hz: float, limit: int, flag: str) -> None:
-    if ticks > limit:
-        raise UsageError(f"{flag}: {ticks:,} ticks ({ticks / clock_hz:,.0f} s at {clock_hz:g} Hz) is more than "
-                         f"the limit of {limit:,} ticks\n  help: a longer run needs --max-ticks {ticks}")
-
-
 @_failing
 def cmd_simulate(args) -> int:
     if args.world:
@@ -257,8 +252,6 @@ def cmd_simulate(args) -> int:
     clock = float(c.clock_hz)
     if args.world:
         from herbertc.runtime.world_run import WorldOutputs, simulate_world
-        if args.seconds is not None:
-            _check_length(math.ceil(args.seconds * clock), clock, args.max_ticks, f"--seconds {args.seconds:g}")
         outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
                             animate=args.animate)
         return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
@@ -270,7 +263,8 @@ def cmd_simulate(args) -> int:
     iface = interface(c)
     stim = load_stimulus(args.stimulus, iface)
     n = args.ticks if args.ticks is not None else stim.length
-    _check_length(n, clock, args.max_ticks, f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}")
+    if n > args.max_ticks:
+        raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
     ctl = make_controller(c, args.backend, c.param_values, disabled)
     keep = bool(args.trace or args.vcd or args.plot)  # rows only when something is written
     rows = []

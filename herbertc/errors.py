@@ -23,6 +23,12 @@ class UsageError(Exception):
     """A wrong command line: the message names the flag and says what to give instead."""
 
 
+def run_too_long(what: str, ticks: int, clock_hz: float, limit: int) -> UsageError:
+    """The error for a run beyond `--max-ticks` (simulate's guard against a mistyped length)."""
+    return UsageError(f"{what}: {ticks:,} ticks ({ticks / clock_hz:,.0f} s at {clock_hz:g} Hz) is more than the "
+                      f"limit of {limit:,} ticks\n  help: a run this long needs --max-ticks {ticks}")
+
+
 class UserError(Exception):
     """An error in an input file (stimulus, scenario, binding): `FILE:LINE:COL: error: message`,
     the line, a caret, and a help line."""

@@ -9,6 +9,8 @@ temporary name in the destination's directory (unique per call, so concurrent ru
 collide; same suffix, so matplotlib and Pillow still infer the format) and the result is
 renamed over the destination only when the writer returns.  Ctrl-C or an error removes
 the temporary file, so an interrupted `--animate` never leaves a truncated GIF behind.
+A destination that exists and is not a regular file (/dev/null, /dev/stdout, a FIFO) is
+written directly: renaming over it would replace the device.
 """
 from __future__ import annotations
 
@@ -22,12 +24,18 @@ from typing import Callable, Iterator
 from .errors import UsageError
 
 
-def check_output_path(path: str, suffixes: tuple[str, ...] = (), flag: str | None = "-o") -> Path:
-    """`path` as a writable output file with one of `suffixes` (any when empty), else UsageError."""
+def check_output_path(path: str, suffixes: tuple[str, ...] = (), flag: str | None = "-o",
+                      devices: bool = False) -> Path:
+    """`path` as a writable output file with one of `suffixes` (any when empty), else UsageError.
+    devices: a text format that may also go to a device or FIFO (/dev/stdout, /dev/null)."""
     p = Path(path)
     where = f"{flag} {path}" if flag else path
     if p.is_dir():
         raise UsageError(f"{where}: is a directory; give a file name, e.g. {p / ('out' + (suffixes[0] if suffixes else ''))}")
+    if p.exists() and not p.is_file():  # a device or FIFO: written through (atomic_output)
+        if devices:
+            return p
+        raise UsageError(f"{where}: not a regular file; give a file name ending in {', '.join(suffixes)}")
     if suffixes and p.suffix.lower() not in suffixes:
         got = f"'{p.suffix}'" if p.suffix else "no extension"
         raise UsageError(f"{where}: unsupported format ({got}); supported: {', '.join(suffixes)}")
@@ -58,11 +66,11 @@ def _check_dir(d: Path, where: str) -> None:
         raise UsageError(f"{where}: cannot write into {d} (permission denied)")
 
 
-def output_path(*suffixes: str) -> Callable[[str], str]:
+def output_path(*suffixes: str, devices: bool = False) -> Callable[[str], str]:
     """An argparse `type=` that validates an output path (see check_output_path)."""
     def parse(text: str) -> str:
         try:
-            check_output_path(text, suffixes, flag=None)
+            check_output_path(text, suffixes, flag=None, devices=devices)
         except UsageError as e:  # argparse prefixes "argument --flag: "
             raise argparse.ArgumentTypeError(str(e)) from None
         return text
@@ -74,6 +82,12 @@ def output_path(*suffixes: str) -> Callable[[str], str]:
 def atomic_output(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path next to `path`; rename it onto `path` when the block ends normally."""
     dest = Path(path)
+    if dest.exists() and not dest.is_file():  # /dev/null, /dev/stdout, a FIFO: write through, never replace it
+        try:
+            yield dest
+        except OSError as e:
+            raise UsageError(f"cannot write {dest}: {e.strerror or e}") from None
+        return
     try:
         fd, name = tempfile.mkstemp(prefix=f".{dest.stem}.", suffix=dest.suffix, dir=dest.parent if str(dest.parent) else ".")
         os.close(fd)

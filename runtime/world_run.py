@@ -70,17 +70,17 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
                    outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None) -> int:
     """Run circuit `c` in `scenario` for `seconds` (default: the scenario's), write `outputs`
     (each atomically: complete or absent), print a summary; returns the exit status."""
-    from herbertc.errors import UsageError
+    from herbertc.errors import run_too_long
     from herbertc.outputs import atomic_output
     from herbertc.runtime.cosim import run
-    from herbertc.runtime.trace import write_csv, write_plot, write_vcd  # noqa: F401  (write_plot: stimulus runs)
+    from herbertc.runtime.trace import write_csv, write_vcd
     from herbertc.world.scenario import load_scenario
     sc = load_scenario(scenario, seed)
     duration = seconds if seconds is not None else sc.duration
     ticks = round(duration * float(c.clock_hz))
     if max_ticks is not None and ticks > max_ticks:
-        raise UsageError(f"{scenario}: its duration {duration:g} s is {ticks:,} ticks, more than the limit of "
-                         f"{max_ticks:,}\n  help: give --seconds, or raise the limit with --max-ticks {ticks}")
+        what = f"--seconds {seconds:g}" if seconds is not None else f"{scenario} (its duration)"
+        raise run_too_long(what, ticks, float(c.clock_hz), max_ticks)
     ctl = WorldController(c, backend, disabled)
     res = run(sc, ctl, binding=robot, robot=robot, duration=seconds)
     name = Path(scenario).name
@@ -97,7 +97,7 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
         from herbertc.world.plot import animate, plot_runs
         if outputs.plot:
             with atomic_output(outputs.plot) as tmp:
-                plot_runs(sc, [res], tmp, title=f"{c.name} in {name}")
+                plot_runs(sc, [res], tmp, title=f"{c.name} in {name}", labels=[c.name])
         if outputs.animate:
             with atomic_output(outputs.animate) as tmp:
                 animate(sc, res, tmp)

@@ -300,3 +300,10 @@ def test_plot_of_a_bad_run_is_an_input_error(content, tmp_path: Path):
     assert rc == Exit.INPUT and err.startswith(str(run)), err
     assert_clean(err)
     assert not (tmp_path / "map.png").exists()
+
+
+def test_a_device_is_written_through_not_replaced():
+    """Renaming a temporary file over /dev/null would replace the device (as root)."""
+    rc, _, err = run_cli("simulate", SNAIL, "--stimulus", SHORE, "--trace", "/dev/null")
+    assert rc == Exit.OK, err
+    assert Path("/dev/null").is_char_device()

@@ -225,7 +225,7 @@ def test_cli_without_dot(tmp_path: Path, monkeypatch, capsys) -> None:
     hand = str(ROOT / "circuits" / "hand.hb")
     assert main(["diagram", hand, "-o", str(tmp_path / "h.dot")]) == 0
     assert (tmp_path / "h.dot").read_text() == circuit_dot(_compile(hand))
-    assert main(["diagram", hand, "-o", str(tmp_path / "h.svg")]) == 1
+    assert main(["diagram", hand, "-o", str(tmp_path / "h.svg")]) == 2  # a format this machine cannot draw: usage
     assert "install graphviz" in capsys.readouterr().err and not (tmp_path / "h.svg").exists()
 
 
