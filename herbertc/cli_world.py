@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import UsageError, UserError
@@ -53,22 +54,52 @@ def _pose(text: str) -> tuple[float, float, float]:
     return out[0], out[1], out[2]
 
 
+@dataclass
+class _Run:
+    """A trajectory CSV, read and checked (what world.plot draws)."""
+
+    columns: list[str]
+    rows: list[tuple]
+
+
+_NEEDED = ("time_s", "x_m", "y_m", "heading_deg", "stalled", "contacts")
+
+
+def _read_run(path: str) -> _Run:
+    import csv
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            text = f.read()
+    except OSError as e:
+        raise UserError(path, f"cannot read the run: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise UserError(path, "not a trajectory CSV (not UTF-8 text)") from None
+    rows = list(csv.reader(text.splitlines()))
+    hint = "write one with simulate --world ... --trajectory RUN.csv"
+    if not rows or tuple(rows[0][:len(_NEEDED)]) != _NEEDED:
+        raise UserError(path, "not a trajectory CSV", 1, 1, text=text, hint=f"its header starts {','.join(_NEEDED)}; {hint}")
+    head = rows[0]
+    for ln, row in enumerate(rows[1:], start=2):
+        if len(row) != len(head):
+            raise UserError(path, f"row has {len(row)} cells but the header has {len(head)}", ln, 1, text=text)
+        for i, name in enumerate(_NEEDED):
+            try:
+                v = float(row[i])
+            except ValueError:
+                v = math.nan
+            if not math.isfinite(v):
+                col = sum(len(c) + 1 for c in row[:i]) + 1
+                raise UserError(path, f"{name} '{row[i]}' is not a finite number", ln, col, text=text)
+    return _Run(head, [tuple(r) for r in rows[1:]])
+
+
 def cmd_plot(args) -> int:
     from herbertc.world.plot import plot_runs
     from herbertc.world.scenario import load_scenario
     sc = load_scenario(args.world)
-    for r in args.runs:
-        try:
-            with open(r, encoding="utf-8") as f:
-                head = f.readline()
-        except OSError as e:
-            raise UserError(r, f"cannot read the run: {e.strerror}") from None
-        except UnicodeDecodeError:
-            raise UserError(r, "not a trajectory CSV (not UTF-8 text)") from None
-        if not head.startswith("time_s,x_m,y_m,heading_deg"):
-            raise UserError(r, "not a trajectory CSV", 1, 1, hint="write one with simulate --world ... --trajectory RUN.csv")
+    runs = [_read_run(r) for r in args.runs]
     with atomic_output(args.output) as tmp:
-        plot_runs(sc, args.runs, tmp, labels=[Path(r).stem for r in args.runs])
+        plot_runs(sc, runs, tmp, labels=[Path(r).stem for r in args.runs])
     print(args.output)
     return 0
 

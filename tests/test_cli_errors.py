@@ -291,7 +291,10 @@ def test_negative_durations_say_negative(tmp_path: Path):
     assert rc == Exit.USAGE and "cannot be negative" in err, err
 
 
-@pytest.mark.parametrize("content", [None, "tick,beam\n0,1\n", b"\xff\xfe"])
+@pytest.mark.parametrize("content", [None, "tick,beam\n0,1\n", b"\xff\xfe",
+                                     "time_s,x_m,y_m,heading_deg,stalled,contacts\n0,1\n",
+                                     "time_s,x_m,y_m,heading_deg,stalled,contacts\n0,1,x,0,0,0\n",
+                                     "time_s,x_m,y_m,heading_deg,stalled,contacts\n0,1,nan,0,0,0\n"])
 def test_plot_of_a_bad_run_is_an_input_error(content, tmp_path: Path):
     run = tmp_path / "run.csv"
     if content is not None:

@@ -77,8 +77,9 @@ def test_no_import_cycles() -> None:
 
 
 def test_layers() -> None:
-    """world/ (the simulated robot) never imports runtime/ (which drives it) or the CLI."""
+    """world/ (the simulated robot) never imports runtime/ (which drives it); only
+    `python -m herbertc` imports the command line, whose subcommand modules never import it back."""
     g = import_graph()
-    bad = [(a, b) for a, b in g.edges if a.startswith("herbertc.world.") and
-           (b.startswith("herbertc.runtime.") or b.startswith("herbertc.cli"))]
+    bad = [(a, b) for a, b in g.edges if a.startswith("herbertc.world.") and b.startswith("herbertc.runtime.")]
+    bad += [(a, b) for a, b in g.edges if b == "herbertc.cli" and a != "herbertc.__main__"]
     assert not bad, bad
