@@ -4,8 +4,9 @@ Two formats, both piecewise constant (a sensor keeps its value until told otherw
 everything starts at 0):
   TOML:  [[phase]] tables, each with `name`, `duration = "2 s"` (or `ticks = 20`) and
          sensor values (`beam = 1`, `tips = "0b0001"`, `can = { seen = 1, x = 3 }`).
-  CSV:   a header `tick,SENSOR,...`; each row sets values from that tick on; an empty
-         cell keeps the previous value.
+  CSV:   a header `tick,SENSOR,...` (each column once); each row sets values from that
+         tick on; an empty cell keeps the previous value, but every row has as many
+         cells as the header; at least one row.
 Errors point at file:line:col with the offending line.
 """
 from __future__ import annotations

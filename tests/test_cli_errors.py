@@ -310,3 +310,20 @@ def test_a_device_is_written_through_not_replaced():
     rc, _, err = run_cli("simulate", SNAIL, "--stimulus", SHORE, "--trace", "/dev/null")
     assert rc == Exit.OK, err
     assert Path("/dev/null").is_char_device()
+
+
+def test_docs_cli_md_lists_every_command_and_flag():
+    """docs/cli.md is the CLI reference: a new subcommand or flag must be documented there."""
+    from herbertc.cli import build_parser
+    doc = (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
+    ap = build_parser()
+    sub = next(a for a in ap._actions if a.__class__.__name__ == "_SubParsersAction")
+    missing = []
+    for name, p in sub.choices.items():
+        if f"## {name}" not in doc:
+            missing.append(name)
+        for action in p._actions:
+            for opt in action.option_strings:
+                if opt not in ("-h", "--help") and opt not in doc:
+                    missing.append(f"{name} {opt}")
+    assert not missing, f"not in docs/cli.md: {missing}"
