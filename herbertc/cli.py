@@ -18,7 +18,7 @@ from pathlib import Path
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
 from .diagnostics import Diagnostics
-from .errors import Exit, UsageError, UserError, run_too_long
+from .errors import CompileFailed, Exit, UsageError, UserError, run_too_long
 from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
 from .suggest import did_you_mean
 
@@ -117,6 +117,8 @@ def main(argv: list[str] | None = None) -> int:
             ap.print_help()
             return Exit.USAGE
         return int(args.func(args))
+    except CompileFailed as e:  # its diagnostics are printed
+        return e.status
     except UsageError as e:
         print(f"herbertc: error: {e}", file=sys.stderr)
         return Exit.USAGE
@@ -136,14 +138,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"herbertc: internal error: {type(e).__name__}: {e}\n  help: this is a bug in herbertc; "
               "rerun with HERBERTC_DEBUG=1 for the traceback and report it", file=sys.stderr)
         return Exit.INTERNAL
-
-
-class CompileFailed(Exception):
-    """The diagnostics are printed; exit with `status`."""
-
-    def __init__(self, status: int):
-        super().__init__(status)
-        self.status = status
 
 
 def _flag_error(d) -> bool:
@@ -171,18 +165,6 @@ def _compile(path: str, params: list[str]):
     return res
 
 
-def _failing(func):
-    """Turn CompileFailed into its exit status (the command's return value)."""
-    def run(args) -> int:
-        try:
-            return func(args)
-        except CompileFailed as e:
-            return e.status
-    run.__name__ = func.__name__
-    return run
-
-
-@_failing
 def cmd_check(args) -> int:
     status = Exit.OK
     for f in args.files:
@@ -193,7 +175,6 @@ def cmd_check(args) -> int:
     return status
 
 
-@_failing
 def cmd_compile(args) -> int:
     if args.standalone and args.backend != "c":
         raise UsageError("--standalone writes a C main program; it needs --backend c "
@@ -238,7 +219,6 @@ def _check_disabled(c, names: list[str], kind: str) -> None:
                              + did_you_mean(n, pool, kind))
 
 
-@_failing
 def cmd_simulate(args) -> int:
     if args.world:
         if args.ticks is not None:

@@ -23,6 +23,15 @@ class UsageError(Exception):
     """A wrong command line: the message names the flag and says what to give instead."""
 
 
+class CompileFailed(Exception):
+    """A circuit with errors: its diagnostics are printed already; exit with `status`
+    (INPUT, or USAGE when every error is about a flag such as -P)."""
+
+    def __init__(self, status: int):
+        super().__init__(status)
+        self.status = status
+
+
 def run_too_long(what: str, ticks: int, clock_hz: float, limit: int) -> UsageError:
     """The error for a run beyond `--max-ticks` (simulate's guard against a mistyped length)."""
     return UsageError(f"{what}: {ticks:,} ticks ({ticks / clock_hz:,.0f} s at {clock_hz:g} Hz) is more than the "
