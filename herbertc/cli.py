@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import os
 import sys
 from pathlib import Path
 
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
 from .diagnostics import Diagnostics
-from .errors import CompileFailed, Exit, UsageError, UserError, run_too_long
+from .errors import CompileFailed, Exit, UsageError, entry_point, run_too_long
 from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
 from .suggest import did_you_mean
 
@@ -109,35 +108,14 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+@entry_point
 def main(argv: list[str] | None = None) -> int:
     ap = build_parser()
-    try:
-        args = ap.parse_args(argv)
-        if args.cmd is None:
-            ap.print_help()
-            return Exit.USAGE
-        return int(args.func(args))
-    except CompileFailed as e:  # its diagnostics are printed
-        return e.status
-    except UsageError as e:
-        print(f"herbertc: error: {e}", file=sys.stderr)
+    args = ap.parse_args(argv)
+    if args.cmd is None:
+        ap.print_help()
         return Exit.USAGE
-    except UserError as e:
-        print(e.format(), end="", file=sys.stderr)
-        return Exit.INPUT
-    except KeyboardInterrupt:
-        if sys.stderr.isatty():
-            print(file=sys.stderr)  # off the progress bar's line
-        print("herbertc: interrupted; no partial output written", file=sys.stderr)
-        return Exit.INTERRUPTED
-    except BrokenPipeError:
-        return Exit.INPUT
-    except Exception as e:  # an internal error: still no traceback unless asked
-        if os.environ.get("HERBERTC_DEBUG"):
-            raise
-        print(f"herbertc: internal error: {type(e).__name__}: {e}\n  help: this is a bug in herbertc; "
-              "rerun with HERBERTC_DEBUG=1 for the traceback and report it", file=sys.stderr)
-        return Exit.INTERNAL
+    return args.func(args)
 
 
 def _flag_error(d) -> bool:

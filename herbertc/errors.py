@@ -6,7 +6,11 @@ may import it without a cycle.
 """
 from __future__ import annotations
 
+import functools
+import os
+import sys
 from enum import IntEnum
+from typing import Callable
 
 
 class Exit(IntEnum):
@@ -62,3 +66,34 @@ class UserError(Exception):
         if self.hint:
             out.append(f"  help: {self.hint}\n")
         return "".join(out)
+
+
+def entry_point(main: Callable[..., int]) -> Callable[..., int]:
+    """Wrap a command's main(): every error above becomes its message and exit code, Ctrl-C
+    exits 130, and anything else is reported as a bug (HERBERTC_DEBUG=1: the traceback)."""
+    @functools.wraps(main)
+    def run(*args, **kwargs) -> int:
+        try:
+            return int(main(*args, **kwargs))
+        except CompileFailed as e:  # its diagnostics are printed
+            return e.status
+        except UsageError as e:
+            print(f"herbertc: error: {e}", file=sys.stderr)
+            return Exit.USAGE
+        except UserError as e:
+            print(e.format(), end="", file=sys.stderr)
+            return Exit.INPUT
+        except KeyboardInterrupt:
+            if sys.stderr.isatty():
+                print(file=sys.stderr)  # off a progress bar's line
+            print("herbertc: interrupted; no partial output written", file=sys.stderr)
+            return Exit.INTERRUPTED
+        except BrokenPipeError:
+            return Exit.INPUT
+        except Exception as e:
+            if os.environ.get("HERBERTC_DEBUG"):
+                raise
+            print(f"herbertc: internal error: {type(e).__name__}: {e}\n  help: this is a bug in herbertc; "
+                  "rerun with HERBERTC_DEBUG=1 for the traceback and report it", file=sys.stderr)
+            return Exit.INTERNAL
+    return run

@@ -24,6 +24,8 @@ from ..world.ir import pack_bits
 from ..world.office import OfficeWorld
 from ..world.robot import HERBERT, RobotSpec, load_robot
 from ..world.scenario import Scenario, load_scenario
+from herbertc.errors import entry_point
+
 from .binding import Binding, BindingError, BoundRobot, bind, load_binding
 from .interface import Controller
 
@@ -187,20 +189,25 @@ def _last_bits(world: OfficeWorld, ring: str) -> int:
     return 0 if bins is None else pack_bits(bins > 0)
 
 
+@entry_point
 def main(argv: list[str] | None = None) -> int:
     """Run the hand-written Wander controller in a scenario (a smoke test of the world;
     compiled circuits run through `herbertc simulate --world`)."""
     import argparse
 
+    from herbertc.cli_args import output_path, positive_seconds, seed
+    from herbertc.outputs import atomic_output
+
     from .wander import Wander
     ap = argparse.ArgumentParser(prog="python -m herbertc.runtime.cosim", description=main.__doc__.splitlines()[0])
     ap.add_argument("scenario")
-    ap.add_argument("-o", "--trajectory", metavar="OUT.csv", required=True)
-    ap.add_argument("--seconds", type=float)
-    ap.add_argument("--seed", type=int)
+    ap.add_argument("-o", "--trajectory", metavar="OUT.csv", required=True, type=output_path(".csv", devices=True))
+    ap.add_argument("--seconds", type=positive_seconds)
+    ap.add_argument("--seed", type=seed)
     a = ap.parse_args(argv)
     r = run(a.scenario, Wander(), duration=a.seconds, seed=a.seed)
-    r.write_trajectory(a.trajectory)
+    with atomic_output(a.trajectory) as tmp:
+        r.write_trajectory(tmp)
     print(f"{r.sim_time:g} s simulated, {r.contacts} contacts, {r.real_time_factor:.0f}x real time")
     return 0
 

@@ -327,3 +327,24 @@ def test_docs_cli_md_lists_every_command_and_flag():
                 if opt not in ("-h", "--help") and opt not in doc:
                     missing.append(f"{name} {opt}")
     assert not missing, f"not in docs/cli.md: {missing}"
+
+
+@pytest.mark.parametrize("module,argv", [
+    ("herbertc.runtime.cosim", [DOOR, "-o", "/nope/run.csv"]),
+    ("herbertc.world.plot", [DOOR, "--plot", "/nope/map.png"]),
+    ("herbertc.world.plot", [DOOR, "--plot", "map.jpg"]),
+])
+def test_developer_tools_check_their_outputs_too(module, argv, capsys):
+    import importlib
+    with pytest.raises(SystemExit) as e:
+        importlib.import_module(module).main(argv)
+    assert e.value.code == Exit.USAGE
+    assert_clean(capsys.readouterr().err)
+
+
+def test_developer_tools_report_input_errors_cleanly(tmp_path: Path, capsys):
+    from herbertc.world.plot import main as plot_main
+    assert plot_main([str(tmp_path / "missing.toml"), "--plot", str(tmp_path / "m.png")]) == Exit.INPUT
+    err = capsys.readouterr().err
+    assert "cannot read scenario" in err
+    assert_clean(err)

@@ -25,6 +25,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
+from herbertc.errors import entry_point  # noqa: E402
+
 from .ir import IRRing  # noqa: E402
 from .robot import HERBERT, RobotSpec, load_robot  # noqa: E402
 from .scenario import Scenario, load_scenario  # noqa: E402
@@ -176,22 +178,27 @@ def animate(sc: Scenario, run: str | Path | Run, out: str | Path, robot: RobotSp
     return len(frames)
 
 
+@entry_point
 def main(argv: list[str] | None = None) -> int:
+    from herbertc.cli_args import output_path, positive_int
+    from herbertc.outputs import atomic_output
     ap = argparse.ArgumentParser(prog="python -m herbertc.world.plot", description=__doc__.splitlines()[0])
     ap.add_argument("scenario")
     ap.add_argument("csv", nargs="*", help="trajectory CSVs from runtime.cosim")
-    ap.add_argument("--plot", metavar="PNG", help="map + paths of every CSV")
-    ap.add_argument("--animate", metavar="GIF", help="animation of the first CSV")
+    ap.add_argument("--plot", metavar="PNG", type=output_path(".png", ".svg", ".pdf"), help="map + paths of every CSV")
+    ap.add_argument("--animate", metavar="GIF", type=output_path(".gif"), help="animation of the first CSV")
     ap.add_argument("--robot", default=str(HERBERT))
-    ap.add_argument("--frames", type=int, default=200)
+    ap.add_argument("--frames", type=positive_int, default=200)
     a = ap.parse_args(argv)
     sc = load_scenario(a.scenario)
     if a.plot:
-        plot_runs(sc, a.csv, a.plot)
+        with atomic_output(a.plot) as tmp:
+            plot_runs(sc, a.csv, tmp)
     if a.animate:
         if not a.csv:
             ap.error("--animate needs a trajectory CSV")
-        animate(sc, a.csv[0], a.animate, load_robot(a.robot), max_frames=a.frames)
+        with atomic_output(a.animate) as tmp:
+            animate(sc, a.csv[0], tmp, load_robot(a.robot), max_frames=a.frames)
     if not (a.plot or a.animate):
         ap.error("give --plot and/or --animate")
     return 0
