@@ -157,6 +157,9 @@ def cmd_compile(args) -> int:
     if args.standalone and args.backend != "c":
         raise UsageError("--standalone writes a C main program; it needs --backend c "
                          "(the Python module is imported, not run: see docs/cli.md)")
+    if args.dump_ir and (args.output or args.standalone):
+        raise UsageError("--dump-ir prints the IR on stdout and writes no code: drop -o/--standalone "
+                         "(or redirect: > ir.txt)")
     if args.output:
         if args.backend == "c":
             check_output_dir(args.output)

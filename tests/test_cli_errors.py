@@ -246,6 +246,7 @@ def test_bad_csv_rows(content, expect, where, tmp_path: Path):
     ["simulate", HAND, "--stimulus", SHORE, "--disable-level", "grip"],
     ["compile", SNAIL, "--standalone"],
     ["compile", SNAIL, "--backend", "py", "--standalone", "-o", "x.py"],
+    ["compile", SNAIL, "--dump-ir", "-o", "x.py"],
 ])
 def test_flag_errors_all_exit_2(argv):
     rc, _, err = run_cli(*argv)
