@@ -208,7 +208,8 @@ def cmd_simulate(args) -> int:
     if args.vcd:
         write_vcd(args.vcd, ctl.columns, rows, float(c.clock_hz), c.name)
     if args.plot:
-        write_plot(args.plot, ctl.columns, rows, float(c.clock_hz), f"{c.name} on {Path(args.stimulus).name}")
+        write_plot(args.plot, ctl.columns, rows, float(c.clock_hz), f"{c.name} on {Path(args.stimulus).name}",
+                   phases=[(p.name, p.start) for p in stim.phases])
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
     print(f"{c.name}: {n} ticks ({n / float(c.clock_hz):g} s) on {args.backend}; final commands: {final}")

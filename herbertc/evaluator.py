@@ -12,6 +12,7 @@ from . import ast as A
 from . import ir
 from .nodes import KINDS, PortView
 from .types import BitsT, EnumT, IntT, RecordT, TwoWireT, Type, wrap
+from .winners import Tables, join, passing
 from .wires import trace_columns
 
 
@@ -69,6 +70,7 @@ class Evaluator:
         self.params.update(params or {})
         self.disabled = set(disabled)
         self.columns = trace_columns(circuit)
+        self.winner_labels = Tables(circuit).actuators
         self.reset()
 
     # --------------------------------------------------------------- state
@@ -86,12 +88,12 @@ class Evaluator:
         self.mono = {m.name: [0, 0] for m in c.monostables.values()}  # count, refractory
         self.regs: dict[str, int] = {}  # held/rise/fall registers
         self.prev_app = {m.name: 0 for m in c.modules.values()}
-        self.ports: dict[tuple[str, int], list[int]] = {}  # (node, port) -> [since, last]
+        self.ports: dict[tuple, list] = {}  # (node, port) or (actuator, wire) -> [since, last, last winner]
         self.locks = {n.id: 0 for n in c.nodes.values()}
-        self.act = {a.name: [self._ticks(a.expire), 0] for a in c.actuators.values()}
+        self.act = {a.name: [self._ticks(a.expire), 0, ()] for a in c.actuators.values()}
         for n in c.nodes.values():
             for i, _ in enumerate(n.ports):
-                self.ports[(n.id, i)] = [self._ticks(n.hold), 0]
+                self.ports[(n.id, i)] = [self._ticks(n.hold), 0, ()]
         self.values: dict[str, int | None] = {}
 
     def _ticks(self, d: ir.Dur) -> int:
@@ -116,8 +118,9 @@ class Evaluator:
                     self.latch[f] = wrap(int(inputs.get(f, 0)), ft)
                 env[f] = self.latch[f]
         # 2. everything else, in schedule order
-        out_vals: dict[ir.Output, tuple[bool, int]] = {}
-        node_vals: dict[str, tuple[bool, int]] = {}
+        # a packet: (present, value, winner: the names of the modules it comes from)
+        out_vals: dict[ir.Output, tuple[bool, int, tuple[str, ...]]] = {}
+        node_vals: dict[str, tuple[bool, int, tuple[str, ...]]] = {}
         for key in c.schedule:
             kind = key.split(":", 1)[0]
             ent = c.entity(key)
@@ -130,7 +133,8 @@ class Evaluator:
             elif kind == "node":
                 node_vals[ent.id] = self._node(ent, out_vals, node_vals)
             elif kind == "actuator":
-                env[key] = self._actuator(ent, out_vals, node_vals)
+                env[key], winner = self._actuator(ent, out_vals, node_vals)
+                env[f"winner:{ent.name}"] = self.winner_labels[ent.name].index(join(winner))
         # 3. commit registers
         for m in c.monostables.values():
             self._commit_mono(m, env)
@@ -154,23 +158,27 @@ class Evaluator:
         self.prev_app[m.name] = app
         fires = bool(fires and enabled)
         for o, v in zip(m.outputs, values):
-            out_vals[o] = (fires, v)
+            out_vals[o] = (fires, v, (m.name,) if fires else ())
 
-    def _source(self, src, out_vals, node_vals) -> tuple[bool, int]:
+    def _source(self, src, out_vals, node_vals) -> tuple[bool, int, tuple[str, ...]]:
         return out_vals[src] if isinstance(src, ir.Output) else node_vals[src.id]
 
-    def _node(self, n: ir.Node, out_vals, node_vals) -> tuple[bool, int]:
+    def _node(self, n: ir.Node, out_vals, node_vals) -> tuple[bool, int, tuple[str, ...]]:
         kind = KINDS[n.kind]
         hold = self._ticks(n.hold)
         views = []
+        winners = []  # per port: the winner of its packet this tick, and of what it contributes
         for i, p in enumerate(n.ports):
-            present, value = self._source(p.source, out_vals, node_vals)
+            present, value, win = self._source(p.source, out_vals, node_vals)
             st = self.ports[(n.id, i)]
             since = 0 if present else min(st[0] + 1, hold)
             last = value if present else st[1]
-            st[0], st[1] = since, last
-            active = since < hold if p.role in kind.timed else present
-            views.append(PortView(present, value, active, last if p.role in kind.timed else value))
+            last_win = win if present else st[2]
+            st[0], st[1], st[2] = since, last, last_win
+            timed = p.role in kind.timed
+            active = since < hold if timed else present
+            views.append(PortView(present, value, active, last if timed else value))
+            winners.append((win, (last_win if timed else win) if active else ()))
         locked = False
         if n.kind == "lock":
             lock_ticks = self._ticks(n.lock)
@@ -183,34 +191,45 @@ class Evaluator:
         bundle = n.bundle
         wmask = bundle.wire_mask(n.wire) if (bundle is not None and n.wire) else 0
         present, value = kind.evaluate(views, mask, wmask, locked)
-        return bool(present), (wrap(value, t) if present else 0)
+        if not present:
+            return False, 0, ()
+        if kind.winner == "first":
+            winner = next(winners[i][0] for i, _ in passing(n) if views[i].present)
+        else:
+            winner = tuple(name for _, contributes in winners for name in contributes)
+        return True, wrap(value, t), winner
 
-    def _actuator(self, a: ir.Actuator, out_vals, node_vals) -> int:
+    def _actuator(self, a: ir.Actuator, out_vals, node_vals) -> tuple[int, tuple[str, ...]]:
+        """This tick's command, and the modules whose command it is (none once it expired)."""
         expire = self._ticks(a.expire)
         if a.wire_drivers:
             hi, lo = a.type.wires
             bits = []
             anyp = False
+            win: tuple[str, ...] = ()
             for w in (hi, lo):
-                p, v = self._source(a.wire_drivers[w], out_vals, node_vals)
-                st = self.ports.setdefault((a.name, w), [expire, 0])
+                p, v, pw = self._source(a.wire_drivers[w], out_vals, node_vals)
+                st = self.ports.setdefault((a.name, w), [expire, 0, ()])
                 since = 0 if p else min(st[0] + 1, expire)
                 st[0] = since
                 if p:
-                    st[1] = v
+                    st[1], st[2] = v, pw
                 bits.append(st[1] if since < expire else 0)
+                if since < expire:
+                    win += st[2]
                 anyp = anyp or p
             present, value = anyp, (bits[0] << 1) | bits[1]
         else:
-            present, value = self._source(a.driver, out_vals, node_vals)
+            present, value, win = self._source(a.driver, out_vals, node_vals)
         valid = present and not (isinstance(a.type, TwoWireT) and value == 0)
         st = self.act[a.name]
         st[0] = 0 if valid else min(st[0] + 1, expire)
         if valid:
-            st[1] = value
+            st[1], st[2] = value, win
+        winner = st[2] if st[0] < expire else ()
         if st[0] < expire or a.idle is None:
-            return st[1]
-        return a.idle
+            return st[1], winner
+        return a.idle, winner
 
     def _commit_mono(self, m: ir.Monostable, env) -> None:
         st = self.mono[m.name]
@@ -334,13 +353,13 @@ class Evaluator:
             k = col.key
             if col.group == "sensor":
                 vals[col.name] = env[col.name]
-            elif col.group in ("signal", "mono", "actuator"):
+            elif col.group in ("signal", "mono", "actuator", "winner"):
                 vals[col.name] = env[k]
             elif col.group == "module":
-                p, v = out_vals[col.entity]
+                p, v, _ = out_vals[col.entity]
                 vals[col.name] = v if p else None
             elif col.group == "node":
-                p, v = node_vals[col.entity.id]
+                p, v, _ = node_vals[col.entity.id]
                 vals[col.name] = v if p else None
         return vals
 

@@ -20,6 +20,7 @@ from . import ast as A
 from . import ir
 from .nodes import KINDS
 from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type
+from .winners import Labels, Tables, canonical, passing
 from .wires import Column, trace_columns
 
 MAX_IDENT = 60
@@ -57,6 +58,7 @@ class Program:
     body: list[tuple] = field(default_factory=list)
     commit: list[tuple[str, str]] = field(default_factory=list)  # state var <- local
     outputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (actuator, local, type)
+    winners: list[tuple[str, str, Labels]] = field(default_factory=list)  # (actuator, local, label table)
     columns: list[Column] = field(default_factory=list)
     probes: list[tuple[str | None, str]] = field(default_factory=list)  # (present local or None, value local)
 
@@ -69,6 +71,7 @@ def W(t: Type, e) -> tuple:
 
 
 C0, C1 = ("const", 0), ("const", 1)
+CODE = IntT(False, 32)  # winner codes (winners.py)
 
 
 class Lowerer:
@@ -80,6 +83,7 @@ class Lowerer:
         self.param_var: dict[str, str] = {}
         self.node_index = {n.id: i for i, n in enumerate(sorted(c.nodes.values(), key=lambda n: n.id))}
         self.pending_regs: dict[str, tuple[tuple, str]] = {}  # held/rise/fall: state -> next value
+        self.tables = Tables(c)
 
     # helpers -----------------------------------------------------------------
     def let(self, name: str, e, comment: str = "") -> tuple:
@@ -119,8 +123,9 @@ class Lowerer:
         self.env: dict[str, tuple] = {}
         for s in sorted(c.sensors.values(), key=lambda s: s.name):
             self.sensor(s)
-        self.out_vals: dict[ir.Output, tuple[tuple, tuple]] = {}
-        self.node_vals: dict[str, tuple[tuple, tuple]] = {}
+        # a packet source: (present, value, winner code) LIR expressions
+        self.out_vals: dict[ir.Output, tuple[tuple, tuple, tuple]] = {}
+        self.node_vals: dict[str, tuple[tuple, tuple, tuple]] = {}
         self.p.body.append(("comment", "2. wires, in dependency order"))
         for key in c.schedule:
             kind = key.split(":", 1)[0]
@@ -147,13 +152,13 @@ class Lowerer:
         for col in self.p.columns:
             if col.group == "sensor":
                 self.p.probes.append((None, self.env[f"field:{col.name}"][1]))
-            elif col.group in ("signal", "mono", "actuator"):
+            elif col.group in ("signal", "mono", "actuator", "winner"):
                 self.p.probes.append((None, self.env[col.key][1]))
             elif col.group == "module":
-                pr, v = self.out_vals[col.entity]
+                pr, v, _ = self.out_vals[col.entity]
                 self.p.probes.append((pr[1], v[1]))
             else:
-                pr, v = self.node_vals[col.entity.id]
+                pr, v, _ = self.node_vals[col.entity.id]
                 self.p.probes.append((pr[1], v[1]))
         return self.p
 
@@ -285,10 +290,23 @@ class Lowerer:
         for o in m.outputs:
             v = self.let(mangle("out", base + (f".{o.actuator}" if len(m.outputs) > 1 else "")),
                          W(o.type, self.expr(o.expr)), f"transfer function of {m.name} -> {o.target}")
-            self.out_vals[o] = (fires, v)
+            self.out_vals[o] = (fires, v, fires)  # winner code 1 (this module) when it fires
 
-    def source(self, src) -> tuple[tuple, tuple]:
+    def source(self, src) -> tuple[tuple, tuple, tuple]:
         return self.out_vals[src] if isinstance(src, ir.Output) else self.node_vals[src.id]
+
+    def canonical(self, code: tuple, labels: Labels) -> tuple:
+        """A label reached at several codes is always given its first (winners.canonical)."""
+        for dup, first in canonical(labels).items():
+            code = self.let(self.fresh("win"), ("sel", ("bin", "==", code, ("const", dup)), ("const", first), code))
+        return code
+
+    def combine(self, codes: list[tuple], tables: list[Labels]) -> tuple:
+        """Codes of several sources -> the code of their row-major product table (winners.all_of)."""
+        acc = codes[0]
+        for code, t in zip(codes[1:], tables[1:]):
+            acc = W(CODE, ("bin", "+", ("bin", "*", acc, ("const", len(t))), code))
+        return acc
 
     def node(self, n: ir.Node) -> None:
         kind = KINDS[n.kind]
@@ -296,9 +314,11 @@ class Lowerer:
         tag = f"n{idx}"
         hold = self.ticks(n.hold)
         views = []
+        contributed = []  # winner code each port contributes (kind.winner "all")
         self.p.body.append(("comment", f"node {n.id}: {kind.name} ({kind.doc})"))
         for i, port in enumerate(n.ports):
-            pres, val = self.source(port.source)
+            pres, val, code = self.source(port.source)
+            contributed.append(("sel", pres, code, C0))
             if port.role in kind.timed:
                 since_s, last_s = f"{tag}_since{i}", f"{tag}_last{i}"
                 since_r = self.state(since_s, NEVER, f"{n.id} {port.role}: ticks since its last packet")
@@ -309,6 +329,12 @@ class Lowerer:
                 self.nxt(last_s, last)
                 active = self.let(self.fresh("active"), ("bin", "<", since, hold))
                 views.append((pres, val, active, last))
+                if kind.winner == "all":
+                    lastw_s = f"{tag}_lastw{i}"
+                    lastw_r = self.state(lastw_s, 0, f"{n.id} {port.role}: the winner code of its last packet")
+                    lastw = self.let(self.fresh("lastw"), ("sel", pres, code, lastw_r))
+                    self.nxt(lastw_s, lastw)
+                    contributed[i] = ("sel", active, lastw, C0)
             else:
                 views.append((pres, val, pres, val))
         mask = ("const", (1 << n.type.width) - 1)
@@ -320,10 +346,21 @@ class Lowerer:
             lnow = self.let(self.fresh("lock"), ("sel", ("bin", "and", views[0][0], ("bin", "==", lreg, C0)), self.ticks(n.lock), lreg))
             locked = self.let(self.fresh("locked"), ("bin", ">", lnow, C0))
             self.nxt(f"{tag}_lock", ("call", "max", ("bin", "-", lnow, C1), C0))
-        pres, val = LOWER_KIND[n.kind](views, mask, wmask, locked)
+        pres, val = kind.lower(views, mask, wmask, locked)
         p = self.let(f"{tag}_present", pres, f"{n.id} sends a packet")
         v = self.let(f"{tag}_value", ("sel", p, W(n.type, val), C0), f"{n.id}'s packet")
-        self.node_vals[n.id] = (p, v)
+        tables = [self.tables.source(port.source) for port in n.ports]
+        if kind.winner == "first":
+            ports = passing(n)
+            offset = [sum(len(tables[j]) - 1 for j, _ in ports[:k]) for k in range(len(ports))]
+            raw = C0
+            for (i, _), off in reversed(list(zip(ports, offset))):
+                code = self.source(n.ports[i].source)[2]
+                raw = ("sel", views[i][0], W(CODE, ("bin", "+", code, ("const", off))) if off else code, raw)
+        else:
+            raw = self.combine(contributed, tables)
+        win = self.let(f"{tag}_winner", ("sel", p, raw, C0), f"{n.id}'s winner code")
+        self.node_vals[n.id] = (p, v, self.canonical(win, self.tables.source(n)))
 
     def actuator(self, a: ir.Actuator) -> None:
         base = a.name
@@ -331,9 +368,9 @@ class Lowerer:
         reset_since = NEVER
         if a.wire_drivers:
             hi, lo = a.type.wires
-            bits, anyp = [], C0
+            bits, anyp, codes = [], C0, []
             for w in (hi, lo):
-                pres, val = self.source(a.wire_drivers[w])
+                pres, val, code = self.source(a.wire_drivers[w])
                 s_since, s_last = mangle("wsince", f"{base}.{w}"), mangle("wlast", f"{base}.{w}")
                 since_r = self.state(s_since, reset_since, f"{base}.{w}: ticks since its last packet")
                 last_r = self.state(s_last, 0, f"{base}.{w}: last packet")
@@ -343,10 +380,17 @@ class Lowerer:
                 self.nxt(s_last, last)
                 bits.append(("sel", ("bin", "<", since, expire), last, C0))
                 anyp = ("bin", "or", anyp, pres)
+                s_lastw = mangle("wlastw", f"{base}.{w}")
+                lastw_r = self.state(s_lastw, 0, f"{base}.{w}: the winner code of its last packet")
+                lastw = self.let(self.fresh("lastw"), ("sel", pres, code, lastw_r))
+                self.nxt(s_lastw, lastw)
+                codes.append(("sel", ("bin", "<", since, expire), lastw, C0))
             pres = self.let(self.fresh("present"), anyp)
             val = self.let(self.fresh("bundle"), ("wrap", False, 2, ("bin", "|", ("call", "shl", bits[0], C1), bits[1])))
+            tables = [self.tables.source(a.wire_drivers[w]) for w in (hi, lo)]
+            code = self.canonical(self.let(self.fresh("wires"), self.combine(codes, tables)), self.tables.actuators[base])
         else:
-            pres, val = self.source(a.driver)
+            pres, val, code = self.source(a.driver)
         valid = ("bin", "and", pres, ("bin", "!=", val, C0)) if isinstance(a.type, TwoWireT) else pres
         valid = self.let(self.fresh("valid"), valid)
         since_s, last_s = mangle("since", base), mangle("last", base)
@@ -356,6 +400,14 @@ class Lowerer:
         last = self.let(self.fresh("last"), ("sel", valid, val, last_r))
         self.nxt(since_s, since)
         self.nxt(last_s, last)
+        lastw_s = mangle("lastw", base)
+        lastw_r = self.state(lastw_s, 0, f"actuator {base}: the winner code of its last valid command")
+        lastw = self.let(self.fresh("lastw"), ("sel", valid, code, lastw_r))
+        self.nxt(lastw_s, lastw)
+        win = self.let(mangle("win", base), ("sel", ("bin", "<", since, expire), lastw, C0),
+                       f"who commands {base} (a code of WINNERS[{base!r}]; 0 = none)")
+        self.env[f"winner:{a.name}"] = win
+        self.p.winners.append((a.name, win[1], self.tables.actuators[base]))
         if a.idle is None:
             cmd = last
         else:
@@ -384,52 +436,6 @@ class Lowerer:
         if m.refractory is not None:
             fell = ("bin", "and", ("bin", ">", cnt, C0), ("bin", "==", c2, C0))
             self.nxt(refr_s, ("sel", fell, self.ticks(m.refractory), ("call", "max", ("bin", "-", refr, C1), C0)))
-
-
-# Generated-code form of each node kind: views are (present, value, active, last).
-def _l_suppress(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "or", dp, ("bin", "and", ("un", "not", da), ip)), ("sel", dp, dv, iv)
-
-
-def _l_inhibit(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "and", ip, ("un", "not", da)), iv
-
-
-def _l_partial(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    base = ("sel", ip, iv, C0)
-    replaced = ("bin", "|", ("bin", "&", base, ("const", mask[1] & ~wm[1])), ("sel", dl, wm, C0))
-    return ("bin", "or", dp, ip), ("sel", da, replaced, base)
-
-
-def _l_augment(v, mask, wm, locked):
-    pres, val = C0, C0
-    for p, _, a, l in v:
-        pres = ("bin", "or", pres, p)
-        val = ("bin", "|", val, ("sel", a, l, C0))
-    return pres, val
-
-
-def _l_andnot(v, mask, wm, locked):
-    (ap, av, aa, al), (bp, bv, ba, bl) = v
-    block = ("sel", ba, bl, C0)
-    return ap, ("bin", "&", av, ("un", "~", block))
-
-
-def _l_wire(v, mask, wm, locked):
-    ((p, val, a, l),) = v
-    return p, ("sel", ("bin", "!=", ("bin", "&", val, wm), C0), C1, C0)
-
-
-def _l_lock(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "or", dp, ("bin", "and", ip, ("un", "not", locked))), ("sel", dp, dv, iv)
-
-
-LOWER_KIND = {"suppress": _l_suppress, "inhibit": _l_inhibit, "partial": _l_partial, "augment": _l_augment,
-              "andnot": _l_andnot, "wire": _l_wire, "lock": _l_lock}
 
 
 def lower(c: ir.Circuit) -> Program:

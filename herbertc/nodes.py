@@ -5,8 +5,11 @@ Each input port is seen through its hold timer (docs/semantics.md, "Nodes"): a p
 is *present* on a tick when a packet arrives on it, and *active* for `hold` ticks
 from its last packet (§2.1: nodes "remain active for a small amount of time after the
 last triggering input").  `evaluate` is the reference meaning of a kind (used by the
-reference evaluator); lower.py gives each kind its generated-code form, and the
-differential tests hold the two to each other.
+reference evaluator), `lower` its generated-code form (used by lower.py), and the
+differential tests hold the two to each other.  `winner` says which modules' commands
+leave the node (docs/semantics.md, "Winners"): "first" = the first present port among
+`passes` (a node that picks one packet), "all" = every port's contribution, in port
+order (a node that combines wires).
 """
 from __future__ import annotations
 
@@ -30,6 +33,9 @@ class NodeKind:
     timed: tuple[str, ...]  # roles whose hold timer matters
     doc: str
     evaluate: Callable[..., tuple[bool, int]]
+    lower: Callable[..., tuple[tuple, tuple]]  # LIR (present, value) from LIR port views
+    winner: str  # "first" | "all"
+    passes: tuple[str, ...] = ()  # for "first": the roles whose packet can leave the node, in priority order
 
 
 def _suppress(ports, mask, wire_mask, locked):
@@ -80,20 +86,70 @@ def _lock(ports, mask, wire_mask, locked):
     return (i.present and not locked), i.value
 
 
+# Generated-code form of each kind: LIR views (present, value, active, last) -> LIR (present, value).
+_C0, _C1 = ("const", 0), ("const", 1)
+
+
+def _l_suppress(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    return ("bin", "or", dp, ("bin", "and", ("un", "not", da), ip)), ("sel", dp, dv, iv)
+
+
+def _l_inhibit(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    return ("bin", "and", ip, ("un", "not", da)), iv
+
+
+def _l_partial(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    base = ("sel", ip, iv, _C0)
+    replaced = ("bin", "|", ("bin", "&", base, ("const", mask[1] & ~wm[1])), ("sel", dl, wm, _C0))
+    return ("bin", "or", dp, ip), ("sel", da, replaced, base)
+
+
+def _l_augment(v, mask, wm, locked):
+    pres, val = _C0, _C0
+    for p, _, a, l in v:
+        pres = ("bin", "or", pres, p)
+        val = ("bin", "|", val, ("sel", a, l, _C0))
+    return pres, val
+
+
+def _l_andnot(v, mask, wm, locked):
+    (ap, av, aa, al), (bp, bv, ba, bl) = v
+    block = ("sel", ba, bl, _C0)
+    return ap, ("bin", "&", av, ("un", "~", block))
+
+
+def _l_wire(v, mask, wm, locked):
+    ((p, val, a, l),) = v
+    return p, ("sel", ("bin", "!=", ("bin", "&", val, wm), _C0), _C1, _C0)
+
+
+def _l_lock(v, mask, wm, locked):
+    (dp, dv, da, dl), (ip, iv, ia, il) = v
+    return ("bin", "or", dp, ("bin", "and", ip, ("un", "not", locked))), ("sel", dp, dv, iv)
+
+
 KINDS: dict[str, NodeKind] = {k.name: k for k in (
     NodeKind("suppress", "S", ("dominant", "inferior"), ("dominant",),
-             "the dominant's packets replace the inferior's (figure 2-2)", _suppress),
+             "the dominant's packets replace the inferior's (figure 2-2)", _suppress, _l_suppress,
+             "first", ("dominant", "inferior")),
     NodeKind("inhibit", "I", ("dominant", "inferior"), ("dominant",),
-             "the dominant's packets block the inferior's (figure 2-2)", _inhibit),
+             "the dominant's packets block the inferior's (figure 2-2)", _inhibit, _l_inhibit,
+             "first", ("inferior",)),
     NodeKind("partial", "P", ("dominant", "inferior"), ("dominant",),
-             "suppression of one wire of a two-wire bundle (CRUSH/SPREAD, figure 3-6)", _partial),
+             "suppression of one wire of a two-wire bundle (CRUSH/SPREAD, figure 3-6)", _partial, _l_partial,
+             "all"),
     NodeKind("augment", "OR", ("input",), ("input",),
-             "OR of the active inputs' wires (figure 6-2)", _augment),
+             "OR of the active inputs' wires (figure 6-2)", _augment, _l_augment, "all"),
     NodeKind("andnot", "AN", ("input", "blocker"), ("blocker",),
-             "the first input with the blocker's wires cleared (figure 6-2)", _andnot),
+             "the first input with the blocker's wires cleared (figure 6-2)", _andnot, _l_andnot,
+             "first", ("input",)),
     NodeKind("wire", "W", ("input",), (),
-             "one wire of a two-wire bundle, as a bit", _wire),
+             "one wire of a two-wire bundle, as a bit", _wire, _l_wire, "first", ("input",)),
     NodeKind("lock", "L", ("dominant", "inferior"), ("dominant",),
-             "Brooks' 1986 packet model: one dominant packet seizes the node for a fixed time (figure 2-6a)", _lock),
+             "Brooks' 1986 packet model: one dominant packet seizes the node for a fixed time (figure 2-6a)", _lock,
+             _l_lock, "first", ("dominant", "inferior")),
 )}
 BY_SYMBOL = {k.symbol: k for k in KINDS.values()}

@@ -1,13 +1,15 @@
 """Writing what every wire did: CSV traces, VCD waveforms (pyvcd), timing diagrams
 (matplotlib, in the style of figures 2-2 and 2-4).  All three are deterministic:
-same run, same bytes.
+same run, same bytes.  Every actuator's column is followed by its winner
+(`ACTUATOR.winner`, herbertc/winners.py): a label column in the CSV, a string in the VCD
+("-" for none), a row of named bars in the diagram.
 """
 from __future__ import annotations
 
 import re
 from typing import Sequence
 
-from herbertc.types import BitT, BitsT, EnumT, IntT, TwoWireT
+from herbertc.types import BitT, EnumT, TwoWireT
 from herbertc.wires import Column, format_cell
 
 
@@ -50,57 +52,120 @@ def write_vcd(path: str, columns: Sequence[Column], rows: Sequence[Sequence[int 
                         continue
                     prev[i] = v
                     t = c.type
-                    if isinstance(t, (EnumT, TwoWireT)):
-                        w.change(vars_[i], ts, "-" if v is None else format_cell(v, t))
+                    if isinstance(t, (EnumT, TwoWireT)):  # "-": silent, or no winner
+                        w.change(vars_[i], ts, "-" if v is None else format_cell(v, t) or "-")
                     elif v is None:
                         w.change(vars_[i], ts, "z")
                     else:
                         w.change(vars_[i], ts, v & ((1 << t.width) - 1) if t.width > 1 or isinstance(t, BitT) else v)
 
 
+PLOT_PRIORITY = ("actuator", "winner", "sensor", "mono", "module", "node", "signal")
+_COLORS = {"sensor": "#1f5fa8", "mono": "#7a3fa0", "module": "#222222", "node": "#b05a00", "actuator": "#157a3a",
+           "winner": "#157a3a", "signal": "#555555"}
+_PALETTE = ("#8dd3c7", "#fdb462", "#bebada", "#fb8072", "#80b1d3", "#b3de69", "#fccde5", "#d9d9d9", "#bc80bd",
+            "#ccebc5", "#ffed6f")
+
+
+def plot_rows(columns: Sequence[Column], select: Sequence[str] | None, max_rows: int) -> list[int]:
+    """Which columns a timing diagram shows, in trace order: the chosen names, or (by default)
+    commands and winners first, then sensors, monostables, modules and nodes, up to max_rows."""
+    if select is not None:
+        return [i for i, c in enumerate(columns) if c.name in select][:max_rows]
+    chosen: list[int] = []
+    for group in PLOT_PRIORITY[:-1]:  # signals only on request
+        chosen += [i for i, c in enumerate(columns) if c.group == group][:max_rows - len(chosen)]
+    return sorted(chosen)
+
+
+def _runs(vals: Sequence) -> list[tuple[int, int, object]]:
+    """[(first tick, end tick, value)] of the maximal runs of equal values."""
+    out: list[tuple[int, int, object]] = []
+    for t, v in enumerate(vals):
+        if out and out[-1][2] == v and type(out[-1][2]) is type(v):
+            out[-1] = (out[-1][0], t + 1, v)
+        else:
+            out.append((t, t + 1, v))
+    return out
+
+
 def write_plot(path: str, columns: Sequence[Column], rows: Sequence[Sequence[int | None]], clock_hz: float,
-               title: str, select: Sequence[str] | None = None, max_rows: int = 36) -> None:
-    """A timing diagram: bits as square waves, packet streams as blips (figure 2-2),
-    commands as labelled steps."""
+               title: str, select: Sequence[str] | None = None, max_rows: int = 36,
+               phases: Sequence[tuple[str, int]] = ()) -> None:
+    """A timing diagram (figures 2-2, 2-4): one row per wire, time across.
+
+    bits are square waves; other values are steps on a scale written at the row's right
+    (lowest..highest), labelled where they change; a module's or node's row is shaded while
+    it sends packets and blank while it is silent (figure 2-2's packet stream, drawn as
+    runs, not a mark per tick); an actuator's winner row is a bar per run of one winner,
+    named.  `phases` [(name, first tick)] are dashed lines across every row."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    idx = [i for i, c in enumerate(columns) if (select is None and c.group != "signal" or select is not None and c.name in select)]
-    idx = idx[:max_rows]
+    idx = plot_rows(columns, select, max_rows)
     n = len(rows)
-    fig_h = 0.42 * len(idx) + 1.2
+    dt = 1 / clock_hz
+    end = n * dt
+    fig_h = 0.42 * len(idx) + 1.4
     fig, ax = plt.subplots(figsize=(11, fig_h), dpi=100)
-    xs = [t / clock_hz for t in range(n)]
+    min_label = end / 60  # runs narrower than this get no text (it would overlap)
+    winner_color: dict[str, str] = {}
     for k, i in enumerate(reversed(idx)):
         c = columns[i]
         y0 = k
         vals = [r[i] for r in rows]
         t = c.type
-        color = {"sensor": "#1f5fa8", "mono": "#7a3fa0", "module": "#222222", "node": "#b05a00", "actuator": "#157a3a"}.get(c.group, "#555")
-        if c.group in ("module", "node"):
-            blips = [x for x, v in zip(xs, vals) if v is not None]  # one blip per packet (figure 2-2)
-            if blips:
-                ax.vlines(blips, y0, y0 + 0.7, color=color, linewidth=0.8)
-            ax.hlines(y0, 0, xs[-1] if xs else 0, color="#bbbbbb", linewidth=0.5)
-        elif isinstance(t, BitT):
-            ax.step(xs, [y0 + 0.7 * (v or 0) for v in vals], where="post", color=color, linewidth=1.0)
+        color = _COLORS.get(c.group, "#555")
+        ax.hlines(y0, 0, end, color="#dddddd", linewidth=0.5)
+        if c.group == "winner":
+            for a, b, v in _runs(vals):
+                label = format_cell(v, t)
+                if not label:
+                    continue
+                fill = winner_color.setdefault(label, _PALETTE[len(winner_color) % len(_PALETTE)])
+                ax.broken_barh([(a * dt, (b - a) * dt)], (y0 + 0.05, 0.6), facecolors=fill, edgecolors="none")
+                if (b - a) * dt >= min_label:
+                    ax.text(a * dt, y0 + 0.35, " " + label, fontsize=6, va="center", clip_on=True)
         else:
-            num = [v or 0 for v in vals]
+            packets = c.group in ("module", "node")
+            if packets:  # shade the runs of ticks with a packet
+                spans = [(a * dt, (b - a) * dt) for a, b, v in _runs([v is not None for v in vals]) if v]
+                ax.broken_barh(spans, (y0, 0.7), facecolors=color, alpha=0.12, edgecolors="none")
+            num = [v for v in vals if v is not None]
             lo, hi = min(num, default=0), max(num, default=0)
             span = (hi - lo) or 1
-            ax.step(xs, [y0 + 0.7 * (v - lo) / span for v in num], where="post", color=color, linewidth=1.0)
-            if isinstance(t, (EnumT, TwoWireT)):
-                last = None
-                for x, v in zip(xs, vals):
-                    if v != last:
-                        ax.text(x, y0 + 0.75, format_cell(v, t), fontsize=6, color=color)
-                        last = v
-        ax.text(-0.01 * (xs[-1] if xs else 1), y0 + 0.3, c.name, ha="right", va="center", fontsize=7)
+            levels = [None if v is None else y0 + (0.7 * v if isinstance(t, BitT) else 0.1 + 0.6 * (v - lo) / span)
+                      for v in vals]
+            xs, ys = [], []
+            for a, b, y in _runs(levels):  # a step line, broken where the wire is silent
+                if y is None:
+                    if xs:
+                        ax.plot(xs, ys, color=color, linewidth=1.0)
+                    xs, ys = [], []
+                    continue
+                xs += [a * dt, b * dt]
+                ys += [y, y]
+            if xs:
+                ax.plot(xs, ys, color=color, linewidth=1.0)
+            if num and not isinstance(t, (BitT, EnumT, TwoWireT)):  # the scale: lowest..highest drawn
+                ax.text(end * 1.005, y0 + 0.35, f"{format_cell(lo, t)}..{format_cell(hi, t)}" if lo != hi else
+                        format_cell(lo, t), fontsize=5.5, va="center", color=color)
+            if not isinstance(t, BitT):
+                for a, b, v in _runs(vals):
+                    if v is not None and (b - a) * dt >= min_label:
+                        ax.text(a * dt, y0 + 0.72, format_cell(v, t), fontsize=5.5, color=color, clip_on=True)
+        ax.text(-0.01 * end, y0 + 0.3, c.name, ha="right", va="center", fontsize=7)
+    top = len(idx) + 0.2
+    for name, start in phases:
+        x = start * dt
+        ax.vlines(x, -0.3, top - 0.2, color="#999999", linewidth=0.6, linestyles="dashed")
+        ax.text(x, top - 0.15, " " + name, fontsize=6.5, color="#555555", va="bottom")
     ax.set_yticks([])
+    ax.set_xlim(0, end if end else 1)
     ax.set_xlabel("time (s)")
-    ax.set_title(title, fontsize=9)
-    ax.set_ylim(-0.5, len(idx) + 0.2)
+    ax.set_title(title, fontsize=9, pad=14 if phases else 6)
+    ax.set_ylim(-0.5, top + (0.5 if phases else 0))
     ax.spines[["left", "right", "top"]].set_visible(False)
     fig.tight_layout()
     fig.savefig(path, metadata={"Software": None})

@@ -95,7 +95,7 @@ static int parse_int(const char *cell, int binary, int64_t *out)
 
 static void print_value(int64_t v, const fmt_t *f)
 {
-    if (f->fmt == 2 && v >= 0 && v < f->n_labels && f->labels[v][0]) { fputs(f->labels[v], stdout); return; }
+    if (f->fmt == 2 && v >= 0 && v < f->n_labels) { fputs(f->labels[v], stdout); return; }
     if (f->fmt == 1 && v >= 0) {
         int i, w = f->width;
         while (w < 64 && (v >> w) != 0) w++;
