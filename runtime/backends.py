@@ -49,7 +49,7 @@ class PyController:
         mod = load_python_module(self.source, circuit.name)
         self.impl = mod.Circuit(params=params, disabled=disabled)
         self.columns = trace_columns(circuit)
-        self.step = self.impl.step
+        self.step = self.impl.step_codes  # the runtime speaks codes; impl.step speaks labels
         self.probe = self.impl.probe
 
     def reset(self) -> None:

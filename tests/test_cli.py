@@ -109,7 +109,7 @@ def test_compile_python_is_standalone(tmp_path: Path, monkeypatch):
             "print([c.step({'beam': 1})['hand'] for _ in range(3)]); print('herbertc' in sys.modules)")
     r = subprocess.run([sys.executable, "-S", "-c", code], capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines() == ["[1, 1, 1]", "False"]  # close = 0b01; no herbertc import needed
+    assert r.stdout.splitlines() == ["['close', 'close', 'close']", "False"]  # plain values; no herbertc import needed
 
 
 def test_dump_ir(monkeypatch):

@@ -152,6 +152,13 @@ void {X}_run({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs out[])
 void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs out[], {X}_wires wires[]);
 /* Trace column names, in {X}_wires order. */
 extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
+""")
+        if p.winners:
+            w("/* Winner labels: s.wires' ACTUATOR.winner member is a code into its actuator's table; \"\" = no module\n"
+              " * (several modules are joined by '+', dominant first; docs/semantics.md, \"Winners\"). */")
+        for (a, member), (_, _, labels) in zip(L.outputs, p.winners):
+            w(f"extern const char *const {X}_winner_labels_{member}[{len(labels)}]; /* {c_comment(a)} */")
+        w(f"""
 
 #endif
 """)
@@ -166,6 +173,10 @@ extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
         w(HELPERS)
         names = ", ".join(c_string(c.name) for c in p.columns) or '""'
         w(f"const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1] = {{{names}}};\n")
+        for (_, member), (_, _, labels) in zip(L.outputs, p.winners):
+            w(f"const char *const {X}_winner_labels_{member}[{len(labels)}] = {{{', '.join(c_string(l) for l in labels)}}};")
+        if p.winners:
+            w("")
         w(f"void {X}_params_default({X}_params *params)\n{{")
         w("    memset(params, 0, sizeof *params);")
         for (_, m, default), (_, _, _, comment) in zip(L.params, p.params):
