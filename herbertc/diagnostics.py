@@ -14,6 +14,7 @@ CODES: dict[str, str] = {
     "E0002": "invalid source file (unreadable, not UTF-8, NUL byte, too large)",
     "E0003": "import cannot be resolved",
     "E0004": "circular import",
+    "E0005": "expression nested too deeply to compile",
     "E0101": "unknown name",
     "E0102": "duplicate name",
     "E0103": "a module may not read another module's output (modules are independent)",

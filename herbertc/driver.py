@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from .diagnostics import Diagnostics
 from .ir import Circuit
-from .passes import (build_arbitration, check_causality, check_types, convert_durations, declare,
+from .passes import (build_arbitration, check_causality, check_nesting, check_types, convert_durations, declare,
                      expand_arrays, lint, load_imports, resolve_names, schedule)
 from .passes.context import Options, PassContext
 
@@ -19,6 +19,7 @@ PASSES = [
     ("expand-arrays", expand_arrays, False),
     ("declare", declare, False),
     ("resolve-names", resolve_names, False),
+    ("check-nesting", check_nesting, True),  # before the recursive passes meet a too-deep expression
     ("convert-durations", convert_durations, False),
     ("check-types", check_types, True),
     ("build-arbitration", build_arbitration, True),
@@ -54,8 +55,8 @@ def compile_file(path: str, options: Options | None = None, stop_after: str | No
                 break
     except RecursionError:
         from .source import Span
-        diags.error("E0001", "expression nested too deeply", Span(path, 1, 1, 1, 2),
-                    help="split it into named signals")
+        diags.error("E0005", "expression nested too deeply to parse", Span(path, 1, 1, 1, 2),
+                    help="give inner parts names (`let NAME = ...` in a module, or signals) and use the names")
         return Result(None, diags)
     finally:
         sys.setrecursionlimit(old)

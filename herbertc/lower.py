@@ -264,8 +264,9 @@ class Lowerer:
             return ("bin", "!=", args[0], C0)
         if f == "all":
             return ("bin", "==", args[0], ("const", (1 << e.args[0].ty.width) - 1))
-        if f in ("first", "grow", "erode"):
-            return ("call", f, args[0], w)
+        if f in ("first", "grow", "erode"):  # printed with their argument 3 times: name it once
+            arg = args[0] if args[0][0] in ("var", "const") else self.let(self.fresh(f), args[0])
+            return ("call", f, arg, w)
         if f in ("rotl", "rotr", "shl", "shr"):
             return ("call", f"v{f}", args[0], args[1], w)
         raise AssertionError(f)
