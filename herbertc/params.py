@@ -39,6 +39,10 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
                 diags.error("E0601", f"-P {name}={text}: {name} is a duration; write e.g. {name}=1.5s", None)
                 continue
             ticks, exact = to_ticks(si(*q), c.clock_hz)
+            if exact < 0:
+                diags.error("E0302", f"-P {name}={text}: a duration cannot be negative", None,
+                            help=f"give {name} at least one tick ({float(1000 / c.clock_hz):g} ms)")
+                continue
             if exact < 1:
                 diags.error("E0302", f"-P {name}={text}: shorter than one tick ({float(1000 / c.clock_hz):g} ms)", None)
                 continue

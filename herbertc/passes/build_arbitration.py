@@ -14,6 +14,7 @@ from __future__ import annotations
 from .. import ast as A
 from .. import ir
 from ..nodes import KINDS
+from ..source import Span
 from ..types import BIT, TwoWireT, Type
 from .check_types import ERR, to_dur
 from .context import PassContext
@@ -27,7 +28,7 @@ class Builder:
         self.c = ctx.circuit
         self.target = stmt.target.actuator + (f".{stmt.target.wire}" if stmt.target.wire else "")
         self.hold = to_dur(ctx, stmt.hold, f"hold of {self.target}'s nodes", None) if stmt.hold is not None else None
-        self.used: list[ir.Output] = []
+        self.used: list[tuple[ir.Output, str | None, Span]] = []  # (output, wire tapped, where it is named)
         self.ok = True
 
     def fail(self, code, msg, span, help=None):
@@ -89,7 +90,7 @@ class Builder:
             if o.type is ERR or o.type is None:
                 self.ok = False
                 return None
-            self.used.append((o, r.wire))
+            self.used.append((o, r.wire, r.span))
             src = (o, o.type, [m])
             if r.wire is not None:
                 src = self.wire_tap(src, r.wire, r.span)
@@ -204,6 +205,7 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     seen: dict[str, A.Arbitration] = {}
     wired: dict[ir.Output, A.Arbitration] = {}
+    named: dict[tuple[ir.Output, str | None], Span] = {}  # where each output (or wire tap) is first named
     for stmt in ctx.arbitrations:
         tgt = stmt.target
         a = c.actuators.get(tgt.actuator)
@@ -228,13 +230,12 @@ def run(ctx: PassContext) -> None:
         seen[key] = stmt
         b = Builder(ctx, stmt)
         root = b.build(stmt.arb)
-        for key_used in b.used:
-            o = key_used[0]
-            if key_used[1] is None and key_used in wired:  # wire taps may fan out (figure 6-2)
-                d = ctx.diags.error("E0405", f"module '{o.module.name}' is wired into {o.actuator}'s arbitration twice", stmt.span,
-                                    help="a module's output enters one place in the network")
-                d.notes.append(("also wired here", wired[key_used].span))
-            wired[key_used] = stmt
+        for o, wire, where in b.used:
+            if wire is None and (o, None) in named:  # wire taps may fan out (figure 6-2)
+                d = ctx.diags.error("E0405", f"module '{o.module.name}' is wired into {o.actuator}'s arbitration twice",
+                                    where, help="a module's output enters one place in the network")
+                d.notes.append(("first wired here", named[(o, None)]))
+            named.setdefault((o, wire), where)
             wired[o] = stmt
         if root is None:
             continue

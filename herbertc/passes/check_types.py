@@ -139,6 +139,8 @@ class Checker:
         return self.err("E0201", f"type mismatch: {what} are {a} and {b}", span)
 
     def _quantity(self, e: A.QuantityLit, exp: Type | None) -> Type:
+        if exp is ERR:  # what it meets is already an error
+            return ERR
         dim = dimension(e.unit)
         if dim in ("time", "frequency"):
             return self.err("E0301", f"{_q(e)} is a {'duration' if dim == 'time' else 'rate'}, not a value", e.span,
@@ -300,8 +302,15 @@ class Checker:
             if _lit(a):
                 return self.err("E0204", f"`{op}` of an untyped constant has no width", e.left.span, help="give it a type: u8(1) << n")
             return a
-        a = self.check(e.left, child_exp)
-        b = self.check(e.right, None if _lit(a) else (a if not isinstance(a, RecordT) else None))
+        if isinstance(e.left, A.QuantityLit) and not (isinstance(child_exp, IntT) and child_exp.unit):
+            # `3 in < x`: the quantity takes its unit from the other side, so that side goes first
+            b = self.check(e.right, None)
+            a = self.check(e.left, ERR if b is ERR else (b if isinstance(b, IntT) and not b.literal else child_exp))
+        else:
+            a = self.check(e.left, child_exp)
+            # after an error on the left, a quantity on the right has no context to judge (no follow-on E0301)
+            right_exp = ERR if a is ERR and isinstance(e.right, A.QuantityLit) else None if _lit(a) else a
+            b = self.check(e.right, right_exp if not isinstance(right_exp, RecordT) else None)
         if _lit(a) and not _lit(b) and b is not ERR:
             a = self.adapt(e.left, b)
         if ERR in (a, b):

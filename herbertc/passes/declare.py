@@ -161,6 +161,10 @@ def declare_param(ctx: PassContext, d: A.ParamDecl, qualified: str) -> ir.Param 
     c = ctx.circuit
     v = d.value
     text = _text(v)
+    if isinstance(v, A.Unary) and v.op == "-" and isinstance(v.operand, A.QuantityLit) and dimension(v.operand.unit) == "time":
+        ctx.diags.error("E0302", f"parameter {qualified} is a negative duration (-{_text(v.operand)})",
+                        v.span, help="a duration is at least one tick long")
+        return None
     if isinstance(v, A.QuantityLit) and dimension(v.unit) == "time":
         ticks = duration_ticks(ctx, v, f"parameter {qualified}")
         p = ir.Param(qualified, d.span, "duration", IntT(False, 32), ticks, text)
@@ -204,7 +208,10 @@ def duration_ticks(ctx: PassContext, q: A.QuantityLit, what: str, minimum: int =
         ctx.diags.error("E0301", f"{what} must be a duration (ms, s, min), not {q.unit}", q.span)
         return max(minimum, 1)
     ticks, exact = to_ticks(si(q.value, q.unit), ctx.circuit.clock_hz)
-    if exact < minimum or (minimum == 0 and exact < 0):
+    if exact < 0:  # a negative is not "short"
+        ctx.diags.error("E0302", f"{what} is negative ({_text(q)})", q.span, help="a duration is at least one tick long")
+        return max(minimum, 1)
+    if exact < minimum:
         tick_ms = 1000 / ctx.circuit.clock_hz
         ctx.diags.error("E0302", f"{what} is {float(si(q.value, q.unit) * 1000):g} ms, shorter than one tick "
                         f"({float(tick_ms):g} ms at {float(ctx.circuit.clock_hz):g} Hz)", q.span,
