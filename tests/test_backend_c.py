@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -298,7 +299,7 @@ def test_concurrent_builds_are_safe(tmp_path):
     code = ("import ctypes; from herbertc.backend_c.build import build_shared; "
             "p = build_shared({'y.c': 'int hb_test_y(void) { return 7; }\\n'}); "
             "print(ctypes.CDLL(str(p)).hb_test_y())")
-    procs = [subprocess.Popen(["python", "-c", code], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    procs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for _ in range(4)]
     results = [p.communicate(timeout=120) for p in procs]
     assert all(p.returncode == 0 for p in procs), results

@@ -256,7 +256,22 @@ def test_docs_diagrams_are_current(src: Path) -> None:
         svg.parent.mkdir(parents=True, exist_ok=True)
         svg.write_bytes(data)
     assert svg.exists(), f"docs/diagrams/{svg.name} missing: HERBERTC_REGEN=1 pytest tests/test_diagram.py"
+    stale = f"docs/diagrams/{svg.name} is stale: HERBERTC_REGEN=1 pytest tests/test_diagram.py"
+    # what the diagram says (its nodes, edges, clusters and texts) does not depend on graphviz's
+    # version; coordinates do, so bytes are compared only when the versions match
+    assert svg_content(svg.read_bytes()) == svg_content(data), stale
     made_by = re.search(rb"graphviz version (\S+)", svg.read_bytes())
-    if made_by is None or made_by.group(1).decode() != _dot_version():
-        pytest.skip(f"docs/diagrams/{svg.name} was rendered by another graphviz version")
-    assert svg.read_bytes() == data, f"docs/diagrams/{svg.name} is stale: HERBERTC_REGEN=1 pytest tests/test_diagram.py"
+    if made_by is not None and made_by.group(1).decode() == _dot_version():
+        assert svg.read_bytes() == data, stale
+
+
+def svg_content(svg: bytes) -> list[str]:
+    """An SVG's titles (node, edge and cluster ids) and texts, sorted: its layout-free content."""
+    text = svg.decode("utf-8")
+    return sorted(re.findall(r"<title>(.*?)</title>", text) + re.findall(r"<text[^>]*>(.*?)</text>", text))
+
+
+def test_svg_content_ignores_layout_but_not_labels() -> None:
+    a = b'<g><title>module:grab</title><text x="1" y="2">GRAB</text></g>'
+    assert svg_content(a) == svg_content(a.replace(b'x="1"', b'x="7.5"'))
+    assert svg_content(a) != svg_content(a.replace(b"GRAB", b"GRIP"))

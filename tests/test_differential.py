@@ -1,6 +1,7 @@
 """Differential testing: random valid circuits (tests/strategies.py) with random stimuli,
 every wire compared on every tick across the reference evaluator, the Python backend
-and the C backend.
+and the C backend.  Without a C compiler, ref and py are still compared; the C side
+skips (test_the_c_backend_is_compared says so), as do the C-only tests.
 
 Regular run: 500 circuits x 1000 ticks.  A longer campaign (any size):
 
@@ -31,7 +32,8 @@ from herbertc.runtime.backends import make_controller
 from herbertc.runtime.stimulus import load_stimulus
 from strategies import HAVE_CC, REPO, Case, cases, compile_text, csv_text, first_difference
 
-pytestmark = pytest.mark.skipif(not HAVE_CC, reason="no C compiler on this machine (install gcc)")
+NO_CC = "no C compiler on this machine (install gcc): C not compared"
+needs_cc = pytest.mark.skipif(not HAVE_CC, reason=NO_CC)
 
 EXAMPLES = int(os.environ.get("HERBERTC_DIFF_EXAMPLES", "500"))
 TICKS = int(os.environ.get("HERBERTC_DIFF_TICKS", "1000"))
@@ -54,7 +56,8 @@ def private_cache(tmp_path_factory):
 
 
 def compare(circuit, ticks: list[dict[str, int]], disabled=()) -> str | None:
-    """None if ref, py and C agree on every wire and command of every tick, else the first difference."""
+    """None if ref, py and C (when a compiler is here) agree on every wire and command of every tick,
+    else the first difference."""
     prog = lower(circuit)
     runs = {}
     for b in ("ref", "py"):
@@ -64,11 +67,12 @@ def compare(circuit, ticks: list[dict[str, int]], disabled=()) -> str | None:
             outs.append(dict(ctl.step(t)))
             rows.append(tuple(ctl.probe()))
         runs[b] = (outs, rows)
-    (ct,) = load_programs([prog], circuit.files[-1:], TEST_FLAGS)
-    c_ctl = CController(circuit, None, disabled, prog=prog, ctypes_=ct)
-    runs["c"] = c_ctl.run_many(ticks)
-    cols = c_ctl.columns
-    for b in ("py", "c"):
+    if HAVE_CC:
+        (ct,) = load_programs([prog], circuit.files[-1:], TEST_FLAGS)
+        c_ctl = CController(circuit, None, disabled, prog=prog, ctypes_=ct)
+        runs["c"] = c_ctl.run_many(ticks)
+    cols = make_controller(circuit, "ref").columns
+    for b in [b for b in ("py", "c") if b in runs]:
         diff = first_difference(cols, runs["ref"][1], runs[b][1], ("ref", b))
         if diff is None and runs[b][0] != runs["ref"][0]:
             diff = f"actuator commands differ between ref and {b}"
@@ -130,10 +134,17 @@ def test_regressions(path: Path):
     assert compare(circuit, ticks, tuple(d.group(1).split()) if d else ()) is None
 
 
+@needs_cc
+def test_the_c_backend_is_compared():
+    """Present so that a run without a C compiler reports, by this skip, that C went unchecked."""
+    assert HAVE_CC
+
+
 def test_regressions_exist():
     assert _regressions(), "tests/regressions/ holds hand-written seeds and shrunk failures"
 
 
+@needs_cc
 @settings(max_examples=25, **SETTINGS)
 @given(case=cases(50))
 def test_random_circuits_compile_warning_clean(case: Case, tmp_path_factory):
@@ -152,6 +163,7 @@ def _sanitizers_ok(d: Path) -> bool:
     return r.returncode == 0 and subprocess.run([str(d / "probe")], capture_output=True).returncode == 0
 
 
+@needs_cc
 @settings(max_examples=10, **SETTINGS)
 @given(case=cases(300))
 def test_random_circuits_under_sanitizers(case: Case, tmp_path_factory):
