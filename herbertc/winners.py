@@ -26,6 +26,7 @@ from itertools import product
 
 from . import ir
 from .nodes import KINDS
+from .types import TwoWireT
 
 Labels = tuple[str, ...]
 
@@ -77,6 +78,7 @@ class Tables:
         self.actuators: dict[str, Labels] = {}
         for a in sorted(c.actuators.values(), key=lambda a: a.name):
             if a.wire_drivers:
+                assert isinstance(a.type, TwoWireT)
                 hi, lo = a.type.wires
                 self.actuators[a.name] = all_of([self.source(a.wire_drivers[hi]), self.source(a.wire_drivers[lo])])
             else:

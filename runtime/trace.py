@@ -7,7 +7,7 @@ same run, same bytes.  Every actuator's column is followed by its winner
 from __future__ import annotations
 
 import re
-from typing import Sequence
+from typing import Sequence, TypeVar
 
 from herbertc.types import BitT, EnumT, TwoWireT
 from herbertc.wires import Column, format_cell
@@ -37,13 +37,14 @@ def write_vcd(path: str, columns: Sequence[Column], rows: Sequence[Sequence[int 
                 scope = f"{circuit}.{c.group}"
                 t = c.type
                 if isinstance(t, (EnumT, TwoWireT)):
-                    v = w.register_var(scope, _vcd_name(c.name), "string", init="")
+                    var = w.register_var(scope, _vcd_name(c.name), "string", init="")
                 elif isinstance(t, BitT):
-                    v = w.register_var(scope, _vcd_name(c.name), "wire", size=1, init="z" if c.group in ("module", "node") else 0)
+                    var = w.register_var(scope, _vcd_name(c.name), "wire", size=1,
+                                         init="z" if c.group in ("module", "node") else 0)
                 else:
-                    v = w.register_var(scope, _vcd_name(c.name), "wire", size=t.width,
-                                       init="z" if c.group in ("module", "node") else 0)
-                vars_.append(v)
+                    var = w.register_var(scope, _vcd_name(c.name), "wire", size=t.width,
+                                         init="z" if c.group in ("module", "node") else 0)
+                vars_.append(var)
             prev: list = [object()] * len(columns)
             for tick, row in enumerate(rows):
                 ts = tick * tick_ns
@@ -60,6 +61,7 @@ def write_vcd(path: str, columns: Sequence[Column], rows: Sequence[Sequence[int 
                         w.change(vars_[i], ts, v & ((1 << t.width) - 1) if t.width > 1 or isinstance(t, BitT) else v)
 
 
+V = TypeVar("V")
 PLOT_PRIORITY = ("actuator", "winner", "sensor", "mono", "module", "node", "signal")
 _COLORS = {"sensor": "#1f5fa8", "mono": "#7a3fa0", "module": "#222222", "node": "#b05a00", "actuator": "#157a3a",
            "winner": "#157a3a", "signal": "#555555"}
@@ -78,9 +80,9 @@ def plot_rows(columns: Sequence[Column], select: Sequence[str] | None, max_rows:
     return sorted(chosen)
 
 
-def _runs(vals: Sequence) -> list[tuple[int, int, object]]:
+def _runs(vals: Sequence[V]) -> list[tuple[int, int, V]]:
     """[(first tick, end tick, value)] of the maximal runs of equal values."""
-    out: list[tuple[int, int, object]] = []
+    out: list[tuple[int, int, V]] = []
     for t, v in enumerate(vals):
         if out and out[-1][2] == v and type(out[-1][2]) is type(v):
             out[-1] = (out[-1][0], t + 1, v)
@@ -135,9 +137,10 @@ def write_plot(path: str, columns: Sequence[Column], rows: Sequence[Sequence[int
             num = [v for v in vals if v is not None]
             lo, hi = min(num, default=0), max(num, default=0)
             span = (hi - lo) or 1
-            levels = [None if v is None else y0 + (0.7 * v if isinstance(t, BitT) else 0.1 + 0.6 * (v - lo) / span)
+            levels: list[float | None] = [None if v is None else y0 + (0.7 * v if isinstance(t, BitT) else 0.1 + 0.6 * (v - lo) / span)
                       for v in vals]
-            xs, ys = [], []
+            xs: list[float] = []
+            ys: list[float] = []
             for a, b, y in _runs(levels):  # a step line, broken where the wire is silent
                 if y is None:
                     if xs:
