@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from .diagnostics import Diagnostics
 from .ir import Circuit
+from .passes.durations import too_short
 from .types import IntT
 from .units import dimension, parse_quantity, si, to_ticks
 
@@ -39,11 +40,12 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
                 diags.error("E0601", f"-P {name}={text}: {name} is a duration; write e.g. {name}=1.5s", None)
                 continue
             ticks, exact = to_ticks(si(*q), c.clock_hz)
-            if exact < 0:
+            problem = too_short(exact)
+            if problem == "negative":
                 diags.error("E0302", f"-P {name}={text}: a duration cannot be negative", None,
                             help=f"give {name} at least one tick ({float(1000 / c.clock_hz):g} ms)")
                 continue
-            if exact < 1:
+            if problem:
                 diags.error("E0302", f"-P {name}={text}: shorter than one tick ({float(1000 / c.clock_hz):g} ms)", None)
                 continue
             if ticks >= 1 << 32:

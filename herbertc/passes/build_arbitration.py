@@ -16,7 +16,8 @@ from .. import ir
 from ..nodes import KINDS
 from ..source import Span
 from ..types import BIT, TwoWireT, Type
-from .check_types import ERR, to_dur
+from .check_types import ERR
+from .durations import to_dur
 from .context import PassContext
 
 CALLS = {"suppress", "inhibit", "augment", "andnot"}  # the packet model is suppress(a, b, lock T)

@@ -16,7 +16,7 @@ from ..types import (BIT, BitT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
 from .context import PassContext
-from .declare import duration_ticks
+from .durations import quantity_text as _q, to_dur
 
 
 class _Err(Type):
@@ -543,28 +543,6 @@ def _assignable(t: Type, declared: Type) -> bool:
     if isinstance(t, IntT) and isinstance(declared, IntT):
         return True  # assignment wraps to the declared width (documented)
     return False
-
-
-def _q(e: A.QuantityLit) -> str:
-    v = e.value
-    return f"{v.numerator if v.denominator == 1 else float(v):g} {e.unit}" if v.denominator != 1 else f"{v.numerator} {e.unit}"
-
-
-def to_dur(ctx: PassContext, e: A.Expr, what: str, module: str | None, minimum: int = 1) -> ir.Dur:
-    """A duration position: a time literal or the name of a duration parameter."""
-    from .resolve_names import scope_lookup
-    if isinstance(e, A.QuantityLit):
-        return ir.Dur(duration_ticks(ctx, e, what, minimum), None, _q(e))
-    if isinstance(e, A.NameRef):
-        p = scope_lookup(ctx.circuit, module, e.name)
-        if isinstance(p, ir.Param) and p.kind == "duration":
-            e.ref = p
-            return ir.Dur(p.default, p, e.name)
-        ctx.diags.error("E0301", f"{what} must be a duration such as 200 ms or a duration parameter; "
-                        f"'{e.name}' is {'not declared' if p is None else 'not a duration'}", e.span)
-        return ir.Dur(1)
-    ctx.diags.error("E0301", f"{what} must be a duration such as 200 ms", e.span)
-    return ir.Dur(1)
 
 
 def run(ctx: PassContext) -> None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from .. import ir
 from ..types import BitT, EnumT, IntT, TwoWireT
-from .check_types import to_dur
+from .durations import to_dur
 from .context import PassContext
 
 

@@ -14,6 +14,7 @@ from ..types import (BIT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type
                      parse_int_type)
 from ..units import dimension, si
 from .context import PassContext
+from .durations import duration_ticks, quantity_text
 
 RESERVED = {"mode", "true", "false", "stay", "none", "last"}
 
@@ -195,32 +196,9 @@ def _const_int(e: A.Expr) -> int | None:
 
 def _text(e: A.Expr) -> str:
     if isinstance(e, A.QuantityLit):
-        v = e.value
-        num = str(v.numerator) if v.denominator == 1 else f"{float(v):g}"
-        return f"{num} {e.unit}"
+        return quantity_text(e)
     v = _const_int(e)
     return str(v) if v is not None else "?"
-
-
-def duration_ticks(ctx: PassContext, q: A.QuantityLit, what: str, minimum: int = 1) -> int:
-    from ..units import to_ticks
-    if dimension(q.unit) != "time":
-        ctx.diags.error("E0301", f"{what} must be a duration (ms, s, min), not {q.unit}", q.span)
-        return max(minimum, 1)
-    ticks, exact = to_ticks(si(q.value, q.unit), ctx.circuit.clock_hz)
-    if exact < 0:  # a negative is not "short"
-        ctx.diags.error("E0302", f"{what} is negative ({_text(q)})", q.span, help="a duration is at least one tick long")
-        return max(minimum, 1)
-    if exact < minimum:
-        tick_ms = 1000 / ctx.circuit.clock_hz
-        ctx.diags.error("E0302", f"{what} is {float(si(q.value, q.unit) * 1000):g} ms, shorter than one tick "
-                        f"({float(tick_ms):g} ms at {float(ctx.circuit.clock_hz):g} Hz)", q.span,
-                        help="lengthen it or raise the circuit's clock")
-        return max(minimum, 1)
-    if exact != ticks:
-        ctx.diags.warning("W0005", f"{what}: {_text(q)} is {float(exact):.3g} ticks; rounded to {ticks}", q.span,
-                          help="choose a duration that is a whole number of ticks")
-    return ticks
 
 
 def _sensor(ctx: PassContext, d: A.SensorDecl) -> None:
