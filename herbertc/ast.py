@@ -17,6 +17,7 @@ from .source import Span
 class Expr:
     span: Span
     ty: Any = field(default=None, init=False, repr=False)  # types.Type, set by check_types
+    folded: int | None = field(default=None, init=False, repr=False)  # its constant value, set by check_types
 
 
 @dataclass(eq=False)
@@ -66,6 +67,7 @@ class Call(Expr):
     func: str
     args: list[Expr]
     state: str | None = field(default=None, init=False)  # register name for held/rise/fall
+    ticks: Any = field(default=None, init=False, repr=False)  # ir.Dur of held(x, T), set by check_types
 
 
 @dataclass(eq=False)

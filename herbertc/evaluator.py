@@ -251,7 +251,7 @@ class Evaluator:
 
     # --------------------------------------------------------------- expressions
     def ev(self, e: A.Expr, env, commit: bool = True) -> int:
-        f = getattr(e, "folded", None)
+        f = e.folded
         if f is not None and not isinstance(e, A.Call):
             return f
         if isinstance(e, A.NameRef):

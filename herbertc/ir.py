@@ -70,6 +70,7 @@ class Const:
     type: Type
     value: int
     decl: A.ConstDecl | None = field(default=None, repr=False)
+    checking: bool = field(default=False, repr=False)  # check_types has started on it (finds cycles)
 
     @property
     def key(self) -> str:
@@ -83,6 +84,7 @@ class Signal:
     type: Type
     expr: A.Expr
     module: str | None = None
+    checking: bool = field(default=False, repr=False)  # check_types has started on it (finds cycles)
 
     @property
     def key(self) -> str:

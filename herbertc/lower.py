@@ -186,7 +186,7 @@ class Lowerer:
 
     # expressions -------------------------------------------------------------
     def expr(self, e: A.Expr) -> tuple:
-        f = getattr(e, "folded", None)
+        f = e.folded
         if f is not None and not isinstance(e, A.Call):
             return ("const", f)
         if isinstance(e, A.NameRef):

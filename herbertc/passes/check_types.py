@@ -52,7 +52,7 @@ class Checker:
     def adapt(self, e: A.Expr, t: Type) -> Type:
         """Give an untyped constant expression the type `t` (if it fits)."""
         if isinstance(e.ty, IntT) and e.ty.literal:
-            v = getattr(e, "folded", None)
+            v = e.folded
             return self.check(e, t) if v is None else self._fit(e, v, t)
         return e.ty
 
@@ -120,7 +120,7 @@ class Checker:
                 return self.err("E0201", f"only bit vectors and integers can be indexed, not {bt}", e.base.span)
             if not isinstance(it, IntT):
                 return self.err("E0201", f"an index is an integer, not {it}", e.index.span)
-            v = getattr(e.index, "folded", None)
+            v = e.index.folded
             if v is not None and not 0 <= v < bt.width:
                 return self.err("E0201", f"index {v} is out of range for {bt} (0..{bt.width - 1})", e.index.span)
             return BIT
@@ -367,7 +367,7 @@ class Checker:
         """Constant-fold an expression whose operands are all folded."""
         from ..evaluator import eval_pure
         kids = [k for k in (getattr(e, "left", None), getattr(e, "right", None), getattr(e, "operand", None)) if k is not None]
-        if all(getattr(k, "folded", None) is not None for k in kids):
+        if all(k.folded is not None for k in kids):
             e.folded = eval_pure(e, {k: k.folded for k in kids})
 
     def _call(self, e: A.Call, exp: Type | None) -> Type:
@@ -488,7 +488,7 @@ class Checker:
     # ------------------------------------------------------------- declarations
     def _const(self, k: ir.Const) -> None:
         d = k.decl
-        if getattr(k, "checking", False):
+        if k.checking:
             self.err("E0501", f"constant '{k.name}' is defined in terms of itself", d.name_span)
             k.type = ERR
             return
@@ -498,7 +498,7 @@ class Checker:
         declared = k.type
         t = self.check(d.value, declared)
         self.module, self.owner = saved
-        v = getattr(d.value, "folded", None)
+        v = d.value.folded
         if t is ERR:
             k.type = ERR
             return
@@ -511,7 +511,7 @@ class Checker:
         k.value = v
 
     def signal(self, s: ir.Signal) -> None:
-        if getattr(s, "checking", False):
+        if s.checking:
             s.type = ERR  # cycle: reported by the causality pass with the whole loop
             return
         s.checking = True
@@ -549,10 +549,10 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     ch = Checker(ctx)
     for k in c.consts.values():
-        if not getattr(k, "checking", False):  # not already checked through a reference
+        if not k.checking:  # not already checked through a reference
             ch._const(k)
     for s in list(c.signals.values()):
-        if not getattr(s, "checking", False):
+        if not s.checking:
             ch.signal(s)
     for m in c.monostables.values():
         ch.module, ch.owner = m.module, m.name

@@ -23,7 +23,7 @@ def always_on(m: ir.Module) -> bool:
         return False
     if m.applicability is None:
         return True
-    return getattr(m.applicability, "folded", None) == 1
+    return m.applicability.folded == 1
 
 
 def run(ctx: PassContext) -> None:
