@@ -122,7 +122,7 @@ class Evaluator:
         out_vals: dict[ir.Output, tuple[bool, int, tuple[str, ...]]] = {}
         node_vals: dict[str, tuple[bool, int, tuple[str, ...]]] = {}
         for key in c.schedule:
-            kind = key.split(":", 1)[0]
+            kind = key.kind
             ent = c.entity(key)
             if kind == "mono":
                 env[key] = int(self.mono[ent.name][0] > 0)

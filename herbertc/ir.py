@@ -3,7 +3,7 @@ renderer and the differ.  Documented in docs/ir.md.
 
 Entities (dataclasses below) are the seed's parts: sensors (P's), derived signals,
 monostables, modules (applicability + transfer), arbitration nodes, actuators (A's).
-`Circuit.graph` is a networkx DiGraph over entity keys ("sensor:beam", "module:grab",
+`Circuit.graph` is a networkx DiGraph over entity keys (`Key`: "sensor:beam", "module:grab",
 "node:hand.S_deposit", ...) whose edges are data dependencies; an edge with
 `register=True` feeds a register (monostable, hold timer) and does not order the tick.
 Expressions are the annotated AST (ast.Expr with `.ty` and, on names, `.ref`).
@@ -21,6 +21,26 @@ from .source import Span
 from .types import Type, Unit
 
 
+class Key(str):
+    """An entity's key in `Circuit.graph`: "KIND:NAME", KIND one of sensor, const, param,
+    signal, mono, module, out, node, actuator.  A str, so graph ids, dumps and diagrams read
+    as before; `kind` and `name` say what it is without splitting strings at every use."""
+
+    __slots__ = ()
+
+    @classmethod
+    def of(cls, kind: str, name: str) -> "Key":
+        return cls(f"{kind}:{name}")
+
+    @property
+    def kind(self) -> str:
+        return self.partition(":")[0]
+
+    @property
+    def name(self) -> str:
+        return self.partition(":")[2]
+
+
 @dataclass(eq=False)
 class Param:
     """A run-time overridable constant (params struct in generated code)."""
@@ -33,8 +53,8 @@ class Param:
     source_text: str  # as written, for diagrams and diffs ("1 s")
 
     @property
-    def key(self) -> str:
-        return f"param:{self.name}"
+    def key(self) -> Key:
+        return Key.of("param", self.name)
 
 
 @dataclass(frozen=True)
@@ -59,8 +79,8 @@ class Sensor:
     rate_text: str = ""
 
     @property
-    def key(self) -> str:
-        return f"sensor:{self.name}"
+    def key(self) -> Key:
+        return Key.of("sensor", self.name)
 
 
 @dataclass(eq=False)
@@ -73,8 +93,8 @@ class Const:
     checking: bool = field(default=False, repr=False)  # check_types has started on it (finds cycles)
 
     @property
-    def key(self) -> str:
-        return f"const:{self.name}"
+    def key(self) -> Key:
+        return Key.of("const", self.name)
 
 
 @dataclass(eq=False)
@@ -87,8 +107,8 @@ class Signal:
     checking: bool = field(default=False, repr=False)  # check_types has started on it (finds cycles)
 
     @property
-    def key(self) -> str:
-        return f"signal:{self.name}"
+    def key(self) -> Key:
+        return Key.of("signal", self.name)
 
 
 @dataclass(eq=False)
@@ -112,8 +132,8 @@ class Monostable:
     spec: A.ModeSpec | None = field(default=None, repr=False)  # as written (durations converted later)
 
     @property
-    def key(self) -> str:
-        return f"mono:{self.name}"
+    def key(self) -> Key:
+        return Key.of("mono", self.name)
 
 
 @dataclass(eq=False)
@@ -133,8 +153,8 @@ class Output:
         return self.actuator + (f".{self.wire}" if self.wire else "")
 
     @property
-    def key(self) -> str:
-        return f"out:{self.module.name}>{self.target}"
+    def key(self) -> Key:
+        return Key.of("out", f"{self.module.name}>{self.target}")
 
     @property
     def label(self) -> str:  # trace column
@@ -159,8 +179,8 @@ class Module:
     decl: A.ModuleDecl | None = field(default=None, repr=False)
 
     @property
-    def key(self) -> str:
-        return f"module:{self.name}"
+    def key(self) -> Key:
+        return Key.of("module", self.name)
 
     @property
     def period(self) -> int:
@@ -193,8 +213,8 @@ class Node:
     hold_explicit: bool = False  # written in the source (else the default rule)
 
     @property
-    def key(self) -> str:
-        return f"node:{self.id}"
+    def key(self) -> Key:
+        return Key.of("node", self.id)
 
     def port(self, role: str) -> Port:
         return next(p for p in self.ports if p.role == role)
@@ -214,8 +234,8 @@ class Actuator:
     expire_explicit: bool = False
 
     @property
-    def key(self) -> str:
-        return f"actuator:{self.name}"
+    def key(self) -> Key:
+        return Key.of("actuator", self.name)
 
 
 Entity = Union[Sensor, Const, Param, Signal, Monostable, Module, Node, Actuator, Output]
@@ -236,7 +256,7 @@ class Circuit:
     actuators: dict[str, Actuator] = field(default_factory=dict)
     levels: dict[str, list[str]] = field(default_factory=dict)  # level -> module names, in order
     graph: nx.DiGraph = field(default_factory=nx.DiGraph)
-    schedule: list[str] = field(default_factory=list)  # entity keys in evaluation order
+    schedule: list[Key] = field(default_factory=list)  # entity keys in evaluation order
     types: dict[str, Type] = field(default_factory=dict)
     param_values: dict[str, int] = field(default_factory=dict)  # defaults with -P overrides applied
 

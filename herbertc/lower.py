@@ -128,7 +128,7 @@ class Lowerer:
         self.node_vals: dict[str, tuple[tuple, tuple, tuple]] = {}
         self.p.body.append(("comment", "2. wires, in dependency order"))
         for key in c.schedule:
-            kind = key.split(":", 1)[0]
+            kind = key.kind
             ent = c.entity(key)
             if kind == "mono":
                 self.env[key] = self.let(mangle("mono", ent.name), ("bin", ">", ("var", f"S.{mangle('cnt', ent.name)}"), C0),

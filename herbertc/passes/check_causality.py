@@ -20,9 +20,9 @@ def run(ctx: PassContext) -> None:
             continue
         sub = g.subgraph(comp)
         cycle = [u for u, _ in nx.find_cycle(sub, source=comp[0])]
-        names = [k.split(":", 1)[1] for k in cycle]
+        names = [k.name for k in cycle]
         first = ctx.circuit.entity(cycle[0])
         d = ctx.diags.error("E0501", "combinational cycle: " + " -> ".join(names + [names[0]]), first.span,
                             help="break the loop with a monostable (a register), or compute one side from sensors only")
         for k in cycle[1:]:
-            d.notes.append((f"'{k.split(':', 1)[1]}' is on the cycle", ctx.circuit.entity(k).span))
+            d.notes.append((f"'{k.name}' is on the cycle", ctx.circuit.entity(k).span))

@@ -16,4 +16,4 @@ ORDER = {"sensor": 0, "const": 1, "param": 1, "mono": 2, "signal": 3, "module": 
 def run(ctx: PassContext) -> None:
     g = combinational(ctx.circuit.graph)
     ctx.circuit.schedule = list(nx.lexicographical_topological_sort(
-        g, key=lambda k: (ORDER.get(k.split(":", 1)[0], 9), k)))
+        g, key=lambda k: (ORDER.get(k.kind, 9), k)))
