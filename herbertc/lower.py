@@ -1,9 +1,11 @@
 """Lowering: IR -> a straight-line program over integers (the LIR) that every backend prints.
 
 The LIR is deliberately tiny so that printing it in Python and in C cannot disagree:
-  expressions  ("const", v) ("var", name) ("wrap", signed, width, e) ("bin", op, a, b)
+  expressions  ("const", v) ("var", Var) ("wrap", signed, width, e) ("bin", op, a, b)
                ("un", op, a) ("sel", c, a, b) ("call", helper, a, ...)
-  statements   ("let", name, e, comment) ("comment", text)
+  statements   Let(name, e, comment) Comment(text)
+A `Var` says where a variable lives (a local of the step function, or a member of the
+state, the params or the inputs), so no backend parses it out of a name.
 `bin` ops + - * & | ^ << ~ only ever appear directly under `wrap` (modular arithmetic,
 then reduction to the declared width: the single definition of overflow); comparisons,
 and/or, `div`/`mod` helpers, `shr` and `sel` are exact on in-range values.
@@ -39,6 +41,24 @@ def mangle(prefix: str, name: str) -> str:
     return ident
 
 
+@dataclass(frozen=True)
+class Var:
+    name: str
+    space: str = "local"  # "local" | "state" | "param" | "input"
+
+
+@dataclass(frozen=True)
+class Let:
+    name: str  # a local
+    expr: tuple
+    comment: str = ""
+
+
+@dataclass(frozen=True)
+class Comment:
+    text: str
+
+
 @dataclass
 class StateVar:
     name: str
@@ -55,7 +75,7 @@ class Program:
     state: list[StateVar] = field(default_factory=list)
     params: list[tuple[str, str, int, str]] = field(default_factory=list)  # (hb name, var, default, comment)
     enables: list[tuple[str, str, str | None]] = field(default_factory=list)  # (module, var, level)
-    body: list[tuple] = field(default_factory=list)
+    body: list[Let | Comment] = field(default_factory=list)
     commit: list[tuple[str, str]] = field(default_factory=list)  # state var <- local
     outputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (actuator, local, type)
     winners: list[tuple[str, str, Labels]] = field(default_factory=list)  # (actuator, local, label table)
@@ -87,8 +107,8 @@ class Lowerer:
 
     # helpers -----------------------------------------------------------------
     def let(self, name: str, e, comment: str = "") -> tuple:
-        self.p.body.append(("let", name, e, comment))
-        return ("var", name)
+        self.p.body.append(Let(name, e, comment))
+        return ("var", Var(name))
 
     def fresh(self, base: str) -> str:
         self.tmp += 1
@@ -96,15 +116,15 @@ class Lowerer:
 
     def state(self, name: str, reset: int, comment: str, wide: bool = False) -> tuple:
         self.p.state.append(StateVar(name, reset, comment, wide))
-        return ("var", f"S.{name}")
+        return ("var", Var(name, "state"))
 
     def nxt(self, state: str, e, comment: str = "") -> None:
-        local = self.let(f"nx_{state}", e, comment)[1]
+        local = self.let(f"nx_{state}", e, comment)[1].name
         self.p.commit.append((state, local))
 
     def ticks(self, d: ir.Dur) -> tuple:
         if d.param is not None:
-            return ("var", f"P.{self.param_var[d.param.name]}")
+            return ("var", Var(self.param_var[d.param.name], "param"))
         return ("const", d.ticks)
 
     # program -----------------------------------------------------------------
@@ -119,19 +139,19 @@ class Lowerer:
         for m in sorted(c.modules.values(), key=lambda m: m.name):
             self.p.enables.append((m.name, mangle("en", m.name), m.level))
         self.tick = self.state("tick", 0, "ticks since reset", wide=True)
-        self.p.body.append(("comment", "1. sensors (sampled at their declared rates; sample-and-hold between updates)"))
+        self.p.body.append(Comment("1. sensors (sampled at their declared rates; sample-and-hold between updates)"))
         self.env: dict[str, tuple] = {}
         for s in sorted(c.sensors.values(), key=lambda s: s.name):
             self.sensor(s)
         # a packet source: (present, value, winner code) LIR expressions
         self.out_vals: dict[ir.Output, tuple[tuple, tuple, tuple]] = {}
         self.node_vals: dict[str, tuple[tuple, tuple, tuple]] = {}
-        self.p.body.append(("comment", "2. wires, in dependency order"))
+        self.p.body.append(Comment("2. wires, in dependency order"))
         for key in c.schedule:
             kind = key.kind
             ent = c.entity(key)
             if kind == "mono":
-                self.env[key] = self.let(mangle("mono", ent.name), ("bin", ">", ("var", f"S.{mangle('cnt', ent.name)}"), C0),
+                self.env[key] = self.let(mangle("mono", ent.name), ("bin", ">", ("var", Var(mangle("cnt", ent.name), "state")), C0),
                                          f"monostable {ent.name}")
             elif kind == "signal":
                 self.env[key] = self.let(mangle("sig", ent.name), W(ent.type, self.expr(ent.expr)), f"signal {ent.name}")
@@ -141,7 +161,7 @@ class Lowerer:
                 self.node(ent)
             elif kind == "actuator":
                 self.actuator(ent)
-        self.p.body.append(("comment", "3. registers' next values (committed together at the end of the tick)"))
+        self.p.body.append(Comment("3. registers' next values (committed together at the end of the tick)"))
         for m in sorted(c.monostables.values(), key=lambda m: m.name):
             self.monostable(m)
         for reg, (local_expr, state) in sorted(self.pending_regs.items()):
@@ -151,15 +171,15 @@ class Lowerer:
         self.p.columns = trace_columns(c)
         for col in self.p.columns:
             if col.group == "sensor":
-                self.p.probes.append((None, self.env[f"field:{col.name}"][1]))
+                self.p.probes.append((None, self.env[f"field:{col.name}"][1].name))
             elif col.group in ("signal", "mono", "actuator", "winner"):
-                self.p.probes.append((None, self.env[col.key][1]))
+                self.p.probes.append((None, self.env[col.key][1].name))
             elif col.group == "module":
                 pr, v, _ = self.out_vals[col.entity]
-                self.p.probes.append((pr[1], v[1]))
+                self.p.probes.append((pr[1].name, v[1].name))
             else:
                 pr, v, _ = self.node_vals[col.entity.id]
-                self.p.probes.append((pr[1], v[1]))
+                self.p.probes.append((pr[1].name, v[1].name))
         return self.p
 
     def sensor(self, s: ir.Sensor) -> None:
@@ -175,7 +195,7 @@ class Lowerer:
         for f, t in fields:
             var = mangle("in", f)
             self.p.inputs.append((f, var, t))
-            raw = W(t, ("var", f"I.{var}"))
+            raw = W(t, ("var", Var(var, "input")))
             if update is None:
                 self.env[f"field:{f}"] = self.let(mangle("sen", f), raw, f"sensor {f}")
             else:
@@ -194,7 +214,7 @@ class Lowerer:
             if isinstance(r, ir.Sensor):
                 return self.env[f"field:{r.name}"]
             if isinstance(r, ir.Param):
-                return ("var", f"P.{self.param_var[r.name]}")
+                return ("var", Var(self.param_var[r.name], "param"))
             if isinstance(r, (ir.Signal, ir.Monostable)):
                 return self.env[r.key]
             if isinstance(r, ir.Const):
@@ -276,7 +296,7 @@ class Lowerer:
         base = m.name
         app = self.let(mangle("app", base), self.expr(m.applicability) if m.applicability is not None else C1,
                        f"applicability of {m.name}")
-        en = ("var", f"P.{mangle('en', m.name)}")
+        en = ("var", Var(mangle("en", m.name), "param"))
         if m.once:
             prev = self.state(mangle("prev", base), 0, f"{m.name}'s applicability last tick (packets once)")
             slot = ("un", "not", prev)
@@ -316,7 +336,7 @@ class Lowerer:
         hold = self.ticks(n.hold)
         views = []
         contributed = []  # winner code each port contributes (kind.winner "all")
-        self.p.body.append(("comment", f"node {n.id}: {kind.name} ({kind.doc})"))
+        self.p.body.append(Comment(f"node {n.id}: {kind.name} ({kind.doc})"))
         for i, port in enumerate(n.ports):
             pres, val, code = self.source(port.source)
             contributed.append(("sel", pres, code, C0))
@@ -408,14 +428,14 @@ class Lowerer:
         win = self.let(mangle("win", base), ("sel", ("bin", "<", since, expire), lastw, C0),
                        f"who commands {base} (a code of WINNERS[{base!r}]; 0 = none)")
         self.env[f"winner:{a.name}"] = win
-        self.p.winners.append((a.name, win[1], self.tables.actuators[base]))
+        self.p.winners.append((a.name, win[1].name, self.tables.actuators[base]))
         if a.idle is None:
             cmd = last
         else:
             cmd = ("sel", ("bin", "<", since, expire), last, ("const", a.idle))
         v = self.let(mangle("act", base), cmd, f"actuator {base} (idle {a.idle_text})")
         self.env[a.key] = v
-        self.p.outputs.append((a.name, v[1], a.type))
+        self.p.outputs.append((a.name, v[1].name, a.type))
 
     def monostable(self, m: ir.Monostable) -> None:
         cnt_s = mangle("cnt", m.name)

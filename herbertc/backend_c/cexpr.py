@@ -14,7 +14,7 @@ A value has a C kind: "i" (int64_t) or "u" (uint64_t, only the 64-bit tick count
 """
 from __future__ import annotations
 
-from typing import Callable
+from typing import Any, Callable
 
 INT64_MIN, INT64_MAX = -(1 << 63), (1 << 63) - 1
 MODULAR_BIN = {"+", "-", "*", "&", "|", "^"}
@@ -141,7 +141,7 @@ def c_uint(v: int) -> str:
 class ExprPrinter:
     """Prints one LIR expression; `name(var)` maps LIR variables (S.x, P.x, I.x, locals) to C."""
 
-    def __init__(self, name: Callable[[str], str], kind: Callable[[str], str]):
+    def __init__(self, name: Callable[[Any], str], kind: Callable[[Any], str]):  # a ("var", Var) -> C name, C kind
         self.name, self.kind = name, kind
 
     # -- exact mode: an int64_t (or uint64_t for kind "u") -------------------------

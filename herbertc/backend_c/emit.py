@@ -10,7 +10,7 @@ import os
 from pathlib import Path
 
 from .. import __version__
-from ..lower import Program
+from ..lower import Comment, Let, Program, Var
 from .cexpr import HELPERS, ExprPrinter, c_int
 from .layout import Layout, layout_of
 from .names import c_comment, c_ident, c_string
@@ -24,14 +24,14 @@ def _live(prog: Program) -> set[str]:
 
     def walk(x) -> None:
         if x[0] == "var":
-            live.add(x[1])
+            live.add(x[1].name)
         elif x[0] != "const":
             for a in x[1:]:
                 if isinstance(a, tuple):
                     walk(a)
     for st in reversed(prog.body):
-        if st[0] == "let" and st[1] in live:
-            walk(st[2])
+        if isinstance(st, Let) and st.name in live:
+            walk(st.expr)
     return live
 
 
@@ -45,21 +45,15 @@ class CPrinter:
         self.ex = ExprPrinter(self._name, self._kind)
 
     # LIR variables -> C
-    def _name(self, var: str) -> str:
-        if var.startswith("S."):
-            return f"s->{c_ident(var[2:])}"
-        if var.startswith("P."):
-            return f"p->{c_ident(var[2:])}"
-        if var.startswith("I."):
-            return f"in->{c_ident(var[2:])}"
-        return c_ident(var)
+    def _name(self, var: Var) -> str:
+        return {"state": "s->", "param": "p->", "input": "in->"}.get(var.space, "") + c_ident(var.name)
 
-    def _kind(self, var: str) -> str:
-        if var.startswith("S."):
-            return "u" if var[2:] in self.wide else "i"
-        if var.startswith(("P.", "I.")):
+    def _kind(self, var: Var) -> str:
+        if var.space == "state":
+            return "u" if var.name in self.wide else "i"
+        if var.space in ("param", "input"):
             return "i"
-        return self.local_kind[var]
+        return self.local_kind[var.name]
 
     def banner(self, what: str) -> str:
         src = ", ".join(self.sources) or "?"
@@ -235,11 +229,11 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
         live = _live(p)
         o: list[str] = []
         for st in p.body:
-            if st[0] == "comment":
-                o.append(f"    /* {c_comment(st[1])} */")
+            if isinstance(st, Comment):
+                o.append(f"    /* {c_comment(st.text)} */")
                 continue
-            _, name, expr, comment = st
-            code, kind = self.ex.exact(expr)
+            name, comment = st.name, st.comment
+            code, kind = self.ex.exact(st.expr)
             self.local_kind[name] = kind
             note = f" /* {c_comment(comment)} */" if comment else ""
             if name not in live:

@@ -10,7 +10,7 @@ Straight-line code in one function body, locals only: fast enough to co-simulate
 from __future__ import annotations
 
 from .. import __version__
-from ..lower import Program
+from ..lower import Comment, Program, Var
 from ..types import EnumT, TwoWireT, Type, fmt_value
 
 
@@ -62,10 +62,8 @@ class PyPrinter:
         if tag == "const":
             return str(x[1])
         if tag == "var":
-            name = x[1]
-            if name.startswith("I."):
-                return name[2:]
-            return name
+            v: Var = x[1]
+            return {"state": "S.", "param": "P."}.get(v.space, "") + v.name  # inputs are locals of step()
         if tag == "wrap":
             _, signed, w, inner = x
             mask = (1 << w) - 1
@@ -220,11 +218,10 @@ class PyPrinter:
         for f, var, _ in p.inputs:
             w(f"        {var} = get({f!r}, 0)")
         for st in p.body:
-            if st[0] == "comment":
-                w(f"        # {st[1]}")
+            if isinstance(st, Comment):
+                w(f"        # {st.text}")
             else:
-                _, name, expr, comment = st
-                w(f"        {name} = {self.e(expr)}" + (f"  # {comment}" if comment else ""))
+                w(f"        {st.name} = {self.e(st.expr)}" + (f"  # {st.comment}" if st.comment else ""))
         w("        # commit registers")
         for state, local in p.commit:
             w(f"        S.{state} = {local}")
