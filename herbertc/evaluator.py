@@ -250,7 +250,7 @@ class Evaluator:
         st[0], st[1] = c2, refr
 
     # --------------------------------------------------------------- expressions
-    def ev(self, e: A.Expr, env, commit: bool = True) -> int:
+    def ev(self, e: A.Expr, env) -> int:
         f = e.folded
         if f is not None and not isinstance(e, A.Call):
             return f
@@ -266,36 +266,36 @@ class Evaluator:
                 return r.value
             raise AssertionError(f"unresolved {e.name}")
         if isinstance(e, A.Unary):
-            v = self.ev(e.operand, env, commit)
+            v = self.ev(e.operand, env)
             if e.op == "not":
                 return 1 - v
             return wrap(-v if e.op == "-" else ~v, e.ty)
         if isinstance(e, A.Binary):
-            a = self.ev(e.left, env, commit)
-            b = self.ev(e.right, env, commit)
+            a = self.ev(e.left, env)
+            b = self.ev(e.right, env)
             r = _binop(e.op, a, b)
             return wrap(r, e.ty) if isinstance(e.ty, (IntT, BitsT)) else r
         if isinstance(e, A.IfExpr):
-            cnd = self.ev(e.cond, env, commit)
-            a = self.ev(e.then, env, commit)
-            b = self.ev(e.else_, env, commit)
+            cnd = self.ev(e.cond, env)
+            a = self.ev(e.then, env)
+            b = self.ev(e.else_, env)
             return wrap(a if cnd else b, e.ty) if isinstance(e.ty, IntT) else (a if cnd else b)
         if isinstance(e, A.Index):
-            v = self.ev(e.base, env, commit)
-            i = self.ev(e.index, env, commit)
+            v = self.ev(e.base, env)
+            i = self.ev(e.index, env)
             return (v >> i) & 1 if 0 <= i < e.base.ty.width else 0
         if isinstance(e, A.FieldAccess):
             bt = e.base.ty
             if isinstance(bt, RecordT):
                 return env[f"{e.base.ref.name}.{e.name}"]
-            v = self.ev(e.base, env, commit)
+            v = self.ev(e.base, env)
             return (v >> (1 if e.name == bt.wires[0] else 0)) & 1
         if isinstance(e, A.Call):
-            return self._call(e, env, commit)
+            return self._call(e, env)
         raise AssertionError(type(e))
 
-    def _call(self, e: A.Call, env, commit: bool) -> int:
-        args = [self.ev(a, env, commit) for a in e.args if a.ty is not None]
+    def _call(self, e: A.Call, env) -> int:
+        args = [self.ev(a, env) for a in e.args if a.ty is not None]
         f = e.func
         if f in ("held", "rise", "fall"):
             reg = self.regs.get(e.state, 0)
@@ -307,8 +307,7 @@ class Evaluator:
             else:
                 out = int(x and not reg) if f == "rise" else int(reg and not x)
                 nxt = x
-            if commit:
-                self.pending[e.state] = nxt
+            self.pending[e.state] = nxt
             return out
         t: Type = e.ty
         if f.startswith(("u", "s")) and f[1:].isdigit() or f.startswith("bits"):

@@ -15,7 +15,7 @@ from html import escape
 
 from .. import ir
 from ..nodes import KINDS
-from ..semdiff import expr_text, num_text
+from ..exprtext import expr_text, num_text
 from ..types import TwoWireT
 
 
