@@ -11,7 +11,9 @@ from .diagnostics import Diagnostics
 from .ir import Circuit
 from .passes import (build_arbitration, check_causality, check_nesting, check_types, convert_durations, declare,
                      expand_arrays, lint, load_imports, resolve_names, schedule)
+from .params import apply_overrides
 from .passes.context import Options, PassContext
+from .source import Span
 
 # (name, module, stop after this pass if errors so far)
 PASSES = [
@@ -54,7 +56,6 @@ def compile_file(path: str, options: Options | None = None, stop_after: str | No
             if name == stop_after:
                 break
     except RecursionError:
-        from .source import Span
         diags.error("E0005", "expression nested too deeply to parse", Span(path, 1, 1, 1, 2),
                     help="give inner parts names (`let NAME = ...` in a module, or signals) and use the names")
         return Result(None, diags)
@@ -62,6 +63,5 @@ def compile_file(path: str, options: Options | None = None, stop_after: str | No
         sys.setrecursionlimit(old)
     if diags.has_errors:
         return Result(None, diags)
-    from .params import apply_overrides
     apply_overrides(ctx.circuit, ctx.options.params, diags)
     return Result(None if diags.has_errors else ctx.circuit, diags)

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from . import ast as A
 from . import ir
 from .nodes import KINDS
-from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type
+from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type, wrap
 from .winners import Labels, Tables, canonical, passing
 from .wires import Column, trace_columns
 
@@ -85,7 +85,6 @@ class Program:
 
 def W(t: Type, e) -> tuple:
     if e[0] == "const":  # fold: constants are already known to fit, but reduce anyway
-        from .types import wrap
         return ("const", wrap(e[1], t))
     return ("wrap", isinstance(t, IntT) and t.signed, t.width, e)
 

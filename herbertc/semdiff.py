@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from . import ast as A
 from . import ir
 from .exprtext import expr_text, num_text, type_text
+from .nodes import KINDS
 
 # ------------------------------------------------------------------ IR outline
 @dataclass(frozen=True)
@@ -69,7 +70,6 @@ def tree_text(s: ir.Source | None) -> str:
 
 
 def _symbol(n: ir.Node) -> str:
-    from .nodes import KINDS
     return KINDS[n.kind].symbol if n.kind in KINDS else n.kind
 
 

@@ -14,6 +14,7 @@ from ..lower import Comment, Let, Program, Var
 from .cexpr import HELPERS, ExprPrinter, c_int
 from .layout import Layout, layout_of
 from .names import c_comment, c_ident, c_string
+from .standalone import main_c
 
 
 def _live(prog: Program) -> set[str]:
@@ -248,7 +249,6 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
 
     # ------------------------------------------------------------------ main.c
     def main(self) -> str:
-        from .standalone import main_c
         return self.banner("Standalone host program") + main_c(self.p, self.L)
 
 

@@ -12,6 +12,7 @@ from fractions import Fraction
 
 from .. import ast as A
 from .. import ir
+from ..evaluator import eval_pure
 from ..types import (BIT, BitT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
@@ -365,7 +366,6 @@ class Checker:
 
     def _fold(self, e: A.Expr) -> None:
         """Constant-fold an expression whose operands are all folded."""
-        from ..evaluator import eval_pure
         kids = [k for k in (getattr(e, "left", None), getattr(e, "right", None), getattr(e, "operand", None)) if k is not None]
         if all(k.folded is not None for k in kids):
             e.folded = eval_pure(e, {k: k.folded for k in kids})

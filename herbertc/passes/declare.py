@@ -6,6 +6,7 @@ errors that point at both places.
 from __future__ import annotations
 
 from fractions import Fraction
+from pathlib import Path
 
 from .. import ast as A
 from .. import ir
@@ -30,7 +31,6 @@ def run(ctx: PassContext) -> None:
         if names:
             c.name = names[0].name
         else:
-            from pathlib import Path
             c.name = Path(root.path).stem.replace("-", "_")
 
     def claim(name: str, span: Span, what: str) -> bool:
