@@ -12,7 +12,7 @@ clock 20 Hz
 sensor ir_bottom : bits[16]  # ~2 ft
 sensor ir_top : bits[16]     # ~1 ft
 # The same rings' nearest range bin (signal at least 4x the detection level: about a
-# quarter of a sensor's range, closer for dark surfaces).  The seed uses only the
+# quarter of a sensor's range, closer for dark surfaces).  TR 1151 uses only the
 # outermost limit; BRAKE and SHY below are the only readers of these
 # (docs/navigation.md).
 sensor ir_bottom_near : bits[16]

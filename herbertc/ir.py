@@ -1,7 +1,7 @@
 """The intermediate representation: one `Circuit`, read by every backend, the diagram
 renderer and the differ.  Documented in docs/ir.md.
 
-Entities (dataclasses below) are the seed's parts: sensors (P's), derived signals,
+Entities (dataclasses below) are TR 1151's parts: sensors (P's), derived signals,
 monostables, modules (applicability + transfer), arbitration nodes, actuators (A's).
 `Circuit.graph` is a networkx DiGraph over entity keys (`Key`: "sensor:beam", "module:grab",
 "node:hand.S_deposit", ...) whose edges are data dependencies; an edge with

@@ -6,7 +6,7 @@ run is reproducible to the byte.  At each step, in this order:
      device's); between samples the last value is held;
   2. if a controller tick is due (the interface's clock_hz), the controller steps on
      the held values and every actuator command is handed to its device (the base then
-     applies it at its own command rate, as the seed's base does);
+     applies it at its own command rate, as TR 1151's base does);
   3. the physics advances one step.
 The trajectory has one row per controller tick.
 """

@@ -1,4 +1,4 @@
-"""The seed's timing diagrams as asserted traces: figure 2-2 (inhibition vs suppression of
+"""TR 1151's timing diagrams as asserted traces: figure 2-2 (inhibition vs suppression of
 packet streams), figure 2-4 (the retriggerable monostable, with and without its
 satisfaction reset) and figure 2-6 (Brooks' packet-model lock-out vs the signal model)."""
 from __future__ import annotations

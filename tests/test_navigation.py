@@ -3,7 +3,7 @@
 * course.toml (figure 5-15) over 20 seeds: no contacts; walls followed at a roughly
   constant distance; centred in the narrow corridor.
 * door.toml (figure 5-16) over 20 seeds: through the 26" door in at least 60% of runs
-  (the seed saw 4 of 5).
+  (TR 1151 saw 4 of 5).
 
 The runs are shared by the tests of a module (one fixture per scenario) and spread over
 the machine's cores.  `python tests/test_navigation.py` prints the measured figures

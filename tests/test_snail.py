@@ -1,4 +1,4 @@
-"""The snail of figure 1-3 replays the seed's narrative (§1.2), on every backend."""
+"""The snail of figure 1-3 replays TR 1151's narrative (§1.2), on every backend."""
 from __future__ import annotations
 
 import pytest

@@ -1,4 +1,4 @@
-"""A circuit as a drawing: vertices and edges in the style of the seed's figures.
+"""A circuit as a drawing: vertices and edges in the style of TR 1151's figures.
 
 Sensors (P's) at the left, actuator resources (A's) at the right, modules as boxes
 grouped into their level of competence, derived predicates (signals) and standalone

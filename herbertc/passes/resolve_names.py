@@ -2,7 +2,7 @@
 
 Scopes: a module sees its own params, lets and `mode`, then the global sensors,
 signals, monostables, constants and parameters.  A module can never see another
-module (the seed's independence principle, §1.3): naming one is E0103.
+module (TR 1151's independence principle, §1.3): naming one is E0103.
 Names that resolve to nothing are left for check_types, which knows the expected type
 and may read them as enumeration or two-wire labels.
 """

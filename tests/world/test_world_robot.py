@@ -1,4 +1,4 @@
-"""The robot file: Herbert's hardware as the seed describes it, and its validation."""
+"""The robot file: Herbert's hardware as TR 1151 describes it, and its validation."""
 from __future__ import annotations
 
 import math

@@ -1,5 +1,5 @@
 """Shared helpers for the world tests: tiny scenarios from TOML text, and probes that
-measure a sensor the way the seed's figures were measured."""
+measure a sensor the way TR 1151's figures were measured."""
 from __future__ import annotations
 
 import dataclasses
@@ -9,7 +9,7 @@ from herbertc.world.ir import IRRing, RingSlice, RingSpec
 from herbertc.world.scenario import Scenario, parse_scenario
 from herbertc.world.solids import Material, Solid
 
-WHITE = Material(0.9)  # the seed's "standard 8.5 x 11 piece of white paper"
+WHITE = Material(0.9)  # TR 1151's "standard 8.5 x 11 piece of white paper"
 
 
 def scenario(body: str, seed: int = 1, start: str = '{ x = "0 m", y = "0 m", heading = "0 deg" }') -> Scenario:
