@@ -5,7 +5,7 @@
 For each circuit the first stimulus in circuits/stimuli/ (CIRCUIT-*) is cycled to N
 ticks (a seeded random one if it has none).  Columns (ticks per second, best of R):
   ref      reference evaluator, Evaluator.step
-  py       generated Python, Circuit.step
+  py       generated Python, Circuit.step_codes (the code API the runtime uses)
   c step   generated C, one ctypes call per tick (CController.step)
   c run    generated C, NAME_run for all N ticks, including packing the input dicts
            and unpacking the commands in Python (CController.run_many(trace=False))
