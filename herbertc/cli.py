@@ -242,7 +242,8 @@ def cmd_simulate(args) -> int:
             write_vcd(tmp, ctl.columns, rows, clock, c.name)
     if args.plot:
         with atomic_output(args.plot) as tmp:
-            write_plot(tmp, ctl.columns, rows, clock, f"{c.name} on {Path(args.stimulus).name}")
+            write_plot(tmp, ctl.columns, rows, clock, f"{c.name} on {Path(args.stimulus).name}",
+                       phases=[(p.name, p.start) for p in stim.phases])
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
     print(f"{c.name}: {n} ticks ({n / clock:g} s) on {args.backend}; final commands: {final}")
