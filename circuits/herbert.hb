@@ -16,7 +16,7 @@ param home : u8 = 0  # the home vector, in compass counts (0: north)
 # heading relative to home, -128..127 counts (1.40625 deg each): + is clockwise of home
 signal off = s8(compass - home)
 # "a narrow aperture (3-5 readings) and a wide aperture (> 8 readings)"; here: something
-# on both flanks while the front quadrant is open (not in the seed's form)
+# on both flanks while the front quadrant is open (not TR 1151's form)
 signal door = any(raw & 0b0000000001111000) and any(raw & 0b0001111000000000) and not in_quadrant
 signal aligned = off >= -21 and off <= 21  # within 30 deg of home (BALK's loose threshold)
 signal from_home = off > 88 or off < -88   # heading more than 125 deg away from home

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from .diagnostics import Diagnostics
 from .ir import Circuit
+from .suggest import did_you_mean
+from .passes.durations import too_short
 from .types import BitsT, IntT
 from .units import dimension, parse_quantity, si, to_ticks
 
@@ -33,10 +35,8 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
         name = name or written
         p = c.params.get(name)
         if p is None:
-            import difflib
-            close = difflib.get_close_matches(name, list(c.params), n=1)
             diags.error("E0601", f"-P {name}: the circuit has no parameter '{name}'", None,
-                        help=f"did you mean '{close[0]}'?" if close else
+                        help=did_you_mean(name, c.params) or
                         (f"parameters: {', '.join(sorted(c.params))}" if c.params else "this circuit declares no parameters"))
             continue
         if p.kind == "duration":
@@ -45,7 +45,12 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
                 diags.error("E0601", f"-P {name}={text}: {name} is a duration; write e.g. {name}=1.5s", None)
                 continue
             ticks, exact = to_ticks(si(*q), c.clock_hz)
-            if exact < 1:
+            problem = too_short(exact)
+            if problem == "negative":
+                diags.error("E0302", f"-P {name}={text}: a duration cannot be negative", None,
+                            help=f"give {name} at least one tick ({float(1000 / c.clock_hz):g} ms)")
+                continue
+            if problem:
                 diags.error("E0302", f"-P {name}={text}: shorter than one tick ({float(1000 / c.clock_hz):g} ms)", None)
                 continue
             if ticks >= 1 << 32:

@@ -115,7 +115,7 @@ def test_command_line_names(tmp_path):
     col = head.index("swivel::twist")
     assert all(line.split(",")[col] == "" for line in tr.read_text().splitlines()[1:])  # killed
     rc, _, err = cli("simulate", both, "--stimulus", str(stim), "-P", "jammed=1")
-    assert rc == 1 and "no parameter 'jammed'" in err
+    assert rc == 2 and "no parameter 'jammed'" in err  # a -P the circuit rejects: a usage error
 
 
 # ---------------------------------------------------------------- subsumption by addition

@@ -1,4 +1,4 @@
-"""Seed conformance items of issue 10 that are not figure 6-2 (tests/test_figure_6_2.py):
+"""TR 1151 conformance items of issue 10 that are not figure 6-2 (tests/test_figure_6_2.py):
 abs saturates, -P durations warn like the source, an imported file's clock is re-derived."""
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Figure 6-2 / §6.4: a two-wire command is valid only if at least one wire is high, and
 a suppressor disables its inferior only while the dominant input is valid.  The node
-`turn <- l2 > l1` must equal, wire by wire and tick by tick, the seed's gate network
+`turn <- l2 > l1` must equal, wire by wire and tick by tick, TR 1151's gate network
 `augment(l2.x, andnot(l1.x, l2.y))` for each wire x (y the other wire), over all 16
 pairs of commands, on every backend."""
 from __future__ import annotations

@@ -4,6 +4,7 @@ same canonical text and compile to the same IR."""
 from __future__ import annotations
 
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -30,6 +31,11 @@ def _comments(text: str) -> list[str]:
 
 
 def _ir(text: str, tmp: Path, name: str = "c.hb") -> str:
+    # a circuit's imports (its neighbours in circuits/, circuits/devices/) beside the copy
+    shutil.copytree(ROOT / "circuits" / "devices", tmp / "devices", dirs_exist_ok=True)
+    for other in (ROOT / "circuits").glob("*.hb"):
+        if not (tmp / other.name).exists():
+            shutil.copy(other, tmp / other.name)
     p = tmp / name
     p.write_text(text)
     res = compile_file(str(p))

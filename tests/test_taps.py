@@ -1,4 +1,4 @@
-"""Reading wires (the seed's taps, TUCK §3.5, POINT): a predicate reads the command on an
+"""Reading wires (TR 1151's taps, TUCK §3.5, POINT): a predicate reads the command on an
 actuator's wire, or one wire of a two-wire bundle, with rise/fall/held over it; on
 every backend.  Reading, without a delay, a wire the module drives is E0501
 (tests/bad/84-reads-its-own-wire.hb)."""

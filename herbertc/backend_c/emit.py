@@ -6,14 +6,15 @@ cexpr.py for how Python's unbounded integers become int64_t/uint64_t without UB.
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from .. import __version__
-from ..lower import Program
+from ..lower import Comment, Let, Program, Var
+from ..outputs import atomic_write
 from .cexpr import HELPERS, ExprPrinter, c_int
 from .layout import Layout, layout_of
 from .names import c_comment, c_ident, c_string
+from .standalone import main_c
 
 
 def _live(prog: Program) -> set[str]:
@@ -24,14 +25,14 @@ def _live(prog: Program) -> set[str]:
 
     def walk(x) -> None:
         if x[0] == "var":
-            live.add(x[1])
+            live.add(x[1].name)
         elif x[0] != "const":
             for a in x[1:]:
                 if isinstance(a, tuple):
                     walk(a)
     for st in reversed(prog.body):
-        if st[0] == "let" and st[1] in live:
-            walk(st[2])
+        if isinstance(st, Let) and st.name in live:
+            walk(st.expr)
     return live
 
 
@@ -45,21 +46,15 @@ class CPrinter:
         self.ex = ExprPrinter(self._name, self._kind)
 
     # LIR variables -> C
-    def _name(self, var: str) -> str:
-        if var.startswith("S."):
-            return f"s->{c_ident(var[2:])}"
-        if var.startswith("P."):
-            return f"p->{c_ident(var[2:])}"
-        if var.startswith("I."):
-            return f"in->{c_ident(var[2:])}"
-        return c_ident(var)
+    def _name(self, var: Var) -> str:
+        return {"state": "s->", "param": "p->", "input": "in->"}.get(var.space, "") + c_ident(var.name)
 
-    def _kind(self, var: str) -> str:
-        if var.startswith("S."):
-            return "u" if var[2:] in self.wide else "i"
-        if var.startswith(("P.", "I.")):
+    def _kind(self, var: Var) -> str:
+        if var.space == "state":
+            return "u" if var.name in self.wide else "i"
+        if var.space in ("param", "input"):
             return "i"
-        return self.local_kind[var]
+        return self.local_kind[var.name]
 
     def banner(self, what: str) -> str:
         src = ", ".join(self.sources) or "?"
@@ -152,6 +147,13 @@ void {X}_run({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs out[])
 void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs out[], {X}_wires wires[]);
 /* Trace column names, in {X}_wires order. */
 extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
+""")
+        if p.winners:
+            w("/* Winner labels: s.wires' ACTUATOR.winner member is a code into its actuator's table; \"\" = no module\n"
+              " * (several modules are joined by '+', dominant first; docs/semantics.md, \"Winners\"). */")
+        for (a, member), (_, _, labels) in zip(L.outputs, p.winners):
+            w(f"extern const char *const {X}_winner_labels_{member}[{len(labels)}]; /* {c_comment(a)} */")
+        w(f"""
 
 #endif
 """)
@@ -166,6 +168,10 @@ extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
         w(HELPERS)
         names = ", ".join(c_string(c.name) for c in p.columns) or '""'
         w(f"const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1] = {{{names}}};\n")
+        for (_, member), (_, _, labels) in zip(L.outputs, p.winners):
+            w(f"const char *const {X}_winner_labels_{member}[{len(labels)}] = {{{', '.join(c_string(l) for l in labels)}}};")
+        if p.winners:
+            w("")
         w(f"void {X}_params_default({X}_params *params)\n{{")
         w("    memset(params, 0, sizeof *params);")
         for (_, m, default), (_, _, _, comment) in zip(L.params, p.params):
@@ -224,11 +230,11 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
         live = _live(p)
         o: list[str] = []
         for st in p.body:
-            if st[0] == "comment":
-                o.append(f"    /* {c_comment(st[1])} */")
+            if isinstance(st, Comment):
+                o.append(f"    /* {c_comment(st.text)} */")
                 continue
-            _, name, expr, comment = st
-            code, kind = self.ex.exact(expr)
+            name, comment = st.name, st.comment
+            code, kind = self.ex.exact(st.expr)
             self.local_kind[name] = kind
             note = f" /* {c_comment(comment)} */" if comment else ""
             if name not in live:
@@ -243,7 +249,6 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
 
     # ------------------------------------------------------------------ main.c
     def main(self) -> str:
-        from .standalone import main_c
         return self.banner("Standalone host program") + main_c(self.p, self.L)
 
 
@@ -264,8 +269,6 @@ def write_c(prog: Program, outdir: str, standalone: bool = False, sources: list[
     paths = []
     for fname, text in generate(prog, sources or [], standalone).items():
         path = d / fname
-        tmp = d / f".{fname}.tmp{os.getpid()}"
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
+        atomic_write(path, text)
         paths.append(str(path))
     return paths

@@ -20,7 +20,7 @@ def run(ctx: PassContext) -> None:
             continue
         sub = g.subgraph(comp)
         cycle = [u for u, _ in nx.find_cycle(sub, source=comp[0])]
-        names = [k.split(":", 1)[1] for k in cycle]
+        names = [k.name for k in cycle]
         first = ctx.circuit.entity(cycle[0])
         acts = [k for k in cycle if k.startswith("actuator:")]
         readers = [cycle[(cycle.index(k) + 1) % len(cycle)] for k in acts]
@@ -35,4 +35,4 @@ def run(ctx: PassContext) -> None:
             help_ = "break the loop with a monostable (a register), or compute one side from sensors only"
         d = ctx.diags.error("E0501", msg, first.span, help=help_)
         for k in cycle[1:]:
-            d.notes.append((f"'{k.split(':', 1)[1]}' is on the cycle", ctx.circuit.entity(k).span))
+            d.notes.append((f"'{k.name}' is on the cycle", ctx.circuit.entity(k).span))

@@ -7,16 +7,17 @@ sensor it is compared with.  Constant sub-expressions are folded (`e.folded`).
 """
 from __future__ import annotations
 
-import difflib
 from fractions import Fraction
 
 from .. import ast as A
 from .. import ir
+from ..suggest import did_you_mean
+from ..evaluator import eval_pure
 from ..types import (BIT, BitT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
 from .context import PassContext
-from .declare import duration_ticks
+from .durations import quantity_text as _q, to_dur
 
 
 class _Err(Type):
@@ -52,7 +53,7 @@ class Checker:
     def adapt(self, e: A.Expr, t: Type) -> Type:
         """Give an untyped constant expression the type `t` (if it fits)."""
         if isinstance(e.ty, IntT) and e.ty.literal:
-            v = getattr(e, "folded", None)
+            v = e.folded
             return self.check(e, t) if v is None else self._fit(e, v, t)
         return e.ty
 
@@ -137,7 +138,7 @@ class Checker:
                 return self.err("E0201", f"only bit vectors and integers can be indexed, not {bt}", e.base.span)
             if not isinstance(it, IntT):
                 return self.err("E0201", f"an index is an integer, not {it}", e.index.span)
-            v = getattr(e.index, "folded", None)
+            v = e.index.folded
             if v is not None and not 0 <= v < bt.width:
                 return self.err("E0201", f"index {v} is out of range for {bt} (0..{bt.width - 1})", e.index.span)
             return BIT
@@ -178,6 +179,8 @@ class Checker:
         return self.err("E0201", f"type mismatch: {what} are {a} and {b}", span)
 
     def _quantity(self, e: A.QuantityLit, exp: Type | None) -> Type:
+        if exp is ERR:  # what it meets is already an error
+            return ERR
         dim = dimension(e.unit)
         if dim in ("time", "frequency"):
             return self.err("E0301", f"{_q(e)} is a {'duration' if dim == 'time' else 'rate'}, not a value", e.span,
@@ -231,8 +234,7 @@ class Checker:
             cands = self._names_in_scope() + (list(exp.labels) if isinstance(exp, EnumT) else [])
             if isinstance(exp, TwoWireT):
                 cands += list(exp.wires) + ["stay", "none"]
-            close = difflib.get_close_matches(e.name, cands, n=1)
-            hint = f"did you mean '{close[0]}'?" if close else None
+            hint = did_you_mean(e.name, cands)
             if hint is None and isinstance(exp, (EnumT, TwoWireT)):
                 labels = exp.labels if isinstance(exp, EnumT) else exp.wires + ("stay", "none")
                 hint = f"{exp} commands are: {', '.join(labels)}"
@@ -342,8 +344,15 @@ class Checker:
             if _lit(a):
                 return self.err("E0204", f"`{op}` of an untyped constant has no width", e.left.span, help="give it a type: u8(1) << n")
             return a
-        a = self.check(e.left, child_exp)
-        b = self.check(e.right, None if _lit(a) else (a if not isinstance(a, RecordT) else None))
+        if isinstance(e.left, A.QuantityLit) and not (isinstance(child_exp, IntT) and child_exp.unit):
+            # `3 in < x`: the quantity takes its unit from the other side, so that side goes first
+            b = self.check(e.right, None)
+            a = self.check(e.left, ERR if b is ERR else (b if isinstance(b, IntT) and not b.literal else child_exp))
+        else:
+            a = self.check(e.left, child_exp)
+            # after an error on the left, a quantity on the right has no context to judge (no follow-on E0301)
+            right_exp = ERR if a is ERR and isinstance(e.right, A.QuantityLit) else None if _lit(a) else a
+            b = self.check(e.right, right_exp if not isinstance(right_exp, RecordT) else None)
         if _lit(a) and not _lit(b) and b is not ERR:
             a = self.adapt(e.left, b)
         if ERR in (a, b):
@@ -398,9 +407,8 @@ class Checker:
 
     def _fold(self, e: A.Expr) -> None:
         """Constant-fold an expression whose operands are all folded."""
-        from ..evaluator import eval_pure
         kids = [k for k in (getattr(e, "left", None), getattr(e, "right", None), getattr(e, "operand", None)) if k is not None]
-        if all(getattr(k, "folded", None) is not None for k in kids):
+        if all(k.folded is not None for k in kids):
             e.folded = eval_pure(e, {k: k.folded for k in kids})
 
     def _call(self, e: A.Call, exp: Type | None) -> Type:
@@ -429,9 +437,8 @@ class Checker:
                 target = IntT(target.signed, target.width, t.unit)
             return target
         if f not in BUILTINS:
-            close = difflib.get_close_matches(f, list(BUILTINS), n=1)
             return self.err("E0105", f"unknown function '{f}'", e.span,
-                            help=f"did you mean '{close[0]}'?" if close else "see docs/language.md, 'Built-in functions'")
+                            help=did_you_mean(f, BUILTINS) or "see docs/language.md, 'Built-in functions'")
         if len(e.args) != BUILTINS[f]:
             return self.err("E0105", f"{f}() takes {BUILTINS[f]} argument{'s' if BUILTINS[f] > 1 else ''}, not {len(e.args)}", e.span)
         if f in STATEFUL:
@@ -522,9 +529,9 @@ class Checker:
         if isinstance(bt, RecordT):
             ft = bt.field(e.name)
             if ft is None:
-                close = difflib.get_close_matches(e.name, [n for n, _ in bt.fields], n=1)
                 return self.err("E0107", f"{bt} has no field '{e.name}'", e.span,
-                                help=f"did you mean '{close[0]}'?" if close else f"its fields are: {', '.join(n for n, _ in bt.fields)}")
+                                help=did_you_mean(e.name, [n for n, _ in bt.fields])
+                                or f"its fields are: {', '.join(n for n, _ in bt.fields)}")
             if not (isinstance(e.base, A.NameRef) and isinstance(e.base.ref, ir.Sensor)):
                 return self.err("E0201", "fields are read from a record sensor by name (can.seen)", e.base.span)
             return ft
@@ -537,7 +544,7 @@ class Checker:
     # ------------------------------------------------------------- declarations
     def _const(self, k: ir.Const) -> None:
         d = k.decl
-        if getattr(k, "checking", False):
+        if k.checking:
             self.err("E0501", f"constant '{k.name}' is defined in terms of itself", d.name_span)
             k.type = ERR
             return
@@ -565,7 +572,7 @@ class Checker:
             return
         t = self.check(d.value, declared)
         self.module, self.owner = saved
-        v = getattr(d.value, "folded", None)
+        v = d.value.folded
         if t is ERR:
             k.type = ERR
             return
@@ -578,7 +585,7 @@ class Checker:
         k.value = v
 
     def signal(self, s: ir.Signal) -> None:
-        if getattr(s, "checking", False):
+        if s.checking:
             s.type = ERR  # cycle: reported by the causality pass with the whole loop
             return
         s.checking = True
@@ -612,41 +619,19 @@ def _assignable(t: Type, declared: Type) -> bool:
     return False
 
 
-def _q(e: A.QuantityLit) -> str:
-    v = e.value
-    return f"{v.numerator if v.denominator == 1 else float(v):g} {e.unit}" if v.denominator != 1 else f"{v.numerator} {e.unit}"
-
-
 def scope_lookup_any(c: ir.Circuit, base: str, file: str) -> bool:
     from .resolve_names import scope_lookup
     return isinstance(scope_lookup(c, None, f"{base}[0]", file), (ir.Signal, ir.Monostable))
-
-
-def to_dur(ctx: PassContext, e: A.Expr, what: str, module: str | None, minimum: int = 1) -> ir.Dur:
-    """A duration position: a time literal or the name of a duration parameter."""
-    from .resolve_names import scope_lookup
-    if isinstance(e, A.QuantityLit):
-        return ir.Dur(duration_ticks(ctx, e, what, minimum), None, _q(e))
-    if isinstance(e, A.NameRef):
-        p = scope_lookup(ctx.circuit, module, e.name, e.span.file)
-        if isinstance(p, ir.Param) and p.kind == "duration":
-            e.ref = p
-            return ir.Dur(p.default, p, e.name)
-        ctx.diags.error("E0301", f"{what} must be a duration such as 200 ms or a duration parameter; "
-                        f"'{e.name}' is {'not declared' if p is None else 'not a duration'}", e.span)
-        return ir.Dur(1)
-    ctx.diags.error("E0301", f"{what} must be a duration such as 200 ms", e.span)
-    return ir.Dur(1)
 
 
 def run(ctx: PassContext) -> None:
     c = ctx.circuit
     ch = Checker(ctx)
     for k in c.consts.values():
-        if not getattr(k, "checking", False):  # not already checked through a reference
+        if not k.checking:  # not already checked through a reference
             ch._const(k)
     for s in list(c.signals.values()):
-        if not getattr(s, "checking", False):
+        if not s.checking:
             ch.signal(s)
     for m in c.monostables.values():
         ch.module, ch.owner = m.module, m.name
@@ -666,9 +651,8 @@ def run(ctx: PassContext) -> None:
         for o in mod.outputs:
             a = c.actuators.get(o.actuator)
             if a is None:
-                close = difflib.get_close_matches(o.actuator, list(c.actuators), n=1)
                 ch.err("E0101", f"unknown actuator '{o.actuator}'", (o.target_span or o.span),
-                       help=f"did you mean '{close[0]}'?" if close else "declare it: actuator NAME : TYPE idle LABEL")
+                       help=did_you_mean(o.actuator, c.actuators) or "declare it: actuator NAME : TYPE idle LABEL")
                 o.type = ERR
                 continue
             want: Type | None = a.type

@@ -2,7 +2,7 @@
 
 Scopes: a module sees its own params, lets and `mode`, then the global sensors,
 signals, monostables, constants and parameters.  A module can never see another
-module (the seed's independence principle, §1.3): naming one is E0103.
+module (TR 1151's independence principle, §1.3): naming one is E0103.
 A short name written in a file means that file's own declaration, else the only one
 among the files it imports (herbertc/namespaces.py); several is E0111.
 Names that resolve to nothing are left for check_types, which knows the expected type
@@ -86,7 +86,7 @@ def run(ctx: PassContext) -> None:
             if isinstance(found, tuple):
                 e.ref = found  # a type, or a module/actuator/level: check_types decides (it may be a label)
                 if found[0] == "actuator" and not _is_label(c, e.name):
-                    # a predicate reads the command on an actuator's wire (the seed's taps: TUCK, POINT)
+                    # a predicate reads the command on an actuator's wire (TR 1151's taps: TUCK, POINT)
                     g.add_edge(found[1].key, ent.key, register=feeds_register)
                 continue
             if found is None:
