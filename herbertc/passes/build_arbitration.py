@@ -21,6 +21,7 @@ from ..types import BIT, EnumT, TwoWireT, Type
 from .check_types import ERR
 from .durations import to_dur
 from .context import PassContext
+from .lint import _modules_under
 
 CALLS = {"suppress", "inhibit", "augment", "andnot"}  # the packet model is suppress(a, b, lock T)
 
@@ -427,12 +428,6 @@ def add_to_chain(ctx: PassContext, stmt: A.Arbitration, wired: dict, named: dict
         if not still and g.has_edge(old_key, parent.key):
             g.remove_edge(old_key, parent.key)
         g.add_edge(node.key, parent.key, register=False)
-
-
-def _modules_under(src) -> list[ir.Module]:
-    if isinstance(src, ir.Output):
-        return [src.module]
-    return [m for p in src.ports for m in _modules_under(p.source)]
 
 
 def _find_slot(ctx: PassContext, c: ir.Circuit, root, stmt: A.Arbitration):
