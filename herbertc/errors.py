@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import functools
 import os
+import signal
 import sys
+import threading
 from enum import IntEnum
 from typing import Callable
 
@@ -73,6 +75,16 @@ def entry_point(main: Callable[..., int]) -> Callable[..., int]:
     exits 130, and anything else is reported as a bug (HERBERTC_DEBUG=1: the traceback)."""
     @functools.wraps(main)
     def run(*args, **kwargs) -> int:
+        interrupted = []
+
+        def on_sigint(signum, frame):  # as Python's own handler, but remembered: see below
+            interrupted.append(signum)
+            raise KeyboardInterrupt
+
+        watch = threading.current_thread() is threading.main_thread() \
+            and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        if watch:
+            signal.signal(signal.SIGINT, on_sigint)
         try:
             return int(main(*args, **kwargs))
         except CompileFailed as e:  # its diagnostics are printed
@@ -84,16 +96,25 @@ def entry_point(main: Callable[..., int]) -> Callable[..., int]:
             print(e.format(), end="", file=sys.stderr)
             return Exit.INPUT
         except KeyboardInterrupt:
-            if sys.stderr.isatty():
-                print(file=sys.stderr)  # off a progress bar's line
-            print("herbertc: interrupted; no partial output written", file=sys.stderr)
-            return Exit.INTERRUPTED
+            return _interrupted()
         except BrokenPipeError:
             return Exit.INPUT
         except Exception as e:
+            if interrupted:  # Ctrl-C inside a C extension's import surfaces as ImportError: still Ctrl-C
+                return _interrupted()
             if os.environ.get("HERBERTC_DEBUG"):
                 raise
             print(f"herbertc: internal error: {type(e).__name__}: {e}\n  help: this is a bug in herbertc; "
                   "rerun with HERBERTC_DEBUG=1 for the traceback and report it", file=sys.stderr)
             return Exit.INTERNAL
+        finally:
+            if watch:
+                signal.signal(signal.SIGINT, signal.default_int_handler)
     return run
+
+
+def _interrupted() -> int:
+    if sys.stderr.isatty():
+        print(file=sys.stderr)  # off a progress bar's line
+    print("herbertc: interrupted; no partial output written", file=sys.stderr)
+    return Exit.INTERRUPTED

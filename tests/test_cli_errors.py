@@ -349,3 +349,22 @@ def test_developer_tools_report_input_errors_cleanly(tmp_path: Path, capsys):
     err = capsys.readouterr().err
     assert "cannot read scenario" in err
     assert_clean(err)
+
+
+def test_ctrl_c_that_surfaces_as_another_error_is_still_ctrl_c(tmp_path: Path, monkeypatch):
+    """A SIGINT during a C extension's import comes out as ImportError('initialization
+    failed'); it is still an interruption (130), not a bug."""
+    import herbertc.world.plot as P
+
+    def animate(sc, run, out, *a, **k):
+        Path(out).write_bytes(b"GIF89a partial")
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1)
+        except KeyboardInterrupt:
+            raise ImportError("initialization failed") from None
+    monkeypatch.setattr(P, "animate", animate)
+    rc, _, err = run_cli("simulate", NAV, "--world", DOOR, "--seconds", "0.5", "--animate", str(tmp_path / "a.gif"))
+    assert rc == Exit.INTERRUPTED and "interrupted" in err, err
+    assert list(tmp_path.iterdir()) == []
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # put back
