@@ -74,7 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 # Modules that add subcommands: each has register(subparsers) and sets `func` on its parsers.
-_EXTENSIONS = ("cli_review", "cli_world")
+_EXTENSIONS = ("cli_review", "cli_world", "experiment.cli")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,258 @@
+"""Planning and running trials: which are missing from the store, and where they run.
+
+Two executors with one interface: a local process pool (the default, one worker per
+core) and Dask distributed (a scheduler's address, or a LocalCluster of K worker
+processes).  Workers return rows; only this process writes the store, committing each
+row as it arrives.  Ctrl-C stops handing out trials, waits for the running ones (a
+second Ctrl-C drops them) and keeps everything finished.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+import sys
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from typing import Sequence
+
+from herbertc.runtime.errors import UserError
+
+from . import registry, trial
+from .registry import Experiment, Variant
+from .seeding import trial_seed
+from .store import Key, Store
+from .trial import TrialSpec
+
+
+@dataclass
+class Plan:
+    """One (experiment, variant) cell of a command: the trials it wants, and those missing."""
+
+    exp: Experiment
+    variant: Variant
+    key: Key
+    wanted: list[TrialSpec]
+    missing: list[TrialSpec]
+    ran: int = 0
+
+    @property
+    def seeds(self) -> set[int]:
+        return {s.seed for s in self.wanted}
+
+
+def default_backend() -> str:
+    """The C backend when a compiler is there (every backend gives the same trajectory)."""
+    from herbertc.backend_c.build import unavailable
+    return "py" if unavailable() else "c"
+
+
+def check_variant(exp: Experiment, variant: Variant) -> None:
+    """Compile the experiment's circuit with the variant's -P values and check its --kill
+    and --disable-level names: a user mistake is reported before any trial runs."""
+    import difflib
+    c = trial.compile_circuit(str(registry.circuit_path(exp)), variant.params)
+    for kind, names, pool in (("kill", variant.kill, trial.kill_names(c)),
+                              ("disable-level", variant.disable_level, list(c.levels))):
+        for n in names:
+            if n not in pool and n not in c.modules:
+                close = difflib.get_close_matches(n, pool, n=1)
+                what = "module" if kind == "kill" else "level"
+                raise UserError(None, f"--{kind} {n}: {exp.circuit} (experiment {exp.name}) has no {what} '{n}'",
+                                hint=f"did you mean '{close[0]}'?" if close else f"{what}s: {', '.join(pool)}")
+
+
+def plan(store: Store, names: Sequence[str], variants: Sequence[Variant], trials: int, base_seed: int,
+         backend: str, fresh: bool = False, files_dir: str | None = None,
+         seeds: Sequence[int] | None = None) -> list[Plan]:
+    """The trials of every (name, variant); `seeds` gives explicit world seeds instead of
+    deriving them from (base_seed, name, i)."""
+    if trials < 1 and seeds is None:
+        raise UserError(None, f"--trials {trials}: at least one trial", hint="e.g. --trials 20")
+    exps = [registry.get(n) for n in dict.fromkeys(names)]
+    code = trial.code_version()
+    plans = []
+    for exp in exps:
+        chash = trial.circuit_hash(exp)
+        for v in variants:
+            check_variant(exp, v)
+            key = Key(exp.name, chash, v.key(), code)
+            if seeds is not None:
+                wanted = [TrialSpec(exp.name, -1, -1, int(s), v, backend, files_dir) for s in seeds]
+            else:
+                wanted = [TrialSpec(exp.name, i, base_seed, trial_seed(base_seed, exp.name, i), v, backend, files_dir)
+                          for i in range(trials)]
+            if fresh:
+                store.delete(key)
+            have = store.seeds(key)
+            plans.append(Plan(exp, v, key, wanted, [s for s in wanted if s.seed not in have]))
+    return plans
+
+
+# ------------------------------------------------------------------------------ executors
+def _worker_init() -> None:
+    # Ctrl-C is the parent's to handle: a worker finishes its trial and is shut down.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class LocalPool:
+    """A process pool on this machine (spawned workers: no state leaks in from the parent)."""
+
+    def __init__(self, workers: int):
+        self.workers = max(1, workers)
+        self.ex = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                      initializer=_worker_init)
+
+    def describe(self) -> str:
+        return f"{self.workers} local worker{'s' if self.workers != 1 else ''}"
+
+    def submit(self, spec: TrialSpec):
+        return self.ex.submit(trial.execute, spec)
+
+    def wait_any(self, futures: set) -> tuple[set, set]:
+        return wait(futures, return_when=FIRST_COMPLETED)
+
+    def cancel(self, futures: set) -> set:
+        """Cancel what has not started; the futures still running."""
+        return {f for f in futures if not f.cancel()}
+
+    def close(self) -> None:
+        self.ex.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskPool:
+    """Dask distributed: a scheduler's address, or a LocalCluster of worker processes."""
+
+    def __init__(self, address: str | None = None, local_workers: int | None = None):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise UserError(None, "--scheduler and --dask-local need Dask distributed",
+                            hint="pip install 'herbertc[dask]' (or pip install distributed)") from None
+        self.cluster = None
+        try:
+            if address is None:
+                self.cluster = LocalCluster(n_workers=local_workers, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, silence_logs=40)
+                self.client = Client(self.cluster)
+            else:
+                self.client = Client(address, timeout="10s")
+        except OSError as e:
+            raise UserError(None, f"--scheduler {address}: cannot reach the Dask scheduler ({e})",
+                            hint="start one with `dask scheduler` and workers with `dask worker ADDRESS`") from None
+        self.address = address or self.cluster.scheduler_address
+
+    def describe(self) -> str:
+        n = len(self.client.scheduler_info().get("workers", {}))
+        return f"Dask at {self.address} ({n} worker{'s' if n != 1 else ''})"
+
+    def submit(self, spec: TrialSpec):
+        return self.client.submit(trial.execute, spec, pure=False)
+
+    def wait_any(self, futures: set) -> tuple[set, set]:
+        from distributed import wait as dwait
+        res = dwait(list(futures), return_when="FIRST_COMPLETED")
+        return set(res.done), set(res.not_done)
+
+    def cancel(self, futures: set) -> set:
+        self.client.cancel([f for f in futures if f.status == "pending"])
+        return {f for f in futures if f.status not in ("cancelled",)}
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def make_executor(workers: int | None = None, scheduler: str | None = None, dask_local: int | None = None):
+    if scheduler and dask_local:
+        raise UserError(None, "give --scheduler or --dask-local, not both")
+    if scheduler or dask_local:
+        return DaskPool(scheduler, dask_local)
+    return LocalPool(workers or os.cpu_count() or 1)
+
+
+# ------------------------------------------------------------------------------ running
+@dataclass
+class Outcome:
+    plans: list[Plan]
+    interrupted: bool = False
+    executor: str = ""
+    new_rows: list[dict] = field(default_factory=list)
+
+
+def execute(plans: list[Plan], store: Store, executor, quiet: bool = False) -> Outcome:
+    """Run every missing trial of `plans` on `executor`, storing each row as it returns."""
+    todo = [(p, s) for p in plans for s in p.missing]
+    out = Outcome(plans, executor=executor.describe() if todo else "")
+    if not todo:
+        return out
+    bar = _progress(len(todo), quiet)
+    successes = 0
+    pending: dict = {}
+    queue = iter(todo)
+    window = 4 * getattr(executor, "workers", 8)  # a bounded queue: Ctrl-C has little to cancel
+
+    def refill() -> None:
+        for p, s in queue:
+            pending[executor.submit(s)] = p
+            if len(pending) >= window:
+                break
+
+    def collect(done) -> None:
+        nonlocal successes
+        for f in done:
+            p = pending.pop(f)
+            row = f.result()
+            if store.add(p.key, row):
+                p.ran += 1
+                out.new_rows.append(row)
+            successes += row["success"]
+            bar.set_postfix_str(f"{successes} successes", refresh=False)
+            bar.update(1)
+
+    try:
+        refill()
+        while pending:
+            done, _ = executor.wait_any(set(pending))
+            collect(done)
+            refill()
+    except KeyboardInterrupt:
+        out.interrupted = True
+        running = executor.cancel(set(pending))
+        for f in set(pending) - running:
+            pending.pop(f)
+        bar.write(f"interrupted: finishing {len(running)} running trial(s) (Ctrl-C again to drop them)",
+                  file=sys.stderr)
+        try:
+            while pending:
+                done, _ = executor.wait_any(set(pending))
+                collect(d for d in done if not d.cancelled())
+                for d in done:
+                    pending.pop(d, None)
+        except KeyboardInterrupt:
+            pass
+    finally:
+        bar.close()
+    return out
+
+
+def _progress(total: int, quiet: bool):
+    from tqdm import tqdm
+    return tqdm(total=total, unit="trial", disable=quiet, file=sys.stderr, dynamic_ncols=True,
+                desc="trials", smoothing=0.1)
+
+
+def run_seeds(name: str, seeds: Sequence[int], variant: Variant | None = None, backend: str | None = None,
+              workers: int | None = None) -> list[dict]:
+    """Trials of `name` at explicit world seeds, without a store (tests and scripts):
+    the rows in the order of `seeds`."""
+    exp = registry.get(name)
+    v = variant or Variant()
+    check_variant(exp, v)
+    specs = [TrialSpec(exp.name, -1, -1, int(s), v, backend or default_backend(), None) for s in seeds]
+    n = min(len(specs), workers or os.cpu_count() or 1)
+    if n <= 1:
+        return [trial.execute(s) for s in specs]
+    with ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn")) as ex:
+        return list(ex.map(trial.execute, specs))

@@ -1,0 +1,193 @@
+"""One trial, as a worker runs it: compile the circuit (once per worker and variant), load
+the scenario with the trial's seed, run the world, take the measures.
+
+Everything a worker needs travels in a TrialSpec (plain, picklable data), and the result
+comes back as a dict row for the store, so the same function serves the local process
+pool and Dask workers.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import socket
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from . import registry
+from .registry import Experiment, Variant
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    experiment: str
+    index: int          # i in (S, NAME, i); -1 for an explicit world seed
+    base_seed: int      # S
+    seed: int           # the world seed
+    variant: Variant
+    backend: str
+    files_dir: str | None  # where to write the trajectory CSV (None: not written)
+
+
+@dataclass
+class WorldRun:
+    """A trial's run in the world: the pose per controller tick, contacts, who drove."""
+
+    seed: int
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    heading: np.ndarray
+    contacts: int
+    touched: list
+    drivers_t: list
+    drivers_r: list
+    csv_text: str
+
+
+def expand_kill(circuit, names) -> set[str]:
+    """Module names for --kill: a space table's name (veer) stands for all its agents."""
+    out = set()
+    for n in names:
+        if n in circuit.modules:
+            out.add(n)
+        else:
+            out |= {m.name for m in circuit.modules.values() if m.array == n}
+    return out
+
+
+def kill_names(circuit) -> list[str]:
+    """What --kill accepts and --kill-each iterates: plain modules, and each space table once."""
+    seen: list[str] = []
+    for m in circuit.modules.values():
+        n = m.array or m.name
+        if n not in seen:
+            seen.append(n)
+    return seen
+
+
+def compile_circuit(path: str, params: tuple[tuple[str, str], ...]):
+    """The circuit with `params` applied, or a UserError with the compiler's diagnostics."""
+    return _compiled(path, params)
+
+
+@lru_cache(maxsize=None)
+def _compiled(path: str, params: tuple[tuple[str, str], ...]):
+    from herbertc.driver import compile_file
+    from herbertc.passes.context import Options
+    from herbertc.runtime.errors import UserError
+    res = compile_file(path, Options(params=dict(params)))
+    if not res.ok:
+        raise UserError(None, f"{path} does not compile with {dict(params) or 'its defaults'}:\n"
+                        + res.diags.render().rstrip())
+    return res.circuit
+
+
+@lru_cache(maxsize=None)
+def _controller(path: str, params: tuple, disabled: frozenset, backend: str):
+    """One controller per worker and variant: the C library is built (or fetched from the
+    cache) once, then reset for every trial."""
+    from herbertc.runtime.world_run import WorldController
+    c = _compiled(path, params)
+    ctl = WorldController(c, backend, set(disabled))
+    ctl.rows = _LastRow()  # only the drivers are needed, not every wire of every tick
+    return ctl
+
+
+class _LastRow(list):
+    """Keep only the last probe row (WorldController.drivers reads rows[-1])."""
+
+    def append(self, row) -> None:
+        if len(self):
+            self[0] = row
+        else:
+            super().append(row)
+
+
+def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> WorldRun:
+    from herbertc.runtime.cosim import run
+    from herbertc.world.scenario import load_scenario
+    path = str(registry.circuit_path(exp))
+    c = _compiled(path, variant.params)
+    disabled = frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
+    ctl = _controller(path, variant.params, disabled, backend)
+    sc = load_scenario(registry.scenario_path(exp), seed)
+    seconds = variant.seconds if variant.seconds is not None else exp.seconds
+    r = run(sc, ctl, duration=seconds, progress=False)
+    col = r.columns.index
+    a = np.array([[row[col("time_s")], row[col("x_m")], row[col("y_m")], row[col("heading_deg")]] for row in r.rows])
+    return WorldRun(seed, a[:, 0], a[:, 1], a[:, 2], a[:, 3], r.contacts, list(r.touched),
+                    [row[col("driver_translate")] for row in r.rows], [row[col("driver_rotate")] for row in r.rows],
+                    r.csv_text())
+
+
+def execute(spec: TrialSpec) -> dict:
+    """Run one trial; the store's row (without the key columns the parent adds)."""
+    exp = registry.get(spec.experiment)
+    t0 = time.perf_counter()
+    run = (exp.trial or world_run)(exp, spec.seed, spec.variant, spec.backend)
+    measures = {k: _plain(v) for k, v in exp.measure(run).items()}
+    files = {}
+    digest = None
+    text = getattr(run, "csv_text", None)
+    if text is not None:
+        digest = hashlib.sha256(text.encode()).hexdigest()
+        if spec.files_dir:
+            d = Path(spec.files_dir) / spec.experiment
+            d.mkdir(parents=True, exist_ok=True)
+            p = d / f"{spec.seed:010d}-{digest[:12]}.csv"
+            if not p.exists():  # content-addressed: an identical trial writes an identical file
+                tmp = p.with_name(f".{p.name}.{os.getpid()}")
+                tmp.write_text(text, encoding="utf-8")
+                os.replace(tmp, p)
+            files["trajectory"] = str(p)
+    return {"experiment": spec.experiment, "trial": spec.index, "base_seed": spec.base_seed, "seed": spec.seed,
+            "success": bool(exp.success(measures)), "measures": measures, "trajectory_sha256": digest,
+            "files": files, "backend": spec.backend, "seconds_wall": time.perf_counter() - t0,
+            "worker": f"{socket.gethostname()}:{os.getpid()}"}
+
+
+def _plain(v):
+    """JSON-safe and exact: numpy scalars to Python, NaN to None."""
+    if v is None:
+        return None
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    f = float(v)
+    return None if f != f else f
+
+
+@lru_cache(maxsize=None)
+def code_version() -> str:
+    """herbertc's version and a hash of every source file a trial's outcome depends on
+    (compiler, runtime, world, scenarios, robot files, the experiment entries): an edit
+    to any of them makes stored trials stale, so they are run again."""
+    import herbertc
+    from herbertc import runtime, world
+    h = hashlib.sha256()
+    skip = {"cli.py", "report.py", "runner.py", "store.py", "summary.py", "stats.py", "ablate.py", "sweep.py"}
+    for pkg in (herbertc, runtime, world):
+        root = Path(pkg.__file__).resolve().parent
+        for p in sorted(root.rglob("*")):
+            if p.suffix not in (".py", ".lark", ".toml") or "__pycache__" in p.parts:
+                continue
+            if p.parent.name == "experiment" and p.name in skip:
+                continue
+            if pkg is herbertc and p.relative_to(root).parts[0] in ("runtime", "world"):
+                continue
+            h.update(p.name.encode() + b"\0" + p.read_bytes() + b"\0")
+    return f"{herbertc.__version__}+{h.hexdigest()[:12]}"
+
+
+def circuit_hash(exp: Experiment) -> str:
+    """SHA-256 of the circuit's source files (every file the compile read)."""
+    c = compile_circuit(str(registry.circuit_path(exp)), ())
+    h = hashlib.sha256()
+    for f in c.files:
+        h.update(Path(f).name.encode() + b"\0" + Path(f).read_bytes() + b"\0")
+    return h.hexdigest()[:16]
