@@ -8,6 +8,7 @@ predicate.  The definitions are those docs/navigation.md gives.
 from __future__ import annotations
 
 import math
+import os
 from functools import lru_cache
 
 import numpy as np
@@ -18,7 +19,8 @@ from .trial import WorldRun
 FT = 0.3048
 INCH = 0.0254
 RADIUS = 9 * INCH  # Herbert is an 18" disc
-CIRCUIT = "circuits/navigation.hb"
+# NAV_CIRCUIT: a copy of the circuit to measure instead (docs/navigation.md's tuning log)
+CIRCUIT = os.environ.get("NAV_CIRCUIT", "circuits/navigation.hb")
 
 # TR 1151's tactical navigation trials come after §5.3 in the stored text, whose section
 # heading (§5.4) was lost; the figures are 5-15 and 5-16.
