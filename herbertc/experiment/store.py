@@ -87,11 +87,11 @@ class Store:
         try:
             self.db = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
             self.db.execute("PRAGMA busy_timeout = 60000")
+            if exists:  # checked before anything is written: a foreign file stays as it was
+                self._check_meta()
             self.db.execute("PRAGMA journal_mode = WAL")
             self.db.execute("PRAGMA synchronous = NORMAL")
-            if exists:
-                self._check_meta()
-            else:
+            if not exists:
                 with self._tx():
                     for stmt in filter(str.strip, _SCHEMA.split(";")):
                         self.db.execute(stmt)
