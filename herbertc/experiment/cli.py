@@ -121,7 +121,7 @@ def _execute(args, names, variants) -> tuple[int, list]:
     _check_counts(args)
     backend = args.backend or runner.default_backend()
     with Store(args.store) as store:
-        files = None if args.no_files else str(Path(args.store).with_suffix(".files"))
+        files = None if args.no_files else str(Path(args.store).resolve().with_suffix(".files"))
         plans = runner.plan(store, names, variants, args.trials, args.seed, backend, args.fresh, files)
         missing = sum(len(p.missing) for p in plans)
         outcome = runner.Outcome(plans)

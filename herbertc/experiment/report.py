@@ -252,9 +252,13 @@ def _composite(exp: Experiment, trajs: list[str], out: Path, title: str) -> None
 
 
 def _sweep_plot(exp: Experiment, param: str, figs: list[Figures], out: Path) -> None:
-    from .sweep import _number
+    from .sweep import numeric
     plt = _plt()
-    xs = [float(_number(dict(g.variant.params)[param], param)[0]) for g in figs]
+    values = [dict(g.variant.params)[param] for g in figs]
+    xs = [numeric(v) for v in values]
+    categorical = any(x is None for x in xs)
+    if categorical:
+        xs = list(range(len(values)))
     rates = [g.rate or 0.0 for g in figs]
     lo = [r - g.ci95[0] for r, g in zip(rates, figs)]
     hi = [g.ci95[1] - r for r, g in zip(rates, figs)]
@@ -262,6 +266,8 @@ def _sweep_plot(exp: Experiment, param: str, figs: list[Figures], out: Path) -> 
     ax.errorbar(xs, rates, yerr=[lo, hi], fmt="o-", capsize=3, label="success rate (Wilson 95%)")
     ax.set_ylim(0, 1)
     ax.set_xlabel(param)
+    if categorical:
+        ax.set_xticks(xs, values)
     ax.set_ylabel("success rate")
     ax2 = ax.twinx()
     ax2.plot(xs, [g.medians().get(exp.main_measure) or 0.0 for g in figs], "s--", color="tab:orange",
@@ -314,12 +320,19 @@ def build(store: Store, names: list[str] | None = None) -> Report:
                 sweeps[v.params[0][0]].append(f)
             else:
                 er.others.append(f)
-        from .sweep import _number
+        from .sweep import numeric
         for param, figs in sweeps.items():
             if len(figs) > 1:
-                er.sweeps[param] = sorted(figs, key=lambda g: float(_number(dict(g.variant.params)[param], param)[0]))
+                def order(g, param=param):
+                    v = dict(g.variant.params)[param]
+                    return (numeric(v) is None, numeric(v) or 0.0, v)
+                er.sweeps[param] = sorted(figs, key=order)
             else:
                 er.others += figs
-        er.ablation.sort(key=lambda g: (bool(g.variant.disable_level), g.variant.kill, g.variant.disable_level))
+        if er.ablation:  # in the circuit's order: modules, then levels
+            c = trial.compile_circuit(str(registry.circuit_path(exp)), ())
+            rank = {n: i for i, n in enumerate(trial.kill_names(c) + list(c.levels))}
+            er.ablation.sort(key=lambda g: (bool(g.variant.disable_level),
+                                            rank.get((g.variant.kill or g.variant.disable_level)[0], len(rank))))
         reports.append(er)
     return Report(reports, store.path)

@@ -82,8 +82,11 @@ class Store:
         exists = self.path.exists() and self.path.stat().st_size > 0
         if exists:
             _check_header(self.path)
-        elif self.path.parent and not self.path.parent.exists():
-            raise UserError(str(self.path), f"cannot create the store: directory {self.path.parent} does not exist")
+        else:
+            try:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as e:
+                raise UserError(str(self.path), f"cannot create the store: {e.strerror}") from None
         try:
             self.db = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
             self.db.execute("PRAGMA busy_timeout = 60000")

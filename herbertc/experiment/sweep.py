@@ -64,8 +64,18 @@ def expand(name: str, text: str, where: str | None = None) -> list[str]:
 
 
 def _fmt(d: Decimal) -> str:
-    s = format(d.normalize(), "f")
-    return s
+    return format(d.normalize(), "f")
+
+
+def numeric(text: str) -> float | None:
+    """A grid value's number (its unit dropped; 0x.. integers too), for sorting and plotting."""
+    m = _NUM.match(text)
+    if m:
+        return float(m.group(1))
+    try:
+        return float(int(text, 0))
+    except ValueError:
+        return None
 
 
 def grid_from_params(items: list[str]) -> list[dict[str, str]]:
