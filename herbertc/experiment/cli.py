@@ -113,7 +113,7 @@ def _variants(args):
     return [Variant.make(p, args.kill, args.disable_level, args.seconds) for p in points]
 
 
-def _execute(args, names, variants) -> tuple[int, list]:
+def _execute(args, names, variants, table: bool = True) -> tuple[int, list]:
     """Plan, run, store; the summary's figures.  Returns (exit status, figures)."""
     from . import runner
     from .store import Store
@@ -140,7 +140,7 @@ def _execute(args, names, variants) -> tuple[int, list]:
             figs.append(Figures(p.exp, p.variant, [have[s.seed] for s in p.wanted if s.seed in have], p.ran))
     if args.json:
         write_json(args.json, summary(figs, outcome.interrupted))
-    if not args.quiet:
+    if table and not args.quiet:
         _print_table(figs)
     if outcome.interrupted:
         done = sum(f.trials for f in figs)
@@ -176,7 +176,7 @@ def cmd_ablate(args) -> int:
         args.kill_each = args.disable_each_level = True
     name = args.names[0]
     variants = ablate.variants(name, args.kill_each, args.disable_each_level, args.seconds)
-    status, figs = _execute(args, [name], variants)
+    status, figs = _execute(args, [name], variants, table=False)
     table = ablate.table(figs)
     if not args.quiet:
         print(table.text())

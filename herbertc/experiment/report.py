@@ -33,11 +33,12 @@ def paper_cell(p: Paper) -> str:
     return f"stated over {p.trials} runs, no count" if p.trials else "stated, no trial count"
 
 
-def _compat_cell(f: Figures) -> str:
+def _compat_cell(f: Figures, markdown: bool = True) -> str:
     c = f.compatibility()
     if c is None:
         return "– (no count to test)"
-    return f"{'yes' if c[0] else '**no**'} (p = {c[1]:.2f})"
+    no = "**no**" if markdown else "no"
+    return f"{'yes' if c[0] else no} (p = {c[1]:.2f})"
 
 
 def _num(v) -> str:
@@ -62,17 +63,8 @@ class Report:
     # ------------------------------------------------------------------ markdown
     def markdown(self) -> str:
         out = [f"Paper vs simulation from `{self.store.name}`: {_store_line(self)}.", ""]
-        out += ["| experiment | paper | simulation | rate (Wilson 95%) | compatible (Fisher) | median main measure |",
-                "|---|---:|---:|---:|---|---:|"]
-        for er in self.experiments:
-            f = er.baseline
-            if f is None:
-                continue
-            lo, hi = f.ci95
-            unit = er.exp.units.get(er.exp.main_measure, "")
-            out.append(f"| `{er.exp.name}` {er.exp.title} | {paper_cell(er.exp.paper)} | {f.successes}/{f.trials} | "
-                       f"{fmt_rate(f.rate)} ({lo:.0%}–{hi:.0%}) | {_compat_cell(f)} | "
-                       f"{er.exp.main_measure} {_num(f.medians().get(er.exp.main_measure))}{' ' + unit if unit else ''} |")
+        out += ["| " + " | ".join(MAIN_HEADER) + " |", "|---|---:|---:|---:|---|---:|"]
+        out += ["| " + " | ".join(cells) + " |" for cells in main_rows(self, markdown=True)]
         out.append("")
         for er in self.experiments:
             f = er.baseline
@@ -140,22 +132,31 @@ def _all(er: ExperimentReport) -> list[Figures]:
     return ([er.baseline] if er.baseline else []) + [g for gs in er.sweeps.values() for g in gs] + er.ablation + er.others
 
 
-def _html_table(rep: Report) -> str:
-    rows = ["<table><tr><th>experiment</th><th>paper</th><th>simulation</th><th>rate (Wilson 95%)</th>"
-            "<th>compatible (Fisher)</th><th>median main measure</th></tr>"]
+MAIN_HEADER = ("experiment", "paper", "simulation", "rate (Wilson 95%)", "compatible (Fisher)", "median main measure")
+
+
+def main_rows(rep: Report, markdown: bool) -> list[tuple[str, ...]]:
+    """The paper-vs-simulation table's cells, one row per experiment with an as-committed run."""
+    rows = []
     for er in rep.experiments:
         f = er.baseline
         if f is None:
             continue
         lo, hi = f.ci95
-        c = f.compatibility()
-        comp = "– (no count)" if c is None else (f"yes (p = {c[1]:.2f})" if c[0] else
-                                                 f"<span class=no>no</span> (p = {c[1]:.2f})")
-        rows.append(f"<tr><td><a href='#{er.exp.name}'>{html.escape(er.exp.name)}</a> {html.escape(er.exp.title)}</td>"
-                    f"<td class=n>{html.escape(paper_cell(er.exp.paper))}</td><td class=n>{f.successes}/{f.trials}</td>"
-                    f"<td class=n>{fmt_rate(f.rate)} ({lo:.0%}–{hi:.0%})</td><td>{comp}</td>"
-                    f"<td class=n>{html.escape(er.exp.main_measure)} {_num(f.medians().get(er.exp.main_measure))}</td></tr>")
-    return "\n".join(rows) + "</table>"
+        exp = er.exp
+        unit = exp.units.get(exp.main_measure, "")
+        name = f"`{exp.name}` {exp.title}" if markdown else f"{exp.name}: {exp.title}"
+        rows.append((name, paper_cell(exp.paper), f"{f.successes}/{f.trials}", f"{fmt_rate(f.rate)} ({lo:.0%}–{hi:.0%})",
+                     _compat_cell(f, markdown),
+                     f"{exp.main_measure} {_num(f.medians().get(exp.main_measure))}{' ' + unit if unit else ''}"))
+    return rows
+
+
+def _html_table(rep: Report) -> str:
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in MAIN_HEADER)
+    body = ["<tr>" + "".join(f"<td{' class=no' if k == 4 and c.startswith('no') else ''}>{html.escape(c)}</td>"
+                             for k, c in enumerate(cells)) + "</tr>" for cells in main_rows(rep, markdown=False)]
+    return f"<table><tr>{head}</tr>" + "\n".join(body) + "</table>"
 
 
 def _rel(path: str, base: Path) -> str:
