@@ -132,8 +132,14 @@ class DaskPool:
         self.cluster = None
         try:
             if address is None:
-                self.cluster = LocalCluster(n_workers=local_workers, threads_per_worker=1, processes=True,
-                                            dashboard_address=None, silence_logs=40)
+                # Ctrl-C is this process's to handle: worker processes started while SIGINT is
+                # ignored inherit that (Python and asyncio leave an ignored SIGINT alone).
+                old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+                try:
+                    self.cluster = LocalCluster(n_workers=local_workers, threads_per_worker=1, processes=True,
+                                                dashboard_address=":0", silence_logs=40)
+                finally:
+                    signal.signal(signal.SIGINT, old)
                 self.client = Client(self.cluster)
             else:
                 self.client = Client(address, timeout="10s")
@@ -141,6 +147,7 @@ class DaskPool:
             raise UserError(None, f"--scheduler {address}: cannot reach the Dask scheduler ({e})",
                             hint="start one with `dask scheduler` and workers with `dask worker ADDRESS`") from None
         self.address = address or self.cluster.scheduler_address
+        self.workers = max(1, len(self.client.scheduler_info().get("workers", {})))
 
     def describe(self) -> str:
         n = len(self.client.scheduler_info().get("workers", {}))
@@ -191,7 +198,7 @@ def execute(plans: list[Plan], store: Store, executor, quiet: bool = False) -> O
     successes = 0
     pending: dict = {}
     queue = iter(todo)
-    window = 4 * getattr(executor, "workers", 8)  # a bounded queue: Ctrl-C has little to cancel
+    window = 4 * executor.workers  # a bounded queue: Ctrl-C has little to cancel
 
     def refill() -> None:
         for p, s in queue:
