@@ -48,9 +48,10 @@ def _num(v) -> str:
 @dataclass
 class ExperimentReport:
     exp: Experiment
-    baseline: Figures | None
-    sweeps: dict[str, list[Figures]] = field(default_factory=dict)  # parameter -> one Figures per value
-    ablation: list[Figures] = field(default_factory=list)
+    baseline: Figures | None  # as committed, full length: the main table's row
+    sweeps: dict[str, tuple[str, list[Figures]]] = field(default_factory=dict)  # label -> (parameter, per value)
+    ablations: dict[float | None, list[Figures]] = field(default_factory=dict)  # run length -> variants
+    intact: dict[float | None, Figures] = field(default_factory=dict)  # run length -> no -P/--kill/--disable
     others: list[Figures] = field(default_factory=list)
     stale: int = 0  # rows of another code version or circuit
 
@@ -80,17 +81,16 @@ class Report:
                     out.append(f"| {k}{f' ({unit})' if unit else ''} | {_num(med)} | "
                                f"{_num(min(vals) if vals else None)} | {_num(max(vals) if vals else None)} |")
                 out.append("")
-            for param, figs in er.sweeps.items():
-                out += [f"Sweep of `{param}`:", "", f"| {param} | successes | rate (95%) | median {er.exp.main_measure} |",
+            for label, (param, figs) in er.sweeps.items():
+                out += [f"Sweep of `{label}`:", "", f"| {param} | successes | rate (95%) | median {er.exp.main_measure} |",
                         "|---:|---:|---:|---:|"]
                 for g in figs:
                     lo, hi = g.ci95
                     out.append(f"| {dict(g.variant.params)[param]} | {g.successes}/{g.trials} | "
                                f"{fmt_rate(g.rate)} ({lo:.0%}–{hi:.0%}) | {_num(g.medians().get(er.exp.main_measure))} |")
                 out.append("")
-            if er.ablation and f is not None:
-                from .ablate import table
-                out += [table([f] + er.ablation).markdown(), ""]
+            for t in _ablation_tables(er):
+                out += [t.markdown(), ""]
             if er.stale:
                 out += [f"({er.stale} stored rows of an older code version or circuit are not shown.)", ""]
         return "\n".join(out).rstrip() + "\n"
@@ -129,7 +129,14 @@ def _store_line(rep: Report) -> str:
 
 
 def _all(er: ExperimentReport) -> list[Figures]:
-    return ([er.baseline] if er.baseline else []) + [g for gs in er.sweeps.values() for g in gs] + er.ablation + er.others
+    return list(er.intact.values()) + [g for _, gs in er.sweeps.values() for g in gs] \
+        + [g for gs in er.ablations.values() for g in gs] + er.others
+
+
+def _ablation_tables(er: ExperimentReport) -> list:
+    """One table per run length that has both an intact run and ablated ones."""
+    from .ablate import table
+    return [table([er.intact[sec]] + figs) for sec, figs in er.ablations.items() if sec in er.intact]
 
 
 MAIN_HEADER = ("experiment", "paper", "simulation", "rate (Wilson 95%)", "compatible (Fisher)", "median main measure")
@@ -201,14 +208,12 @@ def _html_experiment(er: ExperimentReport, base: Path, fig_dir: Path) -> str:
             where = f"<a href='{_rel(link, base)}'>trajectory</a>" if link else "no file (run without --no-files)"
             p.append(f"<p>{label} trial: seed {r.seed}, {'success' if r.success else 'failure'}, "
                      f"{html.escape(exp.main_measure)} {_num(r.measures.get(exp.main_measure))}: {where}</p>")
-    for param, figs in er.sweeps.items():
-        png = fig_dir / f"{exp.name}-sweep-{_safe(param)}.png"
+    for label, (param, figs) in er.sweeps.items():
+        png = fig_dir / f"{exp.name}-sweep-{_safe(label)}.png"
         _sweep_plot(exp, param, figs, png)
-        p.append(f"<h3>Sweep of {html.escape(param)}</h3><p><img src='{_rel(str(png), base)}' alt='sweep'></p>")
-    if er.ablation and f is not None:
-        from .ablate import table
-        t = table([f] + er.ablation)
-        png = fig_dir / f"{exp.name}-ablation.png"
+        p.append(f"<h3>Sweep of {html.escape(label)}</h3><p><img src='{_rel(str(png), base)}' alt='sweep'></p>")
+    for k, t in enumerate(_ablation_tables(er)):
+        png = fig_dir / f"{exp.name}-ablation-{k}.png"
         t.chart(str(png))
         rows = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>" for r in t.rows())
         head = "".join(f"<th>{html.escape(h)}</th>" for h in t.header())
@@ -309,31 +314,36 @@ def build(store: Store, names: list[str] | None = None) -> Report:
     for name in order:
         exp = registry.get(name)
         er = ExperimentReport(exp, None, stale=stale.get(name, 0))
-        sweeps: dict[str, list[Figures]] = defaultdict(list)
+        sweeps: dict[tuple[str, float | None], list[Figures]] = defaultdict(list)
         for pkey, rows in sorted(by_exp.get(name, {}).items()):
             v = Variant.from_key(pkey)
             f = Figures(exp, v, rows)
-            if v == Variant():
-                er.baseline = f
-            elif not v.params and v.seconds is None and (len(v.kill) + len(v.disable_level)) == 1:
-                er.ablation.append(f)
-            elif len(v.params) == 1 and not v.kill and not v.disable_level and v.seconds is None:
-                sweeps[v.params[0][0]].append(f)
+            if not v.params and not v.kill and not v.disable_level:
+                er.intact[v.seconds] = f
+                if v.seconds is None:
+                    er.baseline = f
+            elif not v.params and (len(v.kill) + len(v.disable_level)) == 1:
+                er.ablations.setdefault(v.seconds, []).append(f)
+            elif len(v.params) == 1 and not v.kill and not v.disable_level:
+                sweeps[(v.params[0][0], v.seconds)].append(f)
             else:
                 er.others.append(f)
         from .sweep import numeric
-        for param, figs in sweeps.items():
+        for (param, sec), figs in sweeps.items():
             if len(figs) > 1:
                 def order(g, param=param):
                     v = dict(g.variant.params)[param]
                     return (numeric(v) is None, numeric(v) or 0.0, v)
-                er.sweeps[param] = sorted(figs, key=order)
+                label = param if sec is None else f"{param} ({sec:g} s runs)"
+                er.sweeps[label] = (param, sorted(figs, key=order))
             else:
                 er.others += figs
-        if er.ablation:  # in the circuit's order: modules, then levels
+        if er.ablations:  # in the circuit's order: modules, then levels
             c = trial.compile_circuit(str(registry.circuit_path(exp)), ())
             rank = {n: i for i, n in enumerate(trial.kill_names(c) + list(c.levels))}
-            er.ablation.sort(key=lambda g: (bool(g.variant.disable_level),
-                                            rank.get((g.variant.kill or g.variant.disable_level)[0], len(rank))))
+            for figs in er.ablations.values():
+                figs.sort(key=lambda g: (bool(g.variant.disable_level),
+                                         rank.get((g.variant.kill or g.variant.disable_level)[0], len(rank))))
+        er.others += [g for sec, g in er.intact.items() if sec is not None and sec not in er.ablations]
         reports.append(er)
     return Report(reports, store.path)
