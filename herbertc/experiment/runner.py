@@ -109,6 +109,10 @@ class LocalPool:
     def submit(self, spec: TrialSpec):
         return self.ex.submit(trial.execute, spec)
 
+    @staticmethod
+    def result(f) -> dict:
+        return f.result()
+
     def wait_any(self, futures: set) -> tuple[set, set]:
         return wait(futures, return_when=FIRST_COMPLETED)
 
@@ -155,6 +159,18 @@ class DaskPool:
 
     def submit(self, spec: TrialSpec):
         return self.client.submit(trial.execute, spec, pure=False)
+
+    @staticmethod
+    def result(f) -> dict:
+        try:
+            return f.result()
+        except RuntimeError as e:
+            if "deserializ" not in str(e):
+                raise
+            raise UserError(None, "the Dask scheduler or a worker cannot load herbertc's trials "
+                            f"({str(e).splitlines()[0]})",
+                            hint="run `dask scheduler` and `dask worker` from an environment with this herbertc "
+                                 "installed (pip install -e '.[dask]', the same commit)") from None
 
     def wait_any(self, futures: set) -> tuple[set, set]:
         from distributed import wait as dwait
@@ -210,7 +226,7 @@ def execute(plans: list[Plan], store: Store, executor, quiet: bool = False) -> O
         nonlocal successes
         for f in done:
             p = pending.pop(f)
-            row = f.result()
+            row = executor.result(f)
             if store.add(p.key, row):
                 p.ran += 1
                 out.new_rows.append(row)
