@@ -79,6 +79,8 @@ class Row:
 class Store:
     def __init__(self, path: str | Path):
         self.path = Path(path)
+        if self.path.is_dir():
+            raise _bad(self.path, "a directory, not an experiment store")
         exists = self.path.exists() and self.path.stat().st_size > 0
         if exists:
             _check_header(self.path)
