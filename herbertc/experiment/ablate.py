@@ -74,7 +74,7 @@ class Table:
         import matplotlib.pyplot as plt
         labels = [_what(f.variant) for f in self.figs]
         rates = [f.rate or 0.0 for f in self.figs]
-        err = [[r - f.ci95[0] for r, f in zip(rates, self.figs)], [f.ci95[1] - r for r, f in zip(rates, self.figs)]]
+        err = error_bars(rates, [f.ci95 for f in self.figs])
         fig, ax = plt.subplots(figsize=(7, 0.35 * len(labels) + 1.2))
         colours = ["tab:green" if i == 0 else "tab:blue" if f.variant.kill else "tab:orange"
                    for i, f in enumerate(self.figs)]
@@ -84,10 +84,19 @@ class Table:
         ax.set_xlim(0, 1)
         ax.set_xlabel("success rate (Wilson 95% interval)")
         exp = self.figs[0].exp
-        ax.set_title(f"{exp.name}: each module / level switched off ({self.figs[0].trials} trials each)", fontsize=9)
+        counts = sorted({f.trials for f in self.figs})
+        n = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]}–{counts[-1]}"
+        ax.set_title(f"{exp.name}: each module / level switched off ({n} trials per variant)", fontsize=9)
         fig.tight_layout()
         fig.savefig(path, dpi=110)
         plt.close(fig)
+
+
+def error_bars(rates: list[float], intervals: list[tuple[float, float]]) -> list[list[float]]:
+    """matplotlib's [below, above] error lengths (never negative: rounding puts 1.0 a hair
+    above a Wilson upper bound of 1)."""
+    return [[max(0.0, r - lo) for r, (lo, _) in zip(rates, intervals)],
+            [max(0.0, hi - r) for r, (_, hi) in zip(rates, intervals)]]
 
 
 def table(figs: list[Figures]) -> Table:

@@ -38,7 +38,11 @@ def _compat_cell(f: Figures, markdown: bool = True) -> str:
     if c is None:
         return "– (no count to test)"
     no = "**no**" if markdown else "no"
-    return f"{'yes' if c[0] else no} (p = {c[1]:.2f})"
+    return f"{'yes' if c[0] else no} (p = {fmt_p(c[1])})"
+
+
+def fmt_p(p: float) -> str:
+    return f"{p:.2f}" if p >= 0.01 else f"{p:.1g}"
 
 
 def _num(v) -> str:
@@ -266,10 +270,10 @@ def _sweep_plot(exp: Experiment, param: str, figs: list[Figures], out: Path) -> 
     if categorical:
         xs = list(range(len(values)))
     rates = [g.rate or 0.0 for g in figs]
-    lo = [r - g.ci95[0] for r, g in zip(rates, figs)]
-    hi = [g.ci95[1] - r for r, g in zip(rates, figs)]
+    from .ablate import error_bars
+    err = error_bars(rates, [g.ci95 for g in figs])
     fig, ax = plt.subplots(figsize=(6, 3.2))
-    ax.errorbar(xs, rates, yerr=[lo, hi], fmt="o-", capsize=3, label="success rate (Wilson 95%)")
+    ax.errorbar(xs, rates, yerr=err, fmt="o-", capsize=3, label="success rate (Wilson 95%)")
     ax.set_ylim(0, 1)
     ax.set_xlabel(param)
     if categorical:
