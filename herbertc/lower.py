@@ -1,9 +1,11 @@
 """Lowering: IR -> a straight-line program over integers (the LIR) that every backend prints.
 
 The LIR is deliberately tiny so that printing it in Python and in C cannot disagree:
-  expressions  ("const", v) ("var", name) ("wrap", signed, width, e) ("bin", op, a, b)
+  expressions  ("const", v) ("var", Var) ("wrap", signed, width, e) ("bin", op, a, b)
                ("un", op, a) ("sel", c, a, b) ("call", helper, a, ...)
-  statements   ("let", name, e, comment) ("comment", text)
+  statements   Let(name, e, comment) Comment(text)
+A `Var` says where a variable lives (a local of the step function, or a member of the
+state, the params or the inputs), so no backend parses it out of a name.
 `bin` ops + - * & | ^ << ~ only ever appear directly under `wrap` (modular arithmetic,
 then reduction to the declared width: the single definition of overflow); comparisons,
 and/or, `div`/`mod` helpers, `shr` and `sel` are exact on in-range values.
@@ -19,7 +21,8 @@ from dataclasses import dataclass, field
 from . import ast as A
 from . import ir
 from .nodes import KINDS
-from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type
+from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type, wrap
+from .winners import Labels, Tables, canonical, passing
 from .wires import Column, trace_columns
 
 MAX_IDENT = 60
@@ -38,6 +41,24 @@ def mangle(prefix: str, name: str) -> str:
     return ident
 
 
+@dataclass(frozen=True)
+class Var:
+    name: str
+    space: str = "local"  # "local" | "state" | "param" | "input"
+
+
+@dataclass(frozen=True)
+class Let:
+    name: str  # a local
+    expr: tuple
+    comment: str = ""
+
+
+@dataclass(frozen=True)
+class Comment:
+    text: str
+
+
 @dataclass
 class StateVar:
     name: str
@@ -54,21 +75,22 @@ class Program:
     state: list[StateVar] = field(default_factory=list)
     params: list[tuple[str, str, int, str]] = field(default_factory=list)  # (hb name, var, default, comment)
     enables: list[tuple[str, str, str | None]] = field(default_factory=list)  # (module, var, level)
-    body: list[tuple] = field(default_factory=list)
+    body: list[Let | Comment] = field(default_factory=list)
     commit: list[tuple[str, str]] = field(default_factory=list)  # state var <- local
     outputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (actuator, local, type)
+    winners: list[tuple[str, str, Labels]] = field(default_factory=list)  # (actuator, local, label table)
     columns: list[Column] = field(default_factory=list)
     probes: list[tuple[str | None, str]] = field(default_factory=list)  # (present local or None, value local)
 
 
 def W(t: Type, e) -> tuple:
     if e[0] == "const":  # fold: constants are already known to fit, but reduce anyway
-        from .types import wrap
         return ("const", wrap(e[1], t))
     return ("wrap", isinstance(t, IntT) and t.signed, t.width, e)
 
 
 C0, C1 = ("const", 0), ("const", 1)
+CODE = IntT(False, 32)  # winner codes (winners.py)
 
 
 class Lowerer:
@@ -80,11 +102,12 @@ class Lowerer:
         self.param_var: dict[str, str] = {}
         self.node_index = {n.id: i for i, n in enumerate(sorted(c.nodes.values(), key=lambda n: n.id))}
         self.pending_regs: dict[str, tuple[tuple, str]] = {}  # held/rise/fall: state -> next value
+        self.tables = Tables(c)
 
     # helpers -----------------------------------------------------------------
     def let(self, name: str, e, comment: str = "") -> tuple:
-        self.p.body.append(("let", name, e, comment))
-        return ("var", name)
+        self.p.body.append(Let(name, e, comment))
+        return ("var", Var(name))
 
     def fresh(self, base: str) -> str:
         self.tmp += 1
@@ -92,15 +115,15 @@ class Lowerer:
 
     def state(self, name: str, reset: int, comment: str, wide: bool = False) -> tuple:
         self.p.state.append(StateVar(name, reset, comment, wide))
-        return ("var", f"S.{name}")
+        return ("var", Var(name, "state"))
 
     def nxt(self, state: str, e, comment: str = "") -> None:
-        local = self.let(f"nx_{state}", e, comment)[1]
+        local = self.let(f"nx_{state}", e, comment)[1].name
         self.p.commit.append((state, local))
 
     def ticks(self, d: ir.Dur) -> tuple:
         if d.param is not None:
-            return ("var", f"P.{self.param_var[d.param.name]}")
+            return ("var", Var(self.param_var[d.param.name], "param"))
         return ("const", d.ticks)
 
     # program -----------------------------------------------------------------
@@ -115,18 +138,19 @@ class Lowerer:
         for m in sorted(c.modules.values(), key=lambda m: m.name):
             self.p.enables.append((m.name, mangle("en", m.name), m.level))
         self.tick = self.state("tick", 0, "ticks since reset", wide=True)
-        self.p.body.append(("comment", "1. sensors (sampled at their declared rates; sample-and-hold between updates)"))
+        self.p.body.append(Comment("1. sensors (sampled at their declared rates; sample-and-hold between updates)"))
         self.env: dict[str, tuple] = {}
         for s in sorted(c.sensors.values(), key=lambda s: s.name):
             self.sensor(s)
-        self.out_vals: dict[ir.Output, tuple[tuple, tuple]] = {}
-        self.node_vals: dict[str, tuple[tuple, tuple]] = {}
-        self.p.body.append(("comment", "2. wires, in dependency order"))
+        # a packet source: (present, value, winner code) LIR expressions
+        self.out_vals: dict[ir.Output, tuple[tuple, tuple, tuple]] = {}
+        self.node_vals: dict[str, tuple[tuple, tuple, tuple]] = {}
+        self.p.body.append(Comment("2. wires, in dependency order"))
         for key in c.schedule:
-            kind = key.split(":", 1)[0]
+            kind = key.kind
             ent = c.entity(key)
             if kind == "mono":
-                self.env[key] = self.let(mangle("mono", ent.name), ("bin", ">", ("var", f"S.{mangle('cnt', ent.name)}"), C0),
+                self.env[key] = self.let(mangle("mono", ent.name), ("bin", ">", ("var", Var(mangle("cnt", ent.name), "state")), C0),
                                          f"monostable {ent.name}")
             elif kind == "signal":
                 self.env[key] = self.let(mangle("sig", ent.name), W(ent.type, self.expr(ent.expr)), f"signal {ent.name}")
@@ -136,7 +160,7 @@ class Lowerer:
                 self.node(ent)
             elif kind == "actuator":
                 self.actuator(ent)
-        self.p.body.append(("comment", "3. registers' next values (committed together at the end of the tick)"))
+        self.p.body.append(Comment("3. registers' next values (committed together at the end of the tick)"))
         for m in sorted(c.monostables.values(), key=lambda m: m.name):
             self.monostable(m)
         for reg, (local_expr, state) in sorted(self.pending_regs.items()):
@@ -146,15 +170,15 @@ class Lowerer:
         self.p.columns = trace_columns(c)
         for col in self.p.columns:
             if col.group == "sensor":
-                self.p.probes.append((None, self.env[f"field:{col.name}"][1]))
-            elif col.group in ("signal", "mono", "actuator"):
-                self.p.probes.append((None, self.env[col.key][1]))
+                self.p.probes.append((None, self.env[f"field:{col.name}"][1].name))
+            elif col.group in ("signal", "mono", "actuator", "winner"):
+                self.p.probes.append((None, self.env[col.key][1].name))
             elif col.group == "module":
-                pr, v = self.out_vals[col.entity]
-                self.p.probes.append((pr[1], v[1]))
+                pr, v, _ = self.out_vals[col.entity]
+                self.p.probes.append((pr[1].name, v[1].name))
             else:
-                pr, v = self.node_vals[col.entity.id]
-                self.p.probes.append((pr[1], v[1]))
+                pr, v, _ = self.node_vals[col.entity.id]
+                self.p.probes.append((pr[1].name, v[1].name))
         return self.p
 
     def sensor(self, s: ir.Sensor) -> None:
@@ -170,7 +194,7 @@ class Lowerer:
         for f, t in fields:
             var = mangle("in", f)
             self.p.inputs.append((f, var, t))
-            raw = W(t, ("var", f"I.{var}"))
+            raw = W(t, ("var", Var(var, "input")))
             if update is None:
                 self.env[f"field:{f}"] = self.let(mangle("sen", f), raw, f"sensor {f}")
             else:
@@ -181,7 +205,7 @@ class Lowerer:
 
     # expressions -------------------------------------------------------------
     def expr(self, e: A.Expr) -> tuple:
-        f = getattr(e, "folded", None)
+        f = e.folded
         if f is not None and not isinstance(e, A.Call):
             return ("const", f)
         if isinstance(e, A.NameRef):
@@ -189,7 +213,7 @@ class Lowerer:
             if isinstance(r, ir.Sensor):
                 return self.env[f"field:{r.name}"]
             if isinstance(r, ir.Param):
-                return ("var", f"P.{self.param_var[r.name]}")
+                return ("var", Var(self.param_var[r.name], "param"))
             if isinstance(r, (ir.Signal, ir.Monostable)):
                 return self.env[r.key]
             if isinstance(r, ir.Const):
@@ -259,8 +283,9 @@ class Lowerer:
             return ("bin", "!=", args[0], C0)
         if f == "all":
             return ("bin", "==", args[0], ("const", (1 << e.args[0].ty.width) - 1))
-        if f in ("first", "grow", "erode"):
-            return ("call", f, args[0], w)
+        if f in ("first", "grow", "erode"):  # printed with their argument 3 times: name it once
+            arg = args[0] if args[0][0] in ("var", "const") else self.let(self.fresh(f), args[0])
+            return ("call", f, arg, w)
         if f in ("rotl", "rotr", "shl", "shr"):
             return ("call", f"v{f}", args[0], args[1], w)
         raise AssertionError(f)
@@ -270,7 +295,7 @@ class Lowerer:
         base = m.name
         app = self.let(mangle("app", base), self.expr(m.applicability) if m.applicability is not None else C1,
                        f"applicability of {m.name}")
-        en = ("var", f"P.{mangle('en', m.name)}")
+        en = ("var", Var(mangle("en", m.name), "param"))
         if m.once:
             prev = self.state(mangle("prev", base), 0, f"{m.name}'s applicability last tick (packets once)")
             slot = ("un", "not", prev)
@@ -285,10 +310,23 @@ class Lowerer:
         for o in m.outputs:
             v = self.let(mangle("out", base + (f".{o.actuator}" if len(m.outputs) > 1 else "")),
                          W(o.type, self.expr(o.expr)), f"transfer function of {m.name} -> {o.target}")
-            self.out_vals[o] = (fires, v)
+            self.out_vals[o] = (fires, v, fires)  # winner code 1 (this module) when it fires
 
-    def source(self, src) -> tuple[tuple, tuple]:
+    def source(self, src) -> tuple[tuple, tuple, tuple]:
         return self.out_vals[src] if isinstance(src, ir.Output) else self.node_vals[src.id]
+
+    def canonical(self, code: tuple, labels: Labels) -> tuple:
+        """A label reached at several codes is always given its first (winners.canonical)."""
+        for dup, first in canonical(labels).items():
+            code = self.let(self.fresh("win"), ("sel", ("bin", "==", code, ("const", dup)), ("const", first), code))
+        return code
+
+    def combine(self, codes: list[tuple], tables: list[Labels]) -> tuple:
+        """Codes of several sources -> the code of their row-major product table (winners.all_of)."""
+        acc = codes[0]
+        for code, t in zip(codes[1:], tables[1:]):
+            acc = W(CODE, ("bin", "+", ("bin", "*", acc, ("const", len(t))), code))
+        return acc
 
     def node(self, n: ir.Node) -> None:
         kind = KINDS[n.kind]
@@ -296,9 +334,11 @@ class Lowerer:
         tag = f"n{idx}"
         hold = self.ticks(n.hold)
         views = []
-        self.p.body.append(("comment", f"node {n.id}: {kind.name} ({kind.doc})"))
+        contributed = []  # winner code each port contributes (kind.winner "all")
+        self.p.body.append(Comment(f"node {n.id}: {kind.name} ({kind.doc})"))
         for i, port in enumerate(n.ports):
-            pres, val = self.source(port.source)
+            pres, val, code = self.source(port.source)
+            contributed.append(("sel", pres, code, C0))
             if port.role in kind.timed:
                 since_s, last_s = f"{tag}_since{i}", f"{tag}_last{i}"
                 since_r = self.state(since_s, NEVER, f"{n.id} {port.role}: ticks since its last packet")
@@ -309,6 +349,12 @@ class Lowerer:
                 self.nxt(last_s, last)
                 active = self.let(self.fresh("active"), ("bin", "<", since, hold))
                 views.append((pres, val, active, last))
+                if kind.winner == "all":
+                    lastw_s = f"{tag}_lastw{i}"
+                    lastw_r = self.state(lastw_s, 0, f"{n.id} {port.role}: the winner code of its last packet")
+                    lastw = self.let(self.fresh("lastw"), ("sel", pres, code, lastw_r))
+                    self.nxt(lastw_s, lastw)
+                    contributed[i] = ("sel", active, lastw, C0)
             else:
                 views.append((pres, val, pres, val))
         mask = ("const", (1 << n.type.width) - 1)
@@ -320,10 +366,21 @@ class Lowerer:
             lnow = self.let(self.fresh("lock"), ("sel", ("bin", "and", views[0][0], ("bin", "==", lreg, C0)), self.ticks(n.lock), lreg))
             locked = self.let(self.fresh("locked"), ("bin", ">", lnow, C0))
             self.nxt(f"{tag}_lock", ("call", "max", ("bin", "-", lnow, C1), C0))
-        pres, val = LOWER_KIND[n.kind](views, mask, wmask, locked)
+        pres, val = kind.lower(views, mask, wmask, locked)
         p = self.let(f"{tag}_present", pres, f"{n.id} sends a packet")
         v = self.let(f"{tag}_value", ("sel", p, W(n.type, val), C0), f"{n.id}'s packet")
-        self.node_vals[n.id] = (p, v)
+        tables = [self.tables.source(port.source) for port in n.ports]
+        if kind.winner == "first":
+            ports = passing(n)
+            offset = [sum(len(tables[j]) - 1 for j, _ in ports[:k]) for k in range(len(ports))]
+            raw = C0
+            for (i, _), off in reversed(list(zip(ports, offset))):
+                code = self.source(n.ports[i].source)[2]
+                raw = ("sel", views[i][0], W(CODE, ("bin", "+", code, ("const", off))) if off else code, raw)
+        else:
+            raw = self.combine(contributed, tables)
+        win = self.let(f"{tag}_winner", ("sel", p, raw, C0), f"{n.id}'s winner code")
+        self.node_vals[n.id] = (p, v, self.canonical(win, self.tables.source(n)))
 
     def actuator(self, a: ir.Actuator) -> None:
         base = a.name
@@ -331,9 +388,9 @@ class Lowerer:
         reset_since = NEVER
         if a.wire_drivers:
             hi, lo = a.type.wires
-            bits, anyp = [], C0
+            bits, anyp, codes = [], C0, []
             for w in (hi, lo):
-                pres, val = self.source(a.wire_drivers[w])
+                pres, val, code = self.source(a.wire_drivers[w])
                 s_since, s_last = mangle("wsince", f"{base}.{w}"), mangle("wlast", f"{base}.{w}")
                 since_r = self.state(s_since, reset_since, f"{base}.{w}: ticks since its last packet")
                 last_r = self.state(s_last, 0, f"{base}.{w}: last packet")
@@ -343,10 +400,17 @@ class Lowerer:
                 self.nxt(s_last, last)
                 bits.append(("sel", ("bin", "<", since, expire), last, C0))
                 anyp = ("bin", "or", anyp, pres)
+                s_lastw = mangle("wlastw", f"{base}.{w}")
+                lastw_r = self.state(s_lastw, 0, f"{base}.{w}: the winner code of its last packet")
+                lastw = self.let(self.fresh("lastw"), ("sel", pres, code, lastw_r))
+                self.nxt(s_lastw, lastw)
+                codes.append(("sel", ("bin", "<", since, expire), lastw, C0))
             pres = self.let(self.fresh("present"), anyp)
             val = self.let(self.fresh("bundle"), ("wrap", False, 2, ("bin", "|", ("call", "shl", bits[0], C1), bits[1])))
+            tables = [self.tables.source(a.wire_drivers[w]) for w in (hi, lo)]
+            code = self.canonical(self.let(self.fresh("wires"), self.combine(codes, tables)), self.tables.actuators[base])
         else:
-            pres, val = self.source(a.driver)
+            pres, val, code = self.source(a.driver)
         valid = ("bin", "and", pres, ("bin", "!=", val, C0)) if isinstance(a.type, TwoWireT) else pres
         valid = self.let(self.fresh("valid"), valid)
         since_s, last_s = mangle("since", base), mangle("last", base)
@@ -356,13 +420,21 @@ class Lowerer:
         last = self.let(self.fresh("last"), ("sel", valid, val, last_r))
         self.nxt(since_s, since)
         self.nxt(last_s, last)
+        lastw_s = mangle("lastw", base)
+        lastw_r = self.state(lastw_s, 0, f"actuator {base}: the winner code of its last valid command")
+        lastw = self.let(self.fresh("lastw"), ("sel", valid, code, lastw_r))
+        self.nxt(lastw_s, lastw)
+        win = self.let(mangle("win", base), ("sel", ("bin", "<", since, expire), lastw, C0),
+                       f"who commands {base} (a code of WINNERS[{base!r}]; 0 = none)")
+        self.env[f"winner:{a.name}"] = win
+        self.p.winners.append((a.name, win[1].name, self.tables.actuators[base]))
         if a.idle is None:
             cmd = last
         else:
             cmd = ("sel", ("bin", "<", since, expire), last, ("const", a.idle))
         v = self.let(mangle("act", base), cmd, f"actuator {base} (idle {a.idle_text})")
         self.env[a.key] = v
-        self.p.outputs.append((a.name, v[1], a.type))
+        self.p.outputs.append((a.name, v[1].name, a.type))
 
     def monostable(self, m: ir.Monostable) -> None:
         cnt_s = mangle("cnt", m.name)
@@ -384,52 +456,6 @@ class Lowerer:
         if m.refractory is not None:
             fell = ("bin", "and", ("bin", ">", cnt, C0), ("bin", "==", c2, C0))
             self.nxt(refr_s, ("sel", fell, self.ticks(m.refractory), ("call", "max", ("bin", "-", refr, C1), C0)))
-
-
-# Generated-code form of each node kind: views are (present, value, active, last).
-def _l_suppress(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "or", dp, ("bin", "and", ("un", "not", da), ip)), ("sel", dp, dv, iv)
-
-
-def _l_inhibit(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "and", ip, ("un", "not", da)), iv
-
-
-def _l_partial(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    base = ("sel", ip, iv, C0)
-    replaced = ("bin", "|", ("bin", "&", base, ("const", mask[1] & ~wm[1])), ("sel", dl, wm, C0))
-    return ("bin", "or", dp, ip), ("sel", da, replaced, base)
-
-
-def _l_augment(v, mask, wm, locked):
-    pres, val = C0, C0
-    for p, _, a, l in v:
-        pres = ("bin", "or", pres, p)
-        val = ("bin", "|", val, ("sel", a, l, C0))
-    return pres, val
-
-
-def _l_andnot(v, mask, wm, locked):
-    (ap, av, aa, al), (bp, bv, ba, bl) = v
-    block = ("sel", ba, bl, C0)
-    return ap, ("bin", "&", av, ("un", "~", block))
-
-
-def _l_wire(v, mask, wm, locked):
-    ((p, val, a, l),) = v
-    return p, ("sel", ("bin", "!=", ("bin", "&", val, wm), C0), C1, C0)
-
-
-def _l_lock(v, mask, wm, locked):
-    (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "or", dp, ("bin", "and", ip, ("un", "not", locked))), ("sel", dp, dv, iv)
-
-
-LOWER_KIND = {"suppress": _l_suppress, "inhibit": _l_inhibit, "partial": _l_partial, "augment": _l_augment,
-              "andnot": _l_andnot, "wire": _l_wire, "lock": _l_lock}
 
 
 def lower(c: ir.Circuit) -> Program:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -16,7 +17,7 @@ from herbertc.driver import compile_file
 from herbertc.interface_of import interface
 from herbertc.lower import lower
 from herbertc.runtime.backends import BACKENDS
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 from herbertc.runtime.stimulus import fields_of, load_stimulus
 from strategies import (CIRCUITS, HAVE_CC, REPO, csv_text, first_difference, run_backend, stimuli_of,
                         stimulus_csv, synthetic_changes)
@@ -231,7 +232,9 @@ def test_standalone_flags_and_errors(tmp_path):
         assert r.stdout.splitlines()[1:] == [f"{t},{fmt_value(o['hand'], c.actuators['hand'].type)}" for t, o in enumerate(outs)]
     for bad_stdin, msg in (("tock,beam\n", "first column"), ("tick,bean\n", "not a sensor field"),
                            ("tick,force\n0,300\n", "out of range"), ("tick,force\n5,1\n3,1\n", "not after"),
-                           ("tick,force\n0,x\n", "not an integer"), ("", "empty")):
+                           ("tick,force\n0,x\n", "not an integer"), ("", "empty"),
+                           ("tick,force\n", "header but no rows"), ("tick,force,beam\n0,1\n", "fewer cells"),
+                           ("tick,force,force\n0,1,1\n", "appears twice")):
         r = subprocess.run([str(prog)], input=bad_stdin, capture_output=True, text=True)
         assert r.returncode == 1 and msg in r.stderr, (bad_stdin, r.stderr)
     r = subprocess.run([str(prog), "--kill", "nobody"], input="tick\n", capture_output=True, text=True)
@@ -298,7 +301,7 @@ def test_concurrent_builds_are_safe(tmp_path):
     code = ("import ctypes; from herbertc.backend_c.build import build_shared; "
             "p = build_shared({'y.c': 'int hb_test_y(void) { return 7; }\\n'}); "
             "print(ctypes.CDLL(str(p)).hb_test_y())")
-    procs = [subprocess.Popen(["python", "-c", code], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    procs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for _ in range(4)]
     results = [p.communicate(timeout=120) for p in procs]
     assert all(p.returncode == 0 for p in procs), results

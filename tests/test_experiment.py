@@ -71,7 +71,7 @@ def test_registry_lists_the_paper_figures(capsys):
     assert "4/5" in out and "5/5" in out
     door = registry.get("door")
     assert (door.paper.successes, door.paper.trials) == (4, 5) and "4 out of 5 trials" in door.paper.quote
-    # every quote is verbatim from the seed
+    # every quote is verbatim from TR 1151 (the stored text)
     seed_text = " ".join(Path("/work/shared/seeds/000_64f51238f99355bb.txt").read_text().split()) \
         if Path("/work/shared/seeds/000_64f51238f99355bb.txt").exists() else None
     if seed_text:
@@ -244,7 +244,8 @@ def test_a_corrupt_or_foreign_store_is_refused(tmp_path, capsys, content, messag
     (["run", "door", "-P", "veer.hold=1s:2ms:1s"], "must share one unit"),
     (["run", "door", "-P", "veer.hold=0.5s:1s:0s"], "STEP must be positive"),
     (["run", "door", "-P", "veer.hodl=0.5s:1s:0.5s"], "no parameter 'veer.hodl'"),
-    (["run", "door", "--trials", "0"], "--trials 0"),
+    (["run", "door", "--trials", "0"], "argument --trials: 0 is not positive"),
+    (["run", "door", "--json", "{tmp}/no/such/dir/s.json"], "does not exist"),
     (["report", "corse", "--store", "{tmp}/none.sqlite"], "no such store"),
 ])
 def test_bad_input_gives_a_clear_error(tmp_path, capsys, args, message):

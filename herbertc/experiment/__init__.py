@@ -1,4 +1,4 @@
-"""`herbertc experiment`: the seed's experiments as a registry of seeded trials.
+"""`herbertc experiment`: the report's experiments as a registry of seeded trials.
 
 One module per job: `registry` (what an experiment is, and the entries), `seeding` (a
 trial's seed from (S, NAME, i)), `trial` (one trial, worker side), `store` (SQLite

@@ -5,7 +5,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from herbertc.runtime.errors import UserError
+from herbertc.cli_args import output_path, positive_int, positive_seconds, seed
+from herbertc.errors import UsageError, UserError
 
 from .store import DEFAULT
 
@@ -36,51 +37,41 @@ def register(sub) -> None:
     _add_trial_flags(q)
     q.add_argument("--kill-each", action="store_true", help="one variant per module (a space table counts once)")
     q.add_argument("--disable-each-level", action="store_true", help="one variant per level")
-    q.add_argument("-o", dest="output", metavar="CHART.png", help="a bar chart of the success rates")
-    q.add_argument("--markdown", metavar="FILE.md", help="the table as markdown")
+    q.add_argument("-o", dest="output", metavar="CHART.png", type=output_path(".png", ".svg", ".pdf"),
+                   help="a bar chart of the success rates")
+    q.add_argument("--markdown", metavar="FILE.md", type=output_path(".md"), help="the table as markdown")
 
     q = esub.add_parser("report", help="paper vs simulation, from the store (HTML and/or markdown)")
     q.set_defaults(func=cmd_report)
     q.add_argument("names", nargs="*", metavar="NAME", help="only these experiments (default: all stored)")
     q.add_argument("--store", default=DEFAULT, metavar="FILE", help=f"the results store (default: {DEFAULT})")
-    q.add_argument("-o", dest="output", metavar="REPORT.html", help="the HTML report (figures beside it)")
-    q.add_argument("--markdown", metavar="FILE.md",
+    q.add_argument("-o", dest="output", metavar="REPORT.html", type=output_path(".html"),
+                   help="the HTML report (figures beside it)")
+    q.add_argument("--markdown", metavar="FILE.md", type=output_path(".md"),
                    help="the paper-vs-simulation tables as markdown; a file with the generated-section "
                         "markers keeps everything outside them")
 
 
 def _add_trial_flags(q: argparse.ArgumentParser) -> None:
-    q.add_argument("--trials", type=int, default=20, metavar="N", help="trials per experiment (default 20)")
-    q.add_argument("--seed", type=int, default=0, metavar="S", help="base seed S: trial i's seed derives from (S, NAME, i)")
-    q.add_argument("--seconds", type=float, metavar="T", help="simulated seconds per trial (default: the experiment's)")
+    q.add_argument("--trials", type=positive_int, default=20, metavar="N", help="trials per experiment (default 20)")
+    q.add_argument("--seed", type=seed, default=0, metavar="S", help="base seed S: trial i's seed derives from (S, NAME, i)")
+    q.add_argument("--seconds", type=positive_seconds, metavar="T",
+                   help="simulated seconds per trial (default: the experiment's)")
     q.add_argument("--store", default=DEFAULT, metavar="FILE", help=f"the results store (default: {DEFAULT})")
     q.add_argument("--fresh", action="store_true", help="drop the stored rows of these trials and run them all")
-    q.add_argument("--workers", type=int, metavar="K", help="local worker processes (default: one per core)")
+    q.add_argument("--workers", type=positive_int, metavar="K", help="local worker processes (default: one per core)")
     q.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask scheduler, e.g. tcp://host:8786")
-    q.add_argument("--dask-local", type=int, metavar="K", help="run on a Dask LocalCluster of K worker processes")
+    q.add_argument("--dask-local", type=positive_int, metavar="K",
+                   help="run on a Dask LocalCluster of K worker processes")
     q.add_argument("--backend", choices=["ref", "py", "c"], help="(default: c when a C compiler is there, else py)")
     q.add_argument("--no-files", action="store_true", help="do not write each trial's trajectory CSV")
     q.add_argument("--quiet", action="store_true", help="no progress bar, no table")
-    q.add_argument("--json", metavar="FILE", help="write the summary as JSON (docs/experiments.md)")
+    q.add_argument("--json", metavar="FILE.json", type=output_path(".json"),
+                   help="write the summary as JSON (docs/experiments.md)")
 
 
 def _usage(p) -> int:
-    from herbertc.cli import UsageError
     raise UsageError("give a subcommand: list, run, report or ablate\n  help: run `herbertc experiment --help`")
-
-
-def _check_counts(args) -> None:
-    from herbertc.cli import UsageError
-    if args.trials < 1:
-        raise UsageError(f"--trials {args.trials}: at least 1")
-    if args.seed < 0:
-        raise UsageError(f"--seed {args.seed}: a non-negative integer")
-    for flag in ("workers", "dask_local"):
-        v = getattr(args, flag)
-        if v is not None and v < 1:
-            raise UsageError(f"--{flag.replace('_', '-')} {v}: at least 1")
-    if args.seconds is not None and not args.seconds > 0:
-        raise UsageError(f"--seconds {args.seconds:g}: positive")
 
 
 # ------------------------------------------------------------------------------ list
@@ -118,7 +109,6 @@ def _execute(args, names, variants, table: bool = True) -> tuple[int, list]:
     from . import runner
     from .store import Store
     from .summary import Figures, summary, write_json
-    _check_counts(args)
     backend = args.backend or runner.default_backend()
     with Store(args.store) as store:
         files = None if args.no_files else str(Path(args.store).resolve().with_suffix(".files"))
@@ -181,7 +171,8 @@ def cmd_ablate(args) -> int:
     if not args.quiet:
         print(table.text())
     if args.markdown:
-        Path(args.markdown).write_text(table.markdown(), encoding="utf-8")
+        from herbertc.outputs import atomic_write
+        atomic_write(args.markdown, table.markdown())
     if args.output:
         table.chart(args.output)
     return status

@@ -35,9 +35,9 @@ def _edges(scenario: str) -> np.ndarray:
     sc = load_scenario(scenario_path_of(scenario))
     edges = []
     for s in sc.static_solids():
-        if s.is_circle or s.z_bottom > 1.2:
-            continue
         p = s.footprint
+        if s.is_circle or s.z_bottom > 1.2 or p is None:
+            continue
         edges += [(*p[k], *p[(k + 1) % len(p)]) for k in range(len(p))]
     return np.array(edges)
 
@@ -104,7 +104,7 @@ def door_measures(r: WorldRun) -> dict:
 
 
 def corridor_reached(m) -> bool:
-    return m["corridor_samples"] > 20
+    return int(m["corridor_samples"] or 0) > 20
 
 
 def wall_followed(m) -> bool:
@@ -135,7 +135,7 @@ register(Experiment(
 register(Experiment(
     name="corridor", title="The narrowing corridor of figure 5-15: centred",
     circuit=CIRCUIT, scenario="course.toml",
-    measure=course_measures, success=lambda m: corridor_reached(m) and m["corridor_offset_in"] < 4,
+    measure=course_measures, success=lambda m: corridor_reached(m) and float(m["corridor_offset_in"] or 0) < 4,
     main_measure="corridor_offset_in", worse="higher",
     paper=Paper(trials=5, successes=None, claim="migrates toward the centerline as the corridor narrows",
                 source=f"{EXPERIMENTS_SECTION}, figure 5-15",
@@ -162,7 +162,7 @@ _DOOR_SOURCE = f"{EXPERIMENTS_SECTION}, figure 5-16 (\"a composite of 5 consecut
 register(Experiment(
     name="door", title="The 26 in door of figure 5-16: passed",
     circuit=CIRCUIT, scenario="door.toml",
-    measure=door_measures, success=lambda m: m["passed"], main_measure="contacts", worse="higher",
+    measure=door_measures, success=lambda m: bool(m["passed"]), main_measure="contacts", worse="higher",
     paper=Paper(trials=5, successes=4, claim="went through the door", source=_DOOR_SOURCE,
                 quote="Notice also that the robot chose to go through the door on only 4 out of 5 trials and "
                       "therefore violates one of the assumptions of the strategic navigation system."),

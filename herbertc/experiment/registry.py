@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 
 # Topic modules that register experiments (importing one registers its entries).
 ENTRY_MODULES = ("herbertc.experiment.navigation",)

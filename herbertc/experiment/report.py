@@ -14,6 +14,8 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from herbertc.outputs import atomic_write
+
 from . import registry, trial
 from .registry import Experiment, Paper, Variant
 from .store import Store
@@ -107,9 +109,9 @@ class Report:
             if BEGIN in text and END in text.split(BEGIN, 1)[1]:
                 head, rest = text.split(BEGIN, 1)
                 tail = rest.split(END, 1)[1]
-                _atomic(p, f"{head}{BEGIN}\n{body}{END}{tail}")
+                atomic_write(p, f"{head}{BEGIN}\n{body}{END}{tail}")
                 return
-        _atomic(p, f"{BEGIN}\n{body}{END}\n")
+        atomic_write(p, f"{BEGIN}\n{body}{END}\n")
 
     # ------------------------------------------------------------------ html
     def write_html(self, path: str | Path) -> None:
@@ -124,7 +126,7 @@ class Report:
                  f"<p>{html.escape(_store_line(self))}</p>", _html_table(self)]
         for er in self.experiments:
             parts.append(_html_experiment(er, out.parent, fig_dir))
-        _atomic(out, "\n".join(parts) + "\n")
+        atomic_write(out, "\n".join(parts) + "\n")
 
 
 def _store_line(rep: Report) -> str:
@@ -148,7 +150,7 @@ MAIN_HEADER = ("experiment", "paper", "simulation", "rate (Wilson 95%)", "compat
 
 def main_rows(rep: Report, markdown: bool) -> list[tuple[str, ...]]:
     """The paper-vs-simulation table's cells, one row per experiment with an as-committed run."""
-    rows = []
+    rows: list[tuple[str, ...]] = []
     for er in rep.experiments:
         f = er.baseline
         if f is None:
@@ -290,12 +292,6 @@ def _sweep_plot(exp: Experiment, param: str, figs: list[Figures], out: Path) -> 
     plt.close(fig)
 
 
-def _atomic(p: Path, text: str) -> None:
-    tmp = p.with_name(f".{p.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(p)
-
-
 # ------------------------------------------------------------------------------ building
 def build(store: Store, names: list[str] | None = None) -> Report:
     """Group the store's current rows by experiment and variant."""
@@ -335,11 +331,11 @@ def build(store: Store, names: list[str] | None = None) -> Report:
         from .sweep import numeric
         for (param, sec), figs in sweeps.items():
             if len(figs) > 1:
-                def order(g, param=param):
+                def by_value(g, param=param):
                     v = dict(g.variant.params)[param]
                     return (numeric(v) is None, numeric(v) or 0.0, v)
                 label = param if sec is None else f"{param} ({sec:g} s runs)"
-                er.sweeps[label] = (param, sorted(figs, key=order))
+                er.sweeps[label] = (param, sorted(figs, key=by_value))
             else:
                 er.others += figs
         if er.ablations:  # in the circuit's order: modules, then levels

@@ -16,7 +16,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import Sequence
 
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 
 from . import registry, trial
 from .registry import Experiment, Variant
@@ -140,17 +140,19 @@ class DaskPool:
                 # ignored inherit that (Python and asyncio leave an ignored SIGINT alone).
                 old = signal.signal(signal.SIGINT, signal.SIG_IGN)
                 try:
-                    self.cluster = LocalCluster(n_workers=local_workers, threads_per_worker=1, processes=True,
-                                                dashboard_address=":0", silence_logs=40)
+                    cluster = LocalCluster(n_workers=local_workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=":0", silence_logs=40)
                 finally:
                     signal.signal(signal.SIGINT, old)
-                self.client = Client(self.cluster)
+                self.cluster = cluster
+                self.client = Client(cluster)
+                address = cluster.scheduler_address
             else:
                 self.client = Client(address, timeout="10s")
         except OSError as e:
             raise UserError(None, f"--scheduler {address}: cannot reach the Dask scheduler ({e})",
                             hint="start one with `dask scheduler` and workers with `dask worker ADDRESS`") from None
-        self.address = address or self.cluster.scheduler_address
+        self.address = address
         self.workers = max(1, len(self.client.scheduler_info().get("workers", {})))
 
     def describe(self) -> str:

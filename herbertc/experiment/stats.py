@@ -12,7 +12,7 @@ def wilson(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
     """The Wilson score interval for a binomial proportion (95% by default).
 
     Unlike the normal approximation it stays inside [0, 1] and is sensible at 0/n and
-    n/n, which is where the seed's figures (5/5, 4/5) live."""
+    n/n, which is where TR 1151's figures (5/5, 4/5) live."""
     if trials <= 0:
         return (0.0, 1.0)
     p = successes / trials

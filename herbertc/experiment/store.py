@@ -15,7 +15,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Iterable
 
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 
 FORMAT = "herbertc-experiment-store"
 VERSION = "1"
@@ -163,7 +163,8 @@ class Store:
         return cur.rowcount
 
     def rows(self, key: Key | None = None, experiment: str | None = None) -> list[Row]:
-        q, args = f"SELECT {', '.join(_COLUMNS)} FROM trials", ()
+        q = f"SELECT {', '.join(_COLUMNS)} FROM trials"
+        args: tuple = ()
         if key is not None:
             q += " WHERE experiment=? AND circuit_hash=? AND params=? AND code_version=?"
             args = (key.experiment, key.circuit_hash, key.params, key.code_version)

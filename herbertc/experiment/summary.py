@@ -88,7 +88,5 @@ def summary(figs: Sequence[Figures], interrupted: bool = False) -> dict:
 
 
 def write_json(path: str | Path, data: dict) -> None:
-    p = Path(path)
-    tmp = p.with_name(f".{p.name}.tmp")
-    tmp.write_text(json.dumps(data, indent=2, sort_keys=False) + "\n", encoding="utf-8")
-    tmp.replace(p)
+    from herbertc.outputs import atomic_write
+    atomic_write(path, json.dumps(data, indent=2) + "\n")

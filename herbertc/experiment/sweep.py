@@ -20,7 +20,7 @@ import tomllib
 from decimal import Decimal, InvalidOperation
 from pathlib import Path
 
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 
 MAX_POINTS = 10_000
 _NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z%]*)\s*$")

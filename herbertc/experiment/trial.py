@@ -78,7 +78,7 @@ def compile_circuit(path: str, params: tuple[tuple[str, str], ...]):
 def _compiled(path: str, params: tuple[tuple[str, str], ...]):
     from herbertc.driver import compile_file
     from herbertc.passes.context import Options
-    from herbertc.runtime.errors import UserError
+    from herbertc.errors import UserError
     res = compile_file(path, Options(params=dict(params)))
     if not res.ok:
         raise UserError(None, f"{path} does not compile with {dict(params) or 'its defaults'}:\n"
@@ -140,9 +140,8 @@ def execute(spec: TrialSpec) -> dict:
             d.mkdir(parents=True, exist_ok=True)
             p = d / f"{spec.seed:010d}-{digest[:12]}.csv"
             if not p.exists():  # content-addressed: an identical trial writes an identical file
-                tmp = p.with_name(f".{p.name}.{os.getpid()}")
-                tmp.write_text(text, encoding="utf-8")
-                os.replace(tmp, p)
+                from herbertc.outputs import atomic_write
+                atomic_write(p, text)
             files["trajectory"] = str(p)
     return {"experiment": spec.experiment, "trial": spec.index, "base_seed": spec.base_seed, "seed": spec.seed,
             "success": bool(exp.success(measures)), "measures": measures, "trajectory_sha256": digest,
@@ -172,7 +171,7 @@ def code_version() -> str:
     h = hashlib.sha256()
     skip = {"cli.py", "report.py", "runner.py", "store.py", "summary.py", "stats.py", "ablate.py", "sweep.py"}
     for pkg in (herbertc, runtime, world):
-        root = Path(pkg.__file__).resolve().parent
+        root = Path(str(pkg.__file__)).resolve().parent
         for p in sorted(root.rglob("*")):
             if p.suffix not in (".py", ".lark", ".toml") or "__pycache__" in p.parts:
                 continue
