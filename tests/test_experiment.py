@@ -235,23 +235,25 @@ def test_a_corrupt_or_foreign_store_is_refused(tmp_path, capsys, content, messag
 
 
 # ------------------------------------------------------------------------------ bad input
-@pytest.mark.parametrize("args, message", [
-    (["run", "corse"], "no experiment named 'corse'"),
-    (["run", "door", "--kill", "vere"], "has no module 'vere'"),
-    (["run", "door", "--disable-level", "Avoidance"], "has no level 'Avoidance'"),
-    (["run", "door", "-P", "veer.hold=2s:1s:0.5s"], "HI (1s) is below LO (2s)"),
-    (["run", "door", "-P", "veer.hold=1s:2s"], "a range has three parts"),
-    (["run", "door", "-P", "veer.hold=1s:2ms:1s"], "must share one unit"),
-    (["run", "door", "-P", "veer.hold=0.5s:1s:0s"], "STEP must be positive"),
-    (["run", "door", "-P", "veer.hodl=0.5s:1s:0.5s"], "no parameter 'veer.hodl'"),
-    (["run", "door", "--trials", "0"], "argument --trials: 0 is not positive"),
-    (["run", "door", "--json", "{tmp}/no/such/dir/s.json"], "does not exist"),
-    (["report", "corse", "--store", "{tmp}/none.sqlite"], "no such store"),
+@pytest.mark.parametrize("args, message, status", [
+    (["run", "corse"], "no experiment named 'corse'", 2),
+    (["run", "door", "--kill", "vere"], "has no module 'vere'", 2),
+    (["run", "door", "--disable-level", "Avoidance"], "has no level 'Avoidance'", 2),
+    (["run", "door", "-P", "veer.hold=2s:1s:0.5s"], "HI (1s) is below LO (2s)", 2),
+    (["run", "door", "-P", "veer.hold=1s:2s"], "a range has three parts", 2),
+    (["run", "door", "-P", "veer.hold=1s:2ms:1s"], "must share one unit", 2),
+    (["run", "door", "-P", "veer.hold=0.5s:1s:0s"], "STEP must be positive", 2),
+    (["run", "door", "-P", "veer.hodl=0.5s:1s:0.5s"], "has no parameter 'veer.hodl'", 2),
+    (["run", "door", "--trials", "0"], "argument --trials: 0 is not positive", 2),
+    (["run", "door", "--json", "{tmp}/no/such/dir/s.json"], "does not exist", 2),
+    (["ablate", "dor"], "did you mean 'door'", 2),
+    (["report", "corse", "--store", "{tmp}/none.sqlite"], "no such store", 1),
 ])
-def test_bad_input_gives_a_clear_error(tmp_path, capsys, args, message):
+def test_bad_input_gives_a_clear_error(tmp_path, capsys, args, message, status):
+    """Flags naming what does not exist are usage errors (exit 2, docs/cli.md); files are input errors (1)."""
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
     extra = [] if args[0] == "report" else [*SHORT, "--store", str(tmp_path / "s.sqlite")]
-    assert run_cli(*args, *extra) != 0
+    assert run_cli(*args, *extra) == status
     err = capsys.readouterr().err
     assert message in err, err
     assert "Traceback" not in err and "internal error" not in err

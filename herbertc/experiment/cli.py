@@ -97,7 +97,10 @@ def _variants(args):
     from .registry import Variant
     if args.grid and args.params and any(":" in p.split("=", 1)[-1] for p in args.params):
         raise UserError(None, "give a range either with -P or in --grid, not both")
-    points = sweep.grid_from_params(args.params) if args.params else [{}]
+    try:
+        points = sweep.grid_from_params(args.params) if args.params else [{}]
+    except UserError as e:  # a -P range is a flag: a usage error
+        raise UsageError(e.message + (f"\n  help: {e.hint}" if e.hint else "")) from None
     if args.grid:
         base = points[0] if len(points) == 1 else {}
         points = [{**base, **g} for g in sweep.grid_from_file(args.grid)]
@@ -165,6 +168,8 @@ def cmd_ablate(args) -> int:
     if not (args.kill_each or args.disable_each_level):
         args.kill_each = args.disable_each_level = True
     name = args.names[0]
+    from .runner import check_names
+    check_names([name])
     variants = ablate.variants(name, args.kill_each, args.disable_each_level, args.seconds)
     status, figs = _execute(args, [name], variants, table=False)
     table = ablate.table(figs)
@@ -185,6 +190,8 @@ def cmd_report(args) -> int:
     if not Path(args.store).exists():
         raise UserError(args.store, "no such store", hint="run `herbertc experiment run NAME...` first, "
                         "or give --store FILE")
+    from .runner import check_names
+    check_names(args.names)
     if not args.output and not args.markdown:
         args.output = "report.html"
     with Store(args.store) as store:

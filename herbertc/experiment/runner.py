@@ -16,7 +16,8 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import Sequence
 
-from herbertc.errors import UserError
+from herbertc.errors import UsageError, UserError
+from herbertc.suggest import did_you_mean
 
 from . import registry, trial
 from .registry import Experiment, Variant
@@ -48,18 +49,28 @@ def default_backend() -> str:
 
 
 def check_variant(exp: Experiment, variant: Variant) -> None:
-    """Compile the experiment's circuit with the variant's -P values and check its --kill
-    and --disable-level names: a user mistake is reported before any trial runs."""
-    import difflib
-    c = trial.compile_circuit(str(registry.circuit_path(exp)), variant.params)
-    for kind, names, pool in (("kill", variant.kill, trial.kill_names(c)),
-                              ("disable-level", variant.disable_level, list(c.levels))):
+    """Check the variant's -P, --kill and --disable-level names against the experiment's
+    circuit (a wrong one is a usage error), then compile it with the -P values: a user
+    mistake is reported before any trial runs."""
+    path = str(registry.circuit_path(exp))
+    c = trial.compile_circuit(path, ())
+    for flag, names, pool, what in (("-P", [k for k, _ in variant.params], list(c.params), "parameter"),
+                                    ("--kill", variant.kill, trial.kill_names(c), "module"),
+                                    ("--disable-level", variant.disable_level, list(c.levels), "level")):
         for n in names:
             if n not in pool and n not in c.modules:
-                close = difflib.get_close_matches(n, pool, n=1)
-                what = "module" if kind == "kill" else "level"
-                raise UserError(None, f"--{kind} {n}: {exp.circuit} (experiment {exp.name}) has no {what} '{n}'",
-                                hint=f"did you mean '{close[0]}'?" if close else f"{what}s: {', '.join(pool)}")
+                raise UsageError(f"{flag} {n}: {exp.circuit} (experiment {exp.name}) has no {what} '{n}'\n"
+                                 f"  help: {did_you_mean(n, pool, what)}")
+    trial.compile_circuit(path, variant.params)
+
+
+def check_names(names: Sequence[str]) -> None:
+    """Every NAME is a registered experiment (a usage error otherwise)."""
+    for n in names:
+        if n not in registry.names():
+            raise UsageError(f"no experiment named '{n}'\n  help: "
+                             f"{did_you_mean(n, registry.names()) or 'experiments: ' + ', '.join(registry.names())}"
+                             " (`herbertc experiment list`)")
 
 
 def plan(store: Store, names: Sequence[str], variants: Sequence[Variant], trials: int, base_seed: int,
@@ -69,6 +80,7 @@ def plan(store: Store, names: Sequence[str], variants: Sequence[Variant], trials
     deriving them from (base_seed, name, i)."""
     if trials < 1 and seeds is None:
         raise UserError(None, f"--trials {trials}: at least one trial", hint="e.g. --trials 20")
+    check_names(names)
     exps = [registry.get(n) for n in dict.fromkeys(names)]
     code = trial.code_version()
     plans = []
