@@ -26,6 +26,7 @@ from .suggest import did_you_mean
 SUBCOMMANDS = (
     "herbertc.cli_review",
     "herbertc.cli_world",
+    "herbertc.experiment.cli",
 )
 
 EXIT_CODES = """exit codes:
