@@ -37,6 +37,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_check)
     p.add_argument("files", nargs="+", metavar="FILE")
     p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("--format", choices=["text", "json"], default="text",
+                   help="json: one JSON array of diagnostics on stdout (docs/schema/diagnostics.schema.json)")
     p = sub.add_parser("compile", help="emit a step function")
     p.set_defaults(func=cmd_compile)
     p.add_argument("file", metavar="FILE")
@@ -121,6 +123,9 @@ def _compile(path: str, params: list[str]):
 
 
 def cmd_check(args) -> int:
+    if args.format == "json":
+        from .check_json import cmd_check_json
+        return cmd_check_json(args)
     status = 0
     for f in args.files:
         res = _compile(f, args.params)

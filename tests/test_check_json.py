@@ -1,0 +1,54 @@
+"""`herbertc check --format json`: every bad example's diagnostics validate against the
+schema in docs/ and agree with the text rendering (same file:line:col, code, message)."""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+from tests.test_cli import run_cli
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = json.loads((ROOT / "docs" / "schema" / "diagnostics.schema.json").read_text())
+BAD = sorted((ROOT / "tests" / "bad").glob("*.hb"))
+HEAD = re.compile(r"^(\S+):(\d+):(\d+): (error|warning)\[(\w+)\]: (.*)$", re.M)
+
+
+def test_schema_is_valid():
+    jsonschema.Draft202012Validator.check_schema(SCHEMA)
+
+
+@pytest.mark.parametrize("bad", BAD, ids=lambda p: p.name)
+def test_json_matches_text(bad: Path):
+    rc_t, _, text = run_cli("check", str(bad))
+    rc_j, out, err = run_cli("check", "--format", "json", str(bad))
+    assert rc_j == rc_t and err == ""
+    items = json.loads(out)
+    jsonschema.validate(items, SCHEMA)
+    heads = [(f, int(l), int(c), s, code, m) for f, l, c, s, code, m in HEAD.findall(text)]
+    assert [(d["file"], d["line"], d["column"], d["severity"], d["code"], d["message"])
+            for d in items if d["line"] is not None] == heads
+    assert sum(len(d["notes"]) for d in items) == text.count("  note: ")
+    assert sum(d["help"] is not None for d in items) == text.count("  help: ")
+
+
+def test_clean_circuits_give_empty_array():
+    files = [str(p) for p in sorted((ROOT / "circuits").glob("*.hb"))]
+    rc, out, _ = run_cli("check", "--format", "json", *files)
+    assert rc == 0 and json.loads(out) == []
+
+
+def test_bad_override_has_no_position():
+    rc, out, _ = run_cli("check", "--format", "json", "-P", "nosuch", str(ROOT / "circuits" / "snail.hb"))
+    items = json.loads(out)
+    jsonschema.validate(items, SCHEMA)
+    assert rc == 1 and items and items[0]["code"] == "E0601"
+
+
+def test_schema_rejects_a_wrong_shape():
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate([{"file": "x.hb", "line": 0, "column": 1, "end": None, "severity": "fatal",
+                              "code": "E1", "message": "m", "notes": [], "help": None}], SCHEMA)
