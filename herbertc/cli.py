@@ -60,6 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trace", metavar="OUT.csv")
     p.add_argument("--vcd", metavar="OUT.vcd")
     p.add_argument("--plot", metavar="OUT.png")
+    p.add_argument("--html", metavar="OUT.html", help="the run as a self-contained HTML replay (docs/viewer.md)")
     p.add_argument("--trajectory", metavar="OUT.csv", help="(world) pose per step")
     p.add_argument("--animate", metavar="OUT.gif", help="(world) top-down animation")
     p.add_argument("--robot", metavar="BINDING.toml", help="(world) robot binding (default: herbert)")
@@ -76,7 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 # Modules that add subcommands: each has register(subparsers) and sets `func` on its parsers.
-_EXTENSIONS = ("cli_review", "cli_world")
+_EXTENSIONS = ("cli_review", "cli_world", "cli_view")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -214,6 +215,9 @@ def cmd_simulate(args) -> int:
         write_vcd(args.vcd, ctl.columns, rows, float(c.clock_hz), c.name)
     if args.plot:
         write_plot(args.plot, ctl.columns, rows, float(c.clock_hz), f"{c.name} on {Path(args.stimulus).name}")
+    if args.html:
+        from .viewer import write_run_page
+        write_run_page(args.html, c, ctl.columns, rows, f"{c.name} on {Path(args.stimulus).name}")
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
     print(f"{c.name}: {n} ticks ({n / float(c.clock_hz):g} s) on {args.backend}; final commands: {final}")

@@ -80,6 +80,10 @@ def simulate_world(c: ir.Circuit, args, disabled: set[str]) -> int:
             plot_runs(sc, [traj], args.plot, title=f"{c.name} in {Path(args.world).name}")
         if args.animate:
             animate(sc, traj, args.animate)
+    if args.html:
+        from herbertc.viewer import write_run_page
+        write_run_page(args.html, c, ctl.columns, ctl.rows, f"{c.name} in {Path(args.world).name}", sc, res,
+                       res.robot)
     print(f"{c.name} in {Path(args.world).name}: {res.sim_time:.1f} s simulated on {args.backend}; "
           f"contacts {res.contacts}")
     return 0

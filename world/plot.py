@@ -36,18 +36,25 @@ STYLE = {  # kind -> (face, edge, zorder)
 }
 
 
+def solid_style(s) -> tuple[str, str, int, bool]:
+    """(face, edge, zorder, dashed outline) of a solid on the map: by kind, dark
+    materials (low albedo, which the IR sees badly) drawn dark."""
+    face, edge, z = STYLE.get(s.kind, ("0.7", "0.3", 3))
+    if s.kind in ("box", "wall") and s.material.albedo < 0.4:
+        face = "0.45" if s.kind == "box" else "0.05"
+    return face, edge, z, s.kind in ("table-top", "chair-seat")
+
+
 def draw_map(ax: plt.Axes, sc: Scenario, t: float | None = 0.0) -> None:
     """Static map: solids by kind (dark = low albedo), iron, lamps, start and home;
     people where they are at time t (None: leave them out)."""
     for s in sc.static_solids() + (sc.people_solids(t) if t is not None else []):
-        face, edge, z = STYLE.get(s.kind, ("0.7", "0.3", 3))
-        if s.kind in ("box", "wall") and s.material.albedo < 0.4:
-            face = "0.45" if s.kind == "box" else "0.05"
+        face, edge, z, dashed = solid_style(s)
         if s.is_circle:
             ax.add_patch(Circle(s.center, s.radius, fc=face, ec=edge, lw=0.6, zorder=z))
         else:
             ax.add_patch(Polygon(s.footprint, closed=True, fc=face, ec=edge, lw=0.6, zorder=z,
-                                 ls="--" if s.kind in ("table-top", "chair-seat") else "-"))
+                                 ls="--" if dashed else "-"))
     for r in sc.iron:
         ax.add_patch(Circle(r.center, r.radius, fc="none", ec="0.5", hatch="...", lw=0.3, zorder=1))
     for lamp in sc.lights:
@@ -94,6 +101,20 @@ def plot_runs(sc: Scenario, csvs: list[str | Path], out: str | Path, title: str 
     plt.close(fig)
 
 
+def beam_layout(sc: Scenario, spec: RobotSpec) -> dict[str, list[tuple[float, float, float]]]:
+    """Each IR ring's beams in the robot's frame, as drawn: (mount bearing, beam
+    direction, length), radians and metres; a dead or blocked sensor is a 3 cm stub.
+    Built with the run's own draws (seed, ring index), so the beams are the run's."""
+    radius = spec.base.diameter / 2
+    out = {}
+    for i, r in enumerate(spec.rings):
+        ring = IRRing(r, radius, sc.seed, i)
+        dirs = ring.beam_directions()
+        out[r.name] = [(float(ring.bearings[j]), float(dirs[j]), float(ring.ranges[j]) if ring.working[j] else 0.03)
+                       for j in range(r.count)]
+    return out
+
+
 def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpec | None = None,
             fps: int = 10, max_frames: int = 200) -> int:
     """A GIF of a run: the robot, its IR beams (lit = seeing) and who drives what.
@@ -106,14 +127,13 @@ def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpe
     every = max(1, math.ceil(n / max_frames))
     frames = list(range(0, n, every))
     radius = spec.base.diameter / 2
-    rings = {r.name: IRRing(r, radius, sc.seed, i) for i, r in enumerate(spec.rings)}  # same draws as the run
+    rings = beam_layout(sc, spec)
     fig, ax = plt.subplots(figsize=(6, 6))
     draw_map(ax, sc, None)
     body = Circle((0, 0), radius, fc="#f4d03f", ec="k", lw=0.8, zorder=9)
     ax.add_patch(body)
     nose, = ax.plot([], [], "k-", lw=1.5, zorder=10)
-    beams = {name: [ax.plot([], [], "-", lw=0.8, zorder=8)[0] for _ in range(r.spec.count)]
-             for name, r in rings.items()}
+    beams = {name: [ax.plot([], [], "-", lw=0.8, zorder=8)[0] for _ in r] for name, r in rings.items()}
     path_line, = ax.plot([], [], "-", color="0.4", lw=0.6, zorder=7)
     label = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=7, family="monospace", zorder=11)
     drivers = [k for k in d if k.startswith("driver_")]
@@ -129,12 +149,9 @@ def animate(sc: Scenario, csv_path: str | Path, out: str | Path, robot: RobotSpe
         nose.set_data([x, x + radius * math.cos(h)], [y, y + radius * math.sin(h)])
         for name, ring in rings.items():
             bits = int(d.get(f"ir_{name}", ["0"] * n)[i], 16)
-            dirs = h + ring.beam_directions()
-            for j, line in enumerate(beams[name]):
-                m = h + ring.bearings[j]
-                ox, oy = x + radius * math.cos(m), y + radius * math.sin(m)
-                r = ring.ranges[j] if ring.working[j] else 0.03
-                line.set_data([ox, ox + r * math.cos(dirs[j])], [oy, oy + r * math.sin(dirs[j])])
+            for j, (line, (mount, direction, r)) in enumerate(zip(beams[name], ring)):
+                ox, oy = x + radius * math.cos(h + mount), y + radius * math.sin(h + mount)
+                line.set_data([ox, ox + r * math.cos(h + direction)], [oy, oy + r * math.sin(h + direction)])
                 lit = bits >> j & 1
                 line.set_color(("#e74c3c" if name == "bottom" else "#8e44ad") if lit else "0.8")
                 line.set_alpha(1.0 if lit else 0.5)

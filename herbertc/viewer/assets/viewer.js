@@ -1,0 +1,304 @@
+// herbertc view: replays a run from the data inlined in this page (no network).
+// Every wire is run-length encoded: {v: distinct values, s: run starts, i: value index per run}.
+"use strict";
+(function () {
+  const D = JSON.parse(document.getElementById("data").textContent);
+  const N = D.ticks, HZ = D.clock_hz;
+  const $ = (id) => document.getElementById(id);
+  const cols = new Map(D.columns.map((c) => [c.name, c]));
+
+  // ---- run-length lookups
+  function runAt(r, t) { // index of the run holding tick t (binary search)
+    let lo = 0, hi = r.s.length - 1;
+    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (r.s[mid] <= t) lo = mid; else hi = mid - 1; }
+    return lo;
+  }
+  function valueAt(name, t) { const r = D.runs[name]; return r.v[r.i[runAt(r, t)]]; }
+  function changedAt(name, t) { const r = D.runs[name]; return t > 0 && r.s[runAt(r, t)] === t; }
+
+  // ---- the diagram
+  $("diagram").innerHTML = D.svg || "<p class='hint'>no diagram: graphviz (`dot`) was not installed when this page was built</p>";
+  const svg = $("diagram").querySelector("svg");
+  const byId = (id) => (svg ? svg.getElementById(id) : null);
+  const lit = new Set();
+  function mark(id, cls) { const g = byId(id); if (g) { g.classList.add(cls); lit.add(g); } }
+
+  // ---- tables
+  const winnersBody = $("winners").querySelector("tbody");
+  const actRows = D.actuators.map((a) => {
+    const tr = document.createElement("tr");
+    tr.dataset.actuator = a.name;
+    tr.innerHTML = "<td class='name'></td><td class='cmd'></td><td class='winner'></td>";
+    tr.cells[0].textContent = a.name;
+    winnersBody.appendChild(tr);
+    return tr;
+  });
+  const modBody = $("modules").querySelector("tbody");
+  const modRows = D.modules.map((m) => {
+    const tr = document.createElement("tr");
+    tr.dataset.module = m.name;
+    tr.innerHTML = "<td class='name'></td><td class='level'></td><td class='out'></td><td class='mode'></td>";
+    tr.cells[0].textContent = m.name;
+    tr.cells[1].textContent = m.level || "";
+    modBody.appendChild(tr);
+    return tr;
+  });
+  const valBody = $("values").querySelector("tbody");
+  const valRows = D.columns.map((c) => {
+    const tr = document.createElement("tr");
+    tr.dataset.wire = c.name;
+    tr.innerHTML = "<td class='group'></td><td class='name'></td><td class='val'></td>";
+    tr.cells[0].textContent = c.group;
+    tr.cells[1].textContent = c.name;
+    valBody.appendChild(tr);
+    return tr;
+  });
+  const names = $("names");
+  for (const n of [...D.modules.map((m) => m.name), ...D.columns.map((c) => c.name)]) {
+    const o = document.createElement("option"); o.value = n; names.appendChild(o);
+  }
+
+  function winnersAt(a, t) { return a.winner ? valueAt(a.winner, t) : null; }
+
+  // ---- state
+  let tick = 0, playing = false, speed = 1, lastFrame = 0, carry = 0, pending = false;
+  const slider = $("scrub"), tickBox = $("tick");
+  slider.max = String(N - 1); tickBox.max = String(N - 1);
+  $("title").textContent = D.title + " — " + N + " ticks at " + HZ + " Hz (" + (N / HZ).toFixed(1) + " s)";
+
+  function seek(t) {
+    tick = Math.max(0, Math.min(N - 1, Math.round(t)));
+    if (!pending) { pending = true; requestAnimationFrame(() => { pending = false; draw(); }); }
+    return tick;
+  }
+
+  function drawDiagram(t) {
+    for (const g of lit) g.classList.remove("win", "dom", "packet", "mode-on");
+    lit.clear();
+    for (const m of D.modules) {
+      if (!m.v) continue;
+      if (m.outs.some((o) => valueAt(o, t) !== "")) mark(m.v, "packet");
+      if (m.mode && valueAt(m.mode, t) === "1") mark(m.v, "mode-on");
+    }
+    for (const a of D.actuators) {
+      const w = winnersAt(a, t);
+      if (!w) continue;
+      for (const name of w.split("+")) {
+        const r = a.routes[name];
+        if (!r) continue;
+        for (const v of r.v) mark(v, "win");
+        for (const e of r.e) mark(e, "win");
+        for (const v of r.d) mark(v, "dom");
+      }
+    }
+  }
+
+  function drawTables(t) {
+    D.actuators.forEach((a, k) => {
+      const tr = actRows[k], w = winnersAt(a, t);
+      tr.cells[1].textContent = valueAt(a.name, t);
+      const cell = tr.cells[2];
+      cell.className = "winner " + (w === null ? "unknown" : "known");
+      cell.textContent = w === null ? "winner unknown" : (w || "none (idle)");
+    });
+    D.modules.forEach((m, k) => {
+      const tr = modRows[k];
+      const outs = m.outs.map((o) => valueAt(o, t)).filter((v) => v !== "");
+      tr.cells[2].textContent = outs.join(", ");
+      tr.classList.toggle("packet", outs.length > 0);
+      const mode = m.mode ? valueAt(m.mode, t) : "";
+      tr.cells[3].textContent = m.mode ? (mode === "1" ? "set" : "-") : "";
+      tr.classList.toggle("mode-on", mode === "1");
+    });
+    D.columns.forEach((c, k) => {
+      const tr = valRows[k];
+      tr.cells[2].textContent = valueAt(c.name, t);
+      tr.classList.toggle("changed", changedAt(c.name, t));
+    });
+  }
+
+  // ---- waveforms
+  const waves = $("waves"), wctx = waves.getContext("2d");
+  const LABEL = 170, ROW = 22;
+  let chosen = [];
+  for (const a of D.actuators) { chosen.push(a.name); if (a.winner) chosen.push(a.winner); }
+  for (const g of ["module", "mono"]) for (const c of D.columns) if (c.group === g && chosen.length < 14) chosen.push(c.name);
+  function drawWaves(t) {
+    const h = ROW * chosen.length + 18;
+    if (waves.height !== h) waves.height = h;
+    const W = waves.width, span = +$("zoom").value || N;
+    let t0 = Math.max(0, Math.min(t - Math.floor(span / 2), N - span)), t1 = Math.min(N, t0 + span);
+    t0 = Math.max(0, t0);
+    const px = (W - LABEL - 4) / (t1 - t0), X = (tt) => LABEL + (tt - t0) * px;
+    wctx.clearRect(0, 0, W, h);
+    wctx.font = "11px system-ui, sans-serif";
+    wctx.textBaseline = "middle";
+    chosen.forEach((name, k) => {
+      const y = 4 + k * ROW, c = cols.get(name), r = D.runs[name];
+      wctx.fillStyle = "#333"; wctx.fillText(name, 4, y + ROW / 2 - 2);
+      let j = runAt(r, t0);
+      for (; j < r.s.length && r.s[j] < t1; j++) {
+        const a = Math.max(r.s[j], t0), b = Math.min(j + 1 < r.s.length ? r.s[j + 1] : N, t1);
+        const v = r.v[r.i[j]], x0 = X(a), x1 = X(b);
+        if (c.kind === "bit" && c.group !== "module" && c.group !== "node") {
+          const yy = v === "1" ? y + 3 : y + ROW - 6;
+          wctx.strokeStyle = "#1f5fa8"; wctx.beginPath(); wctx.moveTo(x0, yy); wctx.lineTo(x1, yy);
+          if (j > 0 && r.s[j] >= t0) { wctx.moveTo(x0, y + 3); wctx.lineTo(x0, y + ROW - 6); }
+          wctx.stroke();
+        } else if (v === "") {
+          wctx.strokeStyle = "#ccc"; wctx.beginPath(); wctx.moveTo(x0, y + ROW / 2 - 1); wctx.lineTo(x1, y + ROW / 2 - 1); wctx.stroke();
+        } else {
+          wctx.fillStyle = c.group === "winner" ? "#fbe3e0" : "#e8eef8"; wctx.strokeStyle = "#7890b0";
+          wctx.fillRect(x0, y + 2, Math.max(1, x1 - x0), ROW - 7);
+          if (x1 - x0 > 2) wctx.strokeRect(x0 + 0.5, y + 2.5, x1 - x0 - 1, ROW - 8);
+          const tw = wctx.measureText(v).width;
+          if (x1 - x0 > tw + 6) { wctx.fillStyle = "#123"; wctx.fillText(v, x0 + 3, y + ROW / 2 - 2); }
+        }
+      }
+    });
+    const xc = X(t + 0.5);
+    wctx.strokeStyle = "#c0392b"; wctx.beginPath(); wctx.moveTo(xc, 0); wctx.lineTo(xc, h - 14); wctx.stroke();
+    wctx.fillStyle = "#777"; wctx.fillText("tick " + t0, LABEL, h - 7);
+    const end = "tick " + (t1 - 1); wctx.fillText(end, W - wctx.measureText(end).width - 4, h - 7);
+  }
+  waves.addEventListener("click", (ev) => {
+    const rect = waves.getBoundingClientRect(), sx = waves.width / rect.width;
+    const x = (ev.clientX - rect.left) * sx, y = (ev.clientY - rect.top) * (waves.height / rect.height);
+    const k = Math.floor((y - 4) / ROW);
+    if (x < LABEL && k >= 0 && k < chosen.length) { chosen.splice(k, 1); draw(); }
+  });
+  function addWire() {
+    const n = $("addwire").value.trim();
+    if (!cols.has(n)) { status("no wire '" + n + "'"); return; }
+    if (!chosen.includes(n)) chosen.push(n);
+    $("addwire").value = ""; draw();
+  }
+  $("add").addEventListener("click", addWire);
+  $("addwire").addEventListener("keydown", (ev) => { if (ev.key === "Enter") addWire(); });
+  $("zoom").addEventListener("change", () => draw());
+
+  // ---- the map (world runs)
+  const W = D.world;
+  let drawMap = () => {};
+  if (W) {
+    $("map-box").hidden = false;
+    const cv = $("map"), ctx = cv.getContext("2d");
+    const [bx0, by0, bx1, by1] = W.bounds;
+    const sc = Math.min(cv.width / (bx1 - bx0), cv.height / (by1 - by0));
+    const P = (x, y) => [(x - bx0) * sc, cv.height - (y - by0) * sc];
+    const base = document.createElement("canvas"); base.width = cv.width; base.height = cv.height;
+    const b = base.getContext("2d");
+    b.fillStyle = "#fff"; b.fillRect(0, 0, cv.width, cv.height);
+    for (const s of W.solids) {
+      b.beginPath();
+      if (s.f) { s.f.forEach(([x, y], k) => { const [u, v] = P(x, y); if (k) b.lineTo(u, v); else b.moveTo(u, v); }); b.closePath(); }
+      else { const [u, v] = P(s.c[0], s.c[1]); b.arc(u, v, Math.max(1, s.r * sc), 0, 2 * Math.PI); }
+      if (s.fc !== "none") { b.fillStyle = s.fc; b.fill(); }
+      b.setLineDash(s.dash ? [3, 2] : []); b.strokeStyle = s.ec; b.lineWidth = 0.8; b.stroke();
+    }
+    b.setLineDash([]);
+    for (const [pt, col, label] of [[W.start, "green", "start"], [W.home, "purple", "home"]]) {
+      const [u, v] = P(pt[0], pt[1]); b.fillStyle = col; b.beginPath(); b.arc(u, v, 3, 0, 2 * Math.PI); b.fill();
+      b.font = "10px system-ui"; b.fillText(label, u + 4, v - 4);
+    }
+    drawMap = (t) => {
+      ctx.drawImage(base, 0, 0);
+      ctx.strokeStyle = "#666"; ctx.lineWidth = 1; ctx.beginPath();
+      const step = Math.max(1, Math.floor(t / 20000));
+      for (let k = 0; k <= t; k += step) { const [u, v] = P(W.x[k], W.y[k]); if (k) ctx.lineTo(u, v); else ctx.moveTo(u, v); }
+      const [ue, ve] = P(W.x[t], W.y[t]); ctx.lineTo(ue, ve); ctx.stroke();
+      const x = W.x[t], y = W.y[t], h = W.h[t] * Math.PI / 180, R = W.radius;
+      for (const ring of W.rings) {
+        const bits = parseInt(ring.lit.v[ring.lit.i[runAt(ring.lit, t)]] || "0", 16);
+        ring.beams.forEach(([mount, dir, len], j) => {
+          const on = (bits >> j) & 1, ox = x + R * Math.cos(h + mount), oy = y + R * Math.sin(h + mount);
+          const [u0, v0] = P(ox, oy), [u1, v1] = P(ox + len * Math.cos(h + dir), oy + len * Math.sin(h + dir));
+          ctx.strokeStyle = on ? ring.colour : "rgba(150,150,150,0.45)"; ctx.lineWidth = on ? 1.8 : 0.8;
+          ctx.beginPath(); ctx.moveTo(u0, v0); ctx.lineTo(u1, v1); ctx.stroke();
+        });
+      }
+      const [u, v] = P(x, y);
+      ctx.fillStyle = "#f4d03f"; ctx.strokeStyle = "#000"; ctx.lineWidth = 1;
+      ctx.beginPath(); ctx.arc(u, v, Math.max(3, R * sc), 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+      const [un, vn] = P(x + R * Math.cos(h), y + R * Math.sin(h));
+      ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(u, v); ctx.lineTo(un, vn); ctx.stroke();
+      const contacts = W.contacts.v[W.contacts.i[runAt(W.contacts, t)]];
+      const stalled = W.stalled.v[W.stalled.i[runAt(W.stalled, t)]] === "1";
+      $("pose").textContent = "x " + x.toFixed(3) + " m, y " + y.toFixed(3) + " m, heading " + W.h[t].toFixed(1) +
+        "°, contacts " + contacts + (stalled ? ", STALLED" : "");
+    };
+  }
+
+  function draw() {
+    const t = tick;
+    slider.value = String(t);
+    if (document.activeElement !== tickBox) tickBox.value = String(t);
+    $("clock").textContent = "t = " + (t / HZ).toFixed(2) + " s";
+    drawDiagram(t); drawTables(t); drawWaves(t); drawMap(t);
+    document.body.dataset.tick = String(t);
+  }
+
+  // ---- controls
+  function status(s) { $("status").textContent = s; }
+  function setPlaying(p) {
+    playing = p; $("play").textContent = p ? "❚❚" : "▶";
+    if (p) { if (tick >= N - 1) seek(0); lastFrame = performance.now(); carry = 0; requestAnimationFrame(frame); }
+  }
+  function frame(now) {
+    if (!playing) return;
+    carry += (now - lastFrame) / 1000 * HZ * speed; lastFrame = now;
+    const adv = Math.floor(carry);
+    if (adv > 0) { carry -= adv; seek(tick + adv); }
+    if (tick >= N - 1) { setPlaying(false); return; }
+    requestAnimationFrame(frame);
+  }
+  $("play").addEventListener("click", () => setPlaying(!playing));
+  $("speed").addEventListener("change", (ev) => { speed = +ev.target.value; });
+  slider.addEventListener("input", () => seek(+slider.value));
+  tickBox.addEventListener("change", () => seek(+tickBox.value));
+  document.addEventListener("keydown", (ev) => {
+    const tag = ev.target && ev.target.tagName;
+    if ((tag === "INPUT" && ev.target.type !== "range") || tag === "SELECT") return;
+    const step = ev.shiftKey ? Math.max(1, Math.round(HZ)) : 1;
+    if (ev.key === "ArrowRight") { seek(tick + step); ev.preventDefault(); }
+    else if (ev.key === "ArrowLeft") { seek(tick - step); ev.preventDefault(); }
+    else if (ev.key === " ") { setPlaying(!playing); ev.preventDefault(); }
+    else if (ev.key === "Home") { seek(0); ev.preventDefault(); }
+    else if (ev.key === "End") { seek(N - 1); ev.preventDefault(); }
+  });
+
+  // ---- search: the next tick where a module starts winning, or a wire changes (to a value)
+  function firstRun(name, pred) { // the first run starting after `tick` whose value satisfies pred(value, previous value)
+    const r = D.runs[name];
+    for (let j = runAt(r, tick) + 1; j < r.s.length; j++) if (pred(r.v[r.i[j]], r.v[r.i[j - 1]])) return r.s[j];
+    return -1;
+  }
+  function find(q) {
+    q = q.trim();
+    if (!q) return { tick: -1, msg: "type a module or a wire (NAME or NAME=VALUE)" };
+    if (D.modules.some((m) => m.name === q)) {
+      const wc = D.actuators.filter((a) => a.winner).map((a) => a.winner);
+      if (!wc.length) return { tick: -1, msg: "winner unknown: this trace has no <actuator>.winner columns" };
+      const has = (v) => v.split("+").includes(q);
+      const hits = wc.map((c) => firstRun(c, (v, p) => has(v) && !has(p))).filter((x) => x >= 0);
+      return hits.length ? { tick: Math.min(...hits), msg: q + " wins" } : { tick: -1, msg: "no later tick where " + q + " starts winning" };
+    }
+    const eq = q.indexOf("=");
+    const name = eq >= 0 ? q.slice(0, eq).trim() : q, want = eq >= 0 ? q.slice(eq + 1).trim() : null;
+    if (!cols.has(name)) return { tick: -1, msg: "no module or wire '" + name + "'" };
+    const hit = firstRun(name, (v) => want === null || v === want);
+    return hit >= 0 ? { tick: hit, msg: name + (want === null ? " changes" : " = " + want) }
+      : { tick: -1, msg: "no later tick where " + name + (want === null ? " changes" : " becomes " + want) };
+  }
+  function next() {
+    const r = find($("search").value);
+    status(r.tick >= 0 ? r.msg + " at tick " + r.tick : r.msg);
+    if (r.tick >= 0) seek(r.tick);
+  }
+  $("next").addEventListener("click", next);
+  $("search").addEventListener("keydown", (ev) => { if (ev.key === "Enter") next(); });
+
+  window.herbertcView = { seek, next: (q) => { $("search").value = q; next(); return tick; }, get tick() { return tick; },
+    value: valueAt, data: D, drawNow: () => { pending = false; draw(); return tick; } };
+  draw();
+})();

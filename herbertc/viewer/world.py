@@ -1,0 +1,45 @@
+"""The map of a world run for the page: solids (styled as world/plot.py draws them),
+start and home, the trajectory, each IR ring's beams in the robot's frame and, per
+tick, which beams see something (run-length encoded like every other wire)."""
+from __future__ import annotations
+
+from matplotlib.colors import to_hex
+
+from herbertc.runtime.errors import UserError
+from herbertc.world.plot import beam_layout, solid_style
+from herbertc.world.robot import HERBERT, load_robot
+
+from .trace import rle
+
+RING_COLOURS = {"bottom": "#e74c3c", "top": "#8e44ad"}
+
+
+def _colour(c: str) -> str:
+    return "none" if c == "none" else to_hex(c)
+
+
+def world_data(run, ticks: int) -> dict:
+    sc, traj = run.scenario, run.trajectory
+    spec = run.robot or load_robot(HERBERT)
+    if traj.ticks != ticks:
+        raise UserError(None, f"the trajectory has {traj.ticks} rows and the trace {ticks}: they are not one run",
+                        hint="give the --trajectory and --trace of the same `simulate --world` run")
+    solids = []
+    for s in sorted(sc.static_solids(), key=lambda s: solid_style(s)[2]):
+        face, edge, _, dashed = solid_style(s)
+        d = {"k": s.kind, "fc": _colour(face), "ec": _colour(edge), "dash": dashed}
+        if s.is_circle:
+            d.update(c=[round(s.center[0], 4), round(s.center[1], 4)], r=round(s.radius, 4))
+        else:
+            d["f"] = [[round(x, 4), round(y, 4)] for x, y in s.footprint]
+        solids.append(d)
+    rings = [{"name": name, "colour": RING_COLOURS.get(name, "#8e44ad"),
+              "beams": [[round(a, 5), round(b, 5), round(r, 4)] for a, b, r in beams],
+              "lit": rle(traj.columns.get(f"ir_{name}", ["0"] * ticks))}
+             for name, beams in beam_layout(sc, spec).items()]
+    col = traj.columns
+    return {"name": sc.name, "bounds": [round(v, 3) for v in sc.bounds()], "solids": solids,
+            "start": [sc.start.x, sc.start.y], "home": [sc.home.x, sc.home.y], "radius": spec.base.diameter / 2,
+            "x": [round(float(v), 3) for v in col["x_m"]], "y": [round(float(v), 3) for v in col["y_m"]],
+            "h": [round(float(v), 1) for v in col["heading_deg"]],
+            "contacts": rle(col["contacts"]), "stalled": rle(col["stalled"]), "rings": rings}
