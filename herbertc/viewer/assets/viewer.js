@@ -119,19 +119,22 @@
 
   // ---- waveforms
   const waves = $("waves"), wctx = waves.getContext("2d");
-  const LABEL = 170, ROW = 22;
+  const ROW = 22;
+  let LABEL = 170;
   let chosen = [];
   for (const a of D.actuators) { chosen.push(a.name); if (a.winner) chosen.push(a.winner); }
   for (const g of ["module", "mono"]) for (const c of D.columns) if (c.group === g && chosen.length < 14) chosen.push(c.name);
   function drawWaves(t) {
-    const h = ROW * chosen.length + 18;
+    const h = ROW * chosen.length + 18, cw = Math.max(400, Math.round(waves.clientWidth || 1100));
     if (waves.height !== h) waves.height = h;
+    if (waves.width !== cw) waves.width = cw;
+    wctx.font = "11px system-ui, sans-serif";
+    LABEL = Math.min(170, 12 + Math.max(40, ...chosen.map((n) => wctx.measureText(n).width)));
     const W = waves.width, span = +$("zoom").value || N;
     let t0 = Math.max(0, Math.min(t - Math.floor(span / 2), N - span)), t1 = Math.min(N, t0 + span);
     t0 = Math.max(0, t0);
     const px = (W - LABEL - 4) / (t1 - t0), X = (tt) => LABEL + (tt - t0) * px;
     wctx.clearRect(0, 0, W, h);
-    wctx.font = "11px system-ui, sans-serif";
     wctx.textBaseline = "middle";
     chosen.forEach((name, k) => {
       const y = 4 + k * ROW, c = cols.get(name), r = D.runs[name];
@@ -182,6 +185,7 @@
   let drawMap = () => {};
   if (W) {
     $("map-box").hidden = false;
+    document.body.classList.add("world");
     const cv = $("map"), ctx = cv.getContext("2d");
     const [bx0, by0, bx1, by1] = W.bounds;
     const sc = Math.min(cv.width / (bx1 - bx0), cv.height / (by1 - by0));
