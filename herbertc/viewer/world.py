@@ -38,7 +38,12 @@ def world_data(run, ticks: int) -> dict:
               "lit": rle(traj.columns.get(f"ir_{name}", ["0"] * ticks))}
              for name, beams in beam_layout(sc, spec).items()]
     col = traj.columns
-    return {"name": sc.name, "bounds": [round(v, 3) for v in sc.bounds()], "solids": solids,
+    r3 = lambda v: round(float(v), 3)  # noqa: E731
+    circles = {"iron": [[r3(i.center[0]), r3(i.center[1]), r3(i.radius)] for i in sc.iron],
+               "lights": [[r3(lamp.center[0]), r3(lamp.center[1]), r3(lamp.radius)] for lamp in sc.lights],
+               "people": [[[r3(x), r3(y)] for x, y in list(p.path) + ([p.path[0]] if p.loop else [])]
+                          for p in sc.people]}
+    return {"name": sc.name, "bounds": [round(v, 3) for v in sc.bounds()], "solids": solids, **circles,
             "start": [sc.start.x, sc.start.y], "home": [sc.home.x, sc.home.y], "radius": spec.base.diameter / 2,
             "x": [round(float(v), 3) for v in col["x_m"]], "y": [round(float(v), 3) for v in col["y_m"]],
             "h": [round(float(v), 1) for v in col["heading_deg"]],

@@ -193,6 +193,14 @@
     const base = document.createElement("canvas"); base.width = cv.width; base.height = cv.height;
     const b = base.getContext("2d");
     b.fillStyle = "#fff"; b.fillRect(0, 0, cv.width, cv.height);
+    const disc = (x, y, r) => { const [u, v] = P(x, y); b.beginPath(); b.arc(u, v, Math.max(1, r * sc), 0, 2 * Math.PI); };
+    for (const [x, y, r] of W.lights) { disc(x, y, r); b.fillStyle = "rgba(255,245,204,0.8)"; b.fill(); }
+    for (const [x, y, r] of W.iron) { disc(x, y, r); b.setLineDash([1, 2]); b.strokeStyle = "#888"; b.stroke(); }
+    for (const path of W.people) {
+      b.beginPath(); path.forEach(([x, y], k) => { const [u, v] = P(x, y); if (k) b.lineTo(u, v); else b.moveTo(u, v); });
+      b.setLineDash([2, 3]); b.strokeStyle = "#2e86c1"; b.stroke();
+    }
+    b.setLineDash([]);
     for (const s of W.solids) {
       b.beginPath();
       if (s.f) { s.f.forEach(([x, y], k) => { const [u, v] = P(x, y); if (k) b.lineTo(u, v); else b.moveTo(u, v); }); b.closePath(); }
