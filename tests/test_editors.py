@@ -108,29 +108,24 @@ def test_every_keyword_of_the_language_is_highlighted():
     assert literals - known == set()
 
 
+# the lexer's token class -> the grammar's scope (most specific first)
+SCOPE_OF = [(Keyword.Declaration, "keyword.declaration.hb"), (Keyword.Type, "storage.type.hb"),
+            (Keyword.Constant, "constant.language.hb"), (Keyword, "keyword.control.hb"),
+            (Operator.Word, "keyword.operator.word.hb"), (Name.Function, "entity.name.function.hb"),
+            (Comment, "comment.")]
+
+
 @pytest.mark.parametrize("path", CIRCUITS, ids=lambda p: p.name)
 def test_grammar_scopes_keywords_like_the_lexer(path: Path):
     text = path.read_text(encoding="utf-8")
     sc = scopes(text)
     checked = 0
     for start, tok, value in get_lexer_by_name("hb").get_tokens_unprocessed(text):
-        scope = sc.get(start, "")
-        if tok in Keyword.Declaration:
-            assert scope == "keyword.declaration.hb", (value, start)
-        elif tok in Keyword.Type:
-            assert scope == "storage.type.hb", (value, start)
-        elif tok in Keyword.Constant:
-            assert scope == "constant.language.hb", (value, start)
-        elif tok in Keyword:
-            assert scope == "keyword.control.hb", (value, start)
-        elif tok in Operator.Word:
-            assert scope == "keyword.operator.word.hb", (value, start)
-        elif tok in Name.Function:
-            assert scope == "entity.name.function.hb", (value, start)
-        elif tok in Comment:
-            assert scope.startswith("comment."), (value, start)
-        else:
+        want = next((scope for cls, scope in SCOPE_OF if tok in cls), None)  # the first class that holds tok
+        if want is None:
             continue
+        got = sc.get(start, "")
+        assert got == want or (want == "comment." and got.startswith(want)), (value, start, got)
         checked += 1
     assert checked > 20
 

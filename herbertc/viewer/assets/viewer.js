@@ -24,35 +24,19 @@
   function mark(id, cls) { const g = byId(id); if (g) { g.classList.add(cls); lit.add(g); } }
 
   // ---- tables
-  const winnersBody = $("winners").querySelector("tbody");
-  const actRows = D.actuators.map((a) => {
+  // one table row: data-KEY=name, cells of the given classes, the first ones filled with `texts`
+  function row(table, key, name, classes, texts) {
     const tr = document.createElement("tr");
-    tr.dataset.actuator = a.name;
-    tr.innerHTML = "<td class='name'></td><td class='cmd'></td><td class='winner'></td>";
-    tr.cells[0].textContent = a.name;
-    winnersBody.appendChild(tr);
+    tr.dataset[key] = name;
+    for (const [k, cls] of classes.entries()) {
+      const td = tr.insertCell(); td.className = cls; if (k < texts.length) td.textContent = texts[k];
+    }
+    $(table).querySelector("tbody").appendChild(tr);
     return tr;
-  });
-  const modBody = $("modules").querySelector("tbody");
-  const modRows = D.modules.map((m) => {
-    const tr = document.createElement("tr");
-    tr.dataset.module = m.name;
-    tr.innerHTML = "<td class='name'></td><td class='level'></td><td class='out'></td><td class='mode'></td>";
-    tr.cells[0].textContent = m.name;
-    tr.cells[1].textContent = m.level || "";
-    modBody.appendChild(tr);
-    return tr;
-  });
-  const valBody = $("values").querySelector("tbody");
-  const valRows = D.columns.map((c) => {
-    const tr = document.createElement("tr");
-    tr.dataset.wire = c.name;
-    tr.innerHTML = "<td class='group'></td><td class='name'></td><td class='val'></td>";
-    tr.cells[0].textContent = c.group;
-    tr.cells[1].textContent = c.name;
-    valBody.appendChild(tr);
-    return tr;
-  });
+  }
+  const actRows = D.actuators.map((a) => row("winners", "actuator", a.name, ["name", "cmd", "winner"], [a.name]));
+  const modRows = D.modules.map((m) => row("modules", "module", m.name, ["name", "level", "out", "mode"], [m.name, m.level || ""]));
+  const valRows = D.columns.map((c) => row("values", "wire", c.name, ["group", "name", "val"], [c.group, c.name]));
   const names = $("names");
   for (const n of [...D.modules.map((m) => m.name), ...D.columns.map((c) => c.name)]) {
     const o = document.createElement("option"); o.value = n; names.appendChild(o);
