@@ -15,7 +15,6 @@ def register(sub) -> None:
     p.add_argument("--trajectory", metavar="TRAJ.csv", help="(world runs) the trajectory `simulate --trajectory` wrote")
     p.add_argument("--seed", type=int, metavar="N", help="(world runs) the seed the run used, if not the scenario's")
     p.add_argument("--robot", metavar="ROBOT.toml", help="(world runs) the robot file, if not Herbert")
-    p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE")
     p.add_argument("-o", dest="output", required=True, metavar="OUT.html")
     p.set_defaults(func=cmd_view)
 
@@ -34,7 +33,7 @@ def cmd_view(args) -> int:
     _out(args.output)
     if bool(args.world) != bool(args.trajectory):
         raise UsageError("--world and --trajectory go together (the map needs both the scenario and the path)")
-    res = _compile(args.circuit, args.params)
+    res = _compile(args.circuit, [])
     if res is None or not res.ok:
         return 1
     trace = read_trace(args.trace)

@@ -63,7 +63,7 @@ def _check_trace(c: ir.Circuit, trace: Table, where: str) -> None:
         detail = (f"missing {', '.join(missing[:5])}" if missing else "") + ("; " if missing and extra else "") \
             + (f"unexpected {', '.join(extra[:5])}" if extra else "") or "columns in another order"
         raise UserError(where, f"this trace was not written by circuit '{c.name}' as it is now ({detail})", 1, 1,
-                        "give the circuit (and -P/--kill flags don't matter) that `simulate --trace` ran")
+                        "give --circuit the .hb file that `simulate --trace` ran, as it was then")
 
 
 def page_data(c: ir.Circuit, trace: Table, world: WorldRun | None = None, title: str = "",
