@@ -144,6 +144,9 @@ def test_view_of_a_trace_equals_simulate_html(tmp_path: Path):
     (["view", "{trace}", "--circuit", str(SNAIL), "-o", "{tmp}/x.html"], "not written by circuit 'snail'"),
     (["view", str(ROOT / "circuits/snail.hb"), "--circuit", str(HAND), "-o", "{tmp}/x.html"], "not a trace"),
     (["view", "{trace}", "--circuit", str(HAND), "--world", "w.toml", "-o", "{tmp}/x.html"], "go together"),
+    (["view", "{trace}", "--circuit", str(HAND), "-o", "{tmp}/no/x.html"], "does not exist"),
+    (["simulate", str(HAND), "--stimulus", str(ROOT / "circuits/stimuli/hand-crush.csv"), "--html", "{tmp}/no/x.html"],
+     "does not exist"),
 ])
 def test_view_bad_input(hand_run, tmp_path: Path, argv, expect):
     trace = hand_run[2].with_suffix(".csv")
@@ -315,3 +318,24 @@ def test_browser_page_is_usable_at_100k_ticks(chromium, tmp_path: Path):
         assert page.input_value("#tick") == str(t)
     assert page.inner_text("#values tr[data-wire='crawl'] td.val") == page.evaluate("window.herbertcView.value('crawl', 12345)")
     assert _clean(console) == []
+
+
+def test_view_world_run_checks_the_trajectory(tmp_path: Path):
+    course = str(ROOT / "world/scenarios/course.toml")
+    traj, trace = tmp_path / "traj.csv", tmp_path / "t.csv"
+    rc, _, err = run_cli("simulate", str(NAV), "--world", course, "--seconds", "2", "--trajectory", str(traj),
+                         "--trace", str(trace))
+    assert rc == 0, err
+    rc, _, err = run_cli("view", str(trace), "--circuit", str(NAV), "--world", course, "--trajectory", str(traj),
+                         "-o", str(tmp_path / "ok.html"))
+    assert rc == 0, err
+    d = json.loads(re.search(r'<script type="application/json" id="data">(.*?)</script>',
+                             (tmp_path / "ok.html").read_text(), re.S).group(1).replace("<\\/", "</"))
+    assert len(d["world"]["x"]) == d["ticks"] == len(trace.read_text().splitlines()) - 1
+    traj.write_text("".join(traj.read_text().splitlines(keepends=True)[:-3]))
+    rc, _, err = run_cli("view", str(trace), "--circuit", str(NAV), "--world", course, "--trajectory", str(traj),
+                         "-o", str(tmp_path / "x.html"))
+    assert rc == 1 and "not one run" in err and "Traceback" not in err
+    rc, _, err = run_cli("view", str(trace), "--circuit", str(NAV), "--world", course, "--trajectory", str(trace),
+                         "-o", str(tmp_path / "x.html"))
+    assert rc == 1 and "not a trajectory" in err

@@ -127,6 +127,8 @@ def write_page(path: str | Path, c: ir.Circuit, trace: Table, world: WorldRun | 
                where: str = "trace") -> None:
     import os
     p = Path(path)
+    if not p.parent.is_dir():
+        raise UserError(str(path), f"cannot write the page: directory {p.parent} does not exist")
     text = build_page(c, trace, world, title, where)
     tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
     tmp.write_text(text, encoding="utf-8")
