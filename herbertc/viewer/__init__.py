@@ -55,8 +55,10 @@ def _kind(t) -> str:
 
 
 def _check_trace(c: ir.Circuit, trace: Table, where: str) -> None:
-    want = [col.name for col in trace_columns(c)]
-    have = [h for h in trace.header[1:] if not (h.endswith(WINNER) and h[: -len(WINNER)] in c.actuators)]
+    def wires(names):  # winner columns may be there or not (traces from before they existed)
+        return [h for h in names if not (h.endswith(WINNER) and h[: -len(WINNER)] in c.actuators)]
+    want = wires(col.name for col in trace_columns(c))
+    have = wires(trace.header[1:])
     if have != want:
         missing = [w for w in want if w not in have]
         extra = [h for h in have if h not in want]
@@ -75,7 +77,7 @@ def page_data(c: ir.Circuit, trace: Table, world: WorldRun | None = None, title:
     cols = {col.name: col for col in trace_columns(c)}
     columns = []
     for h in trace.header[1:]:
-        if h in cols:
+        if h in cols and cols[h].group != "winner":
             columns.append({"name": h, "group": cols[h].group, "kind": _kind(cols[h].type)})
         else:
             columns.append({"name": h, "group": "winner", "kind": "enum"})
