@@ -205,6 +205,7 @@ def test_browser_steps_and_shows_the_trace(chromium, hand_run, tmp_path: Path):
     page.wait_for_selector("body[data-tick='100']")
     from herbertc.viewer.screenshot import seek
     winners_seen = set()
+    win_col = trace.columns["hand.winner"]
     for t in (0, 5, 37, 100, 180, 250, 320, 399):
         seek(page, t)
         s = _shown(page)
@@ -227,6 +228,21 @@ def test_browser_steps_and_shows_the_trace(chromium, hand_run, tmp_path: Path):
                                      if any(trace.columns[o.label][t] for o in m.outputs))
         assert s["mode"] == sorted(m.name for m in c.modules.values() if m.mode and trace.columns[m.mode.name][t] == "1")
     assert len(winners_seen) >= 3  # the ticks chosen see several winners
+    # waveforms: the command and winner rows are labelled with the trace's names for the runs in the window
+    labels = page.evaluate("window.herbertcView.waveLabels")
+    runs = lambda col: {v for k, v in enumerate(col) if v and (k == 0 or col[k - 1] != v)}  # noqa: E731
+    assert set(labels["hand"]) == runs(trace.columns["hand"]) and set(labels["hand.winner"]) == runs(win_col)
+    page.fill("#addwire", "force")
+    page.press("#addwire", "Enter")
+    assert "force" in page.evaluate("window.herbertcView.wires")
+    # play advances the run, pause stops it
+    seek(page, 0)
+    page.click("#play")
+    page.wait_for_function("() => window.herbertcView.tick >= 20")
+    page.click("#play")
+    stopped = page.evaluate("window.herbertcView.tick")
+    page.wait_for_timeout(200)
+    assert page.evaluate("window.herbertcView.tick") == stopped
     page.screenshot(path=str(tmp_path / "hand.png"))
     assert (tmp_path / "hand.png").read_bytes()[:4] == b"\x89PNG"
     assert requests == [html.resolve().as_uri()]

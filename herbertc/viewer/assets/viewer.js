@@ -104,7 +104,7 @@
   // ---- waveforms
   const waves = $("waves"), wctx = waves.getContext("2d");
   const ROW = 22;
-  let LABEL = 170;
+  let LABEL = 170, drawnLabels = {};  // the value labels drawn on each row (what a reader sees; tests read it)
   let chosen = [];
   for (const a of D.actuators) { chosen.push(a.name); if (a.winner) chosen.push(a.winner); }
   for (const g of ["module", "mono"]) for (const c of D.columns) if (c.group === g && chosen.length < 14) chosen.push(c.name);
@@ -119,6 +119,7 @@
     t0 = Math.max(0, t0);
     const px = (W - LABEL - 4) / (t1 - t0), X = (tt) => LABEL + (tt - t0) * px;
     wctx.clearRect(0, 0, W, h);
+    drawnLabels = {};
     wctx.textBaseline = "middle";
     chosen.forEach((name, k) => {
       const y = 4 + k * ROW, c = cols.get(name), r = D.runs[name];
@@ -139,7 +140,10 @@
           wctx.fillRect(x0, y + 2, Math.max(1, x1 - x0), ROW - 7);
           if (x1 - x0 > 2) wctx.strokeRect(x0 + 0.5, y + 2.5, x1 - x0 - 1, ROW - 8);
           const tw = wctx.measureText(v).width;
-          if (x1 - x0 > tw + 6) { wctx.fillStyle = "#123"; wctx.fillText(v, x0 + 3, y + ROW / 2 - 2); }
+          if (x1 - x0 > tw + 6) {
+            wctx.fillStyle = "#123"; wctx.fillText(v, x0 + 3, y + ROW / 2 - 2);
+            (drawnLabels[name] = drawnLabels[name] || []).push(v);
+          }
         }
       }
     });
@@ -295,6 +299,6 @@
   $("search").addEventListener("keydown", (ev) => { if (ev.key === "Enter") next(); });
 
   window.herbertcView = { seek, next: (q) => { $("search").value = q; next(); return tick; }, get tick() { return tick; },
-    value: valueAt, data: D, drawNow: () => { pending = false; draw(); return tick; } };
+    value: valueAt, data: D, get waveLabels() { return drawnLabels; }, get wires() { return chosen.slice(); }, drawNow: () => { pending = false; draw(); return tick; } };
   draw();
 })();
