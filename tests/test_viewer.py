@@ -278,13 +278,21 @@ def test_browser_search_jumps_to_the_next_win_and_change(chromium, hand_run):
 
 
 def test_browser_page_without_winner_columns_says_unknown(chromium, tmp_path: Path):
+    """A trace written before traces had `.winner` columns still replays; it lights no path."""
     from herbertc.viewer.screenshot import open_page
-    raw = _simulate(tmp_path, HAND, "hand-grasp.toml", "--html", str(tmp_path / "raw.html"))
-    page, console, requests = open_page(chromium, tmp_path / "raw.html")
-    if WINNER.lstrip(".") in raw.read_text().splitlines()[0]:
-        pytest.skip("traces carry .winner columns now")  # TODO(merge): then this test checks nothing
+    raw = _simulate(tmp_path, HAND, "hand-grasp.toml").read_text().splitlines()
+    keep = [k for k, h in enumerate(raw[0].split(",")) if not h.endswith(WINNER)]
+    old = tmp_path / "old.csv"
+    old.write_text("".join(",".join(r.split(",")[k] for k in keep) + "\n" for r in raw))
+    rc, _, err = run_cli("view", str(old), "--circuit", str(HAND), "-o", str(tmp_path / "old.html"))
+    assert rc == 0, err
+    page, console, requests = open_page(chromium, tmp_path / "old.html")
     assert page.inner_text("#winners td.winner") == "winner unknown"
     assert page.eval_on_selector_all("#diagram g.win", "gs => gs.length") == 0
+    assert page.eval_on_selector_all("#diagram g.packet", "gs => gs.length") > 0
+    page.fill("#search", "grab")
+    page.press("#search", "Enter")
+    assert "winner unknown" in page.inner_text("#status")
     assert _clean(console) == [] and len(requests) == 1
 
 
