@@ -148,3 +148,16 @@ def test_problem_matcher_reads_check_output():
             assert int(m.group(pat["line"])) >= 1 and m.group(pat["severity"]) in ("error", "warning")
             seen += 1
     assert seen >= len(list((ROOT / "tests" / "bad").glob("*.hb"))) // 2
+
+
+def test_extension_manifest_points_at_its_files():
+    pkg = json.loads((VSCODE / "package.json").read_text())
+    c = pkg["contributes"]
+    (lang,) = c["languages"]
+    (gram,) = c["grammars"]
+    assert lang["extensions"] == [".hb"] and gram["language"] == lang["id"] == "hb"
+    assert gram["scopeName"] == GRAMMAR["scopeName"] == "source.hb"
+    assert (VSCODE / gram["path"]).is_file() and (VSCODE / lang["configuration"]).is_file()
+    json.loads((VSCODE / lang["configuration"]).read_text())
+    task = json.loads((VSCODE / "example" / ".vscode" / "tasks.json").read_text())["tasks"][0]
+    assert task["problemMatcher"] == "$" + PROBLEM["name"]
