@@ -25,7 +25,7 @@ from .paths import routes
 from .svg import diagram_svg
 from .trace import Table, read_table, rle
 
-__all__ = ["build_page", "write_page", "read_trace", "read_trajectory", "WorldRun", "WINNER"]
+__all__ = ["build_page", "page_data", "write_page", "write_run_page", "read_trace", "read_trajectory", "WorldRun", "WINNER"]
 
 WINNER = ".winner"  # the trace column `<actuator>.winner` (the module whose command reaches it)
 
