@@ -28,19 +28,22 @@ def diagnostic_dict(d: Diagnostic) -> dict:
 
 def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
     """Run the checker on every file; (exit status, diagnostics)."""
+    from .cli import _flag_error
     from .driver import compile_file
+    from .errors import Exit
     from .params import parse_overrides
     from .passes.context import Options
     pre = Diagnostics()
     overrides = parse_overrides(params, pre)
     if pre.has_errors:
-        return 1, [diagnostic_dict(d) for d in pre.sorted()]
-    status, out = 0, []
+        return Exit.USAGE, [diagnostic_dict(d) for d in pre.sorted()]
+    status, out = Exit.OK, []
     for f in files:
         res = compile_file(f, Options(params=overrides))
         out += [diagnostic_dict(d) for d in res.diags.sorted()]
-        if not res.ok:
-            status = 1
+        if not res.ok:  # the status `check` gives: a -P the circuit rejects is a usage error
+            errors = [d for d in res.diags.items if d.is_error]
+            status = max(status, Exit.USAGE if errors and all(map(_flag_error, errors)) else Exit.INPUT)
     return status, out
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .cli import UsageError
+from .cli_args import output_path, seed
+from .errors import UsageError
 
 
 def register(sub) -> None:
@@ -13,29 +14,18 @@ def register(sub) -> None:
     p.add_argument("--circuit", required=True, metavar="CIRCUIT", help="the .hb file the run was made with")
     p.add_argument("--world", metavar="SCENARIO", help="(world runs) the scenario, to draw the map")
     p.add_argument("--trajectory", metavar="TRAJ.csv", help="(world runs) the trajectory `simulate --trajectory` wrote")
-    p.add_argument("--seed", type=int, metavar="N", help="(world runs) the seed the run used, if not the scenario's")
+    p.add_argument("--seed", type=seed, metavar="N", help="(world runs) the seed the run used, if not the scenario's")
     p.add_argument("--robot", metavar="ROBOT.toml", help="(world runs) the robot file, if not Herbert")
-    p.add_argument("-o", dest="output", required=True, metavar="OUT.html")
+    p.add_argument("-o", dest="output", required=True, type=output_path(".html", ".htm"), metavar="OUT.html")
     p.set_defaults(func=cmd_view)
-
-
-def _out(path: str) -> None:
-    p = Path(path)
-    if p.suffix.lower() not in (".html", ".htm"):
-        raise UsageError(f"-o {path}: the viewer writes an HTML page; give a name ending in .html")
-    if not p.parent.exists():
-        raise UsageError(f"output directory {p.parent} does not exist")
 
 
 def cmd_view(args) -> int:
     from .cli import _compile
     from .viewer import WorldRun, read_trace, read_trajectory, write_page
-    _out(args.output)
     if bool(args.world) != bool(args.trajectory):
         raise UsageError("--world and --trajectory go together (the map needs both the scenario and the path)")
-    res = _compile(args.circuit, [])
-    if res is None or not res.ok:
-        return 1
+    res = _compile(args.circuit, [])  # CompileFailed (diagnostics printed) if it has errors
     trace = read_trace(args.trace)
     world = None
     title = f"{res.circuit.name}: {Path(args.trace).name}"

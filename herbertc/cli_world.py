@@ -3,23 +3,31 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from pathlib import Path
 
-from .cli import UsageError
+from .errors import UsageError, UserError
+from .cli_args import finite_float, output_path, seed
+from .outputs import atomic_output
+
+IMAGE_FORMATS = (".png", ".svg", ".pdf")
 
 
 def register(sub) -> None:
     p = sub.add_parser("plot", help="draw one or more trajectory CSVs on their scenario's map")
     p.add_argument("runs", nargs="+", metavar="RUN.csv")
     p.add_argument("--world", required=True, metavar="SCENARIO", help="the scenario the runs were made in")
-    p.add_argument("-o", dest="output", required=True, metavar="OUT.png")
+    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="OUT.png",
+                   help="the map (.png, .svg or .pdf)")
     p.set_defaults(func=cmd_plot)
     p = sub.add_parser("striper", help="one laser-striper sweep from a pose, with the LOVP chain's verdict")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--pose", required=True, metavar="X,Y,HEADING",
                    help="metres, metres, degrees counter-clockwise from east (units allowed: 3ft,2ft,90deg)")
-    p.add_argument("--seed", type=int, default=None)
-    p.add_argument("--time", type=float, default=0.0, metavar="S", help="scenario time (people move)")
-    p.add_argument("-o", dest="output", required=True, metavar="IMAGE.png")
+    p.add_argument("--seed", type=seed, default=None, help="override the scenario's seed (an integer >= 0)")
+    p.add_argument("--time", type=finite_float, default=0.0, metavar="S", help="scenario time (people move)")
+    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="IMAGE.png",
+                   help="the disparity image with a legend (.png, .svg or .pdf)")
     p.set_defaults(func=cmd_striper)
 
 
@@ -41,22 +49,57 @@ def _pose(text: str) -> tuple[float, float, float]:
             raise UsageError(f"--pose {text}: '{part}' is not a{'n' if dim == 'angle' else ''} {dim}")
         else:
             out.append(float(si(*q)))
+        if not math.isfinite(out[-1]):
+            raise UsageError(f"--pose {text}: '{part}' is not a finite number")
     return out[0], out[1], out[2]
+
+
+@dataclass
+class _Run:
+    """A trajectory CSV, read and checked (what world.plot draws)."""
+
+    columns: list[str]
+    rows: list[tuple]
+
+
+_NEEDED = ("time_s", "x_m", "y_m", "heading_deg", "stalled", "contacts")
+
+
+def _read_run(path: str) -> _Run:
+    import csv
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            text = f.read()
+    except OSError as e:
+        raise UserError(path, f"cannot read the run: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise UserError(path, "not a trajectory CSV (not UTF-8 text)") from None
+    rows = list(csv.reader(text.splitlines()))
+    hint = "write one with simulate --world ... --trajectory RUN.csv"
+    if not rows or tuple(rows[0][:len(_NEEDED)]) != _NEEDED:
+        raise UserError(path, "not a trajectory CSV", 1, 1, text=text, hint=f"its header starts {','.join(_NEEDED)}; {hint}")
+    head = rows[0]
+    for ln, row in enumerate(rows[1:], start=2):
+        if len(row) != len(head):
+            raise UserError(path, f"row has {len(row)} cells but the header has {len(head)}", ln, 1, text=text)
+        for i, name in enumerate(_NEEDED):
+            try:
+                v = float(row[i])
+            except ValueError:
+                v = math.nan
+            if not math.isfinite(v):
+                col = sum(len(c) + 1 for c in row[:i]) + 1
+                raise UserError(path, f"{name} '{row[i]}' is not a finite number", ln, col, text=text)
+    return _Run(head, [tuple(r) for r in rows[1:]])
 
 
 def cmd_plot(args) -> int:
     from herbertc.world.plot import plot_runs
     from herbertc.world.scenario import load_scenario
     sc = load_scenario(args.world)
-    for r in args.runs:
-        try:
-            with open(r, encoding="utf-8") as f:
-                head = f.readline()
-        except OSError as e:
-            raise UsageError(f"cannot read {r}: {e.strerror}")
-        if not head.startswith("time_s,x_m,y_m,heading_deg"):
-            raise UsageError(f"{r} is not a trajectory CSV (write one with simulate --world ... --trajectory)")
-    plot_runs(sc, args.runs, args.output)
+    runs = [_read_run(r) for r in args.runs]
+    with atomic_output(args.output) as tmp:
+        plot_runs(sc, runs, tmp, labels=[Path(r).stem for r in args.runs])
     print(args.output)
     return 0
 
@@ -66,7 +109,8 @@ def cmd_striper(args) -> int:
     from herbertc.world.striper_image import render_striper_image
     pose = _pose(args.pose)
     sc = load_scenario(args.scenario, args.seed)
-    rep = render_striper_image(sc.solids(args.time), pose, args.output, seed=sc.seed if hasattr(sc, "seed") else 0)
+    with atomic_output(args.output) as tmp:
+        rep = render_striper_image(sc.solids(args.time), pose, tmp, seed=sc.seed if hasattr(sc, "seed") else 0)
     found = f"can at x={rep.x}, y={rep.y}, disparity={rep.disparity}" if rep.seen else "no can"
     print(f"{args.output}: {found}; {len(rep.rejected)} rejected candidate(s)")
     return 0

@@ -41,11 +41,14 @@ def test_clean_circuits_give_empty_array():
     assert rc == 0 and json.loads(out) == []
 
 
-def test_bad_override_has_no_position():
-    rc, out, _ = run_cli("check", "--format", "json", "-P", "nosuch", str(ROOT / "circuits" / "snail.hb"))
+@pytest.mark.parametrize("override", ["nosuch", "nosuch=3"])
+def test_bad_override_has_no_position(override):
+    snail = str(ROOT / "circuits" / "snail.hb")
+    rc, out, _ = run_cli("check", "--format", "json", "-P", override, snail)
     items = json.loads(out)
     jsonschema.validate(items, SCHEMA)
-    assert rc == 1 and items and items[0]["code"] == "E0601"
+    assert items and items[0]["code"] == "E0601" and items[0]["line"] is None
+    assert rc == run_cli("check", "-P", override, snail)[0] == 2  # a usage error, as in the text form
 
 
 def test_schema_rejects_a_wrong_shape():

@@ -38,42 +38,6 @@ def test_rle_round_trips(cells):
     assert len(col["s"]) == 1 + sum(a != b for a, b in zip(cells, cells[1:]))
 
 
-# ---- a trace with the `<actuator>.winner` columns --------------------------------------------
-# TODO(merge): main's traces will carry these columns (the internals helper's contract);
-# until then this fixture adds them from the IR: the module whose packet reaches the
-# actuator, dominant first, "+" where a partial node combines two on a bundle.
-
-def _reaching(src: ir.Source, row: dict[str, str]) -> list[str]:
-    if isinstance(src, ir.Output):
-        return [src.module.name] if row[src.label] != "" else []
-    if row[src.id] == "":
-        return []
-    names: list[str] = []
-    for p in src.ports:  # dominant first
-        got = _reaching(p.source, row)
-        if got and src.kind != "partial":
-            return got
-        names += [n for n in got if n not in names]
-    return names
-
-
-def with_winners(c: ir.Circuit, trace: Path, out: Path) -> Path:
-    lines = trace.read_text().splitlines()
-    head = lines[0].split(",")
-    rows = [dict(zip(head, ln.split(","))) for ln in lines[1:]]
-    new_head: list[str] = []
-    for h in head:
-        new_head.append(h)
-        if h in c.actuators:
-            new_head.append(h + WINNER)
-    for r in rows:
-        for a in c.actuators.values():
-            roots = [a.driver] if a.driver is not None else list(a.wire_drivers.values())
-            r[a.name + WINNER] = "+".join(n for root in roots for n in _reaching(root, r))
-    out.write_text(",".join(new_head) + "\n" + "".join(",".join(r[h] for h in new_head) + "\n" for r in rows))
-    return out
-
-
 def _simulate(tmp: Path, circuit: Path, stim: str, *extra: str) -> Path:
     rc, _, err = run_cli("simulate", str(circuit), "--stimulus", str(ROOT / "circuits" / "stimuli" / stim),
                          "--trace", str(tmp / "raw.csv"), *extra)
@@ -85,7 +49,7 @@ def _simulate(tmp: Path, circuit: Path, stim: str, *extra: str) -> Path:
 def hand_run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("hand")
     c = compile_file(str(HAND)).circuit
-    trace = with_winners(c, _simulate(tmp, HAND, "hand-crush.csv"), tmp / "hand.csv")
+    trace = _simulate(tmp, HAND, "hand-crush.csv")  # with its `hand.winner` column
     rc, _, err = run_cli("view", str(trace), "--circuit", str(HAND), "-o", str(tmp / "hand.html"))
     assert rc == 0, err
     return c, read_trace(trace), tmp / "hand.html"
@@ -137,7 +101,7 @@ def test_view_of_a_trace_equals_simulate_html(tmp_path: Path):
 
 
 @pytest.mark.parametrize("argv,expect", [
-    (["view", "{trace}", "--circuit", str(SNAIL), "-o", "{tmp}/x.png"], "ending in .html"),
+    (["view", "{trace}", "--circuit", str(SNAIL), "-o", "{tmp}/x.png"], "supported: .html"),
     (["view", "{tmp}/nope.csv", "--circuit", str(HAND), "-o", "{tmp}/x.html"], "cannot read the trace"),
     (["view", str(ROOT / "circuits/stimuli/hand-crush.csv"), "--circuit", str(HAND), "-o", "{tmp}/x.html"],
      "not written by circuit 'hand'"),
@@ -149,7 +113,7 @@ def test_view_of_a_trace_equals_simulate_html(tmp_path: Path):
      "does not exist"),
 ])
 def test_view_bad_input(hand_run, tmp_path: Path, argv, expect):
-    trace = hand_run[2].with_suffix(".csv")
+    trace = hand_run[2].with_name("raw.csv")
     argv = [a.format(trace=trace, tmp=tmp_path) for a in argv]
     rc, _, err = run_cli(*argv)
     assert rc in (1, 2) and expect in err and "Traceback" not in err and "internal error" not in err, err

@@ -14,8 +14,11 @@ from __future__ import annotations
 from .. import ast as A
 from .. import ir
 from ..nodes import KINDS
+from ..suggest import did_you_mean
+from ..source import Span
 from ..types import BIT, TwoWireT, Type
-from .check_types import ERR, to_dur
+from .check_types import ERR
+from .durations import to_dur
 from .context import PassContext
 
 CALLS = {"suppress", "inhibit", "augment", "andnot"}  # the packet model is suppress(a, b, lock T)
@@ -27,7 +30,7 @@ class Builder:
         self.c = ctx.circuit
         self.target = stmt.target.actuator + (f".{stmt.target.wire}" if stmt.target.wire else "")
         self.hold = to_dur(ctx, stmt.hold, f"hold of {self.target}'s nodes", None) if stmt.hold is not None else None
-        self.used: list[ir.Output] = []
+        self.used: list[tuple[ir.Output, str | None, Span]] = []  # (output, wire tapped, where it is named)
         self.ok = True
 
     def fail(self, code, msg, span, help=None):
@@ -77,10 +80,7 @@ class Builder:
                 if n in self.c.sensors or n in self.c.signals:
                     return self.fail("E0404", f"'{n}' is not a module: only modules' outputs enter arbitration", r.span,
                                      help="wrap it in a module: module m -> ACT { when SIGNAL output ... }")
-                import difflib
-                close = difflib.get_close_matches(n, list(self.c.modules), n=1)
-                return self.fail("E0101", f"unknown module '{n}'", r.span,
-                                 help=f"did you mean '{close[0]}'?" if close else None)
+                return self.fail("E0101", f"unknown module '{n}'", r.span, help=did_you_mean(n, self.c.modules))
             outs = [o for o in m.outputs if o.actuator == self.stmt.target.actuator]
             if not outs:
                 return self.fail("E0404", f"module '{n}' does not drive {self.stmt.target.actuator}", r.span,
@@ -89,7 +89,7 @@ class Builder:
             if o.type is ERR or o.type is None:
                 self.ok = False
                 return None
-            self.used.append((o, r.wire))
+            self.used.append((o, r.wire, r.span))
             src = (o, o.type, [m])
             if r.wire is not None:
                 src = self.wire_tap(src, r.wire, r.span)
@@ -132,10 +132,8 @@ class Builder:
 
     def call(self, e: A.ArbCall):
         if e.func not in CALLS:
-            import difflib
-            close = difflib.get_close_matches(e.func, sorted(CALLS), n=1)
             return self.fail("E0404", f"unknown arbitration node '{e.func}'", e.span,
-                             help=f"did you mean '{close[0]}'?" if close else f"nodes are: {', '.join(sorted(CALLS))}")
+                             help=did_you_mean(e.func, sorted(CALLS)) or f"nodes are: {', '.join(sorted(CALLS))}")
         args = []
         for a in e.args:
             if isinstance(a, A.ArbRef):
@@ -204,6 +202,7 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     seen: dict[str, A.Arbitration] = {}
     wired: dict[ir.Output, A.Arbitration] = {}
+    named: dict[tuple[ir.Output, str | None], Span] = {}  # where each output (or wire tap) is first named
     for stmt in ctx.arbitrations:
         tgt = stmt.target
         a = c.actuators.get(tgt.actuator)
@@ -228,13 +227,12 @@ def run(ctx: PassContext) -> None:
         seen[key] = stmt
         b = Builder(ctx, stmt)
         root = b.build(stmt.arb)
-        for key_used in b.used:
-            o = key_used[0]
-            if key_used[1] is None and key_used in wired:  # wire taps may fan out (figure 6-2)
-                d = ctx.diags.error("E0405", f"module '{o.module.name}' is wired into {o.actuator}'s arbitration twice", stmt.span,
-                                    help="a module's output enters one place in the network")
-                d.notes.append(("also wired here", wired[key_used].span))
-            wired[key_used] = stmt
+        for o, wire, where in b.used:
+            if wire is None and (o, None) in named:  # wire taps may fan out (figure 6-2)
+                d = ctx.diags.error("E0405", f"module '{o.module.name}' is wired into {o.actuator}'s arbitration twice",
+                                    where, help="a module's output enters one place in the network")
+                d.notes.append(("first wired here", named[(o, None)]))
+            named.setdefault((o, wire), where)
             wired[o] = stmt
         if root is None:
             continue

@@ -17,7 +17,7 @@ from importlib import resources
 from pathlib import Path
 
 from herbertc import ir
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 from herbertc.types import BitT, EnumT, TwoWireT
 from herbertc.wires import trace_columns
 
@@ -127,14 +127,8 @@ def _escape(s: str) -> str:
 
 def write_page(path: str | Path, c: ir.Circuit, trace: Table, world: WorldRun | None = None, title: str = "",
                where: str = "trace") -> None:
-    import os
-    p = Path(path)
-    if not p.parent.is_dir():
-        raise UserError(str(path), f"cannot write the page: directory {p.parent} does not exist")
-    text = build_page(c, trace, world, title, where)
-    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, p)
+    from herbertc.outputs import atomic_write
+    atomic_write(path, build_page(c, trace, world, title, where))
 
 
 def write_run_page(path: str | Path, c: ir.Circuit, columns, rows, title: str, scenario=None, result=None,

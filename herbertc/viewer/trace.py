@@ -12,7 +12,7 @@ import csv
 from dataclasses import dataclass
 from pathlib import Path
 
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 
 
 @dataclass

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from matplotlib.colors import to_hex
 
-from herbertc.runtime.errors import UserError
+from herbertc.errors import UserError
 from herbertc.world.plot import beam_layout, solid_style
 from herbertc.world.robot import HERBERT, load_robot
 
