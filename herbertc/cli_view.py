@@ -15,7 +15,7 @@ def register(sub) -> None:
     p.add_argument("--world", metavar="SCENARIO", help="(world runs) the scenario, to draw the map")
     p.add_argument("--trajectory", metavar="TRAJ.csv", help="(world runs) the trajectory `simulate --trajectory` wrote")
     p.add_argument("--seed", type=seed, metavar="N", help="(world runs) the seed the run used, if not the scenario's")
-    p.add_argument("--robot", metavar="ROBOT.toml", help="(world runs) the robot file, if not Herbert")
+    p.add_argument("--robot", metavar="BINDING.toml", help="(world runs) the --robot file the run used, if any")
     p.add_argument("-o", dest="output", required=True, type=output_path(".html", ".htm"), metavar="OUT.html")
     p.set_defaults(func=cmd_view)
 
