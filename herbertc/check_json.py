@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import sys
 
-from .diagnostics import Diagnostic, Diagnostics
+from .diagnostics import Diagnostic, Diagnostics, failure_status
 from .source import Span
 
 
@@ -28,7 +28,6 @@ def diagnostic_dict(d: Diagnostic) -> dict:
 
 def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
     """Run the checker on every file; (exit status, diagnostics)."""
-    from .cli import _flag_error
     from .driver import compile_file
     from .errors import Exit
     from .params import parse_overrides
@@ -37,13 +36,13 @@ def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
     overrides = parse_overrides(params, pre)
     if pre.has_errors:
         return Exit.USAGE, [diagnostic_dict(d) for d in pre.sorted()]
-    status, out = Exit.OK, []
+    status: int = Exit.OK
+    out: list[dict] = []
     for f in files:
         res = compile_file(f, Options(params=overrides))
         out += [diagnostic_dict(d) for d in res.diags.sorted()]
-        if not res.ok:  # the status `check` gives: a -P the circuit rejects is a usage error
-            errors = [d for d in res.diags.items if d.is_error]
-            status = max(status, Exit.USAGE if errors and all(map(_flag_error, errors)) else Exit.INPUT)
+        if not res.ok:  # the status `check` gives
+            status = max(status, failure_status(res.diags))
     return status, out
 
 

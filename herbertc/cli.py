@@ -16,7 +16,7 @@ from pathlib import Path
 
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
-from .diagnostics import Diagnostics
+from .diagnostics import Diagnostics, failure_status
 from .errors import CompileFailed, Exit, UsageError, entry_point, run_too_long
 from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
 from .suggest import did_you_mean
@@ -123,11 +123,6 @@ def main(argv: list[str] | None = None) -> int:
     return args.func(args)
 
 
-def _flag_error(d) -> bool:
-    """A -P override the circuit rejects (no position in a file): a usage error, like --kill's."""
-    return d.span is None and d.message.startswith("-P ")
-
-
 def _compile(path: str, params: list[str]):
     """The compiled circuit's Result; CompileFailed (diagnostics printed) when it has errors."""
     from .driver import compile_file
@@ -143,8 +138,7 @@ def _compile(path: str, params: list[str]):
     if text:
         print(text, end="", file=sys.stderr)
     if not res.ok:
-        errors = [d for d in res.diags.items if d.is_error]
-        raise CompileFailed(Exit.USAGE if errors and all(map(_flag_error, errors)) else Exit.INPUT)
+        raise CompileFailed(failure_status(res.diags))
     return res
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .cli_args import output_path, seed
-from .errors import UsageError
+from .errors import CompileFailed, Exit, UsageError
 
 
 def register(sub) -> None:
@@ -20,12 +20,24 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_view)
 
 
+def _compile(path: str):
+    """The circuit's Result; its diagnostics printed, CompileFailed when it has errors."""
+    import sys
+    from .driver import compile_file
+    res = compile_file(path)
+    text = res.diags.render()
+    if text:
+        print(text, end="", file=sys.stderr)
+    if not res.ok:
+        raise CompileFailed(Exit.INPUT)
+    return res
+
+
 def cmd_view(args) -> int:
-    from .cli import _compile
     from .viewer import WorldRun, read_trace, read_trajectory, write_page
     if bool(args.world) != bool(args.trajectory):
         raise UsageError("--world and --trajectory go together (the map needs both the scenario and the path)")
-    res = _compile(args.circuit, [])  # CompileFailed (diagnostics printed) if it has errors
+    res = _compile(args.circuit)
     trace = read_trace(args.trace)
     world = None
     title = f"{res.circuit.name}: {Path(args.trace).name}"

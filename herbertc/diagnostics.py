@@ -64,6 +64,19 @@ class Diagnostic:
         return self.severity == "error"
 
 
+def is_flag_error(d: Diagnostic) -> bool:
+    """A -P override the circuit rejects (no position in a file): a usage error, like --kill's."""
+    return d.span is None and d.message.startswith("-P ")
+
+
+def failure_status(diags: "Diagnostics") -> int:
+    """The exit status of a circuit that did not compile: 2 (usage) when every error is
+    about a flag such as -P, else 1 (input); herbertc.errors.Exit."""
+    from .errors import Exit
+    errors = [d for d in diags.items if d.is_error]
+    return Exit.USAGE if errors and all(map(is_flag_error, errors)) else Exit.INPUT
+
+
 class Diagnostics:
     """Collects diagnostics across passes; passes never raise on user mistakes."""
 

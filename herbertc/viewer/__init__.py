@@ -90,8 +90,8 @@ def page_data(c: ir.Circuit, trace: Table, world: WorldRun | None = None, title:
     acts = []
     for a_name, per in routes(c, model).items():
         rs = {}
-        for mod, r in per.items():
-            rs[mod] = {"v": [vids[v] for v in r.vertices if v in vids],
+        for name, r in per.items():
+            rs[name] = {"v": [vids[v] for v in r.vertices if v in vids],
                        "e": sorted({e for uv in r.edges for e in eids.get(uv, [])}),
                        "d": [vids[v] for v in r.dominant if v in vids]}
         acts.append({"name": a_name, "winner": a_name + WINNER if a_name + WINNER in trace.columns else None,
