@@ -63,6 +63,7 @@ class WorldOutputs:
     plot: str | None = None  # the path on the map (.png/.svg/.pdf)
     trajectory: str | None = None  # pose per tick (CSV)
     animate: str | None = None  # top-down animation (GIF)
+    html: str | None = None  # the HTML replay (herbertc/viewer)
 
 
 def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disabled: set[str] = frozenset(),
@@ -101,5 +102,8 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
         if outputs.animate:
             with atomic_output(outputs.animate) as tmp:
                 animate(sc, res, tmp)
+    if outputs.html:
+        from herbertc.viewer import write_run_page
+        write_run_page(outputs.html, c, ctl.columns, ctl.rows, f"{c.name} in {name}", sc, res, res.robot)
     print(f"{c.name} in {name}: {res.sim_time:.1f} s simulated on {backend}; contacts {res.contacts}")
     return 0
