@@ -121,6 +121,20 @@ class Lowerer:
         local = self.let(f"nx_{state}", e, comment)[1].name
         self.p.commit.append((state, local))
 
+    def since(self, state: str, pres, limit, comment: str) -> tuple:
+        """A hold timer: 0 on a tick with `pres`, else one more (saturating at `limit`); reset: never."""
+        reg = self.state(state, NEVER, comment)
+        v = self.let(self.fresh("since"), ("sel", pres, C0, ("call", "min", ("bin", "+", reg, C1), limit)))
+        self.nxt(state, v)
+        return v
+
+    def keep_last(self, state: str, pres, val, comment: str) -> tuple:
+        """`val` on a tick with `pres`, else what it was on the last such tick (0 at reset)."""
+        reg = self.state(state, 0, comment)
+        v = self.let(self.fresh("last"), ("sel", pres, val, reg))
+        self.nxt(state, v)
+        return v
+
     def ticks(self, d: ir.Dur) -> tuple:
         if d.param is not None:
             return ("var", Var(self.param_var[d.param.name], "param"))
@@ -340,20 +354,13 @@ class Lowerer:
             pres, val, code = self.source(port.source)
             contributed.append(("sel", pres, code, C0))
             if port.role in kind.timed:
-                since_s, last_s = f"{tag}_since{i}", f"{tag}_last{i}"
-                since_r = self.state(since_s, NEVER, f"{n.id} {port.role}: ticks since its last packet")
-                last_r = self.state(last_s, 0, f"{n.id} {port.role}: its last packet")
-                since = self.let(self.fresh("since"), ("sel", pres, C0, ("call", "min", ("bin", "+", since_r, C1), hold)))
-                last = self.let(self.fresh("last"), ("sel", pres, val, last_r))
-                self.nxt(since_s, since)
-                self.nxt(last_s, last)
+                since = self.since(f"{tag}_since{i}", pres, hold, f"{n.id} {port.role}: ticks since its last packet")
+                last = self.keep_last(f"{tag}_last{i}", pres, val, f"{n.id} {port.role}: its last packet")
                 active = self.let(self.fresh("active"), ("bin", "<", since, hold))
                 views.append((pres, val, active, last))
                 if kind.winner == "all":
-                    lastw_s = f"{tag}_lastw{i}"
-                    lastw_r = self.state(lastw_s, 0, f"{n.id} {port.role}: the winner code of its last packet")
-                    lastw = self.let(self.fresh("lastw"), ("sel", pres, code, lastw_r))
-                    self.nxt(lastw_s, lastw)
+                    lastw = self.keep_last(f"{tag}_lastw{i}", pres, code,
+                                           f"{n.id} {port.role}: the winner code of its last packet")
                     contributed[i] = ("sel", active, lastw, C0)
             else:
                 views.append((pres, val, pres, val))
@@ -385,26 +392,18 @@ class Lowerer:
     def actuator(self, a: ir.Actuator) -> None:
         base = a.name
         expire = self.ticks(a.expire)
-        reset_since = NEVER
         if a.wire_drivers:
             hi, lo = a.type.wires
             bits, anyp, codes = [], C0, []
             for w in (hi, lo):
                 pres, val, code = self.source(a.wire_drivers[w])
-                s_since, s_last = mangle("wsince", f"{base}.{w}"), mangle("wlast", f"{base}.{w}")
-                since_r = self.state(s_since, reset_since, f"{base}.{w}: ticks since its last packet")
-                last_r = self.state(s_last, 0, f"{base}.{w}: last packet")
-                since = self.let(self.fresh("since"), ("sel", pres, C0, ("call", "min", ("bin", "+", since_r, C1), expire)))
-                last = self.let(self.fresh("last"), ("sel", pres, val, last_r))
-                self.nxt(s_since, since)
-                self.nxt(s_last, last)
+                wire = f"{base}.{w}"
+                since = self.since(mangle("wsince", wire), pres, expire, f"{wire}: ticks since its last packet")
+                last = self.keep_last(mangle("wlast", wire), pres, val, f"{wire}: last packet")
+                lastw = self.keep_last(mangle("wlastw", wire), pres, code, f"{wire}: the winner code of its last packet")
                 bits.append(("sel", ("bin", "<", since, expire), last, C0))
-                anyp = ("bin", "or", anyp, pres)
-                s_lastw = mangle("wlastw", f"{base}.{w}")
-                lastw_r = self.state(s_lastw, 0, f"{base}.{w}: the winner code of its last packet")
-                lastw = self.let(self.fresh("lastw"), ("sel", pres, code, lastw_r))
-                self.nxt(s_lastw, lastw)
                 codes.append(("sel", ("bin", "<", since, expire), lastw, C0))
+                anyp = ("bin", "or", anyp, pres)
             pres = self.let(self.fresh("present"), anyp)
             val = self.let(self.fresh("bundle"), ("wrap", False, 2, ("bin", "|", ("call", "shl", bits[0], C1), bits[1])))
             tables = [self.tables.source(a.wire_drivers[w]) for w in (hi, lo)]
@@ -413,17 +412,10 @@ class Lowerer:
             pres, val, code = self.source(a.driver)
         valid = ("bin", "and", pres, ("bin", "!=", val, C0)) if isinstance(a.type, TwoWireT) else pres
         valid = self.let(self.fresh("valid"), valid)
-        since_s, last_s = mangle("since", base), mangle("last", base)
-        since_r = self.state(since_s, reset_since, f"actuator {base}: ticks since its last valid packet")
-        last_r = self.state(last_s, 0, f"actuator {base}: its last valid command")
-        since = self.let(self.fresh("since"), ("sel", valid, C0, ("call", "min", ("bin", "+", since_r, C1), expire)))
-        last = self.let(self.fresh("last"), ("sel", valid, val, last_r))
-        self.nxt(since_s, since)
-        self.nxt(last_s, last)
-        lastw_s = mangle("lastw", base)
-        lastw_r = self.state(lastw_s, 0, f"actuator {base}: the winner code of its last valid command")
-        lastw = self.let(self.fresh("lastw"), ("sel", valid, code, lastw_r))
-        self.nxt(lastw_s, lastw)
+        since = self.since(mangle("since", base), valid, expire, f"actuator {base}: ticks since its last valid packet")
+        last = self.keep_last(mangle("last", base), valid, val, f"actuator {base}: its last valid command")
+        lastw = self.keep_last(mangle("lastw", base), valid, code,
+                               f"actuator {base}: the winner code of its last valid command")
         win = self.let(mangle("win", base), ("sel", ("bin", "<", since, expire), lastw, C0),
                        f"who commands {base} (a code of WINNERS[{base!r}]; 0 = none)")
         self.env[f"winner:{a.name}"] = win

@@ -133,6 +133,19 @@ def test_generated_c_is_warning_clean(circuit_path, tmp_path):
         assert r.returncode == 0 and not r.stderr, (cc, r.stderr)
 
 
+def test_not_inside_a_comparison_is_warning_clean(tmp_path):
+    """`(not s) != s` once printed as `!(s != 0) != s` (gcc: -Wlogical-not-parentheses); found by
+    the differential test's warning check."""
+    from helpers import compile_text
+    c = compile_text("circuit ln\nsensor s : bit\nactuator a : bit idle 0\n"
+                     "module x -> a {\n  when (not s) != s\n  output not (not s)\n}\n")
+    write_c(lower(c), str(tmp_path), standalone=True, sources=["ln.hb"])
+    for cc in _compilers():
+        r = subprocess.run([cc, *WARN_FLAGS, "-o", "prog", *[str(p) for p in sorted(tmp_path.glob("*.c"))]],
+                           cwd=tmp_path, capture_output=True, text=True)
+        assert r.returncode == 0 and not r.stderr, (cc, r.stderr)
+
+
 @pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
 def test_step_code_is_freestanding(circuit_path):
     c = _circuit(circuit_path)

@@ -173,8 +173,8 @@ class ExprPrinter:
             return f"{fn}({pa}, {pb})", "i"
         if tag == "un":
             _, op, a = x
-            if op == "not":
-                return f"!{self.truth(a)}", "i"
+            if op == "not":  # parenthesised: `(!a) != b`, never gcc's -Wlogical-not-parentheses `!a != b`
+                return f"(!{self.truth(a)})", "i"
             pa, ka = self.exact(a)
             self._int(ka, "i", x)
             return f"{'hb_neg' if op == '-' else 'hb_inv'}({pa})", "i"
