@@ -16,7 +16,7 @@ from pathlib import Path
 
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
-from .diagnostics import Diagnostics
+from .diagnostics import Diagnostics, failure_status
 from .errors import CompileFailed, Exit, UsageError, entry_point, run_too_long
 from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
 from .suggest import did_you_mean
@@ -27,6 +27,7 @@ SUBCOMMANDS = (
     "herbertc.cli_review",
     "herbertc.cli_world",
     "herbertc.experiment.cli",
+    "herbertc.cli_view",
 )
 
 EXIT_CODES = """exit codes:
@@ -68,6 +69,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("files", nargs="+", metavar="FILE")
     p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
                    help="check with a parameter overridden, e.g. -P deposit.hold=1.5s")
+    p.add_argument("--format", choices=["text", "json"], default="text",
+                   help="json: one JSON array of diagnostics on stdout (docs/schema/diagnostics.schema.json)")
     p = sub.add_parser("compile", help="emit a step function")
     p.set_defaults(func=cmd_compile)
     p.add_argument("file", metavar="FILE")
@@ -98,6 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--vcd", type=output_path(".vcd", devices=True), metavar="OUT.vcd", help="every wire as a waveform (GTKWave)")
     p.add_argument("--plot", type=output_path(*PLOT_FORMATS), metavar="OUT.png",
                    help="stimulus: a timing diagram; world: the path on the map (.png, .svg or .pdf)")
+    p.add_argument("--html", type=output_path(".html", ".htm"), metavar="OUT.html",
+                   help="the run as a self-contained HTML replay (docs/viewer.md)")
     p.add_argument("--trajectory", type=output_path(".csv", devices=True), metavar="OUT.csv", help="(world) pose per tick")
     p.add_argument("--animate", type=output_path(".gif"), metavar="OUT.gif", help="(world) top-down animation")
     p.add_argument("--robot", metavar="BINDING.toml",
@@ -119,11 +124,6 @@ def main(argv: list[str] | None = None) -> int:
     return args.func(args)
 
 
-def _flag_error(d) -> bool:
-    """A -P override the circuit rejects (no position in a file): a usage error, like --kill's."""
-    return d.span is None and d.message.startswith("-P ")
-
-
 def _compile(path: str, params: list[str]):
     """The compiled circuit's Result; CompileFailed (diagnostics printed) when it has errors."""
     from .driver import compile_file
@@ -139,12 +139,14 @@ def _compile(path: str, params: list[str]):
     if text:
         print(text, end="", file=sys.stderr)
     if not res.ok:
-        errors = [d for d in res.diags.items if d.is_error]
-        raise CompileFailed(Exit.USAGE if errors and all(map(_flag_error, errors)) else Exit.INPUT)
+        raise CompileFailed(failure_status(res.diags))
     return res
 
 
 def cmd_check(args) -> int:
+    if args.format == "json":
+        from .check_json import cmd_check_json
+        return cmd_check_json(args)
     status = Exit.OK
     for f in args.files:
         try:
@@ -215,7 +217,7 @@ def cmd_simulate(args) -> int:
     if args.world:
         from herbertc.runtime.world_run import WorldOutputs, simulate_world
         outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
-                            animate=args.animate)
+                            animate=args.animate, html=args.html)
         return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
                               seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks)
     from herbertc.interface_of import interface
@@ -228,7 +230,7 @@ def cmd_simulate(args) -> int:
     if n > args.max_ticks:
         raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
     ctl = make_controller(c, args.backend, c.param_values, disabled)
-    keep = bool(args.trace or args.vcd or args.plot)  # rows only when something is written
+    keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
     rows = []
     outs = {}
     for inputs in stim.ticks(n):
@@ -245,6 +247,9 @@ def cmd_simulate(args) -> int:
         with atomic_output(args.plot) as tmp:
             write_plot(tmp, ctl.columns, rows, clock, f"{c.name} on {Path(args.stimulus).name}",
                        phases=[(p.name, p.start) for p in stim.phases])
+    if args.html:
+        from .viewer import write_run_page
+        write_run_page(args.html, c, ctl.columns, rows, f"{c.name} on {Path(args.stimulus).name}")
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
     print(f"{c.name}: {n} ticks ({n / clock:g} s) on {args.backend}; final commands: {final}")
