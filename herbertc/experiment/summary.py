@@ -18,6 +18,11 @@ from .store import Row
 SCHEMA = "herbertc-experiment-summary/1"
 
 
+def fmt_rate(r: float | None) -> str:
+    """A success rate as a percentage ("–" when there were no trials)."""
+    return "–" if r is None else f"{r:.0%}"
+
+
 @dataclass
 class Figures:
     """k of n with its Wilson 95% interval, the medians of the measures, and the paper's
