@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Callable, Mapping
 
 from ..world.devices import Device
-from ..world.ir import pack_bits
+from ..world.infrared import pack_bits
 from ..world.office import OfficeWorld
 from ..world.robot import HERBERT, RobotSpec, load_robot
 from ..world.scenario import Scenario, load_scenario

@@ -21,7 +21,7 @@ import pymunk
 from .base import ROTATE, ROTATE_ALIASES, TRANSLATE, TRANSLATE_ALIASES, Base
 from .compass import Compass
 from .devices import ActuatorDevice, Device, SensorDevice
-from .ir import IRRing, RingSlice, pack_bins, pack_bits
+from .infrared import IRRing, RingSlice, pack_bins, pack_bits
 from .robot import RobotSpec
 from .scenario import Scenario
 

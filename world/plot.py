@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-from .ir import IRRing  # noqa: E402
+from .infrared import IRRing  # noqa: E402
 from .robot import HERBERT, RobotSpec, load_robot  # noqa: E402
 from .scenario import Scenario, load_scenario  # noqa: E402
 

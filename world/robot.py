@@ -13,7 +13,7 @@ from pathlib import Path
 from .base import BaseSpec
 from .compass import CompassSpec
 from .errors import ScenarioError, from_toml_error
-from .ir import BOTTOM, TOP, RingSpec
+from .infrared import BOTTOM, TOP, RingSpec
 from .reader import TomlReader
 
 HERBERT = Path(__file__).with_name("robots") / "herbert.toml"

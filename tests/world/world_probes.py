@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from herbertc.world.ir import IRRing, RingSlice, RingSpec
+from herbertc.world.infrared import IRRing, RingSlice, RingSpec
 from herbertc.world.scenario import Scenario, parse_scenario
 from herbertc.world.solids import Material, Solid
 

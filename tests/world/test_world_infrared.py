@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from herbertc.world.ir import BOTTOM, TOP, IRRing, RingSlice, pack_bits
+from herbertc.world.infrared import BOTTOM, TOP, IRRing, RingSlice, pack_bits
 from herbertc.world.scenario import parse_scenario
 from herbertc.world.solids import FOOT, INCH, Material, Solid
 
