@@ -19,16 +19,29 @@ local) but keep the row-to-row chaining explicit.
           the plane cuts the round base unevenly too) are a can; record the
           centre of its bottom, its aspect ratio (length, stretched x8 to true angular
           proportion, over width) and the mean disparity at the two terminations.
-  LOVP 5  keep the candidate whose aspect ratio is closest to 2.7 and report it.
+  LOVP 5  keep the candidate whose aspect ratio is closest to the target and report it
+          (the seed's 2.7; the model's cans measure less, see below).
 
 The report is the striper's sensor record (integers): can.seen 0/1, can.x 0..255 (scan
 line of the bottom centre), can.y 0..31 (row of the bottom), can.disparity 1..255
 (0 when not seen).  Updated once per sweep (32/30 s).
 
-Assumption beyond the text: a candidate must also have an aspect ratio within
-[ASPECT_MIN, ASPECT_MAX].  The seed keeps "the candidate closest to 2.7" but never reports
-a lone table leg as a can; without a window any lone co-terminating shape would be
-reported.  Rejected candidates (inside or outside the window) are kept for display.
+Not in the seed, each for a measured reason (docs/arm-and-striper.md has the figures):
+  * the target aspect is CAN_ASPECT = 1.7, the median the model's own cans measure
+    across §4.4's distances and heights (`python bench/can_criteria.py`: 0.5 .. 2.7,
+    5th-95th percentile 0.74 .. 2.40).  The seed's 2.7 (SEED_CAN_ASPECT, still a
+    `find_cans` argument) belongs to its camera; with it, any shape between ~2 and 3.2
+    outranked a real can of this model.
+  * a candidate must have an aspect ratio within [ASPECT_MIN, ASPECT_MAX].  The seed
+    never reports a lone table leg as a can; without a window any lone co-terminating
+    shape would be reported.
+  * a side "terminates" only where the object ends (no pixel below its last one); a side
+    chain that breaks off because the outline steps outwards by more than a bump is
+    not an end.  Without this a slanted box's staircase outline yields can-sized steps
+    (the bench scene's squat box, 12" nearer: chosen at 11 of 21 headings).
+  * candidates cut by the image's left or right border are dropped: their width, so
+    their aspect, is unknown (the bench scene at -10 deg chose such a fragment).
+Rejected candidates (inside or outside the window) are kept for display.
 """
 from __future__ import annotations
 
@@ -43,7 +56,8 @@ MAX_BUMP = 4          # px
 TOP_WANDER = 1        # rows a top's fragments may step from the corner's row
 END_TOLERANCE = 1     # rows by which "the same height" of the two side ends may differ
 ROW_STRETCH = 8       # figure 4-6: rows are 8x coarser than columns
-CAN_ASPECT = 2.7
+SEED_CAN_ASPECT = 2.7  # §4.2, the seed's camera
+CAN_ASPECT = 1.7       # the model's cans, measured (bench/can_criteria.py)
 ASPECT_MIN = 0.4      # a can one deflection tall at arm's length on the floor
 ASPECT_MAX = 3.2      # cans measure 0.5..2.4 in this geometry; near legs and bottles 3.4..6
 
@@ -186,6 +200,11 @@ def follow_side(edge: np.ndarray, row: int, col: int, inward: int,
     return r, c
 
 
+def _ends(b: np.ndarray, row: int, col: int) -> bool:
+    """A side terminates at (row, col) when the object ends there: nothing below it."""
+    return row + 1 >= b.shape[0] or not b[row + 1, col]
+
+
 def find_cans(disparity: np.ndarray, aspect_target: float = CAN_ASPECT,
               aspect_window: tuple[float, float] = (ASPECT_MIN, ASPECT_MAX)) -> CanReport:
     """Run the whole chain on one sweep's disparity image (32 x 256)."""
@@ -197,6 +216,10 @@ def find_cans(disparity: np.ndarray, aspect_target: float = CAN_ASPECT,
         rr, rc = follow_side(e.right, t.end_row, t.j1, inward=-1)
         if abs(lr - rr) > END_TOLERANCE or rc <= lc:
             continue  # the sides do not terminate at the same height: not a can
+        if not (_ends(b, lr, lc) and _ends(b, rr, rc - 1)):
+            continue  # a side broke off where the object goes on below: a step, not an end
+        if t.j0 == 0 or t.j1 >= b.shape[1] or lc == 0 or rc >= b.shape[1]:
+            continue  # cut by the image's left or right border: its true width is unknown
         bottom = max(lr, rr)
         aspect = (bottom - t.min_row + 1) * ROW_STRETCH / t.width
         disp = int(round((int(disparity[lr, lc]) + int(disparity[rr, rc - 1])) / 2))

@@ -5,7 +5,7 @@ import numpy as np
 from striper_scenes import CAN_R, STRIPER_X, box, can, cluttered_bench, person, table
 
 from herbertc.world.lovp import (
-    CAN_ASPECT, classify_edges, find_cans, find_tops, remove_narrow,
+    CAN_ASPECT, SEED_CAN_ASPECT, classify_edges, find_cans, find_tops, remove_narrow,
 )
 from herbertc.world.solids import INCH, LIGHT
 from herbertc.world.striper import sweep
@@ -101,14 +101,40 @@ def test_crooked_sides_break_the_chain():
     assert find_cans(img).seen == 1
 
 
-def test_the_candidate_closest_to_aspect_2_7_wins():
+def test_the_candidate_closest_to_aspect_2_7_wins_with_the_seeds_target():
     img = blank()
     img[4:7, 20:40] = 90            # aspect 3*8/20 = 1.2
     img[4:10, 100:118] = 90         # 6*8/18 = 2.67
     img[4:16, 200:216] = 90         # 12*8/16 = 6.0
-    rep = find_cans(img)
-    assert rep.best.top_left == 100 and abs(rep.best.aspect - CAN_ASPECT) < 0.1
+    rep = find_cans(img, aspect_target=SEED_CAN_ASPECT)
+    assert rep.best.top_left == 100 and abs(rep.best.aspect - SEED_CAN_ASPECT) < 0.1
     assert len(rep.rejected) == 2
+
+
+def test_the_candidate_closest_to_the_measured_aspect_wins():
+    img = blank()
+    img[4:7, 20:40] = 90            # aspect 1.2
+    img[4:8, 60:78] = 90            # 4*8/18 = 1.78
+    img[4:10, 100:118] = 90         # 2.67
+    rep = find_cans(img)
+    assert rep.best.top_left == 60 and abs(rep.best.aspect - CAN_ASPECT) < 0.1
+
+
+def test_a_fragment_cut_by_the_image_border_is_never_a_can():
+    img = blank()
+    img[4:8, 0:18] = 90             # touches column 0: its real width is unknown
+    img[4:8, 240:256] = 90          # touches the right border
+    rep = find_cans(img)
+    assert rep.seen == 0 and rep.rejected == ()
+
+
+def test_a_step_in_an_outline_is_not_the_end_of_a_side():
+    img = blank()
+    img[4:6, 100:112] = 90          # a narrow step ...
+    img[6:9, 90:140] = 90           # ... on a wide object going on below it
+    assert find_cans(img).seen == 0
+    img[6:9, 90:140] = 0
+    assert find_cans(img).seen == 1  # the step alone is a candidate
 
 
 def test_can_on_a_cluttered_bench_is_chosen_over_distractors():
