@@ -48,3 +48,15 @@ def test_bench_heading_sweep_chooses_the_real_can(x_in):
         if not ok:
             wrong.append((hd, round(col)))
     assert wrong == []
+
+
+@pytest.mark.parametrize("scenario", ["clutter.toml", "shadow.toml"])
+def test_clutter_scenes_choose_the_real_can(scenario):
+    """Figure 4-16's printer and partly hidden bench legs, figure 4-17's can beside a
+    printer: the can is chosen at every heading that keeps it in view."""
+    wrong = []
+    for hd in range(-8, 9, 2):
+        ok, col = chosen(scenario, (0.0, 0.0, math.radians(hd)), "can")
+        if 0 < col < 256 and not ok:
+            wrong.append((hd, round(col)))
+    assert wrong == []
