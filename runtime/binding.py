@@ -146,9 +146,12 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
                 raise unknown("sensor", name, dev_name, key)
             if not isinstance(dev, SensorDevice):
                 raise err(f"circuit sensor '{name}' is bound to '{dev_name}', which is an actuator", key)
-            if t.kind not in ("bit", "bits", "uint"):
-                raise err(f"circuit sensor '{name}' is {_type_text(t)}; world devices give bits or "
-                          f"unsigned numbers ('{dev_name}' gives {dev.kind})", key)
+            if t.kind not in ("bit", "bits", "uint") and not (t.kind == "sint" and dev.kind == "sint"):
+                raise err(f"circuit sensor '{name}' is {_type_text(t)}; '{dev_name}' gives "
+                          f"{'signed numbers' if dev.kind == 'sint' else 'bits or unsigned numbers'}", key)
+            if dev.kind == "sint" and t.kind != "sint":
+                raise err(f"circuit sensor '{name}' is {_type_text(t)} but device '{dev_name}' gives signed "
+                          f"numbers", key, f"declare '{name}' as s8")
             width = 1 if t.kind == "bit" else t.width
             if dev.widths is not None and width not in dev.widths:
                 raise err(f"circuit sensor '{name}' is {_type_text(t)} but device '{dev_name}' gives "
@@ -186,7 +189,8 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
             commands = tuple(command_for(lb) for lb in t.labels)
         elif t.kind == "twowire":
             hi, lo = (command_for(lb) for lb in t.labels)
-            commands = (dev.hold, lo, hi, dev.hold)  # codes 0b00 none, 0b01 lo, 0b10 hi, 0b11 stay
+            # codes 0b00 none, 0b01 lo, 0b10 hi, 0b11 both wires (stay)
+            commands = (dev.hold, lo, hi, dev.both or dev.hold)
         else:
             raise err(f"circuit actuator '{name}' is {_type_text(t)}; device '{ab.device}' takes "
                       f"commands ({', '.join(dev.commands)}): declare it as an enum", key)

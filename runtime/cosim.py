@@ -7,8 +7,11 @@ run is reproducible to the byte.  At each step, in this order:
   2. if a controller tick is due (the interface's clock_hz), the controller steps on
      the held values and every actuator command is handed to its device (the base then
      applies it at its own command rate, as the seed's base does);
-  3. the physics advances one step.
-The trajectory has one row per controller tick.
+  3. the physics advances one step, then the body's arm and hand (world/body.py) with
+     the arm's plane following the base -- only if the circuit binds an arm, hand or
+     can.* device; otherwise none of that is built or stepped.
+The trajectory has one row per controller tick; with the body, it also has the
+fingertip path, the hand's state and the striper's can report (world.body.COLUMNS).
 """
 from __future__ import annotations
 
@@ -19,6 +22,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Mapping
 
+from ..world.body import COLUMNS as BODY_COLUMNS
+from ..world.body import Body, CanPlace
 from ..world.devices import Device
 from ..world.infrared import pack_bits
 from ..world.office import OfficeWorld
@@ -52,6 +57,7 @@ class Result:
     touched: list[tuple[float, str]]
     timing: dict[str, float] = field(default_factory=dict)  # wall seconds per part
     sim_time: float = 0.0
+    cans: list[CanPlace] = field(default_factory=list)  # where every can ended up (with the body)
 
     def column(self, name: str) -> list:
         i = self.columns.index(name)
@@ -92,17 +98,20 @@ def run(scenario: Scenario | str | Path, controller: Controller, binding: Bindin
     spec = robot if isinstance(robot, RobotSpec) else load_robot(robot or HERBERT)
     b = binding if isinstance(binding, Binding) else load_binding(binding or HERBERT)
     world = OfficeWorld(sc, spec, physics_hz)
+    body = Body(world)
     devices = dict(world.devices())
+    devices.update(body.devices())
     devices.update(extra_devices or {})
     iface = controller.interface
     bound = bind(b, iface, devices)
+    used = {s.device.name for s in bound.sensors} | {a.device.name for a in bound.actuators}
     controller.reset()
     return _loop(world, controller, bound, duration if duration is not None else sc.duration,
-                 physics_hz, on_tick, progress)
+                 physics_hz, on_tick, progress, body if body.activate(used) else None)
 
 
 def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duration: float, physics_hz: float,
-          on_tick: Callable[[Tick], None] | None, progress: bool | None) -> Result:
+          on_tick: Callable[[Tick], None] | None, progress: bool | None, body: Body | None = None) -> Result:
     iface = controller.interface
     n_steps = int(round(duration * physics_hz))
     clock = iface.clock_hz
@@ -116,7 +125,8 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
     acts = bound.actuators
     rings = list(world.rings)
     columns = list(COLUMNS) + ["v_mps", "turn_dps"] + [f"cmd_{a.name}" for a in acts] \
-        + [f"ir_{r}" for r in rings] + ([f"driver_{a.name}" for a in acts] if has_drivers else [])
+        + [f"ir_{r}" for r in rings] + ([f"driver_{a.name}" for a in acts] if has_drivers else []) \
+        + (list(BODY_COLUMNS) if body is not None else [])
     rows: list[tuple] = []
     t_phys = t_sens = t_ctrl = 0.0
     show = progress if progress is not None else (sys.stderr.isatty() and duration > 5.0)
@@ -162,6 +172,8 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
             row += [f"{_last_bits(world, r):04x}" for r in rings]
             if drivers is not None:
                 row += [drivers.get(a.name, "") for a in acts]
+            if body is not None:
+                row += body.row()
             rows.append(tuple(row))
             if on_tick is not None:
                 on_tick(Tick(world.t, (x, y, h), inputs, dict(outputs), commands, drivers))
@@ -171,6 +183,8 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
         if step == n_steps:
             break
         world.step()
+        if body is not None:
+            body.step()
         t_phys += clock_now() - t1
         if show and step % bar_every == 0:
             done = step / n_steps
@@ -179,7 +193,8 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
     if show:
         sys.stderr.write(f"\r[{'#' * 40}] {world.t:6.1f}/{duration:.1f} s\n")
     return Result(world.scenario, world.robot, columns, rows, world.contacts, list(world.touched),
-                  {"physics": t_phys, "sensors": t_sens, "controller": t_ctrl}, n_steps / physics_hz)
+                  {"physics": t_phys, "sensors": t_sens, "controller": t_ctrl}, n_steps / physics_hz,
+                  body.cans() if body is not None else [])
 
 
 def _last_bits(world: OfficeWorld, ring: str) -> int:

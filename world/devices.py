@@ -14,7 +14,7 @@ from typing import Callable
 @dataclass(frozen=True)
 class SensorDevice:
     name: str
-    kind: str  # "bit" | "bits" | "uint": what the value means
+    kind: str  # "bit" | "bits" | "uint" | "sint": what the value means
     widths: tuple[int, ...] | None  # port widths the device can fill; None = any (saturating)
     rate_hz: float  # how often the hardware updates, when the port does not say
     read: Callable[[int], int]  # width -> value now
@@ -29,6 +29,7 @@ class ActuatorDevice:
     apply: Callable[[str], None]
     aliases: dict[str, str] = field(default_factory=dict)  # other words for the same commands
     doc: str = ""
+    both: str | None = None  # a two-wire port's 0b11 (both wires) when it is not `hold`
 
     def understand(self, label: str) -> str | None:
         """The device command an enum label means, or None."""

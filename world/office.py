@@ -14,6 +14,7 @@ run; the same scenario and seed rebuilt from scratch does, bit for bit.
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 import numpy as np
 import pymunk
@@ -24,6 +25,7 @@ from .devices import ActuatorDevice, Device, SensorDevice
 from .infrared import IRRing, RingSlice, pack_bins, pack_bits
 from .robot import RobotSpec
 from .scenario import Scenario
+from .solids import Solid
 
 ROBOT, STATIC, PERSON = 1, 2, 3  # pymunk collision types
 TRACTION = 3.0  # m/s^2 the wheels can exert before slipping (>> the base's 0.4 m/s^2 ramp)
@@ -49,6 +51,8 @@ class OfficeWorld:
         self._static_slices = {name: RingSlice.cut(statics, r.spec.height) for name, r in self.rings.items()}
         self._ring_cache: dict[str, tuple[int, np.ndarray]] = {}
         self._ring_last: dict[str, tuple[float, tuple[float, float, float]]] = {}  # time, pose
+        self._movers: Callable[[], list[Solid]] | None = None  # the body's cans and hand, once they move
+        self._can_bodies: dict[str, pymunk.Body] = {}
         self._build_space()
 
     # ----------------------------------------------------------------- construction
@@ -58,6 +62,7 @@ class OfficeWorld:
         space.gravity = (0.0, 0.0)
         self.space = space
         self._names: dict[pymunk.Shape, str] = {}
+        self._can_shapes: dict[str, pymunk.Shape] = {}
         for s in sc.static_solids():
             if s.z_bottom >= spec.height:
                 continue  # above the robot's head
@@ -68,6 +73,8 @@ class OfficeWorld:
             shape.friction, shape.collision_type = 0.5, STATIC
             self._names[shape] = s.name
             space.add(shape)
+            if s.kind == "can":
+                self._can_shapes[s.name] = shape
         self.people: list[tuple[pymunk.Body, pymunk.Body]] = []
         for p in sc.people:
             pair = []
@@ -95,6 +102,30 @@ class OfficeWorld:
         space.add(self.body, self.shape, self.drive, pivot, gear)
         space.on_collision(ROBOT, None, begin=self._on_contact)
         self._drive_set: tuple[float, float, float] | None = None
+
+    def movable_cans(self, movers: Callable[[], list[Solid]]) -> None:
+        """Cans become objects that move (the body's arm and hand move them): each is a
+        kinematic disc placed by `place_can`, and the IR rings see `movers()` (the cans
+        and the hand where they are) instead of the cans in the static slices.  Called
+        only when a circuit uses the arm, so a navigation run is untouched."""
+        self._movers = movers
+        for name, shape in self._can_shapes.items():
+            self.space.remove(shape)
+            body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            body.position = shape.offset
+            disc = pymunk.Circle(body, shape.radius)
+            disc.friction, disc.collision_type = 0.5, STATIC
+            self._names[disc] = name
+            self.space.add(body, disc)
+            self._can_bodies[name] = body
+        still = [s for s in self.scenario.static_solids() if s.kind != "can"]
+        self._static_slices = {name: RingSlice.cut(still, r.spec.height) for name, r in self.rings.items()}
+
+    def place_can(self, name: str, x: float, y: float) -> None:
+        body = self._can_bodies.get(name)
+        if body is not None and tuple(body.position) != (x, y):
+            body.position = (x, y)
+            self.space.reindex_shapes_for_body(body)
 
     def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         self.contacts += 1
@@ -150,7 +181,9 @@ class OfficeWorld:
             return hit[1]
         ring = self.rings[name]
         t = self.t
-        moving = self.scenario.people_solids(t) if self.scenario.people else ()
+        moving = self.scenario.people_solids(t) if self.scenario.people else []
+        if self._movers is not None:
+            moving = moving + self._movers()
         x, y, h = self.pose
         last_t, last_pose = self._ring_last.get(name, (t - 0.1, None))
         bins = ring.read(x, y, h, self._static_slices[name], dt=t - last_t,

@@ -63,6 +63,11 @@ def arm_to_world(pose: Pose, uw: tuple[float, float]) -> tuple[float, float]:
     return (x + c * fx - s * fy, y + s * fx + c * fy)
 
 
+def _still(body: pymunk.Body, gravity, damping, dt) -> None:
+    """velocity_func of a frozen can: no gravity, no motion."""
+    body.velocity = (0.0, 0.0)
+
+
 def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
     """u-extent of a polygon (u, w vertices) inside |w| <= half (Sutherland-Hodgman)."""
     pts = [tuple(p) for p in poly]
@@ -93,6 +98,8 @@ class CanState:
     radius: float
     height: float
     joint: pymunk.Constraint | None = None
+    lock: pymunk.Constraint | None = None  # the grip's friction against the can turning in the fingers
+    frozen: bool = False  # off the arm's plane: held still (HandWorld._freeze_far_cans)
 
     @property
     def grasped(self) -> bool:
@@ -115,7 +122,7 @@ class HandWorld:
 
     solids: Sequence[Solid]
     pose: Pose = (0.0, 0.0, 0.0)
-    seed: int = 0
+    seed: int | Sequence[int] = 0  # an int or a [seed, component] list (numpy SeedSequence entropy)
     arm_geometry: ArmGeometry = field(default_factory=ArmGeometry)
     hand_geometry: HandGeometry = field(default_factory=HandGeometry)
     physics_dt: float = 1.0 / 240.0
@@ -236,6 +243,7 @@ class HandWorld:
         shape.friction = 0.8  # x 0.6 on tables: pushed low it slides, hit high it tips
         self.space.add(body, shape)
         self.cans.append(CanState(s, body, shape, w, r, h))
+        self._freeze_far_cans()
 
     # -- lateral collision filtering (the side view hides w) -------------------------------
     def _can_of(self, arbiter: pymunk.Arbiter) -> CanState | None:
@@ -263,8 +271,10 @@ class HandWorld:
         arbiter.process_collision = bool(ok)
 
     # -- pose coupling --------------------------------------------------------------------
-    def set_pose(self, pose: Pose) -> None:
-        """The base moved: re-express free cans and statics in the new arm frame."""
+    def set_pose(self, pose: Pose, rebuild: bool = True) -> None:
+        """The base moved: re-express free cans (and, with `rebuild`, the statics) in the
+        new arm frame.  The co-simulation rebuilds the statics only every millimetre or
+        so of base motion; the cans move exactly every step."""
         old = self.pose
         for c in self.cans:
             if c.grasped:
@@ -275,7 +285,30 @@ class HandWorld:
             c.w = w
             self.space.reindex_shapes_for_body(c.body)
         self.pose = pose
-        self._build_statics()
+        if rebuild:
+            self._build_statics()
+        self._freeze_far_cans()
+
+    def _freeze_far_cans(self) -> None:
+        """A can well off the arm's plane stands on a support the side view does not
+        contain (only solids cutting the hand's slab are built): hold it still and out of
+        every collision until the base turns it back towards the plane."""
+        reach = self.hand_half_width + 1.0 * INCH
+        for c in self.cans:
+            if c.grasped:
+                continue
+            u = c.body.position.x
+            far = abs(c.w) - c.radius > reach or not -0.3 < u < 2.0
+            if far == c.frozen:
+                continue
+            c.frozen = far
+            if far:
+                c.body.velocity, c.body.angular_velocity = (0.0, 0.0), 0.0
+                c.body.velocity_func = _still
+                c.shape.filter = pymunk.ShapeFilter(categories=0, mask=0)
+            else:
+                c.body.velocity_func = pymunk.Body.update_velocity
+                c.shape.filter = pymunk.ShapeFilter()
 
     def can_world_position(self, c: CanState) -> tuple[float, float, float]:
         x, y = arm_to_world(self.pose, (c.body.position.x, c.w))
@@ -313,12 +346,13 @@ class HandWorld:
         holder = next((c for c in self.cans if c.grasped), None)
         if holder is not None:
             if g.separation > 2 * holder.radius + 0.05 * INCH:
-                self.space.remove(holder.joint)
-                holder.joint = None
+                self.space.remove(holder.joint, holder.lock)
+                holder.joint = holder.lock = None
                 holder.shape.filter = pymunk.ShapeFilter()
                 g.obstacle = None
             else:
                 holder.joint.max_force = self.grip_friction * 2 * max(g.grip_force, 0.2 * LBF)
+                holder.lock.max_force = holder.joint.max_force * holder.radius
             return
         g.obstacle = None
         for c in self.cans:
@@ -334,8 +368,12 @@ class HandWorld:
                 j.max_force = self.grip_friction * 2 * max(g.grip_force, 0.2 * LBF)
                 j.collide_bodies = False
                 c.joint = j
+                # the rubber-tubed fingers also resist the can turning between them
+                c.lock = pymunk.GearJoint(self.hand_body, c.body, c.body.angle, 1.0)
+                c.lock.max_force = j.max_force * c.radius
+                c.lock.collide_bodies = False
                 c.shape.filter = pymunk.ShapeFilter(group=1)
-                self.space.add(j)
+                self.space.add(j, c.lock)
             break
 
     # -- sensing -------------------------------------------------------------------------------
