@@ -129,6 +129,7 @@ class HandWorld:
     servo_stiffness: float = 1600.0   # N/m: ~4.5 lb at the 1/2" integrator limit
     hand_mass: float = 0.5
     grip_friction: float = 0.8
+    tips_before_wrist: bool = True  # False: the wrist feels every fingertip load (the earlier model)
 
     def __post_init__(self) -> None:
         seeds = np.random.SeedSequence(self.seed).spawn(2)
@@ -400,13 +401,10 @@ class HandWorld:
                 return
             c = self._can_of(arb)
             fingers = self._finger_contacts.get(id(c), (True, True)) if c is not None else (True, True)
-            share = f / len(pts)
-            for p in pts:
-                r = p - pivot
-                torque += r[0] * share[1] - r[1] * share[0]
             # Tip switches: one near the front and one near the back of each fingertip
             # (3/8" buttons); the contact patch spans the contact points' u-range.
             low = [p for p in pts if p[1] < hz + 0.2 * INCH]
+            carried = 0.0  # the part of a fingertip load the pressed tip switches take
             if low and f[1] > 0:
                 u0 = min(p[0] for p in low) - hg.tip_switch_radius
                 u1 = max(p[0] for p in low) + hg.tip_switch_radius
@@ -417,6 +415,17 @@ class HandWorld:
                     for k in on:
                         for fb in pressed:
                             tips[2 * k + fb] += f[1] / (len(on) * len(pressed))
+                    carried = min(1.0, hg.tip_switch_force * len(on) * len(pressed) / f[1]) \
+                        if self.tips_before_wrist else 0.0
+            # Not in the seed: a fingertip load reaches the wrist only beyond what closes
+            # the tip switches it presses -- the seed's wrist is "also triggered if a
+            # *significant* upward force is applied to the fingertips" (§3.2).  Without
+            # this the wrist fired 0.07 s (straight down) to 0.5 s (skim) before the tips
+            # on every landing: UNCRASH's pattern, wrist without tips.
+            share = f * (1.0 - carried) / len(pts)
+            for p in pts:
+                r = p - pivot
+                torque += r[0] * share[1] - r[1] * share[0]
 
         self.hand_body.each_arbiter(visit)
         for c in self.cans:
