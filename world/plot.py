@@ -86,6 +86,9 @@ def plot_runs(sc: Scenario, csvs: list[str | Path], out: str | Path, title: str 
         ax.plot(xs, ys, "-", lw=1.0, color=plt.cm.tab10(i % 10), zorder=7, label=Path(path).stem)
         hits = [j for j in range(1, len(xs)) if d["contacts"][j] != d["contacts"][j - 1]]
         ax.plot([xs[j] for j in hits], [ys[j] for j in hits], "x", color="red", ms=6, zorder=8)
+        if "tip_x_m" in d:  # a run with the arm: the fingertips' path, dotted
+            ax.plot([float(v) for v in d["tip_x_m"]], [float(v) for v in d["tip_y_m"]], ":", lw=1.0,
+                    color=plt.cm.tab10(i % 10), zorder=7)
     if csvs:
         ax.legend(fontsize=7, loc="upper right")
     ax.set_title(title or f"{sc.name}: {len(csvs)} run(s)")

@@ -99,3 +99,17 @@ def test_navigation_builds_no_body():
     body = Body(world)
     assert not body.activate({"ir.bottom", "base.rotate", "compass"})
     assert body.hand is None and body.striper is None
+
+
+def test_the_same_run_on_every_backend(backend):
+    """Same scenario and seed: byte-identical trajectories (fingertips, hand, can report
+    included) whichever backend runs the circuit."""
+    assert reach_run(backend).csv_text() == reach_run("py").csv_text()
+
+
+def test_the_trajectory_plot_draws_the_fingertip_path(tmp_path):
+    from herbertc.world.plot import plot_runs
+    csv = tmp_path / "reach.csv"
+    reach_run("py").write_trajectory(csv)
+    plot_runs(load_scenario(SCENARIO), [csv], tmp_path / "reach.png")
+    assert (tmp_path / "reach.png").stat().st_size > 0
