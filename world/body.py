@@ -22,8 +22,8 @@ runs exactly as before (navigation runs are byte-identical).
 Simpler than the seed (each documented in docs/arm-and-striper.md):
   * the arm's links are not solids to the striper or the rings (only the hand is; the
     top ring's front pair is "blocked by the hand" anyway, §5.1);
-  * the base does not push cans: a floor can is an immovable obstacle to the base
-    wherever the hand left it;
+  * the base pushes a floor can as a disc sliding on the floor (it never tips; the side
+    view learns its new place every step);
   * a can knocked over is a box lying along the arm's plane to the striper and a circle
     of the can's length to the rings.
 """
@@ -167,6 +167,8 @@ class Body:
             hw.set_pose(pose, rebuild=rebuild)
             if rebuild:
                 self._pose_built = pose
+        for name, xy in self.world.pushed_cans().items():  # the base shoved a floor can
+            hw.move_can(name, xy)
         hw.step(self.world.dt, self.arm_command, self.hand_command)
         for p in self.cans():
             self.world.place_can(p.name, p.x, p.y)

@@ -25,11 +25,17 @@ from .devices import ActuatorDevice, Device, SensorDevice
 from .infrared import IRRing, RingSlice, pack_bins, pack_bits
 from .robot import RobotSpec
 from .scenario import Scenario
-from .solids import Solid
+from .solids import CAN_MASS, Solid
 
 ROBOT, STATIC, PERSON = 1, 2, 3  # pymunk collision types
 TRACTION = 3.0  # m/s^2 the wheels can exert before slipping (>> the base's 0.4 m/s^2 ramp)
 PEOPLE_EVERY = 4  # physics steps between re-aiming the people along their paths
+
+
+def _floor_friction(body: pymunk.Body, gravity, damping, dt: float) -> None:
+    """A can sliding on the floor: its speed decays with a 50 ms time constant."""
+    pymunk.Body.update_velocity(body, (0.0, 0.0), math.exp(-dt / 0.05), dt)
+    body.angular_velocity = 0.0
 
 
 class OfficeWorld:
@@ -53,6 +59,7 @@ class OfficeWorld:
         self._ring_last: dict[str, tuple[float, tuple[float, float, float]]] = {}  # time, pose
         self._movers: Callable[[], list[Solid]] | None = None  # the body's cans and hand, once they move
         self._can_bodies: dict[str, pymunk.Body] = {}
+        self._can_placed: dict[str, tuple[float, float]] = {}
         self._build_space()
 
     # ----------------------------------------------------------------- construction
@@ -104,28 +111,48 @@ class OfficeWorld:
         self._drive_set: tuple[float, float, float] | None = None
 
     def movable_cans(self, movers: Callable[[], list[Solid]]) -> None:
-        """Cans become objects that move (the body's arm and hand move them): each is a
-        kinematic disc placed by `place_can`, and the IR rings see `movers()` (the cans
-        and the hand where they are) instead of the cans in the static slices.  Called
-        only when a circuit uses the arm, so a navigation run is untouched."""
+        """Cans become objects that move (the body's arm and hand move them, the base
+        pushes floor cans): each is a disc placed by `place_can` -- on the floor a light
+        dynamic one the base can shove (the floor's friction stops it within a
+        centimetre or so), on a table a kinematic one -- and the IR rings see `movers()` (the cans and the hand
+        where they are) instead of the cans in the static slices.  Called only when a
+        circuit uses the arm, so a navigation run is untouched."""
         self._movers = movers
+        floor = {s.name for s in self.scenario.static_solids() if s.kind == "can" and s.z_bottom < 0.01}
         for name, shape in self._can_shapes.items():
             self.space.remove(shape)
-            body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            if name in floor:
+                body = pymunk.Body(CAN_MASS, pymunk.moment_for_circle(CAN_MASS, 0.0, shape.radius))
+                body.velocity_func = _floor_friction
+            else:
+                body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             body.position = shape.offset
             disc = pymunk.Circle(body, shape.radius)
             disc.friction, disc.collision_type = 0.5, STATIC
             self._names[disc] = name
             self.space.add(body, disc)
             self._can_bodies[name] = body
+            self._can_placed[name] = tuple(shape.offset)
         still = [s for s in self.scenario.static_solids() if s.kind != "can"]
         self._static_slices = {name: RingSlice.cut(still, r.spec.height) for name, r in self.rings.items()}
 
     def place_can(self, name: str, x: float, y: float) -> None:
         body = self._can_bodies.get(name)
-        if body is not None and tuple(body.position) != (x, y):
+        if body is None:
+            return
+        if tuple(body.position) != (x, y):
             body.position = (x, y)
             self.space.reindex_shapes_for_body(body)
+        self._can_placed[name] = (x, y)
+
+    def pushed_cans(self) -> dict[str, tuple[float, float]]:
+        """Cans the base has shoved since they were last placed: name -> new (x, y)."""
+        out = {}
+        for name, body in self._can_bodies.items():
+            p = tuple(body.position)
+            if math.dist(p, self._can_placed[name]) > 1e-7:
+                out[name] = p
+        return out
 
     def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         self.contacts += 1

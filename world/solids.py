@@ -34,6 +34,7 @@ LIGHT = Material(0.7)
 DARK = Material(0.3)
 BLACK = Material(0.05)
 CAN_ALUMINIUM = Material(0.6, top_glossy=True)  # painted side, shiny lid
+CAN_MASS = 0.03  # kg: an empty soda can
 
 
 @dataclass(frozen=True)

@@ -37,13 +37,12 @@ from .hand_sensors import (
     HAND_SENSOR_HZ, MUTANT_HZ, POSITION_PREDICATES, Cylinder, HandGeometry, MotionPredicate, Prism,
     crossed_ir, encode_force, encode_separation, position_predicates, quarter_inch,
 )
-from .solids import INCH, Solid
+from .solids import CAN_MASS, INCH, Solid
 
 Pose = tuple[float, float, float]
 
 BODY_RADIUS = 9.0 * INCH  # 18" diameter robot (§1)
 CAN_HEIGHT = 4.83 * INCH
-CAN_MASS = 0.03
 
 CT_STATIC, CT_CAN, CT_FINGER, CT_PALM = 1, 2, 3, 4
 
@@ -310,6 +309,16 @@ class HandWorld:
             else:
                 c.body.velocity_func = pymunk.Body.update_velocity
                 c.shape.filter = pymunk.ShapeFilter()
+
+    def move_can(self, name: str, xy: tuple[float, float]) -> None:
+        """Something outside the side view (the base) moved a free can to world `xy`."""
+        for c in self.cans:
+            if c.solid.name == name and not c.grasped:
+                u, w = world_to_arm(self.pose, xy)
+                c.body.position = (u, c.body.position.y)
+                c.w = w
+                self.space.reindex_shapes_for_body(c.body)
+        self._freeze_far_cans()
 
     def can_world_position(self, c: CanState) -> tuple[float, float, float]:
         x, y = arm_to_world(self.pose, (c.body.position.x, c.w))

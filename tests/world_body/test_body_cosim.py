@@ -113,3 +113,31 @@ def test_the_trajectory_plot_draws_the_fingertip_path(tmp_path):
     reach_run("py").write_trajectory(csv)
     plot_runs(load_scenario(SCENARIO), [csv], tmp_path / "reach.png")
     assert (tmp_path / "reach.png").stat().st_size > 0
+
+
+PUSH = """
+circuit push
+clock 20 Hz
+sensor beam : bit
+type Drive = enum { forward, back, hold }
+type Move = enum { stop, up }
+actuator translate : Drive idle hold
+actuator arm : Move idle stop
+module drive -> translate { when not held(1, 4 s)  output forward }
+module park -> arm { when beam  output stop }
+"""
+
+
+def test_the_base_pushes_a_floor_can_and_everyone_sees_it_moved(backend):
+    from helpers import compile_text
+    c = compile_text(PUSH, "push")
+    r = run(load_scenario(HERE / "push.toml"), WorldController(c, backend, set()), duration=6.0, progress=False)
+    tr = rows(r)
+    start = load_scenario(HERE / "push.toml").cans[0].at
+    end = r.cans[0]
+    robot_x = tr[-1]["x_m"]
+    assert r.contacts >= 1                                   # the base ran into it ...
+    assert end.x > start[0] + 0.1 and abs(end.y) < 0.05      # ... and shoved it ahead
+    assert end.x - robot_x == pytest.approx(9 * INCH + 1.3 * INCH, abs=0.01)  # against the body's front
+    assert end.upright and end.z == pytest.approx(0.0, abs=1e-3)
+    assert tr[-1]["near_u_m"] == pytest.approx(1.3 * INCH, abs=0.01)  # the side view agrees
