@@ -6,12 +6,12 @@
 circuit reach
 clock 20 Hz
 
-type CanReport = record { seen: bit, x: u8, y: u8, disparity: u8 }
-sensor arm_x : u8 unit 0.25 in @ 14.3 Hz    # fingertip centre forward of the body
-sensor arm_y : u8 unit 0.25 in @ 14.3 Hz    # fingertip height above the floor
+type CanReport = record { seen : bit, x : u8, y : u8, disparity : u8 }
+sensor arm_x : u8 unit 0.25 in @ 14.3 Hz  # fingertip centre forward of the body
+sensor arm_y : u8 unit 0.25 in @ 14.3 Hz  # fingertip height above the floor
 sensor beam : bit @ 9.8 Hz
-sensor sep : u7 unit 0.0625 in @ 14.3 Hz    # finger separation
-sensor can : CanReport                      # the striper's report, once per sweep
+sensor sep : u7 unit 0.0625 in @ 14.3 Hz  # finger separation
+sensor can : CanReport                    # the striper's report, once per sweep
 
 type Turn = enum { left, right, hold }
 type Drive = enum { forward, back, hold }
@@ -23,9 +23,9 @@ actuator translate : Drive idle hold
 actuator arm : Move idle stop
 actuator hand : Fingers idle none
 
-param reach : u8 = 80       # how far out to reach before coming down (1/4": 20 in)
-param clear : u8 = 140      # hand height to reach out at (1/4": 35 in)
-param lifted : u8 = 152     # carry height (1/4": 38 in)
+param reach : u8 = 80                            # how far out to reach before coming down (1/4": 20 in)
+param clear : u8 = 140                           # hand height to reach out at (1/4": 35 in)
+param lifted : u8 = 152                          # carry height (1/4": 38 in)
 signal settled = held(1, 1 s)                    # the turn is over
 monostable sighted for 60 s set when can.seen    # the striper has seen a can
 signal holding = held(beam, 2 s) and sep < 3 in  # fingers closed on something for a while
