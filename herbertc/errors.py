@@ -1,0 +1,99 @@
+"""The errors a user can cause, and the exit codes the command line gives for them.
+
+Every package (compiler, runtime, world) raises these; herbertc/cli.py turns them into
+a message and an exit code.  This module imports nothing from herbertc, so anything
+may import it without a cycle.
+"""
+from __future__ import annotations
+
+import functools
+import os
+import sys
+from enum import IntEnum
+from typing import Callable
+
+
+class Exit(IntEnum):
+    """`herbertc`'s exit codes (documented in docs/cli.md and `herbertc --help`)."""
+
+    OK = 0  # success; warnings allowed.  `diff`: no semantic difference
+    INPUT = 1  # errors in the input: a circuit, stimulus, scenario or binding.  `diff`: the circuits differ
+    USAGE = 2  # the command line is wrong: an unknown flag, a bad value, an unwritable output path
+    INTERNAL = 3  # a bug in herbertc (HERBERTC_DEBUG=1 shows the traceback)
+    INTERRUPTED = 130  # Ctrl-C; no partial output is left behind
+
+
+class UsageError(Exception):
+    """A wrong command line: the message names the flag and says what to give instead."""
+
+
+class CompileFailed(Exception):
+    """A circuit with errors: its diagnostics are printed already; exit with `status`
+    (INPUT, or USAGE when every error is about a flag such as -P)."""
+
+    def __init__(self, status: int):
+        super().__init__(status)
+        self.status = status
+
+
+def run_too_long(what: str, ticks: int, clock_hz: float, limit: int) -> UsageError:
+    """The error for a run beyond `--max-ticks` (simulate's guard against a mistyped length)."""
+    return UsageError(f"{what}: {ticks:,} ticks ({ticks / clock_hz:,.0f} s at {clock_hz:g} Hz) is more than the "
+                      f"limit of {limit:,} ticks\n  help: a run this long needs --max-ticks {ticks}")
+
+
+class UserError(Exception):
+    """An error in an input file (stimulus, scenario, binding): `FILE:LINE:COL: error: message`,
+    the line, a caret, and a help line."""
+
+    def __init__(self, path: str | None, message: str, line: int | None = None, col: int | None = None,
+                 hint: str | None = None, text: str | None = None):
+        super().__init__(message)
+        self.path, self.message, self.line, self.col, self.hint, self.text = path, message, line, col, hint, text
+
+    def format(self) -> str:
+        where = ""
+        if self.path:
+            where = self.path + (f":{self.line}" if self.line else "") + (f":{self.col}" if self.line and self.col else "") + ": "
+        out = [f"{where}error: {self.message}\n"]
+        if self.text is not None and self.line:
+            lines = self.text.split("\n")
+            if 1 <= self.line <= len(lines):
+                src = lines[self.line - 1]
+                out.append(f"  {self.line:>4} | {src}\n")
+                if self.col:
+                    out.append(f"       | {' ' * (self.col - 1)}^\n")
+        if self.hint:
+            out.append(f"  help: {self.hint}\n")
+        return "".join(out)
+
+
+def entry_point(main: Callable[..., int]) -> Callable[..., int]:
+    """Wrap a command's main(): every error above becomes its message and exit code, Ctrl-C
+    exits 130, and anything else is reported as a bug (HERBERTC_DEBUG=1: the traceback)."""
+    @functools.wraps(main)
+    def run(*args, **kwargs) -> int:
+        try:
+            return int(main(*args, **kwargs))
+        except CompileFailed as e:  # its diagnostics are printed
+            return e.status
+        except UsageError as e:
+            print(f"herbertc: error: {e}", file=sys.stderr)
+            return Exit.USAGE
+        except UserError as e:
+            print(e.format(), end="", file=sys.stderr)
+            return Exit.INPUT
+        except KeyboardInterrupt:
+            if sys.stderr.isatty():
+                print(file=sys.stderr)  # off a progress bar's line
+            print("herbertc: interrupted; no partial output written", file=sys.stderr)
+            return Exit.INTERRUPTED
+        except BrokenPipeError:
+            return Exit.INPUT
+        except Exception as e:
+            if os.environ.get("HERBERTC_DEBUG"):
+                raise
+            print(f"herbertc: internal error: {type(e).__name__}: {e}\n  help: this is a bug in herbertc; "
+                  "rerun with HERBERTC_DEBUG=1 for the traceback and report it", file=sys.stderr)
+            return Exit.INTERNAL
+    return run
