@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING, Callable, Iterable
 
 import numpy as np
 
@@ -123,11 +123,11 @@ class Body:
             signed = name == "hand.force"
             out[name] = SensorDevice(name, "sint" if signed else ("bit" if bits == 1 else "uint"),
                                      (1,) if bits == 1 else None, rate or MUTANT_HZ,
-                                     lambda w, n=name, sg=signed: _fit(self._hand_value(n), w, sg), doc)
+                                     self._reader(self._hand_value, name, signed), doc)
         for name in CAN_DEVICES:
             out[name] = SensorDevice(name, "bit" if name == "can.seen" else "uint",
                                      (1,) if name == "can.seen" else None, 1.0 / SWEEP_SECONDS,
-                                     lambda w, n=name: _fit(self._can_value(n), w, False),
+                                     self._reader(self._can_value, name, False),
                                      "the striper's can report, once per sweep")
         out[ARM_DEVICE] = ActuatorDevice(ARM_DEVICE, ARM_DIRECTIONS, "stop", self._set_arm,
                                          {"hold": "stop", "halt": "stop"}, "hand velocity direction (figure 3-10)")
@@ -135,6 +135,12 @@ class Body:
                                           {"squeeze": "close", "release": "open"},
                                           "the fingers' two-wire code (§3.3)", both="stay")
         return out
+
+    @staticmethod
+    def _reader(value: Callable[[str], int], name: str, signed: bool) -> Callable[[int], int]:
+        def read(width: int) -> int:
+            return _fit(value(name), width, signed)
+        return read
 
     def _set_arm(self, cmd: str) -> None:
         self.arm_command = cmd
@@ -182,6 +188,7 @@ class Body:
 
     def _can_solid(self, c: CanState) -> Solid:
         hw = self.hand
+        assert hw is not None
         cu, cz = c.body.position
         x, y = arm_to_world(hw.pose, (cu, c.w))
         s = c.solid
@@ -222,11 +229,10 @@ class Body:
 
     def cans(self) -> list[CanPlace]:
         if self.hand is None:
-            return [CanPlace(s.name, *s.center, s.z_bottom, True, False) for s in self._start_cans]
+            return [CanPlace(s.name, *_centre(s), s.z_bottom, True, False) for s in self._start_cans]
         out = []
         for c, s in zip(self.hand.cans, self.can_solids()):
-            x, y = s.center if s.is_circle else tuple(np.mean(s.footprint, axis=0))
-            out.append(CanPlace(s.name, float(x), float(y), s.z_bottom, c.upright, c.grasped))
+            out.append(CanPlace(s.name, *_centre(s), s.z_bottom, c.upright, c.grasped))
         return out
 
     # ----------------------------------------------------------------- trajectory columns
@@ -246,9 +252,18 @@ class Body:
         return head + [r.seen, r.x, r.y, r.disparity]
 
 
+def _centre(s: Solid) -> tuple[float, float]:
+    if s.footprint is None:
+        assert s.center is not None
+        return s.center
+    x, y = np.mean(s.footprint, axis=0)
+    return float(x), float(y)
+
+
 def _length(s: Solid) -> float:
     """Longest side of a lying can's footprint."""
     fp = s.footprint
+    assert fp is not None
     return max(math.dist(fp[i], fp[(i + 1) % len(fp)]) for i in range(len(fp)))
 
 

@@ -147,11 +147,11 @@ class OfficeWorld:
 
     def pushed_cans(self) -> dict[str, tuple[float, float]]:
         """Cans the base has shoved since they were last placed: name -> new (x, y)."""
-        out = {}
+        out: dict[str, tuple[float, float]] = {}
         for name, body in self._can_bodies.items():
-            p = tuple(body.position)
-            if math.dist(p, self._can_placed[name]) > 1e-7:
-                out[name] = p
+            x, y = body.position
+            if math.dist((x, y), self._can_placed[name]) > 1e-7:
+                out[name] = (x, y)
         return out
 
     def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:

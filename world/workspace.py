@@ -355,6 +355,7 @@ class HandWorld:
         g = self.gripper
         holder = next((c for c in self.cans if c.grasped), None)
         if holder is not None:
+            assert holder.joint is not None and holder.lock is not None
             if g.separation > 2 * holder.radius + 0.05 * INCH:
                 self.space.remove(holder.joint, holder.lock)
                 holder.joint = holder.lock = None
