@@ -1,7 +1,7 @@
 """Measure the LOVP can criteria (aspect ratio, top width) on the model's own cans.
 
-The seed's LOVP 5 keeps the candidate whose true aspect ratio is closest to 2.7 (§4.2);
-that is a property of the seed's camera and image.  This script measures what the
+TR 1151's LOVP 5 keeps the candidate whose true aspect ratio is closest to 2.7 (§4.2);
+that is a property of TR 1151's camera and image.  This script measures what the
 model's striper makes of a real can across the distances and heights of §4.4 (floor,
 a 29" desk, a 34" bench; 1.5 .. 6 ft ahead; straight ahead and off to either side) so
 that world/lovp.py's window and target are measured rather than guessed.

@@ -14,14 +14,14 @@ large rotational inertia limits acceleration and deceleration).
   * backlash: the body lags the drive train by up to `backlash`; the slack is taken up
     before the body turns after a reversal.
   Together: the minimum turn is the slowest turn speed times the command period
-  (25 deg/s x 0.2 s = 5 deg, the seed's figure) less the ramp, stiction and slack (~4 deg).
+  (25 deg/s x 0.2 s = 5 deg, TR 1151's figure) less the ramp, stiction and slack (~4 deg).
 
-Figures (the seed gives none for the base's speeds; chosen and why):
+Figures (TR 1151 gives none for the base's speeds; chosen and why):
   forward 0.2 m/s (~8 in/s): with a 2 ft bottom ring and ~0.3 s of sensing + command
     latency the robot covers ~2.5 in before reacting -- "slowly navigates", and the
     per-period sweep of the sensors is small but visible (§5.2, the door runs).
   back 0.15 m/s; translation acceleration 0.4 m/s^2 (0.5 s to full speed).
-  turn 25 deg/s, angular acceleration 250 deg/s^2 -> the seed's 5 deg minimum turn.
+  turn 25 deg/s, angular acceleration 250 deg/s^2 -> TR 1151's 5 deg minimum turn.
   command period 0.2 s (5 Hz), breakaway 0.03 s, backlash 0.5 deg.
 """
 from __future__ import annotations

@@ -9,7 +9,7 @@ module adds, only when a circuit binds one of their devices:
     across the arm's plane by r * dtheta while the hand (and a can it holds) turns
     with the body;
   * the laser striper and the LOVP chain: one sweep per 32/30 s, of the world as it is
-    at the sweep's start (the model takes the image at one instant -- not in the seed,
+    at the sweep's start (the model takes the image at one instant -- not in TR 1151,
     whose 32 frames span the sweep), reported on the can.* devices;
   * cans as objects of the world: where the side view puts them (pushed by the hand,
     knocked over, grasped and carried, set down), the striper, the body IR rings and the
@@ -19,7 +19,7 @@ Only what the circuit uses is simulated: with no arm/hand device bound the side 
 never built, with no can.* device no sweep is taken, and with neither the office world
 runs exactly as before (navigation runs are byte-identical).
 
-Simpler than the seed (each documented in docs/arm-and-striper.md):
+Simpler than TR 1151 (each documented in docs/arm-and-striper.md):
   * the arm's links are not solids to the striper or the rings (only the hand is; the
     top ring's front pair is "blocked by the hand" anyway, §5.1);
   * the base pushes a floor can as a disc sliding on the floor (it never tips; the side

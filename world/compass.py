@@ -69,7 +69,7 @@ class Compass:
 
     def perceived(self, x: float, y: float, heading: float) -> float:
         """Instantaneous perceived heading (rad, CCW from east) with reading noise;
-        the noise too stays inside the seed's 45 degree bound."""
+        the noise too stays inside TR 1151's 45 degree bound."""
         e = self.error(x, y, heading) + self.spec.noise * float(self.rng.standard_normal())
         return heading + max(-LIMIT, min(LIMIT, e))
 

@@ -64,7 +64,7 @@ class RingSpec:
         return tuple(i for i in range(self.count) if i not in self.blocked)
 
 
-# Ring heights are not in the seed; chosen so that, as figure 5-2 says, chair seats
+# Ring heights are not in TR 1151; chosen so that, as figure 5-2 says, chair seats
 # (16-18") pass between the rings and table tops (28-29") above both, while table and
 # chair legs cross both beams.
 BOTTOM = RingSpec("bottom", dead=(10, 11))
@@ -187,7 +187,7 @@ class IRRing:
         # positive factors: lognormal, with mean `range` and standard deviation
         # `range_spread` of it.  (A normal draw needs a floor, and at 40% it put 1 working
         # sensor in 60 below 15% of nominal -- a blind sensor figure 5-3 does not show;
-        # the seed lists exactly two non-operational ones.)
+        # TR 1151 lists exactly two non-operational ones.)
         ln_sigma = math.sqrt(math.log1p(spec.range_spread ** 2))
         self.ranges = spec.range * np.exp(ln_sigma * draws[:, 0] - ln_sigma ** 2 / 2)
         self.misalignment = sigma * draws[:, 1]

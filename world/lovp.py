@@ -20,19 +20,19 @@ local) but keep the row-to-row chaining explicit.
           centre of its bottom, its aspect ratio (length, stretched x8 to true angular
           proportion, over width) and the mean disparity at the two terminations.
   LOVP 5  keep the candidate whose aspect ratio is closest to the target and report it
-          (the seed's 2.7; the model's cans measure less, see below).
+          (TR 1151's 2.7; the model's cans measure less, see below).
 
 The report is the striper's sensor record (integers): can.seen 0/1, can.x 0..255 (scan
 line of the bottom centre), can.y 0..31 (row of the bottom), can.disparity 1..255
 (0 when not seen).  Updated once per sweep (32/30 s).
 
-Not in the seed, each for a measured reason (docs/arm-and-striper.md has the figures):
+Not in TR 1151, each for a measured reason (docs/arm-and-striper.md has the figures):
   * the target aspect is CAN_ASPECT = 1.7, the median the model's own cans measure
     across §4.4's distances and heights (`python bench/can_criteria.py`: 0.5 .. 2.7,
-    5th-95th percentile 0.74 .. 2.40).  The seed's 2.7 (SEED_CAN_ASPECT, still a
+    5th-95th percentile 0.74 .. 2.40).  TR 1151's 2.7 (SEED_CAN_ASPECT, still a
     `find_cans` argument) belongs to its camera; with it, any shape between ~2 and 3.2
     outranked a real can of this model.
-  * a candidate must have an aspect ratio within [ASPECT_MIN, ASPECT_MAX].  The seed
+  * a candidate must have an aspect ratio within [ASPECT_MIN, ASPECT_MAX].  TR 1151
     never reports a lone table leg as a can; without a window any lone co-terminating
     shape would be reported.
   * a side "terminates" only where the object ends (no pixel below its last one); a side
@@ -56,7 +56,7 @@ MAX_BUMP = 4          # px
 TOP_WANDER = 1        # rows a top's fragments may step from the corner's row
 END_TOLERANCE = 1     # rows by which "the same height" of the two side ends may differ
 ROW_STRETCH = 8       # figure 4-6: rows are 8x coarser than columns
-SEED_CAN_ASPECT = 2.7  # §4.2, the seed's camera
+SEED_CAN_ASPECT = 2.7  # §4.2, TR 1151's camera
 CAN_ASPECT = 1.7       # the model's cans, measured (bench/can_criteria.py)
 ASPECT_MIN = 0.4      # a can one deflection tall at arm's length on the floor
 ASPECT_MAX = 3.2      # cans measure 0.5..2.4 in this geometry; near legs and bottles 3.4..6

@@ -4,8 +4,8 @@
     python -m herbertc.world.plot SCENARIO.toml --animate run.gif run.csv
 
 --plot draws the walls, doors, furniture footprints (tables and chairs by their tops,
-legs shown), cans, start and home, and every trajectory CSV given (a composite, like the
-seed's "composite of 5 runs").  --animate draws the top-down view over time with each
+legs shown), cans, start and home, and every trajectory CSV given (a composite, like
+TR 1151's "composite of 5 runs").  --animate draws the top-down view over time with each
 IR beam (lit when its sensor sees something) and, if the CSV has driver_* columns, the
 name of the module driving each actuator.
 """

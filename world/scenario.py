@@ -2,7 +2,7 @@
 
 World frame: x east, y north, metres; headings counter-clockwise from east (so
 "90 deg" faces north).  Every length carries a unit ("26 in", "2 ft", "0.5 m"),
-every angle "deg"; a bare number is an error, because the seed mixes inches and feet
+every angle "deg"; a bare number is an error, because TR 1151 mixes inches and feet
 and a silent default unit is how a 26" door becomes a 26 m one.
 
 `Scenario.solids(t)` is the single geometric truth every sensor model reads: walls cut
@@ -500,7 +500,7 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
         r.table(t, k, {"name", "center", "radius", "strength"}, {"center", "radius"})
         strength = r.angle(t.get("strength", "25 deg"), f"{k}.strength")
         if abs(strength) > math.radians(45):
-            raise r.fail(f"{k}.strength", "the seed's compass never deviates more than 45 deg")
+            raise r.fail(f"{k}.strength", "TR 1151's compass never deviates more than 45 deg")
         sc.iron.append(IronRegion(r.name(t, k, "iron", i), r.point(t["center"], f"{k}.center"),
                                   r.length(t["radius"], f"{k}.radius"), strength))
 

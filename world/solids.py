@@ -4,7 +4,7 @@ Every model that looks at the scene (the IR rings, the laser striper, the arm's 
 view) reads the same list of `Solid`s, so a table is seen consistently by all of them:
 its legs are solids from the floor to the underside of the top, its top is a thin solid
 high above the bottom IR ring.  Units are SI (metres, radians) inside the world;
-inches and degrees appear only at the edges where the seed quotes them.
+inches and degrees appear only at the edges where TR 1151 quotes them.
 """
 from __future__ import annotations
 
@@ -45,7 +45,7 @@ class Solid:
                for a circle (then `center` and `radius` are used).
     kind:      what it is ("wall", "door", "box", "table-top", "table-leg", "can",
                "leg", ...) for display and for tests; models never branch on it
-               except where the seed says a sensor does (none do).
+               except where TR 1151 says a sensor does (none do).
     """
 
     name: str

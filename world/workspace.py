@@ -427,8 +427,8 @@ class HandWorld:
                             tips[2 * k + fb] += f[1] / (len(on) * len(pressed))
                     carried = min(1.0, hg.tip_switch_force * len(on) * len(pressed) / f[1]) \
                         if self.tips_before_wrist else 0.0
-            # Not in the seed: a fingertip load reaches the wrist only beyond what closes
-            # the tip switches it presses -- the seed's wrist is "also triggered if a
+            # Not in TR 1151: a fingertip load reaches the wrist only beyond what closes
+            # the tip switches it presses -- TR 1151's wrist is "also triggered if a
             # *significant* upward force is applied to the fingertips" (§3.2).  Without
             # this the wrist fired 0.07 s (straight down) to 0.5 s (skim) before the tips
             # on every landing: UNCRASH's pattern, wrist without tips.

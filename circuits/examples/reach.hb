@@ -2,7 +2,7 @@
 # hand together.  It turns the base left once (the 5 deg minimum turn of §3.6); once the
 # striper has seen a can it raises the hand clear of the table, reaches out, comes down
 # until the finger beam breaks, grasps (GRAB, §3.3), lifts the can and backs away with
-# it.  Not a behaviour of the seed: a test of the body (tests/world_body).
+# it.  Not a behaviour of TR 1151: a test of the body (tests/world_body).
 circuit reach
 clock 20 Hz
 
