@@ -4,8 +4,8 @@
     python -m herbertc.world.plot SCENARIO.toml --animate run.gif run.csv
 
 --plot draws the walls, doors, furniture footprints (tables and chairs by their tops,
-legs shown), cans, start and home, and every trajectory CSV given (a composite, like the
-seed's "composite of 5 runs").  --animate draws the top-down view over time with each
+legs shown), cans, start and home, and every trajectory CSV given (a composite, like
+TR 1151's "composite of 5 runs").  --animate draws the top-down view over time with each
 IR beam (lit when its sensor sees something) and, if the CSV has driver_* columns, the
 name of the module driving each actuator.
 """
@@ -27,7 +27,7 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 from herbertc.errors import entry_point  # noqa: E402
 
-from .ir import IRRing  # noqa: E402
+from .infrared import IRRing  # noqa: E402
 from .robot import HERBERT, RobotSpec, load_robot  # noqa: E402
 from .scenario import Scenario, load_scenario  # noqa: E402
 
@@ -113,6 +113,9 @@ def plot_runs(sc: Scenario, runs: Sequence[str | Path | Run], out: str | Path, t
         ax.plot(xs, ys, "-", lw=1.0, color=plt.cm.tab10(i % 10), zorder=7, label=label)
         hits = [j for j in range(1, len(xs)) if int(d["contacts"][j]) != int(d["contacts"][j - 1])]
         ax.plot([xs[j] for j in hits], [ys[j] for j in hits], "x", color="red", ms=6, zorder=8)
+        if "tip_x_m" in d:  # a run with the arm: the fingertips' path, dotted
+            ax.plot([float(v) for v in d["tip_x_m"]], [float(v) for v in d["tip_y_m"]], ":", lw=1.0,
+                    color=plt.cm.tab10(i % 10), zorder=7)
     if runs:
         ax.plot([], [], "x", color="red", ms=6, label="contact")
         ax.legend(fontsize=7, loc="upper right")
