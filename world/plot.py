@@ -4,8 +4,8 @@
     python -m herbertc.world.plot SCENARIO.toml --animate run.gif run.csv
 
 --plot draws the walls, doors, furniture footprints (tables and chairs by their tops,
-legs shown), cans, start and home, and every trajectory CSV given (a composite, like the
-seed's "composite of 5 runs").  --animate draws the top-down view over time with each
+legs shown), cans, start and home, and every trajectory CSV given (a composite, like
+TR 1151's "composite of 5 runs").  --animate draws the top-down view over time with each
 IR beam (lit when its sensor sees something) and, if the CSV has driver_* columns, the
 name of the module driving each actuator.
 """
@@ -27,7 +27,7 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 from herbertc.errors import entry_point  # noqa: E402
 
-from .ir import IRRing  # noqa: E402
+from .infrared import IRRing  # noqa: E402
 from .robot import HERBERT, RobotSpec, load_robot  # noqa: E402
 from .scenario import Scenario, load_scenario  # noqa: E402
 
@@ -39,18 +39,25 @@ STYLE = {  # kind -> (face, edge, zorder)
 }
 
 
+def solid_style(s) -> tuple[str, str, int, bool]:
+    """(face, edge, zorder, dashed outline) of a solid on the map: by kind, dark
+    materials (low albedo, which the IR sees badly) drawn dark."""
+    face, edge, z = STYLE.get(s.kind, ("0.7", "0.3", 3))
+    if s.kind in ("box", "wall") and s.material.albedo < 0.4:
+        face = "0.45" if s.kind == "box" else "0.05"
+    return face, edge, z, s.kind in ("table-top", "chair-seat")
+
+
 def draw_map(ax: plt.Axes, sc: Scenario, t: float | None = 0.0) -> None:
     """Static map: solids by kind (dark = low albedo), iron, lamps, start and home;
     people where they are at time t (None: leave them out)."""
     for s in sc.static_solids() + (sc.people_solids(t) if t is not None else []):
-        face, edge, z = STYLE.get(s.kind, ("0.7", "0.3", 3))
-        if s.kind in ("box", "wall") and s.material.albedo < 0.4:
-            face = "0.45" if s.kind == "box" else "0.05"
+        face, edge, z, dashed = solid_style(s)
         if s.is_circle:
             ax.add_patch(Circle(s.center, s.radius, fc=face, ec=edge, lw=0.6, zorder=z))
         else:
             ax.add_patch(Polygon(s.footprint, closed=True, fc=face, ec=edge, lw=0.6, zorder=z,
-                                 ls="--" if s.kind in ("table-top", "chair-seat") else "-"))
+                                 ls="--" if dashed else "-"))
     for r in sc.iron:
         ax.add_patch(Circle(r.center, r.radius, fc="none", ec="0.5", hatch="...", lw=0.3, zorder=1))
     for lamp in sc.lights:
@@ -106,6 +113,9 @@ def plot_runs(sc: Scenario, runs: Sequence[str | Path | Run], out: str | Path, t
         ax.plot(xs, ys, "-", lw=1.0, color=plt.cm.tab10(i % 10), zorder=7, label=label)
         hits = [j for j in range(1, len(xs)) if int(d["contacts"][j]) != int(d["contacts"][j - 1])]
         ax.plot([xs[j] for j in hits], [ys[j] for j in hits], "x", color="red", ms=6, zorder=8)
+        if "tip_x_m" in d:  # a run with the arm: the fingertips' path, dotted
+            ax.plot([float(v) for v in d["tip_x_m"]], [float(v) for v in d["tip_y_m"]], ":", lw=1.0,
+                    color=plt.cm.tab10(i % 10), zorder=7)
     if runs:
         ax.plot([], [], "x", color="red", ms=6, label="contact")
         ax.legend(fontsize=7, loc="upper right")
@@ -113,6 +123,20 @@ def plot_runs(sc: Scenario, runs: Sequence[str | Path | Run], out: str | Path, t
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)
+
+
+def beam_layout(sc: Scenario, spec: RobotSpec) -> dict[str, list[tuple[float, float, float]]]:
+    """Each IR ring's beams in the robot's frame, as drawn: (mount bearing, beam
+    direction, length), radians and metres; a dead or blocked sensor is a 3 cm stub.
+    Built with the run's own draws (seed, ring index), so the beams are the run's."""
+    radius = spec.base.diameter / 2
+    out = {}
+    for i, r in enumerate(spec.rings):
+        ring = IRRing(r, radius, sc.seed, i)
+        dirs = ring.beam_directions()
+        out[r.name] = [(float(ring.bearings[j]), float(dirs[j]), float(ring.ranges[j]) if ring.working[j] else 0.03)
+                       for j in range(r.count)]
+    return out
 
 
 def animate(sc: Scenario, run: str | Path | Run, out: str | Path, robot: RobotSpec | None = None,
@@ -128,7 +152,7 @@ def animate(sc: Scenario, run: str | Path | Run, out: str | Path, robot: RobotSp
     every = max(1, math.ceil(n / max_frames))
     frames = list(range(0, n, every))
     radius = spec.base.diameter / 2
-    rings = {r.name: IRRing(r, radius, sc.seed, i) for i, r in enumerate(spec.rings)}  # same draws as the run
+    rings = beam_layout(sc, spec)
     drivers = [k for k in d if k.startswith("driver_")]
     # the overlay text gets its own strip above the map, never over the walls
     fig, ax = plt.subplots(figsize=(6, 6 + 0.14 * (len(drivers) + 1)))
@@ -136,8 +160,7 @@ def animate(sc: Scenario, run: str | Path | Run, out: str | Path, robot: RobotSp
     body = Circle((0, 0), radius, fc="#f4d03f", ec="k", lw=0.8, zorder=9)
     ax.add_patch(body)
     nose, = ax.plot([], [], "k-", lw=1.5, zorder=10)
-    beams = {name: [ax.plot([], [], "-", lw=0.8, zorder=8)[0] for _ in range(r.spec.count)]
-             for name, r in rings.items()}
+    beams = {name: [ax.plot([], [], "-", lw=0.8, zorder=8)[0] for _ in r] for name, r in rings.items()}
     path_line, = ax.plot([], [], "-", color="0.4", lw=0.6, zorder=7)
     strip = 0.14 * (len(drivers) + 1) / fig.get_figheight()
     fig.tight_layout(rect=(0, 0, 1, 1 - strip - 0.01))
@@ -154,12 +177,9 @@ def animate(sc: Scenario, run: str | Path | Run, out: str | Path, robot: RobotSp
         nose.set_data([x, x + radius * math.cos(h)], [y, y + radius * math.sin(h)])
         for name, ring in rings.items():
             bits = int(d.get(f"ir_{name}", ["0"] * n)[i], 16)
-            dirs = h + ring.beam_directions()
-            for j, line in enumerate(beams[name]):
-                m = h + ring.bearings[j]
-                ox, oy = x + radius * math.cos(m), y + radius * math.sin(m)
-                r = ring.ranges[j] if ring.working[j] else 0.03
-                line.set_data([ox, ox + r * math.cos(dirs[j])], [oy, oy + r * math.sin(dirs[j])])
+            for j, (line, (mount, direction, r)) in enumerate(zip(beams[name], ring)):
+                ox, oy = x + radius * math.cos(h + mount), y + radius * math.sin(h + mount)
+                line.set_data([ox, ox + r * math.cos(h + direction)], [oy, oy + r * math.sin(h + direction)])
                 lit = bits >> j & 1
                 line.set_color(("#e74c3c" if name == "bottom" else "#8e44ad") if lit else "0.8")
                 line.set_alpha(1.0 if lit else 0.5)

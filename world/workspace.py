@@ -37,13 +37,12 @@ from .hand_sensors import (
     HAND_SENSOR_HZ, MUTANT_HZ, POSITION_PREDICATES, Cylinder, HandGeometry, MotionPredicate, Prism,
     crossed_ir, encode_force, encode_separation, position_predicates, quarter_inch,
 )
-from .solids import INCH, Solid
+from .solids import CAN_MASS, INCH, Solid
 
 Pose = tuple[float, float, float]
 
 BODY_RADIUS = 9.0 * INCH  # 18" diameter robot (§1)
 CAN_HEIGHT = 4.83 * INCH
-CAN_MASS = 0.03
 
 CT_STATIC, CT_CAN, CT_FINGER, CT_PALM = 1, 2, 3, 4
 
@@ -61,6 +60,11 @@ def arm_to_world(pose: Pose, uw: tuple[float, float]) -> tuple[float, float]:
     fx, fy = uw[0] + BODY_RADIUS, uw[1]
     c, s = math.cos(th), math.sin(th)
     return (x + c * fx - s * fy, y + s * fx + c * fy)
+
+
+def _still(body: pymunk.Body, gravity, damping, dt) -> None:
+    """velocity_func of a frozen can: no gravity, no motion."""
+    body.velocity = (0.0, 0.0)
 
 
 def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
@@ -93,6 +97,8 @@ class CanState:
     radius: float
     height: float
     joint: pymunk.Constraint | None = None
+    lock: pymunk.Constraint | None = None  # the grip's friction against the can turning in the fingers
+    frozen: bool = False  # off the arm's plane: held still (HandWorld._freeze_far_cans)
 
     @property
     def grasped(self) -> bool:
@@ -115,13 +121,14 @@ class HandWorld:
 
     solids: Sequence[Solid]
     pose: Pose = (0.0, 0.0, 0.0)
-    seed: int = 0
+    seed: int | Sequence[int] = 0  # an int or a [seed, component] list (numpy SeedSequence entropy)
     arm_geometry: ArmGeometry = field(default_factory=ArmGeometry)
     hand_geometry: HandGeometry = field(default_factory=HandGeometry)
     physics_dt: float = 1.0 / 240.0
     servo_stiffness: float = 1600.0   # N/m: ~4.5 lb at the 1/2" integrator limit
     hand_mass: float = 0.5
     grip_friction: float = 0.8
+    tips_before_wrist: bool = True  # False: the wrist feels every fingertip load (the earlier model)
 
     def __post_init__(self) -> None:
         seeds = np.random.SeedSequence(self.seed).spawn(2)
@@ -236,6 +243,7 @@ class HandWorld:
         shape.friction = 0.8  # x 0.6 on tables: pushed low it slides, hit high it tips
         self.space.add(body, shape)
         self.cans.append(CanState(s, body, shape, w, r, h))
+        self._freeze_far_cans()
 
     # -- lateral collision filtering (the side view hides w) -------------------------------
     def _can_of(self, arbiter: pymunk.Arbiter) -> CanState | None:
@@ -263,8 +271,10 @@ class HandWorld:
         arbiter.process_collision = bool(ok)
 
     # -- pose coupling --------------------------------------------------------------------
-    def set_pose(self, pose: Pose) -> None:
-        """The base moved: re-express free cans and statics in the new arm frame."""
+    def set_pose(self, pose: Pose, rebuild: bool = True) -> None:
+        """The base moved: re-express free cans (and, with `rebuild`, the statics) in the
+        new arm frame.  The co-simulation rebuilds the statics only every millimetre or
+        so of base motion; the cans move exactly every step."""
         old = self.pose
         for c in self.cans:
             if c.grasped:
@@ -275,7 +285,40 @@ class HandWorld:
             c.w = w
             self.space.reindex_shapes_for_body(c.body)
         self.pose = pose
-        self._build_statics()
+        if rebuild:
+            self._build_statics()
+        self._freeze_far_cans()
+
+    def _freeze_far_cans(self) -> None:
+        """A can well off the arm's plane stands on a support the side view does not
+        contain (only solids cutting the hand's slab are built): hold it still and out of
+        every collision until the base turns it back towards the plane."""
+        reach = self.hand_half_width + 1.0 * INCH
+        for c in self.cans:
+            if c.grasped:
+                continue
+            u = c.body.position.x
+            far = abs(c.w) - c.radius > reach or not -0.3 < u < 2.0
+            if far == c.frozen:
+                continue
+            c.frozen = far
+            if far:
+                c.body.velocity, c.body.angular_velocity = (0.0, 0.0), 0.0
+                c.body.velocity_func = _still
+                c.shape.filter = pymunk.ShapeFilter(categories=0, mask=0)
+            else:
+                c.body.velocity_func = pymunk.Body.update_velocity
+                c.shape.filter = pymunk.ShapeFilter()
+
+    def move_can(self, name: str, xy: tuple[float, float]) -> None:
+        """Something outside the side view (the base) moved a free can to world `xy`."""
+        for c in self.cans:
+            if c.solid.name == name and not c.grasped:
+                u, w = world_to_arm(self.pose, xy)
+                c.body.position = (u, c.body.position.y)
+                c.w = w
+                self.space.reindex_shapes_for_body(c.body)
+        self._freeze_far_cans()
 
     def can_world_position(self, c: CanState) -> tuple[float, float, float]:
         x, y = arm_to_world(self.pose, (c.body.position.x, c.w))
@@ -312,13 +355,15 @@ class HandWorld:
         g = self.gripper
         holder = next((c for c in self.cans if c.grasped), None)
         if holder is not None:
+            assert holder.joint is not None and holder.lock is not None
             if g.separation > 2 * holder.radius + 0.05 * INCH:
-                self.space.remove(holder.joint)
-                holder.joint = None
+                self.space.remove(holder.joint, holder.lock)
+                holder.joint = holder.lock = None
                 holder.shape.filter = pymunk.ShapeFilter()
                 g.obstacle = None
             else:
                 holder.joint.max_force = self.grip_friction * 2 * max(g.grip_force, 0.2 * LBF)
+                holder.lock.max_force = holder.joint.max_force * holder.radius
             return
         g.obstacle = None
         for c in self.cans:
@@ -334,8 +379,12 @@ class HandWorld:
                 j.max_force = self.grip_friction * 2 * max(g.grip_force, 0.2 * LBF)
                 j.collide_bodies = False
                 c.joint = j
+                # the rubber-tubed fingers also resist the can turning between them
+                c.lock = pymunk.GearJoint(self.hand_body, c.body, c.body.angle, 1.0)
+                c.lock.max_force = j.max_force * c.radius
+                c.lock.collide_bodies = False
                 c.shape.filter = pymunk.ShapeFilter(group=1)
-                self.space.add(j)
+                self.space.add(j, c.lock)
             break
 
     # -- sensing -------------------------------------------------------------------------------
@@ -362,13 +411,10 @@ class HandWorld:
                 return
             c = self._can_of(arb)
             fingers = self._finger_contacts.get(id(c), (True, True)) if c is not None else (True, True)
-            share = f / len(pts)
-            for p in pts:
-                r = p - pivot
-                torque += r[0] * share[1] - r[1] * share[0]
             # Tip switches: one near the front and one near the back of each fingertip
             # (3/8" buttons); the contact patch spans the contact points' u-range.
             low = [p for p in pts if p[1] < hz + 0.2 * INCH]
+            carried = 0.0  # the part of a fingertip load the pressed tip switches take
             if low and f[1] > 0:
                 u0 = min(p[0] for p in low) - hg.tip_switch_radius
                 u1 = max(p[0] for p in low) + hg.tip_switch_radius
@@ -379,6 +425,17 @@ class HandWorld:
                     for k in on:
                         for fb in pressed:
                             tips[2 * k + fb] += f[1] / (len(on) * len(pressed))
+                    carried = min(1.0, hg.tip_switch_force * len(on) * len(pressed) / f[1]) \
+                        if self.tips_before_wrist else 0.0
+            # Not in TR 1151: a fingertip load reaches the wrist only beyond what closes
+            # the tip switches it presses -- TR 1151's wrist is "also triggered if a
+            # *significant* upward force is applied to the fingertips" (§3.2).  Without
+            # this the wrist fired 0.07 s (straight down) to 0.5 s (skim) before the tips
+            # on every landing: UNCRASH's pattern, wrist without tips.
+            share = f * (1.0 - carried) / len(pts)
+            for p in pts:
+                r = p - pivot
+                torque += r[0] * share[1] - r[1] * share[0]
 
         self.hand_body.each_arbiter(visit)
         for c in self.cans:
