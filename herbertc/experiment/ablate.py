@@ -39,7 +39,7 @@ class Table:
     figs: list[Figures]
 
     def rows(self) -> list[tuple[str, str, str, str, str]]:
-        from .report import fmt_rate
+        from .summary import fmt_rate
         base = self.figs[0]
         main = base.exp.main_measure
         b = base.medians().get(main)

@@ -18,6 +18,10 @@ from .store import Row
 SCHEMA = "herbertc-experiment-summary/1"
 
 
+def fmt_rate(r: float | None) -> str:
+    return "–" if r is None else f"{r:.0%}"
+
+
 @dataclass
 class Figures:
     """k of n with its Wilson 95% interval, the medians of the measures, and the paper's
