@@ -14,6 +14,7 @@ run; the same scenario and seed rebuilt from scratch does, bit for bit.
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 import numpy as np
 import pymunk
@@ -21,13 +22,20 @@ import pymunk
 from .base import ROTATE, ROTATE_ALIASES, TRANSLATE, TRANSLATE_ALIASES, Base
 from .compass import Compass
 from .devices import ActuatorDevice, Device, SensorDevice
-from .ir import IRRing, RingSlice, pack_bins, pack_bits
+from .infrared import IRRing, RingSlice, pack_bins, pack_bits
 from .robot import RobotSpec
 from .scenario import Scenario
+from .solids import CAN_MASS, Solid
 
 ROBOT, STATIC, PERSON = 1, 2, 3  # pymunk collision types
 TRACTION = 3.0  # m/s^2 the wheels can exert before slipping (>> the base's 0.4 m/s^2 ramp)
 PEOPLE_EVERY = 4  # physics steps between re-aiming the people along their paths
+
+
+def _floor_friction(body: pymunk.Body, gravity, damping, dt: float) -> None:
+    """A can sliding on the floor: its speed decays with a 50 ms time constant."""
+    pymunk.Body.update_velocity(body, (0.0, 0.0), math.exp(-dt / 0.05), dt)
+    body.angular_velocity = 0.0
 
 
 class OfficeWorld:
@@ -49,6 +57,9 @@ class OfficeWorld:
         self._static_slices = {name: RingSlice.cut(statics, r.spec.height) for name, r in self.rings.items()}
         self._ring_cache: dict[str, tuple[int, np.ndarray]] = {}
         self._ring_last: dict[str, tuple[float, tuple[float, float, float]]] = {}  # time, pose
+        self._movers: Callable[[], list[Solid]] | None = None  # the body's cans and hand, once they move
+        self._can_bodies: dict[str, pymunk.Body] = {}
+        self._can_placed: dict[str, tuple[float, float]] = {}
         self._build_space()
 
     # ----------------------------------------------------------------- construction
@@ -58,6 +69,7 @@ class OfficeWorld:
         space.gravity = (0.0, 0.0)
         self.space = space
         self._names: dict[pymunk.Shape, str] = {}
+        self._can_shapes: dict[str, pymunk.Shape] = {}
         for s in sc.static_solids():
             if s.z_bottom >= spec.height:
                 continue  # above the robot's head
@@ -68,6 +80,8 @@ class OfficeWorld:
             shape.friction, shape.collision_type = 0.5, STATIC
             self._names[shape] = s.name
             space.add(shape)
+            if s.kind == "can":
+                self._can_shapes[s.name] = shape
         self.people: list[tuple[pymunk.Body, pymunk.Body]] = []
         for p in sc.people:
             pair = []
@@ -95,6 +109,50 @@ class OfficeWorld:
         space.add(self.body, self.shape, self.drive, pivot, gear)
         space.on_collision(ROBOT, None, begin=self._on_contact)
         self._drive_set: tuple[float, float, float] | None = None
+
+    def movable_cans(self, movers: Callable[[], list[Solid]]) -> None:
+        """Cans become objects that move (the body's arm and hand move them, the base
+        pushes floor cans): each is a disc placed by `place_can` -- on the floor a light
+        dynamic one the base can shove (the floor's friction stops it within a
+        centimetre or so), on a table a kinematic one -- and the IR rings see `movers()` (the cans and the hand
+        where they are) instead of the cans in the static slices.  Called only when a
+        circuit uses the arm, so a navigation run is untouched."""
+        self._movers = movers
+        floor = {s.name for s in self.scenario.static_solids() if s.kind == "can" and s.z_bottom < 0.01}
+        for name, shape in self._can_shapes.items():
+            self.space.remove(shape)
+            if name in floor:
+                body = pymunk.Body(CAN_MASS, pymunk.moment_for_circle(CAN_MASS, 0.0, shape.radius))
+                body.velocity_func = _floor_friction
+            else:
+                body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            body.position = shape.offset
+            disc = pymunk.Circle(body, shape.radius)
+            disc.friction, disc.collision_type = 0.5, STATIC
+            self._names[disc] = name
+            self.space.add(body, disc)
+            self._can_bodies[name] = body
+            self._can_placed[name] = tuple(shape.offset)
+        still = [s for s in self.scenario.static_solids() if s.kind != "can"]
+        self._static_slices = {name: RingSlice.cut(still, r.spec.height) for name, r in self.rings.items()}
+
+    def place_can(self, name: str, x: float, y: float) -> None:
+        body = self._can_bodies.get(name)
+        if body is None:
+            return
+        if tuple(body.position) != (x, y):
+            body.position = (x, y)
+            self.space.reindex_shapes_for_body(body)
+        self._can_placed[name] = (x, y)
+
+    def pushed_cans(self) -> dict[str, tuple[float, float]]:
+        """Cans the base has shoved since they were last placed: name -> new (x, y)."""
+        out: dict[str, tuple[float, float]] = {}
+        for name, body in self._can_bodies.items():
+            x, y = body.position
+            if math.dist((x, y), self._can_placed[name]) > 1e-7:
+                out[name] = (x, y)
+        return out
 
     def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         self.contacts += 1
@@ -150,7 +208,9 @@ class OfficeWorld:
             return hit[1]
         ring = self.rings[name]
         t = self.t
-        moving = self.scenario.people_solids(t) if self.scenario.people else ()
+        moving = self.scenario.people_solids(t) if self.scenario.people else []
+        if self._movers is not None:
+            moving = moving + self._movers()
         x, y, h = self.pose
         last_t, last_pose = self._ring_last.get(name, (t - 0.1, None))
         bins = ring.read(x, y, h, self._static_slices[name], dt=t - last_t,

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from . import registry, trial
 from .registry import Variant
-from .summary import Figures
+from .summary import Figures, fmt_rate
 
 
 def variants(name: str, kill_each: bool, disable_each_level: bool, seconds: float | None = None) -> list[Variant]:
@@ -39,7 +39,6 @@ class Table:
     figs: list[Figures]
 
     def rows(self) -> list[tuple[str, str, str, str, str]]:
-        from .summary import fmt_rate
         base = self.figs[0]
         main = base.exp.main_measure
         b = base.medians().get(main)

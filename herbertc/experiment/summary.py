@@ -15,11 +15,13 @@ from .registry import Experiment, Variant
 from .stats import compatible, median, wilson
 from .store import Row
 
-SCHEMA = "herbertc-experiment-summary/1"
-
 
 def fmt_rate(r: float | None) -> str:
+    """A success rate as a percentage, '–' when there were no trials (tables of report and ablate)."""
     return "–" if r is None else f"{r:.0%}"
+
+
+SCHEMA = "herbertc-experiment-summary/1"
 
 
 @dataclass
