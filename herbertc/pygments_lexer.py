@@ -11,11 +11,11 @@ from pygments.token import (Comment, Keyword, Name, Number, Operator, Punctuatio
 DECLARATIONS = ("circuit", "clock", "import", "const", "param", "type", "sensor", "actuator", "signal",
                 "monostable", "level", "module", "let", "mode")
 CLAUSES = ("when", "output", "packets", "every", "phase", "once", "for", "set", "clear", "refractory",
-           "retrig", "pulse", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else")
+           "retrig", "pulse", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else", "above", "below", "as")
 WORD_OPS = ("and", "or", "not")
 TYPES = ("bits", "enum", "twowire", "record", "bit")
 BUILTINS = ("held", "rise", "fall", "count", "any", "all", "rotl", "rotr", "shl", "shr", "grow", "erode",
-            "first", "min", "max", "abs")
+            "first", "min", "max", "abs", "prev", "updated")
 UNITS = r"(?:ms|min|s|Hz|in|ft|cm|mm|m|deg|rad)"
 
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*"
@@ -53,7 +53,7 @@ class HbLexer(RegexLexer):
             (r"0b[01_]+", Number.Bin),
             (r"\d+", Number.Integer),
             (_NAME, Name),
-            (r"<-|->|==|!=|<=|>=|<<|>>|\.\.|[<>+\-*/%&|^~=@]", Operator),
+            (r"<\+|<-|->|::|==|!=|<=|>=|<<|>>|\.\.|[<>+\-*/%&|^~=@]", Operator),
             (r"[{}()\[\],:.]", Punctuation),
         ],
     }
