@@ -11,7 +11,7 @@ from typing import Mapping
 from . import ast as A
 from . import ir
 from .nodes import KINDS, PortView, valid_only
-from .types import BitsT, EnumT, IntT, RecordT, TwoWireT, Type, wrap
+from .types import BitsT, IntT, RecordT, TwoWireT, Type, wrap
 from .winners import Tables, join, passing
 from .wires import trace_columns
 
@@ -185,7 +185,7 @@ class Evaluator:
             views.append(PortView(vpresent, value, active, last if timed else value))
             winners.append((win, (last_win if timed else win) if active else ()))
         locked = False
-        if n.kind == "lock":
+        if kind.lockout:
             lock_ticks = self._ticks(n.lock)
             lreg = self.locks[n.id]
             lnow = lock_ticks if (views[0].present and lreg == 0) else lreg

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from . import ast as A
 from . import ir
 from .nodes import KINDS, valid_only
-from .types import BIT, BitsT, IntT, RecordT, TwoWireT, Type, wrap
+from .types import IntT, RecordT, TwoWireT, Type, wrap
 from .winners import Labels, Tables, canonical, passing
 from .wires import Column, trace_columns
 
@@ -380,7 +380,7 @@ class Lowerer:
         bundle = n.bundle
         wmask = ("const", bundle.wire_mask(n.wire) if bundle is not None and n.wire else 0)
         locked = C0
-        if n.kind == "lock":
+        if kind.lockout:
             lreg = self.state(f"{tag}_lock", 0, f"{n.id}: ticks left in the dominant's lock-out")
             lnow = self.let(self.fresh("lock"), ("sel", ("bin", "and", views[0][0], ("bin", "==", lreg, C0)), self.ticks(n.lock), lreg))
             locked = self.let(self.fresh("locked"), ("bin", ">", lnow, C0))

@@ -36,6 +36,11 @@ class NodeKind:
     lower: Callable[..., tuple[tuple, tuple]]  # LIR (present, value) from LIR port views
     winner: str  # "first" | "all"
     passes: tuple[str, ...] = ()  # for "first": the roles whose packet can leave the node, in priority order
+    # A lock-out register: a dominant packet arriving while it is 0 loads it with the node's
+    # `lock` duration; `evaluate`/`lower` get `locked` = register > 0 (Brooks' packet model).
+    lockout: bool = False
+    # Only a valid two-wire command on these roles dominates (§6.4, figure 6-2).
+    valid_roles: tuple[str, ...] = ()
 
 
 def _suppress(ports, mask, wire_mask, locked):
@@ -86,15 +91,12 @@ def _lock(ports, mask, wire_mask, locked):
     return (i.present and not locked), i.value
 
 
-VALID_ONLY = ("suppress", "inhibit", "lock")
-
-
 def valid_only(kind: str, two_wire: bool, role: str) -> bool:
     """A two-wire dominant acts only while its command is valid (§6.4, figure 6-2): a
     `none` (00) packet is received (it restarts the hold timer and becomes the last
     value) but neither suppresses, inhibits nor seizes; the port counts as present
     only with a valid packet and as active only while its last packet was valid."""
-    return two_wire and kind in VALID_ONLY and role == "dominant"
+    return two_wire and role in KINDS[kind].valid_roles
 
 
 # Generated-code form of each kind: LIR views (present, value, active, last) -> LIR (present, value).
@@ -145,10 +147,10 @@ def _l_lock(v, mask, wm, locked):
 KINDS: dict[str, NodeKind] = {k.name: k for k in (
     NodeKind("suppress", "S", ("dominant", "inferior"), ("dominant",),
              "the dominant's packets replace the inferior's (figure 2-2)", _suppress, _l_suppress,
-             "first", ("dominant", "inferior")),
+             "first", ("dominant", "inferior"), valid_roles=("dominant",)),
     NodeKind("inhibit", "I", ("dominant", "inferior"), ("dominant",),
              "the dominant's packets block the inferior's (figure 2-2)", _inhibit, _l_inhibit,
-             "first", ("inferior",)),
+             "first", ("inferior",), valid_roles=("dominant",)),
     NodeKind("partial", "P", ("dominant", "inferior"), ("dominant",),
              "suppression of one wire of a two-wire bundle (CRUSH/SPREAD, figure 3-6)", _partial, _l_partial,
              "all"),
@@ -161,6 +163,6 @@ KINDS: dict[str, NodeKind] = {k.name: k for k in (
              "one wire of a two-wire bundle, as a bit", _wire, _l_wire, "first", ("input",)),
     NodeKind("lock", "L", ("dominant", "inferior"), ("dominant",),
              "Brooks' 1986 packet model: one dominant packet seizes the node for a fixed time (figure 2-6a)", _lock,
-             _l_lock, "first", ("dominant", "inferior")),
+             _l_lock, "first", ("dominant", "inferior"), lockout=True, valid_roles=("dominant",)),
 )}
 BY_SYMBOL = {k.symbol: k for k in KINDS.values()}

@@ -23,7 +23,7 @@ from typing import Iterator
 from herbertc.errors import UserError
 from herbertc.suggest import did_you_mean
 
-from .interface import CircuitInterface, Port, PortType
+from .interface import CircuitInterface, PortType
 
 
 @dataclass

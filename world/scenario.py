@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import ScenarioError, from_toml_error
-from .reader import MATERIALS, TomlReader
+from .reader import TomlReader
 from .solids import CAN_ALUMINIUM, DARK, INCH, LIGHT, Material, Solid
 
 Point = tuple[float, float]

@@ -144,7 +144,7 @@ def _node_vertex(n: ir.Node, level: str | None, origin: str | None = None) -> Ve
         attrs.update(xlabel=origin, tooltip=f"{tip}; added by {origin}")
     if n.kind == "wire":
         attrs.update(label=f"W\n{n.wire}", shape="circle", width="0.45", fontsize="8")
-    if n.kind == "lock":
+    if kind is not None and kind.lockout:
         attrs["peripheries"] = "2"
     return Vertex(n.key, attrs, level)
 

@@ -114,7 +114,7 @@ class Report:
         out = Path(path)
         fig_dir = out.with_name(out.stem + "_files")
         fig_dir.mkdir(parents=True, exist_ok=True)
-        parts = [f"<!doctype html><meta charset='utf-8'><title>herbertc experiments</title>"
+        parts = ["<!doctype html><meta charset='utf-8'><title>herbertc experiments</title>"
                  "<style>body{font-family:sans-serif;max-width:70em;margin:auto}"
                  "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px}"
                  "td.n{text-align:right}.no{color:#b00;font-weight:bold}img{max-width:100%}</style>",

@@ -17,7 +17,7 @@ from ..nodes import KINDS
 from ..suggest import did_you_mean
 from ..source import Span
 from ..namespaces import Ambiguous
-from ..types import BIT, EnumT, TwoWireT, Type
+from ..types import BIT, EnumT, TwoWireT
 from .check_types import ERR
 from .durations import to_dur
 from .context import PassContext

@@ -7,7 +7,6 @@ are errors that point at both places.
 """
 from __future__ import annotations
 
-from fractions import Fraction
 from pathlib import Path
 
 from .. import ast as A

@@ -3,7 +3,6 @@ modules that can never win arbitration, node holds shorter than packet periods.
 """
 from __future__ import annotations
 
-from .. import ast as A
 from .. import ir
 from .context import PassContext
 from .prune_unused import imported
