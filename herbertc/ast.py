@@ -66,7 +66,8 @@ class IfExpr(Expr):
 class Call(Expr):
     func: str
     args: list[Expr]
-    state: str | None = field(default=None, init=False)  # register name for held/rise/fall
+    state: str | None = field(default=None, init=False)  # register name for held/rise/fall/prev
+    sensor: str | None = field(default=None, init=False)  # updated(s): the sensor s, set by check_types
     ticks: Any = field(default=None, init=False, repr=False)  # ir.Dur of held(x, T), set by check_types
 
 
@@ -80,6 +81,7 @@ class TableLit(Expr):
 class Index(Expr):
     base: Expr
     index: Expr
+    ref: Any = field(default=None, init=False, repr=False)  # an element of an array of signals/monostables, set by resolve
 
 
 @dataclass(eq=False)

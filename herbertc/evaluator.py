@@ -6,6 +6,7 @@ docs/semantics.md.  Slow and simple on purpose.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Mapping
 
 from . import ast as A
@@ -23,7 +24,7 @@ def _trunc_div(a: int, b: int) -> int:
     return q if (a >= 0) == (b >= 0) else -q
 
 
-def eval_pure(e: A.Expr, vals: dict) -> int:
+def eval_pure(e: A.Unary | A.Binary, vals: dict) -> int:
     """Exact value of an operator applied to constant operands (constant folding)."""
     if isinstance(e, A.Unary):
         v = vals[e.operand]
@@ -60,6 +61,14 @@ def _rot(v: int, n: int, w: int) -> int:
     return ((v << n) | (v >> (w - n))) & m if n else v
 
 
+@dataclass
+class _Command:
+    """An actuator's latch: ticks since its last valid command, that command, and who sent it."""
+    since: int
+    value: int = 0
+    winner: tuple[str, ...] = ()
+
+
 class Evaluator:
     """reset() / step(inputs) -> {actuator: command}; `row()` gives every wire of the last tick."""
 
@@ -90,7 +99,7 @@ class Evaluator:
         self.prev_app = {m.name: 0 for m in c.modules.values()}
         self.ports: dict[tuple, list] = {}  # (node, port) or (actuator, wire) -> [since, last, last winner]
         self.locks = {n.id: 0 for n in c.nodes.values()}
-        self.act = {a.name: [self._ticks(a.expire), 0, ()] for a in c.actuators.values()}
+        self.act = {a.name: _Command(self._ticks(a.expire)) for a in c.actuators.values()}
         for n in c.nodes.values():
             for i, _ in enumerate(n.ports):
                 self.ports[(n.id, i)] = [self._ticks(n.hold), 0, ()]
@@ -102,9 +111,10 @@ class Evaluator:
     # --------------------------------------------------------------- one tick
     def step(self, inputs: Mapping[str, int]) -> dict[str, int]:
         c = self.c
-        env: dict[str, int | None] = {}
+        env: dict[str, int] = {}
         pending: dict[str, int] = {}
         self.pending = pending
+        self.deferred: list[tuple[str, A.Expr]] = []  # prev(x) registers: x is read after everything else
         # 1. sensors, sampled at their rates (sample and hold)
         for s in c.sensors.values():
             update = True
@@ -123,20 +133,22 @@ class Evaluator:
         out_vals: dict[ir.Output, tuple[bool, int, tuple[str, ...]]] = {}
         node_vals: dict[str, tuple[bool, int, tuple[str, ...]]] = {}
         for key in c.schedule:
-            kind = key.kind
             ent = c.entity(key)
-            if kind == "mono":
+            if isinstance(ent, ir.Monostable):
                 env[key] = int(self.mono[ent.name][0] > 0)
-            elif kind == "signal":
+            elif isinstance(ent, ir.Signal):
                 env[key] = wrap(self.ev(ent.expr, env), ent.type)
-            elif kind == "module":
+            elif isinstance(ent, ir.Module):
                 self._module(ent, env, out_vals)
-            elif kind == "node":
+            elif isinstance(ent, ir.Node):
                 node_vals[ent.id] = self._node(ent, out_vals, node_vals)
-            elif kind == "actuator":
+            elif isinstance(ent, ir.Actuator):
                 env[key], winner = self._actuator(ent, out_vals, node_vals)
                 env[f"winner:{ent.name}"] = self.winner_labels[ent.name].index(join(winner))
         # 3. commit registers
+        while self.deferred:  # prev(x): x may be a wire computed after the reader (its own command)
+            state, arg = self.deferred.pop(0)
+            pending[state] = self.ev(arg, env)
         for m in c.monostables.values():
             self._commit_mono(m, env)
         self.regs.update(pending)
@@ -149,13 +161,13 @@ class Evaluator:
         values = [wrap(self.ev(o.expr, env), o.type) for o in m.outputs]
         enabled = m.name not in self.disabled and (m.level is None or m.level not in self.disabled)
         if m.once:
-            fires = app and not self.prev_app[m.name]
+            fires = bool(app) and not self.prev_app[m.name]
         elif m.every is not None:
             period = self._ticks(m.every)
             phase = self._ticks(m.phase) if m.phase else 0
-            fires = app and (self.t % period) == (phase % period)
+            fires = bool(app) and (self.t % period) == (phase % period)
         else:
-            fires = app
+            fires = bool(app)
         self.prev_app[m.name] = app
         fires = bool(fires and enabled)
         for o, v in zip(m.outputs, values):
@@ -186,6 +198,7 @@ class Evaluator:
             winners.append((win, (last_win if timed else win) if active else ()))
         locked = False
         if kind.lockout:
+            assert n.lock is not None  # build_arbitration gives every lock node its time
             lock_ticks = self._ticks(n.lock)
             lreg = self.locks[n.id]
             lnow = lock_ticks if (views[0].present and lreg == 0) else lreg
@@ -208,6 +221,7 @@ class Evaluator:
         """This tick's command, and the modules whose command it is (none once it expired)."""
         expire = self._ticks(a.expire)
         if a.wire_drivers:
+            assert isinstance(a.type, TwoWireT)  # only a two-wire bundle splits into wires
             hi, lo = a.type.wires
             bits = []
             anyp = False
@@ -227,13 +241,13 @@ class Evaluator:
         else:
             present, value, win = self._source(a.driver, out_vals, node_vals)
         valid = present and not (isinstance(a.type, TwoWireT) and value == 0)
-        st = self.act[a.name]
-        st[0] = 0 if valid else min(st[0] + 1, expire)
+        cmd = self.act[a.name]
+        cmd.since = 0 if valid else min(cmd.since + 1, expire)
         if valid:
-            st[1], st[2] = value, win
-        winner = st[2] if st[0] < expire else ()
-        if st[0] < expire or a.idle is None:
-            return st[1], winner
+            cmd.value, cmd.winner = value, win
+        winner = cmd.winner if cmd.since < expire else ()
+        if cmd.since < expire or a.idle is None:
+            return cmd.value, winner
         return a.idle, winner
 
     def _commit_mono(self, m: ir.Monostable, env) -> None:
@@ -293,7 +307,7 @@ class Evaluator:
             return (v >> i) & 1 if 0 <= i < e.base.ty.width else 0
         if isinstance(e, A.FieldAccess):
             bt = e.base.ty
-            if isinstance(bt, RecordT):
+            if isinstance(bt, RecordT) and isinstance(e.base, A.NameRef):  # a record sensor's field
                 return env[f"{e.base.ref.name}.{e.name}"]
             v = self.ev(e.base, env)
             return (v >> (1 if e.name == bt.wires[0] else 0)) & 1
@@ -302,16 +316,19 @@ class Evaluator:
         raise AssertionError(type(e))
 
     def _call(self, e: A.Call, env) -> int:
-        args = [self.ev(a, env) for a in e.args if a.ty is not None]
         f = e.func
+        if f == "prev":  # the register; its next value is read at the end of the tick (step 3)
+            assert e.state is not None  # check_types names every register
+            self.deferred.append((e.state, e.args[0]))
+            return self.regs.get(e.state, 0)
+        args = [self.ev(a, env) for a in e.args if a.ty is not None]
         if f == "updated":
             return env[f"upd:{e.sensor}"]
-        if f in ("held", "rise", "fall", "prev"):
+        if f in ("held", "rise", "fall"):
+            assert e.state is not None  # check_types names every register
             reg = self.regs.get(e.state, 0)
             x = args[0]
-            if f == "prev":
-                out, nxt = reg, x
-            elif f == "held":
+            if f == "held":
                 n = self._ticks(e.ticks)
                 out = int(bool(x) and reg + 1 >= n)
                 nxt = min(reg + 1, n) if x else 0
@@ -328,6 +345,7 @@ class Evaluator:
         if f == "max":
             return max(args)
         if f == "abs":  # saturates: abs(-128) on s8 is 127
+            assert isinstance(t, IntT)
             return wrap(min(abs(args[0]), t.hi), t)
         w = e.args[0].ty.width
         m = (1 << w) - 1
@@ -365,10 +383,10 @@ class Evaluator:
                 vals[col.name] = env[col.name]
             elif col.group in ("signal", "mono", "actuator", "winner"):
                 vals[col.name] = env[k]
-            elif col.group == "module":
+            elif isinstance(col.entity, ir.Output):  # a module's packet
                 p, v, _ = out_vals[col.entity]
                 vals[col.name] = v if p else None
-            elif col.group == "node":
+            elif isinstance(col.entity, ir.Node):
                 p, v, _ = node_vals[col.entity.id]
                 vals[col.name] = v if p else None
         return vals

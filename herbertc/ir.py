@@ -19,7 +19,7 @@ import networkx as nx
 from . import ast as A
 from .namespaces import Namespaces
 from .source import Span
-from .types import Type, Unit
+from .types import TwoWireT, Type, Unit
 
 
 class Key(str):
@@ -210,7 +210,7 @@ class Node:
     hold: Dur
     lock: Dur | None = None
     wire: str | None = None  # partial suppression / wire tap: the wire concerned
-    bundle: Type | None = None  # the two-wire type that `wire` belongs to
+    bundle: TwoWireT | None = None  # the two-wire type that `wire` belongs to
     hold_explicit: bool = False  # written in the source (else the default rule)
     origin: str = ""  # the file whose arbitration statement made this node
 

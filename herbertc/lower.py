@@ -103,6 +103,7 @@ class Lowerer:
         self.param_var: dict[str, str] = {}
         self.node_index = {n.id: i for i, n in enumerate(sorted(c.nodes.values(), key=lambda n: n.id))}
         self.pending_regs: dict[str, tuple[tuple, str]] = {}  # held/rise/fall: state -> next value
+        self.deferred_prev: list[tuple[str, A.Expr]] = []  # prev(x): x is read after everything else
         self.tables = Tables(c)
 
     # helpers -----------------------------------------------------------------
@@ -162,22 +163,24 @@ class Lowerer:
         self.node_vals: dict[str, tuple[tuple, tuple, tuple]] = {}
         self.p.body.append(Comment("2. wires, in dependency order"))
         for key in c.schedule:
-            kind = key.kind
             ent = c.entity(key)
-            if kind == "mono":
+            if isinstance(ent, ir.Monostable):
                 self.env[key] = self.let(mangle("mono", ent.name), ("bin", ">", ("var", Var(mangle("cnt", ent.name), "state")), C0),
                                          f"monostable {ent.name}")
-            elif kind == "signal":
+            elif isinstance(ent, ir.Signal):
                 self.env[key] = self.let(mangle("sig", ent.name), W(ent.type, self.expr(ent.expr)), f"signal {ent.name}")
-            elif kind == "module":
+            elif isinstance(ent, ir.Module):
                 self.module(ent)
-            elif kind == "node":
+            elif isinstance(ent, ir.Node):
                 self.node(ent)
-            elif kind == "actuator":
+            elif isinstance(ent, ir.Actuator):
                 self.actuator(ent)
         self.p.body.append(Comment("3. registers' next values (committed together at the end of the tick)"))
-        for m in sorted(c.monostables.values(), key=lambda m: m.name):
-            self.monostable(m)
+        while self.deferred_prev:  # prev(x): x may be a wire computed after the reader (its own command)
+            state, arg = self.deferred_prev.pop(0)
+            self.pending_regs[state] = (self.let(self.fresh("prev"), self.expr(arg)), state)
+        for mono in sorted(c.monostables.values(), key=lambda m: m.name):
+            self.monostable(mono)
         for reg, (local_expr, state) in sorted(self.pending_regs.items()):
             self.nxt(state, local_expr)
         self.nxt("tick", ("wrap", False, 64, ("bin", "+", self.tick, C1)))
@@ -188,10 +191,10 @@ class Lowerer:
                 self.p.probes.append((None, self.env[f"field:{col.name}"][1].name))
             elif col.group in ("signal", "mono", "actuator", "winner"):
                 self.p.probes.append((None, self.env[col.key][1].name))
-            elif col.group == "module":
+            elif isinstance(col.entity, ir.Output):  # a module's packet
                 pr, v, _ = self.out_vals[col.entity]
                 self.p.probes.append((pr[1].name, v[1].name))
-            else:
+            elif isinstance(col.entity, ir.Node):
                 pr, v, _ = self.node_vals[col.entity.id]
                 self.p.probes.append((pr[1].name, v[1].name))
         return self.p
@@ -262,7 +265,7 @@ class Lowerer:
             return ("call", "bit", self.expr(e.base), self.expr(e.index), ("const", e.base.ty.width))
         if isinstance(e, A.FieldAccess):
             bt = e.base.ty
-            if isinstance(bt, RecordT):
+            if isinstance(bt, RecordT) and isinstance(e.base, A.NameRef):  # a record sensor's field
                 return self.env[f"field:{e.base.ref.name}.{e.name}"]
             v = self.expr(e.base)
             return ("call", "bit", v, ("const", 1 if e.name == bt.wires[0] else 0), ("const", 2))
@@ -270,18 +273,24 @@ class Lowerer:
             return self.call(e)
         raise AssertionError(type(e))
 
+    def register(self, e: A.Call) -> tuple[str, tuple]:
+        """The state variable of held/rise/fall/prev, and its read."""
+        assert e.state is not None  # check_types names every register
+        state = mangle("reg", e.state.replace("$", "."))
+        return state, self.state(state, 0, f"{e.func}() register in {e.state.split('$')[0]}")
+
     def call(self, e: A.Call) -> tuple:
         f = e.func
+        if f == "prev":  # the register; its next value is read at the end of the tick (step 3)
+            state, reg = self.register(e)
+            self.deferred_prev.append((state, e.args[0]))
+            return reg
         args = [self.expr(a) for a in e.args if a.ty is not None]
         if f == "updated":
             return self.env[f"upd:{e.sensor}"]
-        if f in ("held", "rise", "fall", "prev"):
-            state = mangle("reg", e.state.replace("$", "."))
-            reg = self.state(state, 0, f"{f}() register in {e.state.split('$')[0]}")
+        if f in ("held", "rise", "fall"):
+            state, reg = self.register(e)
             x = self.let(self.fresh(f), args[0])
-            if f == "prev":
-                self.pending_regs[state] = (x, state)
-                return reg
             if f == "held":
                 n = self.ticks(e.ticks)
                 inc = ("call", "min", ("bin", "+", reg, C1), n)
@@ -381,6 +390,7 @@ class Lowerer:
         wmask = ("const", bundle.wire_mask(n.wire) if bundle is not None and n.wire else 0)
         locked = C0
         if kind.lockout:
+            assert n.lock is not None  # build_arbitration gives every lock node its time
             lreg = self.state(f"{tag}_lock", 0, f"{n.id}: ticks left in the dominant's lock-out")
             lnow = self.let(self.fresh("lock"), ("sel", ("bin", "and", views[0][0], ("bin", "==", lreg, C0)), self.ticks(n.lock), lreg))
             locked = self.let(self.fresh("locked"), ("bin", ">", lnow, C0))
@@ -405,6 +415,7 @@ class Lowerer:
         base = a.name
         expire = self.ticks(a.expire)
         if a.wire_drivers:
+            assert isinstance(a.type, TwoWireT)  # only a two-wire bundle splits into wires
             hi, lo = a.type.wires
             bits, anyp, codes = [], C0, []
             for w in (hi, lo):

@@ -23,7 +23,7 @@ class Column:
     group: str
     type: Type
     key: str  # IR graph key
-    entity: object = None
+    entity: ir.Entity | None = None
 
 
 def trace_columns(c: ir.Circuit) -> list[Column]:

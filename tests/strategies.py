@@ -632,7 +632,7 @@ class Gen:
 
     def arbitration(self, a: dict, full: list[tuple[str, list[str]]]) -> str | None:
         """The arbitration statement(s) for actuator a; None when one module drives it implicitly."""
-        self._or_ok = a["kind"] != "enum"
+        self._or_ok = a["kind"] in ("bit", "twowire")  # augment ORs wires: E0201 on enumerations and integers
         ones = [(nm, w) for w, mods in a["one"].items() for nm in mods]
         if len(full) == 1 and not ones and len(full[0][1]) == 1 and self.p(0.5):
             return None

@@ -31,7 +31,7 @@ def test_integer_commands_stay_integers():
     m = load_python_module(emit_python(lower(c), ["kinds.hb"]), "kinds")
     x = m.Circuit()
     out = x.step({"a": 0, "b": 1, "n": 0})
-    assert out["lamp"] == 3 and out["turn"] == "none" and out["grip"] == "stay" and out["flag"] == 0
+    assert out["lamp"] == 1 and out["turn"] == "none" and out["grip"] == "stay" and out["flag"] == 0
     assert x.winners() == {"flag": "", "grip": "hold+pinch", "lamp": "glow+dim", "turn": ""}
 
 

@@ -50,3 +50,28 @@ def test_predicates_read_actuator_wires(backend):
     assert r.series("echo.mode")[3:5] == ["0", "1"]  # set the tick after translate read forward
     assert r.present("show") == list(range(20))
     assert r.series("show") == ["1"] * 5 + ["0"] * 5 + ["1"] * 10  # hand.open: the open wire of hand
+
+
+PREV = """
+circuit prevtap
+sensor x : u8
+actuator a : u8 idle 0
+signal cnt : u8 = prev(cnt) + 1
+# prev() of the module's own wire is a register read, not a cycle
+module m -> a { when prev(a) == 0  output x + prev(prev(a)) }
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_prev_of_a_modules_own_wire_is_a_register(backend):
+    c = compile_text(PREV, "prevtap")
+    xs = [5, 5, 5, 7, 7, 7, 0, 0]
+    r = run(c, [{"x": v} for v in xs], backend)
+    assert r.series("cnt") == [str(k) for k in range(1, 9)]  # a signal counting through its own prev
+    # m fires when a was 0 last tick: on even ticks, sending x + a of two ticks before
+    assert r.series("a") == ["5", "0", "10", "0", "17", "0", "17", "0"]
+
+
+def test_reading_own_wire_without_prev_is_still_a_cycle():
+    with pytest.raises(AssertionError, match="E0501"):
+        compile_text(PREV.replace("when prev(a) == 0", "when a == 0"), "prevtap")

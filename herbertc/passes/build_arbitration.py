@@ -17,7 +17,7 @@ from ..nodes import KINDS
 from ..suggest import did_you_mean
 from ..source import Span
 from ..namespaces import Ambiguous
-from ..types import BIT, EnumT, TwoWireT
+from ..types import BIT, EnumT, IntT, TwoWireT
 from .check_types import ERR
 from .durations import to_dur
 from .context import PassContext
@@ -180,6 +180,12 @@ class Builder:
             return self.fail("E0201", f"augment() ORs wires; on the enumeration {t} it would make codes that are "
                              "no command (1 | 2 = 3)", e.span,
                              help="augment bits or two-wire bundles; order other commands with `>` (suppression)")
+        if e.func == "augment" and isinstance(t, IntT):
+            # TR 1151 §6.4 adds graded values (v1 + v2 - v1*v2); a bitwise OR of two numbers is neither
+            return self.fail("E0201", f"augment() ORs wires; on the integer {t} it would send a number no module "
+                             "sent (1 | 2 = 3)", e.span,
+                             help="augment bits, bits[N] or two-wire bundles; order numbers with `>` (suppression), "
+                                  "or add them in one module's output")
         mods = [m for a in args for m in a[2]]
         if e.func == "inhibit":
             return self.new_node("inhibit", e.span, t, [ir.Port("dominant", args[0][0]), ir.Port("inferior", args[1][0])],

@@ -28,8 +28,8 @@ def run(ctx: PassContext) -> None:
             reader = readers[0].split(":", 1)[1]
             msg = (f"combinational cycle: '{reader}' reads the command on {acts[0].split(':', 1)[1]}, which it drives: "
                    + " -> ".join(names + [names[0]]))
-            help_ = ("read it through a delay: a mode memory or monostable set from it "
-                     "(`mode retrig for 100 ms set when ...`) is a register")
+            help_ = ("read it through a delay: last tick's command, prev(...), or a mode memory or monostable "
+                     "set from it (`mode retrig for 100 ms set when ...`) is a register")
         else:
             msg = "combinational cycle: " + " -> ".join(names + [names[0]])
             help_ = "break the loop with a monostable (a register), or compute one side from sensors only"

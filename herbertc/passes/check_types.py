@@ -405,9 +405,9 @@ class Checker:
         unit = a.unit if _lit(b) else (b.unit if _lit(a) and op == "*" else None)
         return IntT(r.signed, r.width, unit)
 
-    def _fold(self, e: A.Expr) -> None:
+    def _fold(self, e: A.Unary | A.Binary) -> None:
         """Constant-fold an expression whose operands are all folded."""
-        kids = [k for k in (getattr(e, "left", None), getattr(e, "right", None), getattr(e, "operand", None)) if k is not None]
+        kids = [e.operand] if isinstance(e, A.Unary) else [e.left, e.right]
         if all(k.folded is not None for k in kids):
             e.folded = eval_pure(e, {k: k.folded for k in kids})
 

@@ -16,12 +16,16 @@ def run(ctx: PassContext) -> None:
     c = ctx.circuit
     for m in c.monostables.values():
         spec = m.spec
+        if spec is None:  # not from source (built by a test or tool): durations already set
+            continue
         what = f"{'mode memory of ' + m.module if m.module else 'monostable ' + m.name}"
         m.duration = to_dur(ctx, spec.duration, f"duration of the {what}", m.module)
         if spec.refractory is not None:
             m.refractory = to_dur(ctx, spec.refractory, f"refractory period of the {what}", m.module)
     for mod in c.modules.values():
         d = mod.decl
+        if d is None:
+            continue
         if d.every is not None:
             every, phase = d.every
             mod.every = to_dur(ctx, every, f"packet period of {mod.name}", mod.name)
@@ -31,15 +35,17 @@ def run(ctx: PassContext) -> None:
                     ctx.diags.error("E0302", f"packet phase {mod.phase} of {mod.name} is not shorter than its period {mod.every}",
                                     phase.span, help="the phase is an offset within one period")
     for a in c.actuators.values():
-        d = a.decl
-        if d.expire is not None:
-            a.expire = to_dur(ctx, d.expire, f"expiry of actuator {a.name}", None)
-            a.expire_explicit = True
-        if d.idle is None:
-            ctx.diags.error("E0206", f"actuator '{a.name}' does not say what it does when no valid command arrives",
-                            d.name_span, help=_idle_help(a))
+        ad = a.decl
+        if ad is None:
             continue
-        label, span = d.idle
+        if ad.expire is not None:
+            a.expire = to_dur(ctx, ad.expire, f"expiry of actuator {a.name}", None)
+            a.expire_explicit = True
+        if ad.idle is None:
+            ctx.diags.error("E0206", f"actuator '{a.name}' does not say what it does when no valid command arrives",
+                            ad.name_span, help=_idle_help(a))
+            continue
+        label, span = ad.idle
         a.idle_text = label
         t = a.type
         if label == "last":

@@ -8,6 +8,10 @@ a module is never dropped (it is behaviour, not a declaration).
 """
 from __future__ import annotations
 
+from typing import TypeVar
+
+import networkx as nx
+
 from .. import ir
 from .context import PassContext
 
@@ -21,16 +25,25 @@ def run(ctx: PassContext) -> None:
             del c.actuators[a.name]
             g.remove_node(a.key)
     changed = True
-    while changed:
-        changed = False
-        for table in (c.sensors, c.signals, c.monostables):
-            for name, e in list(table.items()):
-                if e.span.file == root or getattr(e, "module", None) is not None:
-                    continue
-                if g.has_node(e.key) and g.out_degree(e.key) == 0:
-                    del table[name]
-                    g.remove_node(e.key)
-                    changed = True
+    while changed:  # dropping a signal may leave what it read unread
+        changed = _drop_unread(c.sensors, g, root) | _drop_unread(c.signals, g, root) \
+            | _drop_unread(c.monostables, g, root)
+
+
+Declared = TypeVar("Declared", ir.Sensor, ir.Signal, ir.Monostable)
+
+
+def _drop_unread(table: dict[str, Declared], g: nx.DiGraph, root: str) -> bool:
+    """Remove the imported entries nothing reads; True if any went."""
+    dropped = False
+    for name, e in list(table.items()):
+        if e.span.file == root or getattr(e, "module", None) is not None:
+            continue
+        if g.has_node(e.key) and g.out_degree(e.key) == 0:
+            del table[name]
+            g.remove_node(e.key)
+            dropped = True
+    return dropped
 
 
 def imported(c: ir.Circuit, e) -> bool:

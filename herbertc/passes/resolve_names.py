@@ -10,6 +10,10 @@ and may read them as enumeration or two-wire labels.
 """
 from __future__ import annotations
 
+from typing import Mapping
+
+import networkx as nx
+
 from .. import ast as A
 from .. import ir
 from ..namespaces import SEP, Ambiguous
@@ -64,17 +68,21 @@ def _is_label(c: ir.Circuit, name: str) -> bool:
 def run(ctx: PassContext) -> None:
     c = ctx.circuit
     g = c.graph
-    for table in (c.sensors, c.consts, c.params, c.signals, c.monostables, c.modules, c.actuators):
-        for ent in table.values():
-            g.add_node(ent.key, entity=ent)
+    tables: tuple[Mapping[str, ir.Entity], ...] = (c.sensors, c.consts, c.params, c.signals, c.monostables,
+                                                   c.modules, c.actuators)
+    for table in tables:
+        for declared in table.values():
+            g.add_node(declared.key, entity=declared)
     for ent, module, expr, feeds_register in entity_exprs(c):
+        delayed = _under_prev(expr)
         for e in subexprs(expr):
+            register = feeds_register or id(e) in delayed
             if isinstance(e, A.Index) and isinstance(e.base, A.NameRef) and isinstance(e.index, A.IntLit):
                 elem = scope_lookup(c, module, f"{e.base.name}[{e.index.value}]", e.span.file)
                 if isinstance(elem, (ir.Signal, ir.Monostable)):  # one element of an array of them
                     e.ref = elem
                     if elem is not ent:
-                        g.add_edge(elem.key, ent.key, register=feeds_register)
+                        _read(g, elem.key, ent.key, register)
                 continue
             if not isinstance(e, A.NameRef):
                 continue
@@ -87,7 +95,7 @@ def run(ctx: PassContext) -> None:
                 e.ref = found  # a type, or a module/actuator/level: check_types decides (it may be a label)
                 if found[0] == "actuator" and not _is_label(c, e.name):
                     # a predicate reads the command on an actuator's wire (TR 1151's taps: TUCK, POINT)
-                    g.add_edge(found[1].key, ent.key, register=feeds_register)
+                    _read(g, found[1].key, ent.key, register)
                 continue
             if found is None:
                 continue
@@ -95,10 +103,24 @@ def run(ctx: PassContext) -> None:
             if found is ent:
                 if isinstance(ent, ir.Monostable):
                     continue  # a mode predicate may read its own mode bit: a register
-            g.add_edge(found.key, ent.key, register=feeds_register)
+            _read(g, found.key, ent.key, register)
     # a module reads its lets and its mode memory
     for mod in c.modules.values():
         for s in mod.lets:
             g.add_edge(s.key, mod.key, register=False)
         if mod.mode is not None:
             g.add_edge(mod.mode.key, mod.key, register=False)
+
+
+def _under_prev(expr: A.Expr) -> set[int]:
+    """ids of the sub-expressions inside a `prev(...)`: read through its register, at the end
+    of the tick (docs/semantics.md), so they do not order this tick's evaluation."""
+    return {id(x) for call in subexprs(expr) if isinstance(call, A.Call) and call.func == "prev"
+            for arg in call.args for x in subexprs(arg)}
+
+
+def _read(g: nx.DiGraph, src: str, dst: str, register: bool) -> None:
+    """dst reads src; the edge stays combinational if any of the reads is."""
+    if g.has_edge(src, dst):
+        register = register and g.edges[src, dst]["register"]
+    g.add_edge(src, dst, register=register)

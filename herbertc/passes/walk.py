@@ -29,7 +29,7 @@ def subexprs(e: A.Expr) -> Iterator[A.Expr]:
             stack.append(x.base)
 
 
-def entity_exprs(c: ir.Circuit) -> Iterator[tuple[object, str | None, A.Expr, bool]]:
+def entity_exprs(c: ir.Circuit) -> Iterator[tuple[ir.Signal | ir.Monostable | ir.Module, str | None, A.Expr, bool]]:
     """(entity, owning module or None, expression, feeds-a-register) for every expression."""
     for s in c.signals.values():
         yield s, s.module, s.expr, False

@@ -1,5 +1,6 @@
 # hand-written seed: integer edge cases (overflow wraps, division by zero, shifts past the
-# width, negative rotations, abs of the most negative value, 32-bit vectors)
+# width, negative rotations, abs of the most negative value, 32-bit vectors); `value` was
+# augment(val, val2) until augment of integers became E0201: now a suppression
 # ticks: 400
 circuit edges
 clock 100 Hz
@@ -55,4 +56,4 @@ module f -> flag {
   output rl == rr or vl == g
 }
 lvl <- hi > lo
-value <- augment(val, val2)
+value <- val2 > val

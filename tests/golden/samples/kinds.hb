@@ -7,7 +7,7 @@ sensor a : bit
 sensor b : bit
 sensor n : u8
 actuator turn : Dir idle none
-actuator lamp : u8 idle last
+actuator lamp : bit idle last
 actuator grip : Fingers idle none
 actuator flag : bit idle last
 param gate = 200 ms
@@ -23,13 +23,13 @@ level Base {
   }
   module dim -> lamp {
     when b
-    output 2
+    output 1
   }
 }
 level Top {
   module flash -> lamp {
     when startle
-    output 4
+    output 1
     packets once
   }
   module block -> lamp {
