@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any
+from typing import Any, Union
 
 from .source import Span
 
@@ -88,6 +88,12 @@ class Index(Expr):
 class FieldAccess(Expr):
     base: Expr
     name: str
+
+
+# `[i in LO..HI]`: index variable, bounds (a number, or an expression over constants until
+# expand_arrays folds it), span; a 2-D array has a list of two
+ArrayDim = tuple[str, "int | Expr", "int | Expr", Span]
+ArrayDims = Union[ArrayDim, list[ArrayDim]]
 
 
 # ---------------------------------------------------------------- types
@@ -182,7 +188,7 @@ class ActuatorDecl(Decl):
 class SignalDecl(Decl):
     type_expr: TypeExpr | None
     value: Expr
-    array: tuple[str, int, int, Span] | None = None  # signal near[i in 0..15] = ...
+    array: ArrayDims | None = None  # signal near[i in 0..15] = ...
 
 
 @dataclass(eq=False)
@@ -198,7 +204,7 @@ class ModeSpec:
 @dataclass(eq=False)
 class MonostableDecl(Decl):
     mode: ModeSpec
-    array: tuple[str, int, int, Span] | None = None  # monostable recent[i in 0..15] for ...
+    array: ArrayDims | None = None  # monostable recent[i in 0..15] for ...
 
 
 @dataclass(eq=False)
@@ -218,7 +224,7 @@ class OutputSpec:
 @dataclass(eq=False)
 class ModuleDecl(Decl):
     level: str | None
-    array: tuple[str, int, int, Span] | None
+    array: ArrayDims | None
     targets: list[Target]
     params: list[ParamDecl] = field(default_factory=list)
     lets: list[SignalDecl] = field(default_factory=list)

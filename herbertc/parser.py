@@ -200,7 +200,9 @@ class _Builder(Transformer):
 
     @v_args(meta=True)
     def array_dim(self, meta, c):
-        return (str(c[0]), _int(c[1]), _int(c[2]), self._span(meta))
+        # a bound is a number, or an expression over constants that expand_arrays folds
+        lo, hi = (b.value if isinstance(b, A.IntLit) else b for b in c[1:3])
+        return (str(c[0]), lo, hi, self._span(meta))
 
     @v_args(meta=True)
     def target(self, meta, c):

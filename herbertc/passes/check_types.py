@@ -620,8 +620,10 @@ def _assignable(t: Type, declared: Type) -> bool:
 
 
 def scope_lookup_any(c: ir.Circuit, base: str, file: str) -> bool:
+    """Is `base` an array of signals or monostables (any bounds, 1-D or 2-D)?"""
     from .resolve_names import scope_lookup
-    return isinstance(scope_lookup(c, None, f"{base}[0]", file), (ir.Signal, ir.Monostable))
+    firsts = [f"{base}[0]"] + [n for table in (c.signals, c.monostables) for n in table if n.startswith(f"{base}[")][:1]
+    return any(isinstance(scope_lookup(c, None, n, file), (ir.Signal, ir.Monostable)) for n in firsts)
 
 
 def run(ctx: PassContext) -> None:

@@ -25,3 +25,4 @@ class PassContext:
     decls: list = field(default_factory=list)
     arbitrations: list[A.Arbitration] = field(default_factory=list)
     type_decls: dict[str, A.TypeDecl] = field(default_factory=dict)
+    bound_decls: set[int] = field(default_factory=set)  # ids of the ConstDecls an array bound reads (not unused)

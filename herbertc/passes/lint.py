@@ -37,7 +37,7 @@ def run(ctx: PassContext) -> None:
         for e in table.values():
             if getattr(e, "module", None) is not None or imported(c, e):
                 continue
-            if g.out_degree(e.key) == 0:
+            if g.out_degree(e.key) == 0 and id(getattr(e, "decl", None)) not in ctx.bound_decls:
                 ctx.diags.warning("W0002", f"{what} '{e.name}' is not used", e.span)
     for n in c.nodes.values():
         if n.kind in ("suppress", "inhibit", "lock"):

@@ -77,8 +77,8 @@ def run(ctx: PassContext) -> None:
         delayed = _under_prev(expr)
         for e in subexprs(expr):
             register = feeds_register or id(e) in delayed
-            if isinstance(e, A.Index) and isinstance(e.base, A.NameRef) and isinstance(e.index, A.IntLit):
-                elem = scope_lookup(c, module, f"{e.base.name}[{e.index.value}]", e.span.file)
+            if isinstance(e, A.Index) and (element := _element_name(e)) is not None:
+                elem = scope_lookup(c, module, element, e.span.file)
                 if isinstance(elem, (ir.Signal, ir.Monostable)):  # one element of an array of them
                     e.ref = elem
                     if elem is not ent:
@@ -124,3 +124,18 @@ def _read(g: nx.DiGraph, src: str, dst: str, register: bool) -> None:
     if g.has_edge(src, dst):
         register = register and g.edges[src, dst]["register"]
     g.add_edge(src, dst, register=register)
+
+
+def _element_name(e: A.Index) -> str | None:
+    """`near[3]`, `grid[1][2]`: the name of one element of an array when every index is a
+    number (an array's own index variables are numbers by now: expand_arrays)."""
+    indices: list[int] = []
+    x: A.Expr = e
+    while isinstance(x, A.Index):
+        if not isinstance(x.index, A.IntLit):
+            return None
+        indices.append(x.index.value)
+        x = x.base
+    if not isinstance(x, A.NameRef):
+        return None
+    return x.name + "".join(f"[{v}]" for v in reversed(indices))

@@ -29,8 +29,11 @@ def subexprs(e: A.Expr) -> Iterator[A.Expr]:
             stack.append(x.base)
 
 
-def entity_exprs(c: ir.Circuit) -> Iterator[tuple[ir.Signal | ir.Monostable | ir.Module, str | None, A.Expr, bool]]:
+def entity_exprs(c: ir.Circuit) -> Iterator[tuple[ir.Const | ir.Signal | ir.Monostable | ir.Module, str | None, A.Expr, bool]]:
     """(entity, owning module or None, expression, feeds-a-register) for every expression."""
+    for k in c.consts.values():
+        if k.decl is not None:  # a constant may be defined from others (`const H = W - 1`)
+            yield k, None, k.decl.value, False
     for s in c.signals.values():
         yield s, s.module, s.expr, False
     for m in c.monostables.values():
