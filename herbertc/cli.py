@@ -19,7 +19,9 @@ from .cli_args import output_path, positive_int, positive_seconds, seed
 from .diagnostics import Diagnostics, failure_status
 from .errors import CompileFailed, Exit, UsageError, entry_point, run_too_long
 from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
+from .runlimit import TIME_LIMIT, RunLimit, default_limit
 from .suggest import did_you_mean
+from .wires import trace_columns
 
 # Modules that add subcommands, each with register(subparsers) setting `func` on its parsers.
 # Add a subcommand module by adding its name here.
@@ -40,9 +42,9 @@ EXIT_CODES = """exit codes:
 diff, like diff(1): 0 same meaning, 1 the circuits differ, 2 a circuit does not compile or a usage error
 see docs/cli.md for every command and flag"""
 
-# --ticks / --seconds beyond this many controller ticks are refused unless --max-ticks is raised:
-# a typo such as --ticks 10000000000 would otherwise run for hours with its trace in memory.
-MAX_TICKS = 1_000_000
+# --ticks / --seconds beyond the default limit (runlimit.py: 1,000,000 ticks, fewer when the
+# trace would not fit in memory) are refused unless --max-ticks is given.
+MAX_TICKS = TIME_LIMIT
 
 PLOT_FORMATS = (".png", ".svg", ".pdf")
 
@@ -84,8 +86,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
                    help="compile with a parameter's default overridden")
     p = sub.add_parser("simulate", help="run a circuit against a stimulus or a world",
-                       epilog=f"--ticks and --seconds are limited to {MAX_TICKS:,} controller ticks "
-                              "(--max-ticks raises the limit)")
+                       epilog=f"--ticks and --seconds are limited to {MAX_TICKS:,} controller ticks, fewer when "
+                              "the trace would not fit in half the available memory (--max-ticks sets the limit)")
     p.set_defaults(func=cmd_simulate)
     p.add_argument("file", metavar="CIRCUIT")
     src = p.add_mutually_exclusive_group(required=True)
@@ -93,8 +95,8 @@ def build_parser() -> argparse.ArgumentParser:
     src.add_argument("--world", metavar="SCENARIO", help="a world scenario (.toml)")
     p.add_argument("--ticks", type=positive_int, metavar="N", help="(stimulus) ticks to run (default: the stimulus' length)")
     p.add_argument("--seconds", type=positive_seconds, metavar="S", help="(world) simulated seconds (default: the scenario's)")
-    p.add_argument("--max-ticks", type=positive_int, default=MAX_TICKS, metavar="N",
-                   help=f"refuse runs longer than N controller ticks (default {MAX_TICKS:,})")
+    p.add_argument("--max-ticks", type=positive_int, default=None, metavar="N",
+                   help=f"refuse runs longer than N controller ticks (default {MAX_TICKS:,}, or what fits in memory)")
     p.add_argument("--seed", type=seed, metavar="N", help="(world) override the scenario's seed (an integer >= 0)")
     p.add_argument("--backend", choices=["ref", "py", "c"], default="py",
                    help="ref: the reference evaluator; py: generated Python (default); c: generated C (needs cc)")
@@ -221,12 +223,16 @@ def cmd_simulate(args) -> int:
     c = _compile(args.file, args.params).circuit
     disabled = set(_check_disabled(c, args.disable_level, "level")) | set(_check_disabled(c, args.kill, "module"))
     clock = float(c.clock_hz)
+    keep = bool(args.world or args.trace or args.vcd or args.plot or args.html)  # a world run always records
+    limit = (RunLimit(args.max_ticks, "") if args.max_ticks is not None
+             else default_limit(len(trace_columns(c)), keep))
     if args.world:
         from herbertc.runtime.world_run import WorldOutputs, simulate_world
         outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
                             animate=args.animate, html=args.html)
         return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
-                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks)
+                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=limit.ticks,
+                              limit_why=limit.reason if args.max_ticks is None else "")
     from herbertc.interface_of import interface
     from herbertc.runtime.backends import make_controller
     from herbertc.runtime.stimulus import load_stimulus
@@ -234,10 +240,10 @@ def cmd_simulate(args) -> int:
     iface = interface(c)
     stim = load_stimulus(args.stimulus, iface)
     n = args.ticks if args.ticks is not None else stim.length
-    if n > args.max_ticks:
-        raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
+    if n > limit.ticks:
+        raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, limit.ticks,
+                           limit.reason if args.max_ticks is None else "")
     ctl = make_controller(c, args.backend, c.param_values, disabled)
-    keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
     rows = []
     outs = {}
     for inputs in stim.ticks(n):

@@ -38,10 +38,12 @@ class CompileFailed(Exception):
         self.status = status
 
 
-def run_too_long(what: str, ticks: int, clock_hz: float, limit: int) -> UsageError:
-    """The error for a run beyond `--max-ticks` (simulate's guard against a mistyped length)."""
+def run_too_long(what: str, ticks: int, clock_hz: float, limit: int, why: str = "") -> UsageError:
+    """The error for a run beyond `--max-ticks` (simulate's guard against a mistyped length);
+    `why`: how a default limit was derived (runlimit.py)."""
+    because = f" ({why})" if why else ""
     return UsageError(f"{what}: {ticks:,} ticks ({ticks / clock_hz:,.0f} s at {clock_hz:g} Hz) is more than the "
-                      f"limit of {limit:,} ticks\n  help: a run this long needs --max-ticks {ticks}")
+                      f"limit of {limit:,} ticks{because}\n  help: a run this long needs --max-ticks {ticks}")
 
 
 class UserError(Exception):

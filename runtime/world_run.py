@@ -68,7 +68,8 @@ class WorldOutputs:
 
 def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disabled: set[str] = frozenset(),
                    seconds: float | None = None, seed: int | None = None, robot: str | None = None,
-                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None) -> int:
+                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None,
+                   limit_why: str = "") -> int:
     """Run circuit `c` in `scenario` for `seconds` (default: the scenario's), write `outputs`
     (each atomically: complete or absent), print a summary; returns the exit status."""
     from herbertc.errors import run_too_long
@@ -81,7 +82,7 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
     ticks = round(duration * float(c.clock_hz))
     if max_ticks is not None and ticks > max_ticks:
         what = f"--seconds {seconds:g}" if seconds is not None else f"{scenario} (its duration)"
-        raise run_too_long(what, ticks, float(c.clock_hz), max_ticks)
+        raise run_too_long(what, ticks, float(c.clock_hz), max_ticks, limit_why)
     ctl = WorldController(c, backend, disabled)
     res = run(sc, ctl, binding=robot, robot=robot, duration=seconds)
     name = Path(scenario).name

@@ -23,10 +23,14 @@ STIMULI = sorted(p for p in (REPO / "circuits" / "stimuli").iterdir() if p.suffi
 HAVE_CC = unavailable() is None
 
 
-def compile_text(src: str, name: str = "t.hb"):
-    """The circuit of .hb source text; AssertionError with the diagnostics if it does not compile."""
+def compile_text(src: str, name: str = "t.hb", files: Mapping[str, str] | None = None):
+    """The circuit of .hb source text (with the files it imports, name -> text, beside it);
+    AssertionError with the diagnostics if it does not compile."""
     d = Path(tempfile.mkdtemp(prefix="hb-"))
     try:
+        for other, text in (files or {}).items():
+            (d / other).parent.mkdir(parents=True, exist_ok=True)
+            (d / other).write_text(text, encoding="utf-8")
         path = d / name
         path.write_text(src, encoding="utf-8")
         res = compile_file(str(path))
@@ -100,7 +104,7 @@ def fmt_row(values, types) -> str:
 # expression is generated for a known type following passes/check_types.py's rules, so
 # the front end accepts it (`Case.check()` asserts that); and a random stimulus.
 
-from dataclasses import dataclass  # noqa: E402
+from dataclasses import dataclass, field  # noqa: E402
 
 from hypothesis import strategies as st  # noqa: E402
 
@@ -156,6 +160,7 @@ class Case:
     ticks: int
     disabled: tuple = ()
     modules: tuple = ()
+    files: dict = field(default_factory=dict)  # imported files: name -> source (a composed case)
 
     def source(self, name: str = "rnd") -> str:
         return self.src.replace("@NAME@", name)
@@ -170,8 +175,10 @@ class Case:
             out.append(dict(cur))
         return out
 
-    def stimulus_csv(self) -> str:
-        return stimulus_csv(self.changes, {f: (BitsT(t.w) if t.kind == "bits" else t) for f, t in self.fields.items()})
+    def stimulus_csv(self, only=None) -> str:
+        """The stimulus as CSV; `only`: the circuit's fields (imported sensors nobody reads are dropped)."""
+        fields = {f: (BitsT(t.w) if t.kind == "bits" else t) for f, t in self.fields.items() if only is None or f in only}
+        return stimulus_csv([(t, {f: v for f, v in vals.items() if f in fields}) for t, vals in self.changes], fields)
 
 
 class Gen:
@@ -689,11 +696,22 @@ def _balanced_call(t: str) -> bool:
     return False
 
 
-@st.composite
-def cases(draw, ticks: int = 1000) -> Case:
-    """A random valid circuit (source with @NAME@ for its name) and a stimulus of `ticks` ticks."""
-    g = Gen(draw)
-    g.lines += ["circuit @NAME@", f"clock {g.clock} Hz"]
+@dataclass
+class Part:
+    """One file's share of a random circuit: its lines, sensor fields, modules and levels,
+    and the actuators whose whole-bundle chain a later level may add to (`<+`)."""
+    lines: list
+    fields: dict
+    modules: list
+    levels: list
+    chains: dict
+    acts: list
+
+
+def _subsystem(g: Gen, header: list[str]) -> Part:
+    """Sensors, constants, monostables, signals, actuators, modules, levels and their
+    arbitration: a circuit that checks alone (or, after an import, with what it imports)."""
+    g.lines = list(header)
     fields = g.sensors()
     g.globals()
     monos = [g.name("mono") for _ in range(g.i(0, 2))]
@@ -725,7 +743,7 @@ def cases(draw, ticks: int = 1000) -> Case:
         levels[ln] = []
     modules: list[str] = []
     arbs: list[str] = []
-    chains: dict[str, list[str]] = {}  # actuator -> the modules of its whole-bundle chain
+    chains: dict[str, tuple[dict, list[str]]] = {}  # actuator -> (it, the modules of its whole-bundle chain)
     full: dict[str, list] = {a["name"]: [] for a in acts}
     for a in acts:
         for _ in range(g.i(1, 3)):
@@ -747,22 +765,8 @@ def cases(draw, ticks: int = 1000) -> Case:
         if stmt:
             arbs.append(stmt)
         if stmt is None or stmt.startswith(f"{a['name']} <- "):
-            chains[a["name"]] = [e for _, el in full[a["name"]] for e in el] + [nm for w in a["one"].values() for nm in w]
-    if chains and g.p(0.35):  # a level added to a chain (`<+`, subsumption by addition)
-        a = g.pick([x for x in acts if x["name"] in chains])
-        ln = g.name("Add")
-        level_names.append(ln)
-        levels[ln] = []
-        base, names = g.module([(a, None)], levels[ln])
-        new = names[0] if len(names) == 1 else base if base in g.grids else f"{base}[0..{len(names) - 1}]"
-        where = g.pick(["", "", " above", " below"])
-        if where:
-            pt = g.pick(chains[a["name"]])
-            where += " " + (pt.split("[")[0] if pt.count("[") > 1 else pt)  # a grid: named as a whole
-        kind = g.pick(["", "", " as suppressor", " as inhibitor"])
-        hold = f" hold {g.dur()}" if g.p(0.3) else ""
-        arbs.append(f"{a['name']} <+ {new}{where}{kind}{hold}")
-        modules += names
+            chains[a["name"]] = (a, [e for _, el in full[a["name"]] for e in el]
+                                 + [nm for w in a["one"].values() for nm in w])
     for m in monos:
         g.lines.append(f"monostable {m} {g.mode_spec([], [])}")
     for nm, n in mono_arrays:
@@ -774,6 +778,66 @@ def cases(draw, ticks: int = 1000) -> Case:
         elif mods:
             g.lines.append(f"level {ln} {{\n" + "\n".join(mods) + "\n}")
     g.lines += arbs
+    return Part(g.lines, fields, modules, [ln for ln in level_names if levels[ln]], chains, acts)
+
+
+def _add_level(g: Gen, chains: dict, part: Part) -> None:
+    """A level added to an existing chain (`<+`, subsumption by addition), maybe one an
+    imported file declared."""
+    a, chain = chains[g.pick(sorted(chains))]
+    ln = g.name("Add")
+    mods: list[str] = []
+    base, names = g.module([(a, None)], mods)
+    new = names[0] if len(names) == 1 else base if base in g.grids else f"{base}[0..{len(names) - 1}]"
+    where = g.pick(["", "", " above", " below"])
+    if where:
+        pt = g.pick(chain)
+        where += " " + (pt.split("[")[0] if pt.count("[") > 1 else pt)  # a grid: named as a whole
+    kind = g.pick(["", "", " as suppressor", " as inhibitor"])
+    hold = f" hold {g.dur()}" if g.p(0.3) else ""
+    part.lines.append(f"level {ln} {{\n" + "\n".join(mods) + "\n}")
+    part.lines.append(f"{a['name']} <+ {new}{where}{kind}{hold}")
+    part.modules += names
+    part.levels.append(ln)
+
+
+LIB = "dev"  # the imported file of a composed case: `circuit dev` in dev.hb
+
+
+@st.composite
+def cases(draw, ticks: int = 1000) -> Case:
+    """A random valid circuit (source with @NAME@ for its name) and a stimulus of `ticks` ticks.
+    About a third are composed of two files: dev.hb (a subsystem: devices, signals, modules,
+    arbitration; it checks alone) and the root, which imports it, reads its signals (a name
+    both files declare is written `dev::name` for the imported one), adds its own devices and
+    modules and may insert a level into dev.hb's chains."""
+    g = Gen(draw)
+    head = ["circuit @NAME@", f"clock {g.clock} Hz"]
+    files: dict[str, str] = {}
+    lib: Part | None = None
+    if g.p(0.3):
+        lib = _subsystem(g, [f"circuit {LIB}", f"clock {g.clock} Hz"])
+        files[f"{LIB}.hb"] = "\n".join(lib.lines) + "\n"
+        head.append(f'import "{LIB}.hb"')
+        twins = [(nm, t) for nm, t in g.atoms if nm.startswith("sig") and not t.unit]
+        if twins and g.p(0.6):  # the same signal name in both files: the root's own, and dev::NAME
+            nm, t = g.pick(twins)
+            g.atoms = [(e, te) for e, te in g.atoms if e != nm] + [(f"{LIB}::{nm}", t)]
+            head.append(f"signal {nm} : {t.hb()} = {g.expr_of(t, [], g.i(0, 2))}")
+            g.atoms.append((nm, t))
+    root = _subsystem(g, head)
+    chains = dict(root.chains)
+    if lib is not None:
+        chains.update(lib.chains)
+    if chains and g.p(0.35 if lib is None else 0.6):
+        _add_level(g, chains, root)
+    fields = dict(root.fields)
+    modules = list(root.modules)
+    levels = list(root.levels)
+    if lib is not None:  # imported sensors nobody reads are dropped (prune_unused): never in the stimulus
+        fields = {**lib.fields, **fields}
+        modules = lib.modules + modules
+        levels = lib.levels + levels
     # stimulus
     names = list(fields)
     changes = []
@@ -786,9 +850,8 @@ def cases(draw, ticks: int = 1000) -> Case:
         tick += g.pick([1, 2, 5, 17, 50, g.i(1, 200)])
         if tick >= ticks:
             break
-    used_levels = [ln for ln in level_names if levels[ln]]
-    disabled = tuple(sorted(set(g.d(st.lists(st.sampled_from(modules + used_levels), max_size=2))))) if g.p(0.2) else ()
-    return Case("\n".join(g.lines) + "\n", fields, changes, ticks, disabled, tuple(modules))
+    disabled = tuple(sorted(set(g.d(st.lists(st.sampled_from(modules + levels), max_size=2))))) if g.p(0.2) else ()
+    return Case("\n".join(root.lines) + "\n", fields, changes, ticks, disabled, tuple(modules), files)
 
 
 def synthetic_changes(circuit, ticks: int = 600, seed: int = 1) -> list[tuple[int, dict[str, int]]]:

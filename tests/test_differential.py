@@ -26,10 +26,11 @@ from hypothesis.control import current_build_context
 from herbertc.backend_c.build import WARN_FLAGS, find_compiler
 from herbertc.backend_c.emit import write_c
 from herbertc.backend_c.loader import CController, load_programs
+from herbertc.driver import compile_file
 from herbertc.interface_of import interface
 from herbertc.lower import lower
 from herbertc.runtime.backends import make_controller
-from herbertc.runtime.stimulus import load_stimulus
+from herbertc.runtime.stimulus import fields_of, load_stimulus
 from strategies import HAVE_CC, REPO, Case, cases, compile_text, csv_text, first_difference
 
 NO_CC = "no C compiler on this machine (install gcc): C not compared"
@@ -82,9 +83,17 @@ def compare(circuit, ticks: list[dict[str, int]], disabled=()) -> str | None:
 
 
 def save_regression(case: Case, why: str) -> Path | None:
-    """Write a shrunk failing case as tests/regressions/NNN.hb (+ .csv); None if already saved."""
+    """Write a shrunk failing case as tests/regressions/NNN.hb (+ .csv, + the files it imports
+    as lib/NNN-NAME.hb); None if already saved."""
     REGRESSIONS.mkdir(exist_ok=True)
     src = case.source("regression")
+    libs = {}
+    if case.files:
+        nums = [int(p.stem) for p in REGRESSIONS.glob("*.hb") if p.stem.isdigit()]
+        stem = f"{max(nums, default=-1) + 1:03d}"
+        for name, text in case.files.items():
+            libs[f"lib/{stem}-{name}"] = text
+            src = src.replace(f'import "{name}"', f'import "lib/{stem}-{name}"')
     header = f"# found by tests/test_differential.py: {why.splitlines()[0][:200]}\n# ticks: {case.ticks}\n"
     if case.disabled:
         header += f"# disabled: {' '.join(case.disabled)}\n"
@@ -95,22 +104,28 @@ def save_regression(case: Case, why: str) -> Path | None:
             return None
     nums = [int(p.stem) for p in REGRESSIONS.glob("*.hb") if p.stem.isdigit()]
     stem = f"{max(nums, default=-1) + 1:03d}"
-    (REGRESSIONS / f"{stem}.csv").write_text(_stimulus_for(case), encoding="utf-8")
+    for rel, lib in libs.items():
+        (REGRESSIONS / rel).parent.mkdir(exist_ok=True)
+        (REGRESSIONS / rel).write_text(lib, encoding="utf-8")
+    circuit = compile_text(case.source("regression"), "regression.hb", case.files)
+    (REGRESSIONS / f"{stem}.csv").write_text(_stimulus_for(case, circuit), encoding="utf-8")
     (REGRESSIONS / f"{stem}.hb").write_text(text, encoding="utf-8")
     return REGRESSIONS / f"{stem}.hb"
 
 
-def _stimulus_for(case: Case) -> str:
-    text = case.stimulus_csv()
+def _stimulus_for(case: Case, circuit) -> str:
+    """The case's stimulus as CSV, over the circuit's sensor fields, to its last tick."""
+    only = set(fields_of(interface(circuit)))
+    text = case.stimulus_csv(only)
     if case.changes[-1][0] != case.ticks - 1:  # the CSV runs to its last row's tick
-        text += f"{case.ticks - 1}," + "," * (len(case.fields) - 1) + "\n"
+        text += f"{case.ticks - 1}," + "," * (len([f for f in case.fields if f in only]) - 1) + "\n"
     return text
 
 
 @settings(max_examples=EXAMPLES, **SETTINGS)
 @given(case=cases(TICKS))
 def test_random_circuits_agree_on_every_wire(case: Case):
-    circuit = compile_text(case.source("rnd"))  # the strategy only writes valid circuits
+    circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)  # the strategy only writes valid circuits
     diff = compare(circuit, case.inputs(), case.disabled)
     if diff is not None:
         ctx = current_build_context()
@@ -125,7 +140,9 @@ def _regressions() -> list[Path]:
 @pytest.mark.parametrize("path", _regressions(), ids=lambda p: p.name)
 def test_regressions(path: Path):
     text = path.read_text(encoding="utf-8")
-    circuit = compile_text(text, path.name)
+    res = compile_file(str(path))  # in place: a composed case imports lib/NNN-*.hb
+    assert res.ok, res.diags.render()
+    circuit = res.circuit
     m = re.search(r"^# ticks: (\d+)", text, re.M)
     d = re.search(r"^# disabled: (.*)$", text, re.M)
     stim = load_stimulus(str(path.with_suffix(".csv")), interface(circuit))
@@ -149,7 +166,7 @@ def test_regressions_exist():
 @given(case=cases(50))
 def test_random_circuits_compile_warning_clean(case: Case, tmp_path_factory):
     d = tmp_path_factory.mktemp("warn")
-    circuit = compile_text(case.source("rnd"))
+    circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
     write_c(lower(circuit), str(d), standalone=True, sources=["rnd.hb"])
     r = subprocess.run([find_compiler(), *WARN_FLAGS, "-o", "prog", *sorted(str(p) for p in d.glob("*.c"))],
                        cwd=d, capture_output=True, text=True)
@@ -173,14 +190,14 @@ def test_random_circuits_under_sanitizers(case: Case, tmp_path_factory):
     if not _sanitizers_ok(d):
         pytest.skip("the sanitizer runtime is missing (-fsanitize=address,undefined does not build or run)")
     (d / "probe.c").unlink()
-    circuit = compile_text(case.source("rnd"))
+    circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
     write_c(lower(circuit), str(d), standalone=True, sources=["rnd.hb"])
     flags = ["-std=c99", "-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
     r = subprocess.run([find_compiler(), *flags, "-o", "prog", *sorted(p.name for p in d.glob("*.c"))],
                        cwd=d, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     args = ["--trace", *[a for m in case.disabled for a in (("--kill", m) if m in case.modules else ("--disable-level", m))]]
-    run = subprocess.run([str(d / "prog"), *args], input=_stimulus_for(case), capture_output=True, text=True)
+    run = subprocess.run([str(d / "prog"), *args], input=_stimulus_for(case, circuit), capture_output=True, text=True)
     assert run.returncode == 0 and not run.stderr, run.stderr
     ctl = make_controller(circuit, "py", None, case.disabled)
     rows = []
@@ -206,3 +223,32 @@ def test_save_regression_writes_a_replayable_case(tmp_path, monkeypatch):
     stim = load_stimulus(str(tmp_path / "000.csv"), interface(circuit))
     assert stim.length == 20
     assert [dict(t) for t in stim.ticks(20)] == case.inputs()
+
+
+def test_save_regression_keeps_the_imported_files(tmp_path, monkeypatch):
+    import test_differential as me
+    from strategies import T
+    monkeypatch.setattr(me, "REGRESSIONS", tmp_path)
+    dev = "circuit dev\nclock 10 Hz\nsensor x : u4\nsensor unread : u4\nsignal s : u4 = x\n"
+    src = ('circuit @NAME@\nclock 10 Hz\nimport "dev.hb"\nsignal s : u4 = dev::s + 1\nactuator a : u4 idle 0\n'
+           "module m -> a {\n  output s\n}\n")
+    case = Case(src, {"x": T("u", 4), "unread": T("u", 4)}, [(0, {"x": 2, "unread": 1}), (5, {"x": 9})], 20,
+                files={"dev.hb": dev})
+    path = me.save_regression(case, "tick 5: example difference")
+    assert (tmp_path / "lib" / "000-dev.hb").read_text() == dev
+    assert 'import "lib/000-dev.hb"' in path.read_text()
+    res = compile_file(str(path))  # as test_regressions replays it
+    assert res.ok, res.diags.render()
+    assert (tmp_path / "000.csv").read_text().splitlines()[0] == "tick,x"  # the dropped sensor is no column
+    stim = load_stimulus(str(tmp_path / "000.csv"), interface(res.circuit))
+    assert [dict(t) for t in stim.ticks(20)] == [{"x": v["x"]} for v in case.inputs()]
+    assert compare(res.circuit, case.inputs()) is None
+
+
+@settings(max_examples=60, **SETTINGS)
+@given(case=cases(50))
+def test_composed_cases_are_generated(case: Case):
+    """The strategy's composed circuits compile, with their namespace twins qualified."""
+    circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
+    if case.files:
+        assert "dev.hb" in [Path(f).name for f in circuit.files]
