@@ -8,6 +8,7 @@ sensor it is compared with.  Constant sub-expressions are folded (`e.folded`).
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import TypeGuard
 
 from .. import ast as A
 from .. import ir
@@ -148,6 +149,7 @@ class Checker:
 
     # ------------------------------------------------------------- pieces
     def _table(self, e: A.Index, exp: Type | None) -> Type:
+        assert isinstance(e.base, A.NameRef)  # check() sends only NAME[i] of a table constant here
         k = e.base.ref
         if k.type is None:
             self._const(k)
@@ -295,7 +297,7 @@ class Checker:
             if t is ERR:
                 return ERR
             if isinstance(t, IntT) and t.literal:
-                e.folded = -e.operand.folded
+                e.folded = -_folded(e.operand)
                 e.ty = int_type_for(e.folded)
                 if isinstance(exp, (IntT, BitT, BitsT)) and not (isinstance(exp, IntT) and exp.literal):
                     return self._fit(e, e.folded, exp)
@@ -310,8 +312,8 @@ class Checker:
             if not isinstance(t, IntT):
                 return self.err("E0201", f"`-` needs an integer, not {t}", e.operand.span)
             if t.literal:
-                e.folded = -e.operand.folded
-                return int_type_for(e.folded)
+                e.folded = -_folded(e.operand)
+                return int_type_for(_folded(e))
             return t
         if not isinstance(t, (IntT, BitsT)):  # "~"
             return self.err("E0201", f"`~` needs an integer or bit vector, not {t}" +
@@ -340,7 +342,7 @@ class Checker:
                 return self.err("E0201", f"`{op}` shifts an integer or bit vector by an integer, not {a} by {b}", e.span)
             if _lit(a) and _lit(b):
                 self._fold(e)
-                return int_type_for(e.folded)
+                return int_type_for(_folded(e))
             if _lit(a):
                 return self.err("E0204", f"`{op}` of an untyped constant has no width", e.left.span, help="give it a type: u8(1) << n")
             return a
@@ -387,7 +389,7 @@ class Checker:
             if isinstance(a, IntT) and isinstance(b, IntT):
                 if _lit(a) and _lit(b):
                     self._fold(e)
-                    return int_type_for(e.folded)
+                    return int_type_for(_folded(e))
                 return promote(a, b)
             return self.err("E0201", f"`{op}` is for bit vectors, integers or bits, not {a} and {b}", e.span)
         # + - * / %
@@ -396,7 +398,7 @@ class Checker:
                             help="use count(v) to turn a bit vector into a number" if isinstance(a, BitsT) or isinstance(b, BitsT) else None)
         if _lit(a) and _lit(b):
             self._fold(e)
-            return int_type_for(e.folded)
+            return int_type_for(_folded(e))
         r = promote(a, b)
         if op in ("+", "-"):
             if a.unit and b.unit and a.unit != b.unit:
@@ -432,7 +434,7 @@ class Checker:
             if not isinstance(t, (IntT, BitsT, BitT)):
                 return self.err("E0201", f"cannot convert {t} to {target}", e.args[0].span)
             if _lit(t):
-                e.folded = wrap(e.args[0].folded, target)
+                e.folded = wrap(_folded(e.args[0]), target)
             if isinstance(target, IntT) and isinstance(t, IntT):
                 target = IntT(target.signed, target.width, t.unit)
             return target
@@ -473,22 +475,22 @@ class Checker:
                 return self.err("E0201", f"{f}() needs a bit, not {t}", e.args[0].span)
             return BIT
         if f in ("min", "max"):
-            a = self.check(e.args[0], exp if isinstance(exp, IntT) else None)
-            b = self.check(e.args[1], None if _lit(a) else a)
-            if _lit(a) and not _lit(b):
-                a = self.adapt(e.args[0], b)
-            if ERR in (a, b):
+            ta = self.check(e.args[0], exp if isinstance(exp, IntT) else None)
+            tb = self.check(e.args[1], None if _lit(ta) else ta)
+            if _lit(ta) and not _lit(tb):
+                ta = self.adapt(e.args[0], tb)
+            if ERR in (ta, tb):
                 return ERR
-            if not isinstance(a, IntT) or not isinstance(b, IntT):
-                return self.err("E0201", f"{f}() needs integers, not {a} and {b}", e.span)
-            return self._unify(a, b, e.span, f"the arguments of {f}()")
+            if not isinstance(ta, IntT) or not isinstance(tb, IntT):
+                return self.err("E0201", f"{f}() needs integers, not {ta} and {tb}", e.span)
+            return self._unify(ta, tb, e.span, f"the arguments of {f}()")
         if f == "abs":
-            a = self.check(e.args[0], exp if isinstance(exp, IntT) else None)
-            if a is ERR:
+            ta = self.check(e.args[0], exp if isinstance(exp, IntT) else None)
+            if ta is ERR:
                 return ERR
-            if not isinstance(a, IntT) or a.literal:
-                return self.err("E0201", f"abs() needs a typed integer, not {a}", e.span)
-            return a
+            if not isinstance(ta, IntT) or ta.literal:
+                return self.err("E0201", f"abs() needs a typed integer, not {ta}", e.span)
+            return ta
         # bit-vector functions
         v = self.check(e.args[0])
         if v is ERR:
@@ -544,6 +546,8 @@ class Checker:
     # ------------------------------------------------------------- declarations
     def _const(self, k: ir.Const) -> None:
         d = k.decl
+        if d is None:  # not from source: its type and value are given
+            return
         if k.checking:
             self.err("E0501", f"constant '{k.name}' is defined in terms of itself", d.name_span)
             k.type = ERR
@@ -607,7 +611,14 @@ class Checker:
         self.module, self.owner = saved
 
 
-def _lit(t: Type) -> bool:
+def _folded(e: A.Expr) -> int:
+    """The value of an expression of untyped-constant type: check_types folds every one."""
+    assert e.folded is not None
+    return e.folded
+
+
+def _lit(t: Type) -> TypeGuard[IntT]:
+    """An untyped integer constant (its type is fitted where it is used)."""
     return isinstance(t, IntT) and t.literal
 
 
