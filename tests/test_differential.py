@@ -1,6 +1,9 @@
 """Differential testing: random valid circuits (tests/strategies.py) with random stimuli,
 every wire compared on every tick across the reference evaluator, the Python backend
-and the C backend.  Without a C compiler, ref and py are still compared; the C side
+and the C backend.  About a third of the circuits are composed of two files: dev.hb, a
+subsystem that checks alone, and the root that imports it, reads its signals (a name
+both declare is `dev::NAME`), adds devices and modules and inserts levels into dev.hb's
+chains with `<+`.  Without a C compiler, ref and py are still compared; the C side
 skips (test_the_c_backend_is_compared says so), as do the C-only tests.
 
 Regular run: 500 circuits x 1000 ticks.  A longer campaign (any size):
@@ -8,8 +11,9 @@ Regular run: 500 circuits x 1000 ticks.  A longer campaign (any size):
     HERBERTC_DIFF_EXAMPLES=10000 python -m pytest tests/test_differential.py -k agree -x
 
 (HERBERTC_DIFF_TICKS changes the ticks per circuit.)  A failure is shrunk by hypothesis
-and the shrunk case is saved as tests/regressions/NNN.hb + NNN.csv (stimulus), which
-test_regressions replays forever after.
+and the shrunk case is saved as tests/regressions/NNN.hb + NNN.csv (stimulus) and, for a
+composed case, tests/regressions/lib/NNN-dev.hb (what it imports), which test_regressions
+replays forever after.
 """
 from __future__ import annotations
 
