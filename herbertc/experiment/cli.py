@@ -8,6 +8,7 @@ from pathlib import Path
 from herbertc.cli_args import output_path, positive_int, positive_seconds, seed
 from herbertc.errors import UsageError, UserError
 
+from .pages import WHICH
 from .store import DEFAULT
 
 
@@ -50,6 +51,10 @@ def register(sub) -> None:
     q.add_argument("--markdown", metavar="FILE.md", type=output_path(".md"),
                    help="the paper-vs-simulation tables as markdown; a file with the generated-section "
                         "markers keeps everything outside them")
+    q.add_argument("--pages", choices=WHICH, default="key",
+                   help="HTML replay pages beside the report (herbertc view), made by running the trial again "
+                        "and checked against its stored trajectory hash: none, key (the worst and a typical "
+                        "trial, default) or all")
 
 
 def _add_trial_flags(q: argparse.ArgumentParser) -> None:
@@ -197,7 +202,7 @@ def cmd_report(args) -> int:
     with Store(args.store) as store:
         rep = report.build(store, args.names)
     if args.output:
-        rep.write_html(args.output)
+        rep.write_html(args.output, args.pages)
         print(f"wrote {args.output}")
     if args.markdown:
         rep.write_markdown(args.markdown)

@@ -107,16 +107,51 @@ class _LastRow(list):
             super().append(row)
 
 
-def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> WorldRun:
+def _disabled(c, variant: Variant) -> frozenset:
+    return frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
+
+
+def _run_world(exp: Experiment, seed: int, variant: Variant, ctl):
+    """The trial's world run with controller `ctl`: (scenario, cosim Result)."""
     from herbertc.runtime.cosim import run
     from herbertc.world.scenario import load_scenario
-    path = str(registry.circuit_path(exp))
-    c = _compiled(path, variant.params)
-    disabled = frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
-    ctl = _controller(path, variant.params, disabled, backend)
     sc = load_scenario(registry.scenario_path(exp), seed)
     seconds = variant.seconds if variant.seconds is not None else exp.seconds
-    r = run(sc, ctl, duration=seconds, progress=False)
+    return sc, run(sc, ctl, duration=seconds, progress=False)
+
+
+@dataclass
+class Replay:
+    """A trial run again with every wire kept, for its HTML page (herbertc/viewer)."""
+
+    circuit: object      # ir.Circuit
+    controller: object   # runtime.world_run.WorldController (columns, rows)
+    scenario: object     # world.scenario.Scenario
+    result: object       # runtime.cosim.Result
+
+    @property
+    def trajectory_sha256(self) -> str:
+        return hashlib.sha256(self.result.csv_text().encode()).hexdigest()
+
+
+def replay(exp: Experiment, seed: int, variant: Variant, backend: str) -> Replay:
+    """Run a world trial again, keeping every wire of every tick.  The run is the stored
+    trial's (same seed, same code): the caller compares `trajectory_sha256` with the
+    store's to be sure."""
+    from herbertc.runtime.world_run import WorldController
+    if exp.trial is not None:
+        raise ValueError(f"experiment {exp.name} runs a custom trial: no world run to replay")
+    c = _compiled(str(registry.circuit_path(exp)), variant.params)
+    ctl = WorldController(c, backend, set(_disabled(c, variant)))
+    sc, r = _run_world(exp, seed, variant, ctl)
+    return Replay(c, ctl, sc, r)
+
+
+def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> WorldRun:
+    path = str(registry.circuit_path(exp))
+    c = _compiled(path, variant.params)
+    ctl = _controller(path, variant.params, _disabled(c, variant), backend)
+    sc, r = _run_world(exp, seed, variant, ctl)
     col = r.columns.index
     a = np.array([[row[col("time_s")], row[col("x_m")], row[col("y_m")], row[col("heading_deg")]] for row in r.rows])
     return WorldRun(seed, a[:, 0], a[:, 1], a[:, 2], a[:, 3], r.contacts, list(r.touched),
