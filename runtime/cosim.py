@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Callable, Mapping
 
 from ..world.body import COLUMNS as BODY_COLUMNS
-from ..world.body import Body, CanPlace
+from ..world.body import Body, CanPlace, Scan
 from ..world.devices import Device
 from ..world.infrared import pack_bits
 from ..world.office import OfficeWorld
@@ -60,6 +60,7 @@ class Result:
     timing: dict[str, float] = field(default_factory=dict)  # wall seconds per part
     sim_time: float = 0.0
     cans: list[CanPlace] = field(default_factory=list)  # where every can ended up (with the body)
+    scans: list[Scan] = field(default_factory=list)  # every striper sweep, when run(keep_scans=True)
 
     def column(self, name: str) -> list:
         i = self.columns.index(name)
@@ -88,11 +89,12 @@ def _fmt(v: object) -> str:
 def run(scenario: Scenario | str | Path, controller: Controller, binding: Binding | str | Path | None = None,
         duration: float | None = None, robot: RobotSpec | str | Path | None = None, physics_hz: float = 200.0,
         on_tick: Callable[[Tick], None] | None = None, extra_devices: Mapping[str, Device] | None = None,
-        progress: bool | None = None, seed: int | None = None) -> Result:
+        progress: bool | None = None, seed: int | None = None, keep_scans: bool = False) -> Result:
     """Run `controller` in the scenario's world for `duration` s (default: the scenario's).
 
     binding/robot default to world/robots/herbert.toml.  extra_devices: devices other
-    models provide (arm, striper), bound by name like the world's own.
+    models provide (arm, striper), bound by name like the world's own.  keep_scans: keep
+    every striper sweep's image on the result (for the HTML replay; 8 KB a sweep).
     """
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, seed)
     if isinstance(scenario, Scenario) and seed is not None:
@@ -100,7 +102,7 @@ def run(scenario: Scenario | str | Path, controller: Controller, binding: Bindin
     spec = robot if isinstance(robot, RobotSpec) else load_robot(robot or HERBERT)
     b = binding if isinstance(binding, Binding) else load_binding(binding or HERBERT)
     world = OfficeWorld(sc, spec, physics_hz)
-    body = Body(world)
+    body = Body(world, keep_scans)
     devices = dict(world.devices())
     devices.update(body.devices())
     devices.update(extra_devices or {})
@@ -196,7 +198,7 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
         sys.stderr.write(f"\r[{'#' * 40}] {world.t:6.1f}/{duration:.1f} s\n")
     return Result(world.scenario, world.robot, columns, rows, world.contacts, list(world.touched),
                   {"physics": t_phys, "sensors": t_sens, "controller": t_ctrl}, n_steps / physics_hz,
-                  body.cans() if body is not None else [])
+                  body.cans() if body is not None else [], body.scans if body is not None else [])
 
 
 def _last_bits(world: OfficeWorld, ring: str) -> int:

@@ -83,7 +83,7 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
         what = f"--seconds {seconds:g}" if seconds is not None else f"{scenario} (its duration)"
         raise run_too_long(what, ticks, float(c.clock_hz), max_ticks)
     ctl = WorldController(c, backend, disabled)
-    res = run(sc, ctl, binding=robot, robot=robot, duration=seconds)
+    res = run(sc, ctl, binding=robot, robot=robot, duration=seconds, keep_scans=outputs.html is not None)
     name = Path(scenario).name
     if outputs.trajectory:
         with atomic_output(outputs.trajectory) as tmp:

@@ -327,3 +327,92 @@ def test_view_world_run_checks_the_trajectory(tmp_path: Path):
     rc, _, err = run_cli("view", str(trace), "--circuit", str(NAV), "--world", course, "--trajectory", str(trace),
                          "-o", str(tmp_path / "x.html"))
     assert rc == 1 and "not a trajectory" in err
+
+
+# ---- the body: the arm's side view and the striper's sweeps ------------------------------------
+
+REACH = ROOT / "circuits" / "examples" / "reach.hb"
+REACH_WORLD = ROOT / "tests" / "world_body" / "reach.toml"
+
+
+@pytest.fixture(scope="module")
+def reach_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("reach")
+    rc, _, err = run_cli("simulate", str(REACH), "--world", str(REACH_WORLD), "--seconds", "40",
+                         "--trajectory", str(tmp / "traj.csv"), "--trace", str(tmp / "t.csv"),
+                         "--html", str(tmp / "reach.html"))
+    assert rc == 0, err
+    rows = (tmp / "traj.csv").read_text().splitlines()
+    head = rows[0].split(",")
+    return tmp, [dict(zip(head, r.split(","))) for r in rows[1:]]
+
+
+def _data(path: Path) -> dict:
+    m = re.search(r'<script type="application/json" id="data">(.*?)</script>', path.read_text(), re.S)
+    assert m
+    return json.loads(m.group(1).replace("<\\/", "</"))
+
+
+def test_side_view_and_sweeps_come_from_the_run(reach_run):
+    from herbertc.world.workspace import world_to_arm
+    tmp, traj = reach_run
+    w = _data(tmp / "reach.html")["world"]
+    arm, striper = w["arm"], w["striper"]
+    hand = unrle(arm["hand"], len(traj))
+    for t in (0, 200, 500, len(traj) - 1):
+        r = traj[t]
+        pose = (float(r["x_m"]), float(r["y_m"]), math.radians(float(r["heading_deg"])))
+        u, _ = world_to_arm(pose, (float(r["tip_x_m"]), float(r["tip_y_m"])))
+        hu, hz = map(float, hand[t].split(","))
+        assert abs(hu - u) < 2e-3 and abs(hz - float(r["tip_z_m"])) < 1e-3
+    assert unrle(arm["holding"], len(traj)) == [r["holding"] for r in traj]
+    assert any(r["holding"] != "-" for r in traj), "the reach circuit grasps the can"
+    # the table the can stands on is cut by the hand's slab at the start (reach.toml: a 28" table)
+    boxes = json.loads(unrle(arm["sections"], len(traj))[0])
+    assert any(abs(b[3] - 28 * 0.0254) < 0.02 for b in boxes), boxes
+    # one sweep per 32/30 s, each with the report the trajectory shows from its tick on
+    scans = striper["scans"]
+    assert abs(len(scans) - 40 / (32 / 30)) <= 1.5
+    for s in scans:
+        r = traj[s["t"]]
+        assert s["report"] == [int(r["can_seen"]), int(r["can_x"]), int(r["can_y"]), int(r["can_disparity"])]
+        assert s["img"].startswith("data:image/png;base64,")
+    assert any(s["best"] for s in scans), "the striper sees the can at some sweep"
+
+
+def test_view_of_the_csvs_draws_the_side_view_but_has_no_sweeps(reach_run):
+    tmp, traj = reach_run
+    rc, _, err = run_cli("view", str(tmp / "t.csv"), "--circuit", str(REACH), "--world", str(REACH_WORLD),
+                         "--trajectory", str(tmp / "traj.csv"), "-o", str(tmp / "view.html"))
+    assert rc == 0, err
+    a, b = _data(tmp / "reach.html")["world"], _data(tmp / "view.html")["world"]
+    assert a["arm"] == b["arm"]
+    assert b["striper"] is None  # the images are not in the trajectory CSV (docs/viewer.md)
+
+
+def test_browser_draws_the_arm_and_the_latest_sweep(chromium, reach_run):
+    from herbertc.viewer.screenshot import open_page, seek
+    tmp, traj = reach_run
+    page, console, requests = open_page(chromium, tmp / "reach.html")
+    assert page.is_visible("#arm") and page.is_visible("#striper")
+    scans = json.loads(page.evaluate("JSON.stringify(window.herbertcView.data.world.striper.scans.map(s => s.t))"))
+    seen = next(s for s in scans if traj[s]["can_seen"] == "1")
+    for t in (0, seen, seen + 3, len(traj) - 1):
+        seek(page, t)
+        r = traj[t]
+        k = max(j for j, s in enumerate(scans) if s <= t)
+        text = page.inner_text("#stripertext")
+        assert text.startswith(f"sweep {k + 1} of {len(scans)} at tick {scans[k]}"), (t, text)
+        assert (f"can at x {r['can_x']}, y {r['can_y']}, disparity {r['can_disparity']}" in text) == \
+            (r["can_seen"] == "1"), (t, text)
+        arm = page.inner_text("#armtext")
+        assert f"fingers {float(r['hand_sep_in']):.2f} in apart" in arm, (t, arm)
+        assert ("holding " + r["holding"] in arm) == (r["holding"] != "-")
+    # the image is drawn: the striper canvas is not blank where the sweep has returns
+    seek(page, seen)
+    dark = page.evaluate("""() => { const cv = document.getElementById('striper');
+      const d = cv.getContext('2d').getImageData(0, 0, cv.width, cv.height - 12).data; let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] < 200) n++; return n; }""")
+    assert dark > 100
+    assert requests == [(tmp / "reach.html").resolve().as_uri()]
+    assert _clean(console) == []

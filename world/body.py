@@ -71,6 +71,15 @@ def _uses_striper(name: str) -> bool:
 
 
 @dataclass(frozen=True)
+class Scan:
+    """One striper sweep as the LOVP chain saw it (kept for the HTML replay only)."""
+
+    time_s: float
+    disparity: np.ndarray  # N_ROWS x N_COLS raw disparities
+    report: CanReport
+
+
+@dataclass(frozen=True)
 class CanPlace:
     """Where a can is at the end of a run (world frame)."""
 
@@ -86,8 +95,10 @@ class Body:
     """The arm, hand and striper of the robot in `world`; `activate` with the device
     names a circuit binds, then `step()` after every physics step of the world."""
 
-    def __init__(self, world: "OfficeWorld") -> None:
+    def __init__(self, world: "OfficeWorld", keep_scans: bool = False) -> None:
         self.world = world
+        self.keep_scans = keep_scans  # every sweep's image in `scans` (memory: 8 KB a sweep)
+        self.scans: list[Scan] = []
         self.hand: HandWorld | None = None
         self.striper: Striper | None = None
         self.arm_command = "stop"
@@ -155,8 +166,11 @@ class Body:
         if self.striper is None:
             return 0
         if self._report_step != self.world.steps:
-            self.report = find_cans(self.striper.sweep(self.visible_solids(), self.world.pose))
+            disparity = self.striper.sweep(self.visible_solids(), self.world.pose)
+            self.report = find_cans(disparity)
             self._report_step = self.world.steps
+            if self.keep_scans:
+                self.scans.append(Scan(self.world.t, disparity, self.report))
         return self.report.sensors()[name]
 
     # ----------------------------------------------------------------- stepping

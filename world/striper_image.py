@@ -17,7 +17,7 @@ from .solids import INCH, Solid  # noqa: E402
 from .striper import N_COLS, N_ROWS, Pose, sweep  # noqa: E402
 
 
-def _gray(disparity: np.ndarray) -> np.ndarray:
+def shade(disparity: np.ndarray) -> np.ndarray:
     """Figure 4-6 shading: white = no return, darker = larger disparity (nearer)."""
     img = np.ones(disparity.shape, dtype=float)
     nz = disparity > 0
@@ -26,7 +26,7 @@ def _gray(disparity: np.ndarray) -> np.ndarray:
 
 
 def draw_report(ax: plt.Axes, disparity: np.ndarray, report: CanReport) -> None:
-    ax.imshow(_gray(disparity), cmap="gray", vmin=0, vmax=1, interpolation="nearest",
+    ax.imshow(shade(disparity), cmap="gray", vmin=0, vmax=1, interpolation="nearest",
               extent=(0, N_COLS, N_ROWS * ROW_STRETCH, 0), aspect="equal")
     for c in report.rejected:  # arch-like mark over the candidate's bottom (figure 4-16)
         y = (c.bottom_row + 1) * ROW_STRETCH + 2

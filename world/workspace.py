@@ -62,6 +62,26 @@ def arm_to_world(pose: Pose, uw: tuple[float, float]) -> tuple[float, float]:
     return (x + c * fx - s * fy, y + s * fx + c * fy)
 
 
+def slab_extent(pose: Pose, s: Solid, half: float, poly: np.ndarray | None = None) -> tuple[float, float] | None:
+    """The u-extent of solid `s` inside the hand's slab |w| <= half of the arm plane at
+    `pose` (None: it does not cut the slab, or lies outside the side view's reach).
+    `poly`: its footprint already in the arm frame, when the caller has it."""
+    if s.footprint is None:
+        cu, cw = world_to_arm(pose, s.center)
+        r = float(s.radius)
+        if abs(cw) - r > half:
+            return None
+        du = math.sqrt(max(0.0, r * r - max(0.0, abs(cw) - half) ** 2))
+        ext: tuple[float, float] | None = (cu - du, cu + du)
+    else:
+        if poly is None:
+            poly = np.array([world_to_arm(pose, p) for p in s.footprint])
+        ext = _clip_slab(poly, half)
+    if ext is None or ext[1] < -0.3 or ext[0] > 2.0:
+        return None
+    return ext
+
+
 def _still(body: pymunk.Body, gravity, damping, dt) -> None:
     """velocity_func of a frozen can: no gravity, no motion."""
     body.velocity = (0.0, 0.0)
@@ -210,19 +230,13 @@ class HandWorld:
             poly = self._arm_poly(s)
             if poly is None:
                 cu, cw = world_to_arm(self.pose, s.center)
-                r = float(s.radius)
                 m = s.material
-                self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, r, m.albedo, m.top_glossy or m.glossy))
-                if abs(cw) - r > half:
-                    continue
-                du = math.sqrt(max(0.0, r * r - max(0.0, abs(cw) - half) ** 2))
-                ext = (cu - du, cu + du)
+                self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, float(s.radius), m.albedo,
+                                                     m.top_glossy or m.glossy))
             else:
                 self._static_targets.append(Prism(poly, s.z_bottom, s.z_top, s.material.albedo))
-                ext = _clip_slab(poly, half)
-                if ext is None:
-                    continue
-            if ext[1] < -0.3 or ext[0] > 2.0:
+            ext = slab_extent(self.pose, s, half, poly)
+            if ext is None:
                 continue
             extras.append(pymunk.Poly(self.space.static_body, [(ext[0], s.z_bottom), (ext[1], s.z_bottom),
                                                                (ext[1], s.z_top), (ext[0], s.z_top)]))

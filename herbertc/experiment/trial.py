@@ -111,13 +111,13 @@ def _disabled(c, variant: Variant) -> frozenset:
     return frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
 
 
-def _run_world(exp: Experiment, seed: int, variant: Variant, ctl):
+def _run_world(exp: Experiment, seed: int, variant: Variant, ctl, keep_scans: bool = False):
     """The trial's world run with controller `ctl`: (scenario, cosim Result)."""
     from herbertc.runtime.cosim import run
     from herbertc.world.scenario import load_scenario
     sc = load_scenario(registry.scenario_path(exp), seed)
     seconds = variant.seconds if variant.seconds is not None else exp.seconds
-    return sc, run(sc, ctl, duration=seconds, progress=False)
+    return sc, run(sc, ctl, duration=seconds, progress=False, keep_scans=keep_scans)
 
 
 @dataclass
@@ -143,7 +143,7 @@ def replay(exp: Experiment, seed: int, variant: Variant, backend: str) -> Replay
         raise ValueError(f"experiment {exp.name} runs a custom trial: no world run to replay")
     c = _compiled(str(registry.circuit_path(exp)), variant.params)
     ctl = WorldController(c, backend, set(_disabled(c, variant)))
-    sc, r = _run_world(exp, seed, variant, ctl)
+    sc, r = _run_world(exp, seed, variant, ctl, keep_scans=True)
     return Replay(c, ctl, sc, r)
 
 

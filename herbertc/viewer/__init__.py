@@ -12,7 +12,7 @@ packets and mode memory, waveforms, the map for world runs, a search box.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
@@ -35,6 +35,7 @@ class WorldRun:
     scenario: object  # herbertc.world.scenario.Scenario
     trajectory: Table
     robot: object = None  # RobotSpec; None: Herbert
+    scans: list = field(default_factory=list)  # world.body.Scan: the striper's sweeps (not in the CSVs)
 
 
 def read_trace(path: str | Path) -> Table:
@@ -144,5 +145,6 @@ def write_run_page(path: str | Path, c: ir.Circuit, columns, rows, title: str, s
         world = None
         if scenario is not None:
             result.write_trajectory(Path(tmp) / "trajectory.csv")
-            world = WorldRun(scenario, read_trajectory(Path(tmp) / "trajectory.csv"), robot)
+            world = WorldRun(scenario, read_trajectory(Path(tmp) / "trajectory.csv"), robot,
+                             list(getattr(result, "scans", [])))
     write_page(path, c, trace, world, title)

@@ -1,6 +1,7 @@
 """The map of a world run for the page: solids (styled as world/plot.py draws them),
 start and home, the trajectory, each IR ring's beams in the robot's frame and, per
-tick, which beams see something (run-length encoded like every other wire)."""
+tick, which beams see something (run-length encoded like every other wire); for runs
+with the arm its side view (arm.py), with the striper its sweeps (striper.py)."""
 from __future__ import annotations
 
 from matplotlib.colors import to_hex
@@ -43,7 +44,10 @@ def world_data(run, ticks: int) -> dict:
                "lights": [[r3(lamp.center[0]), r3(lamp.center[1]), r3(lamp.radius)] for lamp in sc.lights],
                "people": [[[r3(x), r3(y)] for x, y in list(p.path) + ([p.path[0]] if p.loop else [])]
                           for p in sc.people]}
-    return {"name": sc.name, "bounds": [round(v, 3) for v in sc.bounds()], "solids": solids, **circles,
+    from .arm import side_view
+    from .striper import scans_data
+    extra = {"arm": side_view(sc, traj), "striper": scans_data(run.scans, [float(v) for v in col["time_s"]])}
+    return {**extra, "name": sc.name, "bounds": [round(v, 3) for v in sc.bounds()], "solids": solids, **circles,
             "start": [sc.start.x, sc.start.y], "home": [sc.home.x, sc.home.y], "radius": spec.base.diameter / 2,
             "x": [round(float(v), 3) for v in col["x_m"]], "y": [round(float(v), 3) for v in col["y_m"]],
             "h": [round(float(v), 1) for v in col["heading_deg"]],

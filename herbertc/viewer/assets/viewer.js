@@ -229,12 +229,101 @@
     };
   }
 
+  // ---- the arm's side view (world runs with the arm): u forward of the body's front, z up
+  const A = W && W.arm;
+  let drawArm = () => {};
+  if (W && (W.arm || W.striper)) document.body.classList.add("body");
+  if (A) {
+    $("arm-box").hidden = false;
+    const cv = $("arm"), ctx = cv.getContext("2d");
+    const U0 = -0.3, U1 = 1.0, Z0 = -0.02, Z1 = 1.85;  // room for the elbow above the shoulder
+    const sc = Math.min(cv.width / (U1 - U0), cv.height / (Z1 - Z0));
+    const P = (u, z) => [(u - U0) * sc, cv.height - (z - Z0) * sc];
+    const at = (r, t) => r.v[r.i[runAt(r, t)]];
+    const pt = (s) => s.split(",").map(Number);
+    const rect = (u0, u1, z0, z1) => { const [a, b] = P(u0, z1), [c, d] = P(u1, z0); return [a, b, c - a, d - b]; };
+    const parsed = new Map();
+    const boxes = (s) => { if (!parsed.has(s)) parsed.set(s, JSON.parse(s)); return parsed.get(s); };
+    function elbow(h) { // the arm's inverse kinematics, elbow-up (world/arm.py ArmGeometry.ik)
+      const wu = h[0] - A.wrist_to_hand[0], wz = h[1] - A.wrist_to_hand[1];
+      const du = wu - A.shoulder[0], dz = wz - A.shoulder[1], d2 = du * du + dz * dz;
+      const c2 = (d2 - A.l1 * A.l1 - A.l2 * A.l2) / (2 * A.l1 * A.l2);
+      if (c2 > 1 + 1e-9 || c2 < -1) return null;
+      const q2 = -Math.acos(Math.min(1, c2)), q1 = Math.atan2(dz, du) - Math.atan2(A.l2 * Math.sin(q2), A.l1 + A.l2 * Math.cos(q2));
+      return [[A.shoulder[0] + A.l1 * Math.cos(q1), A.shoulder[1] + A.l1 * Math.sin(q1)], [wu, wz]];
+    }
+    drawArm = (t) => {
+      ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, cv.width, cv.height);
+      const [w0, w1, z0, z1] = A.workspace;
+      ctx.setLineDash([4, 3]); ctx.strokeStyle = "#999"; ctx.lineWidth = 1; ctx.strokeRect(...rect(w0, w1, z0, z1)); ctx.setLineDash([]);
+      ctx.fillStyle = "#d5d8dc"; ctx.fillRect(...rect(U0, 0, 0, 1.12));  // the body, its front at u = 0
+      ctx.strokeStyle = "#000"; ctx.beginPath(); ctx.moveTo(...P(U0, 0)); ctx.lineTo(...P(U1, 0)); ctx.stroke();
+      for (const [u0, u1, b0, b1] of boxes(at(A.sections, t))) { ctx.fillStyle = "#a6744a"; ctx.fillRect(...rect(u0, u1, b0, b1)); }
+      const near = at(A.near, t), holding = at(A.holding, t), h = pt(at(A.hand, t));
+      if (near) {
+        const [, cu, cw] = near.split(","), u = +cu, [dia, ht] = A.can;
+        let cz = 0; // the can stands on the highest surface under it
+        for (const [u0, u1, , b1] of boxes(at(A.sections, t))) if (u >= u0 && u <= u1 && b1 > cz) cz = b1;
+        if (near.split(",")[0] === holding) cz = h[1] + A.finger[1] / 2 - ht / 2;  // held between the fingers
+        ctx.fillStyle = Math.abs(+cw) < 0.02 ? "#c0392b" : "rgba(192,57,43,0.45)"; ctx.fillRect(...rect(u - dia / 2, u + dia / 2, cz, cz + ht));
+      }
+      const path = A.hand; // the fingertip's path so far
+      ctx.strokeStyle = "rgba(52,152,219,0.7)"; ctx.lineWidth = 1; ctx.beginPath();
+      const last = runAt(path, t);
+      for (let j = 0; j <= last; j++) { const [x, y] = P(...pt(path.v[path.i[j]])); if (j) ctx.lineTo(x, y); else ctx.moveTo(x, y); }
+      ctx.stroke();
+      const e = elbow(h);
+      if (e) {
+        ctx.strokeStyle = "#34495e"; ctx.lineWidth = 3; ctx.beginPath(); ctx.moveTo(...P(...A.shoulder));
+        ctx.lineTo(...P(...e[0])); ctx.lineTo(...P(...e[1])); ctx.lineTo(...P(h[0], h[1] + A.finger[1])); ctx.stroke();
+      }
+      const [fd, fl, ph] = A.finger;
+      ctx.fillStyle = "#2c3e50"; ctx.fillRect(...rect(h[0] - fd / 2, h[0] + fd / 2, h[1] + fl, h[1] + fl + ph));
+      ctx.strokeStyle = "#2c3e50"; ctx.lineWidth = 1.5; ctx.strokeRect(...rect(h[0] - fd / 2, h[0] + fd / 2, h[1], h[1] + fl));
+      const sep = at(A.sep, t);
+      $("armtext").textContent = "hand " + (h[0] / 0.0254).toFixed(1) + " in out, " + (h[1] / 0.0254).toFixed(1) +
+        " in up; fingers " + (+sep).toFixed(2) + " in apart" + (holding !== "-" ? "; holding " + holding : "") +
+        (near ? "; nearest can " + near.split(",")[0] + " " + (+near.split(",")[2] / 0.0254).toFixed(1) + " in off the plane" : "");
+    };
+  }
+
+  // ---- the striper's latest sweep, with the LOVP chain's verdict (figure 4-16)
+  const S = W && W.striper;
+  let drawStriper = () => {};
+  if (S) {
+    $("striper-box").hidden = false;
+    const cv = $("striper"), ctx = cv.getContext("2d");
+    const kx = cv.width / S.cols, ky = kx * S.stretch / 2;
+    cv.height = Math.round(S.rows * ky) + 12;
+    const times = S.scans.map((s) => s.t);
+    const imgs = S.scans.map((s) => { const im = new Image(); im.onload = () => seek(tick); im.src = s.img; return im; });
+    drawStriper = (t) => {
+      let lo = -1, hi = times.length - 1; // the last sweep at or before t
+      while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (times[mid] <= t) lo = mid; else hi = mid - 1; }
+      ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, cv.width, cv.height);
+      if (lo < 0) { $("stripertext").textContent = "no sweep yet"; return; }
+      const s = S.scans[lo], im = imgs[lo];
+      ctx.imageSmoothingEnabled = false;
+      if (im.complete && im.naturalWidth) ctx.drawImage(im, 0, 0, S.cols * kx, S.rows * ky);
+      const bar = (c, colour, w) => {
+        const y = Math.min(cv.height - 3, (c[2] + 1) * ky + 3);
+        ctx.strokeStyle = colour; ctx.lineWidth = w; ctx.beginPath(); ctx.moveTo(c[0] * kx, y); ctx.lineTo(c[1] * kx, y); ctx.stroke();
+      };
+      for (const c of s.rejected) bar(c, "#000", 1.5);
+      if (s.best) bar(s.best, "#e74c3c", 4);
+      const [seen, x, y, disp] = s.report;
+      $("stripertext").textContent = "sweep " + (lo + 1) + " of " + S.scans.length + " at tick " + s.t + ": " +
+        (seen ? "can at x " + x + ", y " + y + ", disparity " + disp : "no can") +
+        (s.rejected.length ? "; " + s.rejected.length + " candidate(s) rejected" : "");
+    };
+  }
+
   function draw() {
     const t = tick;
     slider.value = String(t);
     if (document.activeElement !== tickBox) tickBox.value = String(t);
     $("clock").textContent = "t = " + (t / HZ).toFixed(2) + " s";
-    drawDiagram(t); drawTables(t); drawWaves(t); drawMap(t);
+    drawDiagram(t); drawTables(t); drawWaves(t); drawMap(t); drawArm(t); drawStriper(t);
     document.body.dataset.tick = String(t);
   }
 
