@@ -465,6 +465,14 @@ class Gen:
                 self.dur_params.append(nm)
 
     def signals(self) -> None:
+        if self.p(0.2):  # a 2-D signal array, bounds from named constants, read element by element
+            nm, ka, kb = self.name("sar"), self.name("NA"), self.name("NB")
+            na, nb = self.i(1, 3), self.i(1, 2)
+            self.lines.append(f"const {ka} = {na}")
+            self.lines.append(f"const {kb} = {nb + 1}")
+            body = self.expr_of(T("u", 8), [], self.i(0, 2))
+            self.lines.append(f"signal {nm}[ia in 0..{ka}, ja in 0..{kb} - 1] : u8 = u8(ia * {nb + 1} + ja) ^ {body}")
+            self.atoms += [(f"{nm}[{i}][{j}]", T("u", 8)) for i in range(na + 1) for j in range(nb + 1)]
         for _ in range(self.i(0, 6)):
             nm = self.name("sig")
             t = self.value_type()
@@ -537,6 +545,9 @@ class Gen:
         scope: list[tuple[str, T]] = []
         durs: list[str] = []
         body: list[str] = []
+        own = targets[0][0]
+        if len(targets) == 1 and wire is None and own["kind"] in ("int", "bit") and self.p(0.3):
+            scope.append((f"prev({own['name']})", own["t"] if own["kind"] == "int" else BIT_T))  # its own last command
         if self.p(0.3):
             pd = self.name("pd")
             body.append(f"param {pd} = {self.dur(allow_param=False)}")

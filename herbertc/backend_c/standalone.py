@@ -175,7 +175,8 @@ int main(int argc, char **argv)
                     if (col_of[i] == col_of[k]) fail(1, lineno, "column appears twice", cell);
             }
             n_cols = k;
-            fputs(trace ? TRACE_HEADER : OUT_HEADER, stdout);
+            if (!trace) fputs(OUT_HEADER, stdout);
+            else for (const char *const *hp = TRACE_HEADER; *hp; hp++) fputs(*hp, stdout);
             continue;
         }
         if (!strlen(trim(line)) || strspn(line, ", \t\r\n") == strlen(line)) continue;
@@ -257,7 +258,9 @@ def main_c(prog: Program, L: Layout) -> str:
     t.append(f"#define N_FIELDS_MAX {max(len(fields), 1)}")
     t += _table("FIELDS", fields) + _table("ACTS", acts) + _table("COLS", cols)
     t.append(f"static const char OUT_HEADER[] = {c_string('tick,' + ','.join(a for a, _ in acts) + chr(10))};")
-    t.append(f"static const char TRACE_HEADER[] = {c_string('tick,' + ','.join(n for n, _ in cols) + chr(10))};")
+    header = 'tick,' + ','.join(n for n, _ in cols) + chr(10)  # in pieces: C99 promises 4095 characters a literal
+    pieces = ", ".join(c_string(header[i:i + 2000]) for i in range(0, len(header), 2000))
+    t.append(f"static const char *const TRACE_HEADER[] = {{{pieces}, NULL}};")
     usage = (f"usage: {prog.name} [--trace] [--ticks N] [--kill MODULE]... [--disable-level LEVEL]... [-P NAME=VALUE]... < stimulus.csv\n"
              "stdin: tick,SENSOR,... rows (as simulate --stimulus FILE.csv); stdout: tick,ACTUATOR,... rows "
              "(every wire with --trace)\n")
