@@ -67,6 +67,7 @@ def slab_extent(pose: Pose, s: Solid, half: float, poly: np.ndarray | None = Non
     `pose` (None: it does not cut the slab, or lies outside the side view's reach).
     `poly`: its footprint already in the arm frame, when the caller has it."""
     if s.footprint is None:
+        assert s.center is not None and s.radius is not None  # a round solid
         cu, cw = world_to_arm(pose, s.center)
         r = float(s.radius)
         if abs(cw) - r > half:

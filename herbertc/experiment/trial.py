@@ -14,11 +14,18 @@ import time
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import registry
 from .registry import Experiment, Variant
+
+if TYPE_CHECKING:
+    from herbertc.ir import Circuit
+    from herbertc.runtime.cosim import Result
+    from herbertc.runtime.world_run import WorldController
+    from herbertc.world.scenario import Scenario
 
 
 @dataclass(frozen=True)
@@ -124,10 +131,10 @@ def _run_world(exp: Experiment, seed: int, variant: Variant, ctl, keep_scans: bo
 class Replay:
     """A trial run again with every wire kept, for its HTML page (herbertc/viewer)."""
 
-    circuit: object      # ir.Circuit
-    controller: object   # runtime.world_run.WorldController (columns, rows)
-    scenario: object     # world.scenario.Scenario
-    result: object       # runtime.cosim.Result
+    circuit: "Circuit"
+    controller: "WorldController"  # its columns and every tick's row
+    scenario: "Scenario"
+    result: "Result"
 
     @property
     def trajectory_sha256(self) -> str:

@@ -21,8 +21,9 @@ def _png(disparity) -> str:
 
     from herbertc.world.striper_image import shade
     buf = io.BytesIO()
+    software: dict = {"Software": None}  # no matplotlib version in the bytes: same run, same page
     mpimg.imsave(buf, shade(disparity), cmap="gray", vmin=0.0, vmax=1.0, format="png",
-                 pil_kwargs={"optimize": True}, metadata={"Software": None})
+                 pil_kwargs={"optimize": True}, metadata=software)
     return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
 
 
