@@ -11,8 +11,9 @@ import os
 import signal
 import sys
 import threading
+from dataclasses import dataclass
 from enum import IntEnum
-from typing import Callable
+from typing import Callable, Sequence
 
 
 class Exit(IntEnum):
@@ -36,6 +37,42 @@ class CompileFailed(Exception):
     def __init__(self, status: int):
         super().__init__(status)
         self.status = status
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One diagnostic of a circuit, as plain data (herbertc.diagnostics.Diagnostic without
+    its spans' internals): where (file, line, column; None for a problem with a flag or
+    argument such as a parameter override), its stable code (docs/diagnostics.md; "" for
+    an unknown module or level name), the message and the help line."""
+
+    severity: str  # "error" | "warning"
+    code: str
+    message: str
+    file: str | None = None
+    line: int | None = None
+    column: int | None = None
+    help: str | None = None
+
+
+class CircuitError(Exception):
+    """A circuit that does not compile, or an argument that does not fit it (a parameter
+    override, a module to kill, a level to disable): what `herbertc.load` raises.
+
+    `problems` holds every diagnostic (errors and warnings, in file order); `str(e)` is
+    their rendering, `file:line:col`, the source line, a caret and a help line, exactly as
+    `herbertc check` prints it; `status` is the exit code the command line gives (1: the
+    circuit; 2: only an argument is wrong)."""
+
+    def __init__(self, problems: Sequence[Problem], text: str, status: int = 1):
+        super().__init__(text.rstrip("\n"))
+        self.problems = list(problems)
+        self.text = text
+        self.status = status
+
+    @property
+    def errors(self) -> list[Problem]:
+        return [p for p in self.problems if p.severity == "error"]
 
 
 def run_too_long(what: str, ticks: int, clock_hz: float, limit: int) -> UsageError:
@@ -88,6 +125,9 @@ def entry_point(main: Callable[..., int]) -> Callable[..., int]:
         try:
             return int(main(*args, **kwargs))
         except CompileFailed as e:  # its diagnostics are printed
+            return e.status
+        except CircuitError as e:  # a flag's problem (no code) reads as UsageError's
+            print(("herbertc: " if not any(p.code for p in e.problems) else "") + e.text, end="", file=sys.stderr)
             return e.status
         except UsageError as e:
             print(f"herbertc: error: {e}", file=sys.stderr)

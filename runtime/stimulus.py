@@ -150,7 +150,6 @@ def _load_toml(path: str, text: str, iface: CircuitInterface) -> Stimulus:
         m = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
         line, col = (int(m.group(1)), int(m.group(2))) if m else (None, None)
         raise UserError(path, f"TOML syntax error: {str(e).split(' (at')[0]}", line, col, text=text)
-    fields = fields_of(iface)
     phases_raw = doc.get("phase")
     extra = set(doc) - {"phase"}
     if extra:
@@ -161,13 +160,30 @@ def _load_toml(path: str, text: str, iface: CircuitInterface) -> Stimulus:
     if not isinstance(phases_raw, list) or not phases_raw:
         raise UserError(path, "no [[phase]] tables", 1, 1, text=text,
                         hint='add e.g.\n[[phase]]\nname = "start"\nduration = "1 s"\nbeam = 0')
+    return from_phases(phases_raw, iface, path, text)
+
+
+def from_phases(phases_raw: list, iface: CircuitInterface, path: str = "<phases>", text: str = "") -> Stimulus:
+    """A stimulus from phase tables as the TOML form has them (a list of dicts with `name`,
+    `duration` or `ticks`, and sensor values): what `herbertc.Circuit.simulate` does with a
+    list or dict of phases.  `text` (the TOML source, if any) places errors on a line."""
+    try:
+        return _phases(phases_raw, iface, path, text)
+    except UserError as e:
+        if not text:  # no source lines to point at
+            e.line = e.col = None
+        raise
+
+
+def _phases(phases_raw: list, iface: CircuitInterface, path: str, text: str) -> Stimulus:
+    fields = fields_of(iface)
     changes, phases = [], []
     t = 0
     elapsed = Fraction(0)  # seconds from the start to this phase's start
     clock = Fraction(iface.clock_hz).limit_denominator(10**6)
     header_line = 0
     for i, ph in enumerate(phases_raw):
-        header_line, _ = _line_of(text, r"^\s*\[\[\s*phase\s*\]\]", header_line + 1)
+        header_line = _line_of(text, r"^\s*\[\[\s*phase\s*\]\]", header_line + 1)[0] or 0
         where_line = header_line or 1
         if not isinstance(ph, dict):
             raise UserError(path, f"phase {i + 1} is not a table", where_line, 1, text=text)
@@ -208,6 +224,40 @@ def _load_toml(path: str, text: str, iface: CircuitInterface) -> Stimulus:
         phases.append(Phase(name, t, n))
         t += n
     return Stimulus(path, changes, phases)
+
+
+def from_columns(columns: dict[str, list[int]], iface: CircuitInterface, path: str = "<arrays>") -> Stimulus:
+    """A stimulus from one value per tick for each named sensor field (every list as long;
+    unnamed fields are 0): what `herbertc.Circuit.simulate` does with arrays or a DataFrame.
+    Only changes are kept, as from a CSV stimulus."""
+    fields = fields_of(iface)
+    lengths = {len(v) for v in columns.values()}
+    if len(lengths) > 1:
+        raise UserError(path, "the sensor columns differ in length: " +
+                        ", ".join(f"{k} {len(v)}" for k, v in columns.items()), hint="give every sensor one value per tick")
+    for name, vals in columns.items():
+        if name not in fields:
+            raise UserError(path, f"'{name}' is not a sensor of {iface.name}", hint=did_you_mean(name, fields, "sensor"))
+        for tick, v in enumerate(vals):
+            try:
+                _value(v, fields[name], name)
+            except ValueError as e:
+                raise UserError(path, f"tick {tick}: {e}") from None
+            break  # one check of the type; the range is checked on the extremes below
+        if vals:
+            for v in (min(vals), max(vals)):
+                try:
+                    _value(v, fields[name], name)
+                except ValueError as e:
+                    raise UserError(path, f"tick {vals.index(v)}: {e}") from None
+    changes: list[tuple[int, dict[str, int]]] = []
+    prev: dict[str, int] = {}
+    for tick, vals in enumerate(zip(*columns.values())):
+        diff = {k: int(v) for k, v in zip(columns, vals) if prev.get(k) != v}
+        if diff or tick == 0:
+            changes.append((tick, diff))
+            prev.update(diff)
+    return Stimulus(path, changes)
 
 
 def _load_csv(path: str, text: str, iface: CircuitInterface) -> Stimulus:

@@ -1,0 +1,313 @@
+"""The Python API: `herbertc.load(...) -> Circuit`, and what a circuit does in Python.
+
+The command line is built on these functions (herbertc/cli.py), so a script and
+`herbertc simulate` take one code path and give the same traces byte for byte.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
+
+from .errors import CircuitError, Exit, Problem
+
+if TYPE_CHECKING:
+    from . import ir
+    from .diagnostics import Diagnostics
+    from .diagram.figure import Diagram
+    from .info import CircuitInfo
+    from .run import Run, WorldRun
+    from .runtime.stimulus import Stimulus
+
+BACKENDS = ("ref", "py", "c")
+TEXT_NAME = "<string>"  # the file name diagnostics give a circuit passed as text
+
+__all__ = ["load", "Circuit", "parse_params", "BACKENDS"]
+
+
+def _problems(diags: "Diagnostics") -> list[Problem]:
+    return [Problem(d.severity, d.code, d.message, d.span.file if d.span else None, d.span.line if d.span else None,
+                    d.span.col if d.span else None, d.help) for d in diags.sorted()]
+
+
+def _is_text(source: str | os.PathLike) -> bool:
+    """A str holding a circuit rather than naming a file: it has a newline or a brace."""
+    return isinstance(source, str) and ("\n" in source or "{" in source)
+
+
+def parse_params(items: Iterable[str]) -> dict[str, str]:
+    """`-P NAME=VALUE` strings -> {NAME: VALUE}; CircuitError (status 2) for one without `=`."""
+    from .diagnostics import Diagnostics
+    from .params import parse_overrides
+    diags = Diagnostics()
+    out = parse_overrides(list(items), diags)
+    if diags.has_errors:
+        raise CircuitError(_problems(diags), diags.render(), Exit.USAGE)
+    return out
+
+
+def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, kill: Iterable[str] = (),
+         disable_levels: Iterable[str] = ()) -> "Circuit":
+    """Check and compile a circuit.
+
+    Args:
+        source: a path to a ``.hb`` file, or the text of a circuit (a str with a newline);
+            a circuit given as text is named ``<string>`` in diagnostics and imports
+            files relative to the current directory.
+        params: parameter overrides, as ``-P`` takes them: ``{"deposit.hold": "1.5s"}``
+            (a duration with its unit; an integer as an int or a str).
+        kill: modules to switch off (``--kill``).
+        disable_levels: levels of competence to switch off (``--disable-level``).
+
+    Returns:
+        The compiled :class:`Circuit`; its warnings are in ``Circuit.warnings``.
+
+    Raises:
+        CircuitError: the circuit has errors, or an argument does not fit it; its
+            ``problems`` list every diagnostic (file, line, column, code, message).
+    """
+    from .driver import compile_file
+    from .passes.context import Options
+    overrides = {str(k): str(v) for k, v in (params or {}).items()}
+    if _is_text(source):
+        text = str(source)
+        with tempfile.TemporaryDirectory(prefix="herbertc-load-") as tmp:
+            path = Path(tmp) / "circuit.hb"
+            path.write_text(text, encoding="utf-8")
+            res = compile_file(str(path), Options(params=overrides))
+            shown = (str(path), TEXT_NAME)
+    else:
+        res = compile_file(os.fspath(source), Options(params=overrides))
+        shown = None
+    problems = _problems(res.diags)
+    rendered = res.diags.render()
+    if shown is not None:
+        rendered = rendered.replace(*shown)
+        problems = [p if p.file != shown[0] else Problem(p.severity, p.code, p.message, TEXT_NAME, p.line, p.column,
+                                                           p.help) for p in problems]
+    if not res.ok:
+        from .diagnostics import failure_status
+        raise CircuitError(problems, rendered, failure_status(res.diags))
+    assert res.circuit is not None
+    c = Circuit(res.circuit, problems, rendered)
+    c.disabled = frozenset(_resolve(res.circuit, list(disable_levels), "level")) \
+        | frozenset(_resolve(res.circuit, list(kill), "module"))
+    return c
+
+
+def _resolve(c: "ir.Circuit", names: Sequence[str], kind: str) -> list[str]:
+    """Levels or modules as written (short or qualified) -> entity names (namespaces.py)."""
+    from .namespaces import Ambiguous, resolve_in
+    from .suggest import did_you_mean
+    pool = list(c.levels) if kind == "level" else list(c.modules)
+    flag = "disable-level" if kind == "level" else "kill"
+    out = []
+    for n in names:
+        found = resolve_in(c.names, n, pool)
+        msg = None
+        if isinstance(found, Ambiguous):
+            msg = f"--{flag} {n}: {found.message()}"
+        elif found is None:
+            msg = f"--{flag} {n}: the circuit has no {kind} '{n}'; " + did_you_mean(n, pool, kind)
+        if msg is not None:
+            raise CircuitError([Problem("error", "", msg)], f"error: {msg}\n", Exit.USAGE)
+        out.append(found)
+    return out
+
+
+class Circuit:
+    """A compiled circuit, ready to draw, inspect, simulate and run in the world.
+
+    Made by :func:`herbertc.load`.  ``ir`` is the checked IR (docs/ir.md) for tools that
+    need more than this class gives.
+    """
+
+    def __init__(self, circuit: "ir.Circuit", warnings: Sequence[Problem] = (), warnings_text: str = ""):
+        self.ir = circuit
+        self.warnings: list[Problem] = list(warnings)  #: the warnings the compiler gave
+        self.warnings_text = warnings_text  #: the warnings as ``herbertc check`` prints them
+        self.disabled: frozenset[str] = frozenset()  #: killed modules and disabled levels
+
+    # ------------------------------------------------------------ what it is
+    @property
+    def name(self) -> str:
+        return self.ir.name
+
+    @property
+    def clock_hz(self) -> float:
+        return float(self.ir.clock_hz)
+
+    @property
+    def params(self) -> dict[str, int]:
+        """Every parameter's value (durations in ticks), overrides applied."""
+        return dict(self.ir.param_values)
+
+    @property
+    def sensors(self) -> list[str]:
+        """The sensor fields a stimulus sets (a record's fields as ``sensor.field``)."""
+        from .interface_of import interface
+        from .runtime.stimulus import fields_of
+        return list(fields_of(interface(self.ir)))
+
+    @property
+    def actuators(self) -> list[str]:
+        return sorted(self.ir.actuators)
+
+    @property
+    def info(self) -> "CircuitInfo":
+        """Levels, modules, chains, sensors, actuators, parameters (``herbertc info``)."""
+        from .info import describe
+        return describe(self.ir)
+
+    def diagram(self, level: str | None = None, actuator: str | None = None, agents: bool = False) -> "Diagram":
+        """The subsumption diagram (``herbertc diagram``): shown inline in Jupyter,
+        ``.save("hand.svg")``.  ``level``/``actuator`` draw one part; ``agents`` every
+        agent of a space table."""
+        from .diagram import circuit_dot
+        from .diagram.figure import Diagram
+        from .suggest import did_you_mean
+        for value, pool, what in ((level, list(self.ir.levels), "level"), (actuator, list(self.ir.actuators), "actuator")):
+            if value is not None and value not in pool:
+                raise KeyError(f"the circuit has no {what} '{value}'; {did_you_mean(value, pool, what)}")
+        return Diagram(circuit_dot(self.ir, level, actuator, agents), self.name)
+
+    def python_source(self) -> str:
+        """The standalone Python module ``herbertc compile --backend py`` writes."""
+        from .backend_py.emit import emit_python
+        from .lower import lower
+        return emit_python(lower(self.ir), [Path(f).name for f in self.ir.files[-1:]])
+
+    def write_c(self, directory: str | os.PathLike, standalone: bool = False) -> list[str]:
+        """Write NAME.h and NAME.c (and main.c if ``standalone``) into ``directory``."""
+        from .backend_c.emit import write_c
+        from .lower import lower
+        return [str(p) for p in write_c(lower(self.ir), os.fspath(directory), standalone=standalone,
+                                        sources=[Path(f).name for f in self.ir.files[-1:]])]
+
+    # ------------------------------------------------------------ running it
+    def controller(self, backend: str = "py"):
+        """A fresh controller (runtime/backends.py): ``reset()``, ``step(inputs) ->
+        {actuator: code}``, ``probe()`` -> every traced wire."""
+        if backend not in BACKENDS:
+            raise ValueError(f"backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+        from .runtime.backends import make_controller
+        return make_controller(self.ir, backend, self.ir.param_values, self.disabled)
+
+    def stimulus(self, stimulus: Any) -> "Stimulus":
+        """A stimulus (runtime/stimulus.py) from what :meth:`simulate` accepts."""
+        from .interface_of import interface
+        from .runtime import stimulus as S
+        iface = interface(self.ir)
+        if isinstance(stimulus, S.Stimulus):
+            return stimulus
+        if isinstance(stimulus, (str, os.PathLike)):
+            return S.load_stimulus(os.fspath(stimulus), iface)
+        if isinstance(stimulus, Mapping) and "phase" in stimulus and len(stimulus) == 1:
+            return S.from_phases(list(stimulus["phase"]), iface)
+        if isinstance(stimulus, Sequence) and all(isinstance(p, Mapping) for p in stimulus):
+            return S.from_phases(list(stimulus), iface)
+        if hasattr(stimulus, "columns") and hasattr(stimulus, "__getitem__"):  # a DataFrame
+            return S.from_columns({str(k): _ints(stimulus[k]) for k in stimulus.columns}, iface, "<DataFrame>")
+        if isinstance(stimulus, Mapping):
+            if all(isinstance(v, Mapping) for v in stimulus.values()):  # {phase name: table}
+                return S.from_phases([{"name": k, **v} for k, v in stimulus.items()], iface)
+            return S.from_columns({str(k): _ints(v) for k, v in stimulus.items()}, iface)
+        raise TypeError("a stimulus is a .toml/.csv path, a list or dict of phases, or a dict/DataFrame of "
+                        f"per-tick sensor values, not {type(stimulus).__name__}")
+
+    def simulate(self, stimulus: Any, *, ticks: int | None = None, backend: str = "py", trace: bool = True) -> "Run":
+        """Run the circuit tick by tick against scripted sensor values (``herbertc simulate``).
+
+        Args:
+            stimulus: a ``.toml`` (phases) or ``.csv`` (``tick,SENSOR,...``) path; a list of
+                phase dicts (``{"name": ..., "duration": "2 s", "slope": 20}``) or a dict
+                ``{phase name: {...}}``; or a dict or pandas DataFrame of per-tick sensor
+                values (``{"beam": [0, 0, 1, ...]}``, numpy arrays welcome).
+            ticks: how many ticks (default: the stimulus' length).
+            backend: ``"py"`` (generated Python), ``"c"`` (generated C, needs a C
+                compiler) or ``"ref"`` (the reference evaluator); all give the same trace.
+            trace: keep every wire of every tick (False: only the final commands).
+
+        Returns:
+            The :class:`~herbertc.run.Run`.
+        """
+        from .run import Run
+        stim = self.stimulus(stimulus)
+        n = ticks if ticks is not None else _length(stim, stimulus)
+        if n < 0:
+            raise ValueError(f"ticks={n}: give 0 or more")
+        ctl = self.controller(backend)
+        run_many = getattr(ctl, "run_many", None)
+        rows: list[tuple] = []
+        if run_many is not None:  # C: every tick in one call
+            outs, rows = run_many(stim.ticks(n), trace=trace)
+            final = outs[-1] if outs else {}
+        else:
+            final = {}
+            for inputs in stim.ticks(n):
+                final = ctl.step(inputs)
+                if trace:
+                    rows.append(ctl.probe())
+        return Run(self, backend, ctl.columns, rows if trace else None, n, final, stim)
+
+    def run_world(self, scenario: Any, *, seconds: float | None = None, seed: int | None = None,
+                  robot: str | os.PathLike | None = None, backend: str = "py",
+                  max_ticks: int | None = None) -> "WorldRun":
+        """Let the circuit drive the simulated robot (``herbertc simulate --world``).
+
+        Args:
+            scenario: a scenario ``.toml`` path (world/scenarios/) or a loaded
+                ``herbertc.world.scenario.Scenario``.
+            seconds: simulated time (default: the scenario's duration).
+            seed: overrides the scenario's seed (same seed, same bytes).
+            robot: a binding ``.toml`` (which device drives each sensor and actuator;
+                default: Herbert's).
+            backend: as in :meth:`simulate`.
+            max_ticks: refuse (``UsageError``) a run longer than this many ticks.
+
+        Returns:
+            The :class:`~herbertc.run.WorldRun`: every wire as in :meth:`simulate`, the
+            trajectory, contacts.
+        """
+        from .run import WorldRun
+        from .runtime.cosim import run
+        from .runtime.world_run import WorldController
+        from .world.scenario import Scenario, load_scenario
+        if backend not in BACKENDS:
+            raise ValueError(f"backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+        if isinstance(scenario, Scenario):
+            if seed is not None:
+                raise ValueError("pass the seed to load_scenario when giving a Scenario")
+            sc, where = scenario, scenario.path
+        else:
+            sc, where = load_scenario(os.fspath(scenario), seed), os.fspath(scenario)
+        duration = seconds if seconds is not None else sc.duration
+        n = round(duration * self.clock_hz)
+        if max_ticks is not None and n > max_ticks:
+            from .errors import run_too_long
+            what = f"--seconds {seconds:g}" if seconds is not None else f"{where} (its duration)"
+            raise run_too_long(what, n, self.clock_hz, max_ticks)
+        ctl = WorldController(self.ir, backend, set(self.disabled))
+        rob = os.fspath(robot) if robot is not None else None
+        res = run(sc, ctl, binding=rob, robot=rob, duration=seconds)
+        return WorldRun(self, backend, ctl.columns, ctl.rows, len(ctl.rows), None, sc, res, where)
+
+    def __repr__(self) -> str:
+        return f"<Circuit {self.name}: {len(self.ir.modules)} modules, {self.clock_hz:g} Hz>"
+
+
+def _ints(values) -> list[int]:
+    tolist = getattr(values, "tolist", None)  # numpy arrays, pandas Series: plain ints
+    vals = tolist() if tolist is not None else list(values)
+    return [int(v) if isinstance(v, bool) else v for v in vals]
+
+
+def _length(stim: "Stimulus", source: Any) -> int:
+    if stim.phases or stim.path.endswith(".csv"):
+        return stim.length
+    if hasattr(source, "columns"):
+        return len(source)
+    if isinstance(source, Mapping) and source:
+        return len(next(iter(source.values())))
+    return stim.length
