@@ -91,8 +91,11 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
         raise CircuitError(problems, rendered, failure_status(res.diags))
     assert res.circuit is not None
     c = Circuit(res.circuit, problems, rendered)
-    c.disabled = frozenset(_resolve(res.circuit, list(disable_levels), "level")) \
-        | frozenset(_resolve(res.circuit, list(kill), "module"))
+    try:
+        c.disabled = frozenset(_resolve(res.circuit, list(disable_levels), "level")) \
+            | frozenset(_resolve(res.circuit, list(kill), "module"))
+    except CircuitError as e:  # the warnings still shown, before the error (as the CLI always did)
+        raise CircuitError(problems + e.problems, rendered + e.text, e.status) from None
     return c
 
 
@@ -111,7 +114,7 @@ def _resolve(c: "ir.Circuit", names: Sequence[str], kind: str) -> list[str]:
         elif found is None:
             msg = f"--{flag} {n}: the circuit has no {kind} '{n}'; " + did_you_mean(n, pool, kind)
         if msg is not None:
-            raise CircuitError([Problem("error", "", msg)], f"error: {msg}\n", Exit.USAGE)
+            raise CircuitError([Problem("error", "", msg)], f"herbertc: error: {msg}\n", Exit.USAGE)
         out.append(found)
     return out
 

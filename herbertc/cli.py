@@ -16,10 +16,8 @@ from pathlib import Path
 
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
-from .diagnostics import Diagnostics, failure_status
-from .errors import CompileFailed, Exit, UsageError, entry_point, run_too_long
-from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
-from .suggest import did_you_mean
+from .errors import CircuitError, Exit, UsageError, entry_point, run_too_long
+from .outputs import atomic_write, check_output_dir, check_output_path
 
 # Modules that add subcommands, each with register(subparsers) setting `func` on its parsers.
 # Add a subcommand module by adding its name here.
@@ -125,23 +123,13 @@ def main(argv: list[str] | None = None) -> int:
     return args.func(args)
 
 
-def _compile(path: str, params: list[str]):
-    """The compiled circuit's Result; CompileFailed (diagnostics printed) when it has errors."""
-    from .driver import compile_file
-    from .params import parse_overrides
-    from .passes.context import Options
-    pre = Diagnostics()
-    overrides = parse_overrides(params, pre)
-    if pre.has_errors:
-        print(pre.render(), end="", file=sys.stderr)
-        raise CompileFailed(Exit.USAGE)
-    res = compile_file(path, Options(params=overrides))
-    text = res.diags.render()
-    if text:
-        print(text, end="", file=sys.stderr)
-    if not res.ok:
-        raise CompileFailed(failure_status(res.diags))
-    return res
+def _load(path: str, params: list[str], kill: list[str] = (), disable_level: list[str] = ()):
+    """The circuit (herbertc.load) with its warnings printed; CircuitError when it has errors."""
+    from .api import load, parse_params
+    c = load(path, params=parse_params(params), kill=kill, disable_levels=disable_level)
+    if c.warnings_text:
+        print(c.warnings_text, end="", file=sys.stderr)
+    return c
 
 
 def cmd_check(args) -> int:
@@ -151,8 +139,9 @@ def cmd_check(args) -> int:
     status = Exit.OK
     for f in args.files:
         try:
-            _compile(f, args.params)
-        except CompileFailed as e:
+            _load(f, args.params)
+        except CircuitError as e:
+            print(e.text, end="", file=sys.stderr)
             status = max(status, e.status)
     return status
 
@@ -169,47 +158,27 @@ def cmd_compile(args) -> int:
             check_output_dir(args.output)
         else:
             check_output_path(args.output, (".py",), devices=True)
-    c = _compile(args.file, args.params).circuit
+    c = _load(args.file, args.params)
     if args.dump_ir:
         from .dump import dump_ir
-        sys.stdout.write(dump_ir(c))
+        sys.stdout.write(dump_ir(c.ir))
         return Exit.OK
-    from .lower import lower
-    prog = lower(c)
     if args.backend == "py":
-        from .backend_py.emit import emit_python
-        src = emit_python(prog, [Path(f).name for f in c.files[-1:]])
+        src = c.python_source()
         if args.output:
             atomic_write(args.output, src)
         else:
             sys.stdout.write(src)
         return Exit.OK
-    from .backend_c.emit import write_c
     if not args.output:
         raise UsageError("--backend c writes NAME.h and NAME.c into a directory: give -o DIR")
     try:
-        paths = write_c(prog, args.output, standalone=args.standalone, sources=[Path(f).name for f in c.files[-1:]])
+        paths = c.write_c(args.output, standalone=args.standalone)
     except OSError as e:
         raise UsageError(f"-o {args.output}: cannot write: {e.strerror or e}") from None
     for path in paths:
         print(path)
     return Exit.OK
-
-
-def _check_disabled(c, names: list[str], kind: str) -> list[str]:
-    """The levels or modules named on the command line, as entity names (namespaces.py)."""
-    from .namespaces import Ambiguous, resolve_in
-    pool = list(c.levels) if kind == "level" else list(c.modules)
-    flag = "disable-level" if kind == "level" else "kill"
-    out = []
-    for n in names:
-        found = resolve_in(c.names, n, pool)
-        if isinstance(found, Ambiguous):
-            raise UsageError(f"--{flag} {n}: {found.message()}")
-        if found is None:
-            raise UsageError(f"--{flag} {n}: the circuit has no {kind} '{n}'; " + did_you_mean(n, pool, kind))
-        out.append(found)
-    return out
 
 
 def cmd_simulate(args) -> int:
@@ -218,48 +187,46 @@ def cmd_simulate(args) -> int:
             raise UsageError("--ticks is for --stimulus; give --seconds with --world")
     elif args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot:
         raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world")
-    c = _compile(args.file, args.params).circuit
-    disabled = set(_check_disabled(c, args.disable_level, "level")) | set(_check_disabled(c, args.kill, "module"))
-    clock = float(c.clock_hz)
+    c = _load(args.file, args.params, args.kill, args.disable_level)
     if args.world:
-        from herbertc.runtime.world_run import WorldOutputs, simulate_world
-        outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
-                            animate=args.animate, html=args.html)
-        return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
-                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks)
-    from herbertc.interface_of import interface
-    from herbertc.runtime.backends import make_controller
-    from herbertc.runtime.stimulus import load_stimulus
-    from herbertc.runtime.trace import write_csv, write_plot, write_vcd
-    iface = interface(c)
-    stim = load_stimulus(args.stimulus, iface)
+        return _simulate_world(c, args)
+    stim = c.stimulus(args.stimulus)
     n = args.ticks if args.ticks is not None else stim.length
     if n > args.max_ticks:
-        raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
-    ctl = make_controller(c, args.backend, c.param_values, disabled)
+        raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, c.clock_hz, args.max_ticks)
     keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
-    rows = []
-    outs = {}
-    for inputs in stim.ticks(n):
-        outs = ctl.step(inputs)
-        if keep:
-            rows.append(ctl.probe())
+    run = c.simulate(stim, ticks=n, backend=args.backend, trace=keep)
     if args.trace:
-        with atomic_output(args.trace) as tmp:
-            write_csv(tmp, ctl.columns, rows)
+        run.to_csv(args.trace)
     if args.vcd:
-        with atomic_output(args.vcd) as tmp:
-            write_vcd(tmp, ctl.columns, rows, clock, c.name)
+        run.to_vcd(args.vcd)
     if args.plot:
-        with atomic_output(args.plot) as tmp:
-            write_plot(tmp, ctl.columns, rows, clock, f"{c.name} on {Path(args.stimulus).name}",
-                       phases=[(p.name, p.start) for p in stim.phases])
+        run.timing_diagram(args.plot)
     if args.html:
-        from .viewer import write_run_page
-        write_run_page(args.html, c, ctl.columns, rows, f"{c.name} on {Path(args.stimulus).name}")
-    from .types import fmt_value
-    final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
-    print(f"{c.name}: {n} ticks ({n / clock:g} s) on {args.backend}; final commands: {final}")
+        run.to_html(args.html)
+    final = ", ".join(f"{a}={v}" for a, v in run.final.items())
+    print(f"{c.name}: {n} ticks ({n / c.clock_hz:g} s) on {args.backend}; final commands: {final}")
+    return Exit.OK
+
+
+def _simulate_world(c, args) -> int:
+    """`simulate --world`: each output written atomically (complete or absent), then a summary."""
+    run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
+                      max_ticks=args.max_ticks)
+    if args.trajectory:
+        run.to_trajectory_csv(args.trajectory)
+    if args.trace:
+        run.to_csv(args.trace)
+    if args.vcd:
+        run.to_vcd(args.vcd)
+    if args.plot:
+        run.plot_map(args.plot)
+    if args.animate:
+        run.animate(args.animate)
+    if args.html:
+        run.to_html(args.html)
+    print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {args.backend}; "
+          f"contacts {run.contacts}")
     return Exit.OK
 
 

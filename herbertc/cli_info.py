@@ -5,7 +5,6 @@ their units.  The JSON form is stable (docs/reviewing.md)."""
 from __future__ import annotations
 
 import json
-import os
 import sys
 
 
@@ -14,52 +13,6 @@ def register(sub) -> None:
     p.add_argument("file", metavar="FILE")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.set_defaults(func=cmd_info)
-
-
-def _rel(path: str) -> str:
-    try:
-        return os.path.relpath(path)
-    except ValueError:
-        return path
-
-
-def describe(c) -> dict:
-    """The circuit as plain data (what --json prints)."""
-    from .semdiff import actuator_roots, priority
-    chains: dict[str, list[str]] = {}
-    for a in sorted(c.actuators.values(), key=lambda a: a.name):
-        for w, root in actuator_roots(a).items():
-            chains[a.name + (f".{w}" if w else "")] = priority(root)
-
-    def module(m) -> dict:
-        return {"name": m.name, "file": _rel(m.span.file), "level": m.level,
-                "drives": [o.target for o in m.outputs],
-                "chains": {k: v.index(m.name) + 1 for k, v in chains.items() if m.name in v},
-                "packets": "once" if m.once else (f"every {m.every.ticks} ticks" if m.every else "every tick"),
-                "mode": None if m.mode is None else f"{m.mode.kind} for {m.mode.duration.ticks} ticks"}
-
-    levels = []
-    for lv, mods in c.levels.items():
-        file = c.modules[mods[0]].span.file if mods else ""
-        levels.append({"name": lv, "file": _rel(file), "modules": [module(c.modules[m]) for m in mods]})
-    loose = [module(m) for m in c.modules.values() if m.level is None]
-    sensors = [{"name": s.name, "type": str(s.type), "file": _rel(s.span.file),
-                "rate_hz": float(s.rate_hz) if s.rate_hz else None,
-                "unit": str(s.unit) if s.unit else None} for s in sorted(c.sensors.values(), key=lambda s: s.name)]
-    actuators = []
-    for a in sorted(c.actuators.values(), key=lambda a: a.name):
-        actuators.append({"name": a.name, "type": str(a.type), "file": _rel(a.span.file),
-                          "idle": a.idle_text, "expire_ticks": a.expire.ticks,
-                          "chains": {k: v for k, v in chains.items() if k == a.name or k.startswith(a.name + ".")}})
-    params = []
-    for p in sorted(c.params.values(), key=lambda p: p.name):
-        params.append({"name": p.name, "file": _rel(p.span.file), "kind": p.kind, "written": p.source_text,
-                       "unit": "ticks" if p.kind == "duration" else str(p.type),
-                       "value": c.param_values.get(p.name, p.default)})
-    return {"circuit": c.name, "clock_hz": float(c.clock_hz), "files": [_rel(f) for f in c.files],
-            "namespaces": {_rel(f): ns for f, ns in c.names.ns_of_file.items()},
-            "levels": levels, "modules_outside_levels": loose,
-            "sensors": sensors, "actuators": actuators, "params": params}
 
 
 def render(d: dict) -> str:
@@ -97,7 +50,7 @@ def cmd_info(args) -> int:
     c = _compile(args.file, warnings=False)
     if c is None:
         return 1
-    d = describe(c)
+    d = c.info.as_dict()
     sys.stdout.write(json.dumps(d, indent=2) + "\n" if args.json else render(d))
     return 0
 

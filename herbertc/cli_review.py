@@ -43,14 +43,20 @@ def register(sub) -> None:
 
 # ------------------------------------------------------------------ helpers
 def _compile(path: str, shown: tuple[str, str] | None = None, warnings: bool = True):
-    from .driver import compile_file
-    res = compile_file(path)
-    text = res.diags.render() if warnings or not res.ok else ""
+    """The circuit (herbertc.load), or None; its diagnostics printed, a temporary
+    directory shown as `REV:` (`shown`)."""
+    from .api import load
+    from .errors import CircuitError
+    try:
+        c = load(path)
+        text = c.warnings_text if warnings else ""
+    except CircuitError as e:
+        c, text = None, e.text
     if text:
         if shown is not None:
             text = text.replace(*shown)  # temp dir -> "REV:"
         print(text, end="", file=sys.stderr)
-    return res.circuit if res.ok else None
+    return c
 
 
 def _out_format(path: str) -> str:
@@ -58,21 +64,18 @@ def _out_format(path: str) -> str:
     return Path(path).suffix.lower().lstrip(".")
 
 
-def _write_diagram(dot_text: str, path: str | None) -> int:
-    from .diagram import GraphvizMissing, render
+def _write_diagram(diagram, path: str | None) -> int:
+    """Print the DOT, or save the diagram (herbertc.diagram.figure.Diagram) by suffix."""
+    from .diagram import GraphvizMissing
     if path is None:
-        sys.stdout.write(dot_text)
+        sys.stdout.write(diagram.dot)
         return 0
-    fmt = _out_format(path)
-    if fmt == "dot":
-        atomic_write(path, dot_text)
-        return 0
+    _out_format(path)
     try:
-        data = render(dot_text, fmt)
+        diagram.save(path)
     except GraphvizMissing as e:  # the format needs a tool this machine lacks: a usage error (.dot works)
         print(f"herbertc: error: {e}", file=sys.stderr)
         return Exit.USAGE
-    atomic_write(path, data)
     return 0
 
 
@@ -89,10 +92,9 @@ def cmd_diagram(args) -> int:
         c = _load(args.file, Path(tmp), "rev", warnings=True)
     if c is None:
         return 1
-    _check_choice(args.level, list(c.levels), "--level", "level")
-    _check_choice(args.actuator, list(c.actuators), "--actuator", "actuator")
-    from .diagram import circuit_dot
-    return _write_diagram(circuit_dot(c, args.level, args.actuator, args.agents), args.output)
+    _check_choice(args.level, list(c.ir.levels), "--level", "level")
+    _check_choice(args.actuator, list(c.ir.actuators), "--actuator", "actuator")
+    return _write_diagram(c.diagram(args.level, args.actuator, args.agents), args.output)
 
 
 # ------------------------------------------------------------------ diff
@@ -184,11 +186,13 @@ def cmd_diff(args) -> int:
         if old is None or new is None:
             print("herbertc: error: cannot compare: a circuit does not compile (see above)", file=sys.stderr)
             return 2
+        old, new = old.ir, new.ir
         changes = diff_circuits(old, new)
         sys.stdout.write(render_changes(changes, args.files[0], args.files[1]))
         if args.output:
             from .diagram import build, merge, to_dot
-            status = _write_diagram(to_dot(merge(build(old), build(new), changed_keys(changes))), args.output)
+            from .diagram.figure import Diagram
+            status = _write_diagram(Diagram(to_dot(merge(build(old), build(new), changed_keys(changes)))), args.output)
             if status:
                 return 2
     return 1 if changes else 0

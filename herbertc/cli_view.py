@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .cli_args import output_path, seed
-from .errors import CompileFailed, Exit, UsageError
+from .errors import UsageError
 
 
 def register(sub) -> None:
@@ -21,16 +21,13 @@ def register(sub) -> None:
 
 
 def _compile(path: str):
-    """The circuit's Result; its diagnostics printed, CompileFailed when it has errors."""
+    """The circuit (herbertc.load), its warnings printed; CircuitError when it has errors."""
     import sys
-    from .driver import compile_file
-    res = compile_file(path)
-    text = res.diags.render()
-    if text:
-        print(text, end="", file=sys.stderr)
-    if not res.ok:
-        raise CompileFailed(Exit.INPUT)
-    return res
+    from .api import load
+    c = load(path)
+    if c.warnings_text:
+        print(c.warnings_text, end="", file=sys.stderr)
+    return c
 
 
 def cmd_view(args) -> int:
@@ -40,13 +37,13 @@ def cmd_view(args) -> int:
     res = _compile(args.circuit)
     trace = read_trace(args.trace)
     world = None
-    title = f"{res.circuit.name}: {Path(args.trace).name}"
+    title = f"{res.ir.name}: {Path(args.trace).name}"
     if args.world:
         from herbertc.world.robot import load_robot
         from herbertc.world.scenario import load_scenario
         world = WorldRun(load_scenario(args.world, args.seed), read_trajectory(args.trajectory),
                          load_robot(args.robot) if args.robot else None)
-        title = f"{res.circuit.name} in {Path(args.world).name}"
-    write_page(args.output, res.circuit, trace, world, title, where=args.trace)
+        title = f"{res.ir.name} in {Path(args.world).name}"
+    write_page(args.output, res.ir, trace, world, title, where=args.trace)
     print(args.output)
     return 0

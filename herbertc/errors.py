@@ -60,7 +60,7 @@ class CircuitError(Exception):
     override, a module to kill, a level to disable): what `herbertc.load` raises.
 
     `problems` holds every diagnostic (errors and warnings, in file order); `str(e)` is
-    their rendering, `file:line:col`, the source line, a caret and a help line, exactly as
+    their rendering (a wrong argument reads `herbertc: error: --kill grib: ...`), `file:line:col`, the source line, a caret and a help line, exactly as
     `herbertc check` prints it; `status` is the exit code the command line gives (1: the
     circuit; 2: only an argument is wrong)."""
 
@@ -126,8 +126,8 @@ def entry_point(main: Callable[..., int]) -> Callable[..., int]:
             return int(main(*args, **kwargs))
         except CompileFailed as e:  # its diagnostics are printed
             return e.status
-        except CircuitError as e:  # a flag's problem (no code) reads as UsageError's
-            print(("herbertc: " if not any(p.code for p in e.problems) else "") + e.text, end="", file=sys.stderr)
+        except CircuitError as e:  # the diagnostics, as `herbertc check` prints them
+            print(e.text, end="", file=sys.stderr)
             return e.status
         except UsageError as e:
             print(f"herbertc: error: {e}", file=sys.stderr)

@@ -1,8 +1,6 @@
-"""`herbertc simulate CIRCUIT --world SCENARIO`: a compiled circuit driving the robot."""
+"""A compiled circuit as the co-simulation's controller (`herbertc.Circuit.run_world`,
+`herbertc simulate CIRCUIT --world SCENARIO`)."""
 from __future__ import annotations
-
-from dataclasses import dataclass
-from pathlib import Path
 
 from herbertc import ir
 from herbertc.interface_of import interface
@@ -52,58 +50,3 @@ class WorldController:
             else:
                 out[a.name] = "+".join(filter(None, (self._driver(s, row) for s in a.wire_drivers.values())))
         return out
-
-
-@dataclass(frozen=True)
-class WorldOutputs:
-    """Where `simulate --world` writes (None: not written).  Paths are checked by the CLI."""
-
-    trace: str | None = None  # every wire per tick (CSV)
-    vcd: str | None = None  # every wire (VCD)
-    plot: str | None = None  # the path on the map (.png/.svg/.pdf)
-    trajectory: str | None = None  # pose per tick (CSV)
-    animate: str | None = None  # top-down animation (GIF)
-    html: str | None = None  # the HTML replay (herbertc/viewer)
-
-
-def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disabled: set[str] = frozenset(),
-                   seconds: float | None = None, seed: int | None = None, robot: str | None = None,
-                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None) -> int:
-    """Run circuit `c` in `scenario` for `seconds` (default: the scenario's), write `outputs`
-    (each atomically: complete or absent), print a summary; returns the exit status."""
-    from herbertc.errors import run_too_long
-    from herbertc.outputs import atomic_output
-    from herbertc.runtime.cosim import run
-    from herbertc.runtime.trace import write_csv, write_vcd
-    from herbertc.world.scenario import load_scenario
-    sc = load_scenario(scenario, seed)
-    duration = seconds if seconds is not None else sc.duration
-    ticks = round(duration * float(c.clock_hz))
-    if max_ticks is not None and ticks > max_ticks:
-        what = f"--seconds {seconds:g}" if seconds is not None else f"{scenario} (its duration)"
-        raise run_too_long(what, ticks, float(c.clock_hz), max_ticks)
-    ctl = WorldController(c, backend, disabled)
-    res = run(sc, ctl, binding=robot, robot=robot, duration=seconds)
-    name = Path(scenario).name
-    if outputs.trajectory:
-        with atomic_output(outputs.trajectory) as tmp:
-            res.write_trajectory(tmp)
-    if outputs.trace:
-        with atomic_output(outputs.trace) as tmp:
-            write_csv(tmp, ctl.columns, ctl.rows)
-    if outputs.vcd:
-        with atomic_output(outputs.vcd) as tmp:
-            write_vcd(tmp, ctl.columns, ctl.rows, float(c.clock_hz), c.name)
-    if outputs.plot or outputs.animate:
-        from herbertc.world.plot import animate, plot_runs
-        if outputs.plot:
-            with atomic_output(outputs.plot) as tmp:
-                plot_runs(sc, [res], tmp, title=f"{c.name} in {name}", labels=[c.name])
-        if outputs.animate:
-            with atomic_output(outputs.animate) as tmp:
-                animate(sc, res, tmp)
-    if outputs.html:
-        from herbertc.viewer import write_run_page
-        write_run_page(outputs.html, c, ctl.columns, ctl.rows, f"{c.name} in {name}", sc, res, res.robot)
-    print(f"{c.name} in {name}: {res.sim_time:.1f} s simulated on {backend}; contacts {res.contacts}")
-    return 0

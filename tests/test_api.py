@@ -206,3 +206,20 @@ def test_run_world_gives_trajectory_contacts_and_every_wire(tmp_path):
                      "--seconds", "3", "--seed", "8", "--trace", str(tmp_path / "cli.csv"))
     assert rc == 0, err
     assert (tmp_path / "api.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
+
+
+# ---------------------------------------------------------------- experiments
+def test_experiment_run_is_the_clis(tmp_path):
+    import herbertc.experiment as hx
+    res = hx.run("door", trials=2, seconds=2, sweep={"veer.hold": ["0.5s", "1s"]}, workers=1, backend="py")
+    assert [f.variant.params for f in res.figures] == [(("veer.hold", "0.5s"),), (("veer.hold", "1s"),)]
+    assert all(f.trials == 2 for f in res.figures) and res.planned == 4 and "door" in hx.names()
+    out = tmp_path / "s.json"
+    rc, _, _ = cli("experiment", "run", "door", "--trials", "2", "--seconds", "2", "-P", "veer.hold=0.5s",
+                   "--workers", "1", "--backend", "py", "--quiet", "--store", str(tmp_path / "s.sqlite"),
+                   "--json", str(out))
+    [cli_variant] = json.loads(out.read_text())["experiments"]["door"]["variants"]
+    api_variant = res.summary()["experiments"]["door"]["variants"][0]
+    assert rc == 0 and {k: v for k, v in cli_variant.items() if k != "ran"} == {k: v for k, v in api_variant.items() if k != "ran"}
+    with pytest.raises(herbertc.UsageError, match="did you mean 'door'"):
+        hx.run("dor", trials=1)

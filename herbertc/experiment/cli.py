@@ -108,36 +108,20 @@ def _variants(args):
 
 
 def _execute(args, names, variants, table: bool = True) -> tuple[int, list]:
-    """Plan, run, store; the summary's figures.  Returns (exit status, figures)."""
-    from . import runner
-    from .store import Store
-    from .summary import Figures, summary, write_json
-    backend = args.backend or runner.default_backend()
-    with Store(args.store) as store:
-        files = None if args.no_files else str(Path(args.store).resolve().with_suffix(".files"))
-        plans = runner.plan(store, names, variants, args.trials, args.seed, backend, args.fresh, files)
-        missing = sum(len(p.missing) for p in plans)
-        outcome = runner.Outcome(plans)
-        if missing:
-            ex = runner.make_executor(args.workers, args.scheduler, args.dask_local)
-            try:
-                if not args.quiet:
-                    print(f"{missing} trial(s) to run on {ex.describe()} "
-                          f"({sum(len(p.wanted) for p in plans) - missing} already stored)", file=sys.stderr)
-                outcome = runner.execute(plans, store, ex, args.quiet)
-            finally:
-                ex.close()
-        figs = []
-        for p in plans:
-            have = {r.seed: r for r in store.rows(p.key)}
-            figs.append(Figures(p.exp, p.variant, [have[s.seed] for s in p.wanted if s.seed in have], p.ran))
+    """Plan, run, store (herbertc.experiment.execute); the summary's figures.  Returns (exit status, figures)."""
+    from .api import execute
+    from .summary import write_json
+    res = execute(names, variants, trials=args.trials, seed=args.seed, store=args.store, fresh=args.fresh,
+                  files=not args.no_files, workers=args.workers, scheduler=args.scheduler, dask_local=args.dask_local,
+                  backend=args.backend, quiet=args.quiet)
+    figs = res.figures
     if args.json:
-        write_json(args.json, summary(figs, outcome.interrupted))
+        write_json(args.json, res.summary())
     if table and not args.quiet:
         _print_table(figs)
-    if outcome.interrupted:
+    if res.interrupted:
         done = sum(f.trials for f in figs)
-        print(f"interrupted: {done} of {sum(len(p.wanted) for p in plans)} trials stored in {args.store}; "
+        print(f"interrupted: {done} of {res.planned} trials stored in {args.store}; "
               "rerun the same command to run the rest", file=sys.stderr)
         return 130, figs
     return 0, figs
