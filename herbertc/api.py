@@ -108,14 +108,12 @@ def _resolve(c: "ir.Circuit", names: Sequence[str], kind: str) -> list[str]:
     out = []
     for n in names:
         found = resolve_in(c.names, n, pool)
-        msg = None
-        if isinstance(found, Ambiguous):
-            msg = f"--{flag} {n}: {found.message()}"
-        elif found is None:
-            msg = f"--{flag} {n}: the circuit has no {kind} '{n}'; " + did_you_mean(n, pool, kind)
-        if msg is not None:
-            raise CircuitError([Problem("error", "", msg)], f"herbertc: error: {msg}\n", Exit.USAGE)
-        out.append(found)
+        if isinstance(found, str):
+            out.append(found)
+            continue
+        msg = f"--{flag} {n}: " + (found.message() if isinstance(found, Ambiguous) else
+                                   f"the circuit has no {kind} '{n}'; {did_you_mean(n, pool, kind)}")
+        raise CircuitError([Problem("error", "", msg)], f"herbertc: error: {msg}\n", Exit.USAGE)
     return out
 
 

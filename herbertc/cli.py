@@ -13,6 +13,7 @@ import argparse
 import importlib
 import sys
 from pathlib import Path
+from typing import Sequence
 
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
@@ -123,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
     return args.func(args)
 
 
-def _load(path: str, params: list[str], kill: list[str] = (), disable_level: list[str] = ()):
+def _load(path: str, params: list[str], kill: Sequence[str] = (), disable_level: Sequence[str] = ()):
     """The circuit (herbertc.load) with its warnings printed; CircuitError when it has errors."""
     from .api import load, parse_params
     c = load(path, params=parse_params(params), kill=kill, disable_levels=disable_level)
@@ -136,7 +137,7 @@ def cmd_check(args) -> int:
     if args.format == "json":
         from .check_json import cmd_check_json
         return cmd_check_json(args)
-    status = Exit.OK
+    status = 0
     for f in args.files:
         try:
             _load(f, args.params)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Protocol, Sequence
 
 import numpy as np
 
@@ -18,8 +18,23 @@ from .types import BitT, EnumT, TwoWireT
 from .wires import Column, format_cell, winner_column
 
 if TYPE_CHECKING:
-    from .api import Circuit
+    from . import ir
     from .runtime.stimulus import Stimulus
+
+
+class Circuit(Protocol):
+    """What a run needs of its herbertc.Circuit (named here, not imported: api.py imports this module)."""
+
+    ir: "ir.Circuit"
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def clock_hz(self) -> float: ...
+
+    @property
+    def actuators(self) -> list[str]: ...
 
 __all__ = ["Run", "WorldRun"]
 
@@ -137,7 +152,7 @@ class Run:
         ``pip install herbertc[pandas]``).  ``labels``: labelled wires as strings (else
         codes); silent packets are missing values."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped]  # an optional extra
         except ImportError:
             raise ImportError("Run.to_pandas needs pandas: pip install 'herbertc[pandas]'") from None
         data: dict[str, Any] = {}
@@ -148,7 +163,9 @@ class Run:
             else:
                 arr = self[c.name]
                 if np.ma.isMaskedArray(arr):
-                    data[c.name] = pd.array([pd.NA if m else int(v) for v, m in zip(arr.data, arr.mask)], dtype="Int64")
+                    mask = np.ma.getmaskarray(arr).tolist()
+                    data[c.name] = pd.array([pd.NA if m else int(v) for v, m in zip(arr.data.tolist(), mask)],
+                                            dtype="Int64")
                 else:
                     data[c.name] = arr
         return pd.DataFrame(data, index=pd.RangeIndex(self.ticks, name="tick"))
@@ -208,7 +225,7 @@ class Run:
                 for code, label in enumerate(table):
                     ticks[1.2 * k + code / scale * 0.8] = f"{name}={label}"
             else:
-                arr = np.ma.asarray(vals, dtype=float)
+                arr: np.ma.MaskedArray = np.ma.asarray(vals, dtype=float)
                 lo, hi = (float(arr.min()), float(arr.max())) if arr.count() else (0.0, 1.0)
                 y = (arr - lo) / ((hi - lo) or 1.0) * 0.8 + 1.2 * k
                 ticks[1.2 * k] = f"{name}={lo:g}" if not isinstance(col.type, BitT) else f"{name}=0"

@@ -252,8 +252,8 @@ def from_columns(columns: dict[str, list[int]], iface: CircuitInterface, path: s
                     raise UserError(path, f"tick {vals.index(v)}: {e}") from None
     changes: list[tuple[int, dict[str, int]]] = []
     prev: dict[str, int] = {}
-    for tick, vals in enumerate(zip(*columns.values())):
-        diff = {k: int(v) for k, v in zip(columns, vals) if prev.get(k) != v}
+    for tick, row in enumerate(zip(*columns.values())):
+        diff = {k: int(v) for k, v in zip(columns, row) if prev.get(k) != v}
         if diff or tick == 0:
             changes.append((tick, diff))
             prev.update(diff)

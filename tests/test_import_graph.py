@@ -68,7 +68,7 @@ def test_the_graph_sees_known_imports() -> None:
     g = import_graph()
     assert g.has_edge("herbertc.cli", "herbertc.cli_review")  # via SUBCOMMANDS
     assert g.has_edge("herbertc.runtime.cosim", "herbertc.world.office")  # relative, module level
-    assert g.has_edge("herbertc.cli", "herbertc.runtime.world_run")  # inside a function
+    assert g.has_edge("herbertc.api", "herbertc.runtime.world_run")  # inside a function
 
 
 def test_no_import_cycles() -> None:
