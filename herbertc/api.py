@@ -53,8 +53,8 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
 
     Args:
         source: a path to a ``.hb`` file, or the text of a circuit (a str with a newline);
-            a circuit given as text is named ``<string>`` in diagnostics and imports
-            files relative to the current directory.
+            a circuit given as text is named ``<string>`` in diagnostics (it cannot
+            ``import`` files: imports are relative to the importing file, so give a path).
         params: parameter overrides, as ``-P`` takes them: ``{"deposit.hold": "1.5s"}``
             (a duration with its unit; an integer as an int or a str).
         kill: modules to switch off (``--kill``).

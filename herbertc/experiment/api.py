@@ -60,7 +60,9 @@ def run(names: str | Sequence[str], *, trials: int = 20, seed: int = 0, params: 
         kill, disable_levels, seconds: as the command line's flags.
         store: an SQLite results store to reuse and extend (default: a temporary one,
             so nothing is kept).
-        workers: local worker processes (default: one per core).
+        workers: local worker processes (default: one per core); 1 runs the trials in
+            this process (more spawn processes, which re-import a script's main module:
+            guard a script's code with ``if __name__ == "__main__":``).
         backend: "c" (default when a C compiler is there), "py" or "ref".
 
     Returns:
@@ -72,16 +74,18 @@ def run(names: str | Sequence[str], *, trials: int = 20, seed: int = 0, params: 
     variants = grid(params, sweep, kill, disable_levels, seconds)
     if store is not None:
         return execute(names, variants, trials=trials, seed=seed, store=str(store), fresh=fresh, workers=workers,
-                       backend=backend, quiet=quiet)
+                       backend=backend, quiet=quiet, inline=workers == 1)
     with tempfile.TemporaryDirectory(prefix="herbertc-experiment-") as tmp:
         return execute(names, variants, trials=trials, seed=seed, store=str(Path(tmp) / "store.sqlite"),
-                       files=False, workers=workers, backend=backend, quiet=quiet)
+                       files=False, workers=workers, backend=backend, quiet=quiet, inline=workers == 1)
 
 
 def execute(names: Sequence[str], variants: Sequence[Variant], *, trials: int, seed: int, store: str,
             fresh: bool = False, files: bool = True, workers: int | None = None, scheduler: str | None = None,
-            dask_local: int | None = None, backend: str | None = None, quiet: bool = False) -> Results:
-    """Plan, run (only the trials missing from `store`), store; the figures."""
+            dask_local: int | None = None, backend: str | None = None, quiet: bool = False,
+            inline: bool = False) -> Results:
+    """Plan, run (only the trials missing from `store`), store; the figures.  `inline`:
+    run the trials in this process (InlinePool) instead of a pool."""
     from . import runner
     from .store import Store
     backend = backend or runner.default_backend()
@@ -91,7 +95,7 @@ def execute(names: Sequence[str], variants: Sequence[Variant], *, trials: int, s
         missing = sum(len(p.missing) for p in plans)
         outcome = runner.Outcome(plans)
         if missing:
-            ex = runner.make_executor(workers, scheduler, dask_local)
+            ex = InlinePool() if inline else runner.make_executor(workers, scheduler, dask_local)
             try:
                 if not quiet:
                     print(f"{missing} trial(s) to run on {ex.describe()} "
@@ -104,3 +108,35 @@ def execute(names: Sequence[str], variants: Sequence[Variant], *, trials: int, s
             have = {r.seed: r for r in st.rows(p.key)}
             figs.append(Figures(p.exp, p.variant, [have[s.seed] for s in p.wanted if s.seed in have], p.ran))
     return Results(figs, outcome.interrupted, sum(len(p.wanted) for p in plans))
+
+
+class InlinePool:
+    """The executor of one worker: every trial in this process, as it is submitted."""
+
+    workers = 1
+
+    def describe(self) -> str:
+        return "this process"
+
+    def submit(self, spec):
+        from concurrent.futures import Future
+        from .trial import execute
+        f: Future = Future()
+        try:
+            f.set_result(execute(spec))
+        except Exception as e:  # raised again by result(), as a pool's future would
+            f.set_exception(e)
+        return f
+
+    @staticmethod
+    def result(f) -> dict:
+        return f.result()
+
+    def wait_any(self, futures: set) -> tuple[set, set]:
+        return set(futures), set()
+
+    def cancel(self, futures: set) -> set:
+        return set()
+
+    def close(self) -> None:
+        pass

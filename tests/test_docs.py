@@ -1,0 +1,78 @@
+"""The documentation site: it builds with no warning (Sphinx, -W), and every Python
+example in README.md and docs/*.md runs (each page's blocks in order, one namespace, in a
+scratch directory that sees the repository's circuits/ and world/).
+
+Sphinx and its extensions are in the `test` extra; under CI a missing one fails."""
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from helpers import ROOT
+
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+FENCE = re.compile(r"^```python\n(.*?)^```$", re.S | re.M)
+
+
+def python_blocks(page: Path) -> list[tuple[int, str]]:
+    text = page.read_text(encoding="utf-8")
+    return [(text.count("\n", 0, m.start()) + 2, m.group(1)) for m in FENCE.finditer(text)]
+
+
+def _need(module: str) -> None:
+    import importlib.util
+    if importlib.util.find_spec(module) is None:
+        if os.environ.get("CI"):
+            pytest.fail(f"{module} is missing: pip install -e '.[test]'")
+        pytest.skip(f"{module} is not installed (pip install -e '.[test]')")
+
+
+def scratch(tmp_path: Path) -> Path:
+    for d in ("circuits", "world"):
+        (tmp_path / d).symlink_to(ROOT / d)
+    return tmp_path
+
+
+@pytest.mark.parametrize("page", [p for p in PAGES if python_blocks(p)], ids=lambda p: p.name)
+def test_python_examples_run(page: Path, tmp_path, monkeypatch):
+    monkeypatch.chdir(scratch(tmp_path))
+    ns: dict = {"__name__": "__docs__"}
+    for line, code in python_blocks(page):
+        try:
+            exec(compile(code, f"{page.relative_to(ROOT)}:{line}", "exec"), ns)
+        except Exception as e:
+            raise AssertionError(f"{page.relative_to(ROOT)}, the example at line {line}: {type(e).__name__}: {e}") from e
+
+
+def test_the_api_page_has_examples():
+    assert len(python_blocks(ROOT / "docs/api.md")) >= 10
+    assert python_blocks(ROOT / "README.md"), "README shows the API example"
+
+
+def test_reference_documents_every_public_name():
+    import herbertc
+    ref = (ROOT / "docs/reference.md").read_text()
+    missing = [n for n in herbertc.__all__ if n != "__version__" and not re.search(rf"[.:]{n}\b", ref)]
+    assert not missing, f"docs/reference.md does not document {missing}"
+
+
+def test_docs_build_with_no_warning(tmp_path):
+    for m in ("sphinx", "myst_parser", "sphinxarg"):
+        _need(m)
+    out = tmp_path / "html"
+    r = subprocess.run([sys.executable, "-m", "sphinx", "-E", "-W", "--keep-going", "-q", "-b", "html",
+                        str(ROOT / "docs"), str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stdout + r.stderr
+    cli = (out / "cli-reference.html").read_text(encoding="utf-8")
+    from herbertc.cli import build_parser
+    sub = next(a for a in build_parser()._actions if a.dest == "cmd")
+    assert all(f"herbertc {name}" in cli for name in sub.choices), "every subcommand is in the CLI reference"
+    ref = (out / "reference.html").read_text(encoding="utf-8")
+    assert "herbertc.load" in ref and "Run.winner" in ref  # autodoc found the docstrings
+    lang = (out / "language.html").read_text(encoding="utf-8")
+    assert '<span class="k' in lang  # .hb blocks went through herbertc's Pygments lexer
