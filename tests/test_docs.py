@@ -71,7 +71,8 @@ def test_docs_build_with_no_warning(tmp_path):
     cli = (out / "cli-reference.html").read_text(encoding="utf-8")
     from herbertc.cli import build_parser
     sub = next(a for a in build_parser()._actions if a.dest == "cmd")
-    assert all(f"herbertc {name}" in cli for name in sub.choices), "every subcommand is in the CLI reference"
+    headed = set(re.findall(r"<h3>([\w-]+)", cli))
+    assert set(sub.choices) <= headed, f"subcommands missing from the CLI reference: {set(sub.choices) - headed}"
     ref = (out / "reference.html").read_text(encoding="utf-8")
     assert "herbertc.load" in ref and "Run.winner" in ref  # autodoc found the docstrings
     lang = (out / "language.html").read_text(encoding="utf-8")
