@@ -254,7 +254,7 @@ class Circuit:
 
     def run_world(self, scenario: Any, *, seconds: float | None = None, seed: int | None = None,
                   robot: str | os.PathLike | None = None, backend: str = "py",
-                  max_ticks: int | None = None) -> "WorldRun":
+                  max_ticks: int | None = None, keep_scans: bool = False) -> "WorldRun":
         """Let the circuit drive the simulated robot (``herbertc simulate --world``).
 
         Args:
@@ -266,6 +266,8 @@ class Circuit:
                 default: Herbert's).
             backend: as in :meth:`simulate`.
             max_ticks: refuse (``UsageError``) a run longer than this many ticks.
+            keep_scans: keep every laser-striper sweep (memory), for the striper panel
+                of :meth:`~herbertc.WorldRun.to_html`'s page.
 
         Returns:
             The :class:`~herbertc.run.WorldRun`: every wire as in :meth:`simulate`, the
@@ -291,7 +293,7 @@ class Circuit:
             raise run_too_long(what, n, self.clock_hz, max_ticks)
         ctl = WorldController(self.ir, backend, set(self.disabled))
         rob = os.fspath(robot) if robot is not None else None
-        res = run(sc, ctl, binding=rob, robot=rob, duration=seconds)
+        res = run(sc, ctl, binding=rob, robot=rob, duration=seconds, keep_scans=keep_scans)
         return WorldRun(self, backend, ctl.columns, ctl.rows, len(ctl.rows), None, sc, res, where)
 
     def __repr__(self) -> str:

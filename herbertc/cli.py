@@ -213,7 +213,7 @@ def cmd_simulate(args) -> int:
 def _simulate_world(c, args) -> int:
     """`simulate --world`: each output written atomically (complete or absent), then a summary."""
     run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
-                      max_ticks=args.max_ticks)
+                      max_ticks=args.max_ticks, keep_scans=args.html is not None)
     if args.trajectory:
         run.to_trajectory_csv(args.trajectory)
     if args.trace:
