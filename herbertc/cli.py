@@ -197,35 +197,27 @@ def cmd_simulate(args) -> int:
         raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, c.clock_hz, args.max_ticks)
     keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
     run = c.simulate(stim, ticks=n, backend=args.backend, trace=keep)
-    if args.trace:
-        run.to_csv(args.trace)
-    if args.vcd:
-        run.to_vcd(args.vcd)
-    if args.plot:
-        run.timing_diagram(args.plot)
-    if args.html:
-        run.to_html(args.html)
+    _write_outputs(run, args, plot="timing_diagram")
     final = ", ".join(f"{a}={v}" for a, v in run.final.items())
     print(f"{c.name}: {n} ticks ({n / c.clock_hz:g} s) on {args.backend}; final commands: {final}")
     return Exit.OK
+
+
+def _write_outputs(run, args, plot: str) -> None:
+    """Each output flag given, through the run's writer (each atomic: complete or absent);
+    `plot`: the writer --plot uses (a timing diagram, or the map of a world run)."""
+    for flag, writer in (("trajectory", "to_trajectory_csv"), ("trace", "to_csv"), ("vcd", "to_vcd"), ("plot", plot),
+                         ("animate", "animate"), ("html", "to_html")):
+        path = getattr(args, flag)
+        if path:
+            getattr(run, writer)(path)
 
 
 def _simulate_world(c, args) -> int:
     """`simulate --world`: each output written atomically (complete or absent), then a summary."""
     run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
                       max_ticks=args.max_ticks, keep_scans=args.html is not None)
-    if args.trajectory:
-        run.to_trajectory_csv(args.trajectory)
-    if args.trace:
-        run.to_csv(args.trace)
-    if args.vcd:
-        run.to_vcd(args.vcd)
-    if args.plot:
-        run.plot_map(args.plot)
-    if args.animate:
-        run.animate(args.animate)
-    if args.html:
-        run.to_html(args.html)
+    _write_outputs(run, args, plot="plot_map")
     print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {args.backend}; "
           f"contacts {run.contacts}")
     return Exit.OK
