@@ -223,3 +223,14 @@ def test_experiment_run_is_the_clis(tmp_path):
     assert rc == 0 and {k: v for k, v in cli_variant.items() if k != "ran"} == {k: v for k, v in api_variant.items() if k != "ran"}
     with pytest.raises(herbertc.UsageError, match="did you mean 'door'"):
         hx.run("dor", trials=1)
+
+
+def test_a_loaded_scenario_runs_like_its_file():
+    from herbertc.world import load_scenario
+    nav = herbertc.load(ROOT / "circuits/navigation.hb")
+    sc = load_scenario(ROOT / "world/scenarios/course.toml", 8)
+    a = nav.run_world(sc, seconds=1)
+    b = nav.run_world(ROOT / "world/scenarios/course.toml", seconds=1, seed=8)
+    assert a.rows == b.rows and a.result.csv_text() == b.result.csv_text()
+    with pytest.raises(ValueError, match="seed"):
+        nav.run_world(sc, seconds=1, seed=3)
