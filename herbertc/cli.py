@@ -13,14 +13,13 @@ import argparse
 import importlib
 import sys
 from pathlib import Path
+from typing import Sequence
 
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
-from .diagnostics import Diagnostics, failure_status
-from .errors import CompileFailed, Exit, UsageError, entry_point, run_too_long
-from .outputs import atomic_output, atomic_write, check_output_dir, check_output_path
+from .errors import CircuitError, Exit, UsageError, entry_point, run_too_long
+from .outputs import atomic_write, check_output_dir, check_output_path
 from .runlimit import TIME_LIMIT, RunLimit, default_limit
-from .suggest import did_you_mean
 from .wires import trace_columns
 
 # Modules that add subcommands, each with register(subparsers) setting `func` on its parsers.
@@ -127,34 +126,25 @@ def main(argv: list[str] | None = None) -> int:
     return args.func(args)
 
 
-def _compile(path: str, params: list[str]):
-    """The compiled circuit's Result; CompileFailed (diagnostics printed) when it has errors."""
-    from .driver import compile_file
-    from .params import parse_overrides
-    from .passes.context import Options
-    pre = Diagnostics()
-    overrides = parse_overrides(params, pre)
-    if pre.has_errors:
-        print(pre.render(), end="", file=sys.stderr)
-        raise CompileFailed(Exit.USAGE)
-    res = compile_file(path, Options(params=overrides))
-    text = res.diags.render()
-    if text:
-        print(text, end="", file=sys.stderr)
-    if not res.ok:
-        raise CompileFailed(failure_status(res.diags))
-    return res
+def _load(path: str, params: list[str], kill: Sequence[str] = (), disable_level: Sequence[str] = ()):
+    """The circuit (herbertc.load) with its warnings printed; CircuitError when it has errors."""
+    from .api import load, parse_params
+    c = load(path, params=parse_params(params), kill=kill, disable_levels=disable_level)
+    if c.warnings_text:
+        print(c.warnings_text, end="", file=sys.stderr)
+    return c
 
 
 def cmd_check(args) -> int:
     if args.format == "json":
         from .check_json import cmd_check_json
         return cmd_check_json(args)
-    status = Exit.OK
+    status = 0
     for f in args.files:
         try:
-            _compile(f, args.params)
-        except CompileFailed as e:
+            _load(f, args.params)
+        except CircuitError as e:
+            print(e.text, end="", file=sys.stderr)
             status = max(status, e.status)
     return status
 
@@ -171,47 +161,27 @@ def cmd_compile(args) -> int:
             check_output_dir(args.output)
         else:
             check_output_path(args.output, (".py",), devices=True)
-    c = _compile(args.file, args.params).circuit
+    c = _load(args.file, args.params)
     if args.dump_ir:
         from .dump import dump_ir
-        sys.stdout.write(dump_ir(c))
+        sys.stdout.write(dump_ir(c.ir))
         return Exit.OK
-    from .lower import lower
-    prog = lower(c)
     if args.backend == "py":
-        from .backend_py.emit import emit_python
-        src = emit_python(prog, [Path(f).name for f in c.files[-1:]])
+        src = c.python_source()
         if args.output:
             atomic_write(args.output, src)
         else:
             sys.stdout.write(src)
         return Exit.OK
-    from .backend_c.emit import write_c
     if not args.output:
         raise UsageError("--backend c writes NAME.h and NAME.c into a directory: give -o DIR")
     try:
-        paths = write_c(prog, args.output, standalone=args.standalone, sources=[Path(f).name for f in c.files[-1:]])
+        paths = c.write_c(args.output, standalone=args.standalone)
     except OSError as e:
         raise UsageError(f"-o {args.output}: cannot write: {e.strerror or e}") from None
     for path in paths:
         print(path)
     return Exit.OK
-
-
-def _check_disabled(c, names: list[str], kind: str) -> list[str]:
-    """The levels or modules named on the command line, as entity names (namespaces.py)."""
-    from .namespaces import Ambiguous, resolve_in
-    pool = list(c.levels) if kind == "level" else list(c.modules)
-    flag = "disable-level" if kind == "level" else "kill"
-    out = []
-    for n in names:
-        found = resolve_in(c.names, n, pool)
-        if isinstance(found, Ambiguous):
-            raise UsageError(f"--{flag} {n}: {found.message()}")
-        if found is None:
-            raise UsageError(f"--{flag} {n}: the circuit has no {kind} '{n}'; " + did_you_mean(n, pool, kind))
-        out.append(found)
-    return out
 
 
 def cmd_simulate(args) -> int:
@@ -220,52 +190,41 @@ def cmd_simulate(args) -> int:
             raise UsageError("--ticks is for --stimulus; give --seconds with --world")
     elif args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot:
         raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world")
-    c = _compile(args.file, args.params).circuit
-    disabled = set(_check_disabled(c, args.disable_level, "level")) | set(_check_disabled(c, args.kill, "module"))
-    clock = float(c.clock_hz)
-    keep = bool(args.world or args.trace or args.vcd or args.plot or args.html)  # a world run always records
+    c = _load(args.file, args.params, args.kill, args.disable_level)
+    keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
     limit = (RunLimit(args.max_ticks, "") if args.max_ticks is not None
-             else default_limit(len(trace_columns(c)), keep))
+             else default_limit(len(trace_columns(c.ir)), keep or bool(args.world)))
     if args.world:
-        from herbertc.runtime.world_run import WorldOutputs, simulate_world
-        outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
-                            animate=args.animate, html=args.html)
-        return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
-                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=limit.ticks,
-                              limit_why=limit.reason if args.max_ticks is None else "")
-    from herbertc.interface_of import interface
-    from herbertc.runtime.backends import make_controller
-    from herbertc.runtime.stimulus import load_stimulus
-    from herbertc.runtime.trace import write_csv, write_plot, write_vcd
-    iface = interface(c)
-    stim = load_stimulus(args.stimulus, iface)
+        return _simulate_world(c, args, limit)
+    stim = c.stimulus(args.stimulus)
     n = args.ticks if args.ticks is not None else stim.length
     if n > limit.ticks:
-        raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, limit.ticks,
-                           limit.reason if args.max_ticks is None else "")
-    ctl = make_controller(c, args.backend, c.param_values, disabled)
-    rows = []
-    outs = {}
-    for inputs in stim.ticks(n):
-        outs = ctl.step(inputs)
-        if keep:
-            rows.append(ctl.probe())
-    if args.trace:
-        with atomic_output(args.trace) as tmp:
-            write_csv(tmp, ctl.columns, rows)
-    if args.vcd:
-        with atomic_output(args.vcd) as tmp:
-            write_vcd(tmp, ctl.columns, rows, clock, c.name)
-    if args.plot:
-        with atomic_output(args.plot) as tmp:
-            write_plot(tmp, ctl.columns, rows, clock, f"{c.name} on {Path(args.stimulus).name}",
-                       phases=[(p.name, p.start) for p in stim.phases])
-    if args.html:
-        from .viewer import write_run_page
-        write_run_page(args.html, c, ctl.columns, rows, f"{c.name} on {Path(args.stimulus).name}")
-    from .types import fmt_value
-    final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
-    print(f"{c.name}: {n} ticks ({n / clock:g} s) on {args.backend}; final commands: {final}")
+        raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, c.clock_hz,
+                           limit.ticks, limit.reason)
+    run = c.simulate(stim, ticks=n, backend=args.backend, trace=keep)
+    _write_outputs(run, args, plot="timing_diagram")
+    final = ", ".join(f"{a}={v}" for a, v in run.final.items())
+    print(f"{c.name}: {n} ticks ({n / c.clock_hz:g} s) on {args.backend}; final commands: {final}")
+    return Exit.OK
+
+
+def _write_outputs(run, args, plot: str) -> None:
+    """Each output flag given, through the run's writer (each atomic: complete or absent);
+    `plot`: the writer --plot uses (a timing diagram, or the map of a world run)."""
+    for flag, writer in (("trajectory", "to_trajectory_csv"), ("trace", "to_csv"), ("vcd", "to_vcd"), ("plot", plot),
+                         ("animate", "animate"), ("html", "to_html")):
+        path = getattr(args, flag)
+        if path:
+            getattr(run, writer)(path)
+
+
+def _simulate_world(c, args, limit: RunLimit) -> int:
+    """`simulate --world`: each output written atomically (complete or absent), then a summary."""
+    run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
+                      max_ticks=limit.ticks, keep_scans=args.html is not None)
+    _write_outputs(run, args, plot="plot_map")
+    print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {args.backend}; "
+          f"contacts {run.contacts}")
     return Exit.OK
 
 
