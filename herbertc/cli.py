@@ -230,6 +230,7 @@ def cmd_simulate(args) -> int:
     from herbertc.interface_of import interface
     from herbertc.runtime.backends import make_controller
     from herbertc.runtime.stimulus import load_stimulus
+    from herbertc.runtime.stimulus_run import run_stimulus
     from herbertc.runtime.trace import write_csv, write_plot, write_vcd
     iface = interface(c)
     stim = load_stimulus(args.stimulus, iface)
@@ -238,12 +239,7 @@ def cmd_simulate(args) -> int:
         raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
     ctl = make_controller(c, args.backend, c.param_values, disabled)
     keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
-    rows = []
-    outs = {}
-    for inputs in stim.ticks(n):
-        outs = ctl.step(inputs)
-        if keep:
-            rows.append(ctl.probe())
+    outs, rows = run_stimulus(ctl, stim, n, keep)
     if args.trace:
         with atomic_output(args.trace) as tmp:
             write_csv(tmp, ctl.columns, rows)

@@ -62,6 +62,23 @@ class Stimulus:
             yield current
 
 
+    def matrix(self, fields: list[str], n: int, start: int = 0):
+        """The inputs of ticks start..start+n-1 as an (n, len(fields)) int64 array (numpy),
+        columns in `fields` order; the same values `ticks` yields."""
+        import numpy as np
+        out = np.zeros((n, len(fields)), np.int64)
+        ticks = np.arange(start, start + n)
+        for j, f in enumerate(fields):
+            at = [(t, vals[f]) for t, vals in self.changes if f in vals]
+            if not at:
+                continue
+            when = np.array([t for t, _ in at], np.int64)
+            value = np.array([v for _, v in at], np.int64)
+            k = np.searchsorted(when, ticks, side="right") - 1  # the last change at or before each tick
+            out[:, j] = np.where(k >= 0, value[np.maximum(k, 0)], 0)
+        return out
+
+
 def fields_of(iface: CircuitInterface) -> dict[str, PortType]:
     out: dict[str, PortType] = {}
     for s in iface.sensors:

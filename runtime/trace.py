@@ -7,18 +7,90 @@ same run, same bytes.  Every actuator's column is followed by its winner
 from __future__ import annotations
 
 import re
-from typing import Sequence, TypeVar
+from typing import Iterable, Iterator, Sequence, TextIO, TypeVar
 
-from herbertc.types import BitT, EnumT, TwoWireT
+from herbertc.types import BitT, EnumT, TwoWireT, fmt_value
 from herbertc.wires import Column, format_cell
 
 
-def write_csv(path: str, columns: Sequence[Column], rows: Sequence[Sequence[int | None]]) -> None:
-    types = [c.type for c in columns]
-    with open(path, "w", newline="", encoding="utf-8") as f:
+class Rows(Sequence[tuple]):
+    """A run's trace rows stored as its distinct rows plus, per tick, which one.
+
+    Most ticks repeat an earlier tick's wires (a stimulus is piecewise constant, a
+    controller settles), so a 100k-tick trace holds a few hundred distinct rows; writers
+    format each distinct row once.  Behaves as a read-only sequence of row tuples.
+    """
+
+    def __init__(self, distinct: list[tuple], index: Sequence[int]):
+        self.distinct = distinct
+        self.index = index  # tick -> position in distinct
+
+    @classmethod
+    def of(cls, rows: Iterable[Sequence[int | None]]) -> "Rows":
+        if isinstance(rows, Rows):
+            return rows
+        ids: dict[tuple, int] = {}
+        index = [ids.setdefault(r if type(r) is tuple else tuple(r), len(ids)) for r in rows]
+        return cls(list(ids), index)
+
+    def __len__(self) -> int:
+        return len(self.index)
+
+    def __getitem__(self, k):  # type: ignore[override]
+        if isinstance(k, slice):
+            return [self.distinct[i] for i in self.index[k]]
+        return self.distinct[self.index[k]]
+
+    def __iter__(self) -> Iterator[tuple]:
+        d = self.distinct
+        return (d[i] for i in self.index)
+
+
+class CsvTraceWriter:
+    """Streams trace rows to a CSV file, block by block (constant memory); each distinct
+    row is formatted once.  Same bytes as writing every cell with format_cell."""
+
+    BLOCK = 1 << 16
+
+    def __init__(self, f: TextIO, columns: Sequence[Column]):
+        self.f = f
+        self.types = [c.type for c in columns]
+        self.tick = 0
+        self._text: dict[tuple, str] = {}
         f.write("tick," + ",".join(c.name for c in columns) + "\n")
-        for t, row in enumerate(rows):
-            f.write(str(t) + "," + ",".join(format_cell(v, ty) for v, ty in zip(row, types)) + "\n")
+
+    def _fmt(self, row: tuple) -> str:
+        s = self._text.get(row)
+        if s is None:
+            if len(self._text) > 1 << 16:  # a run whose rows never repeat: do not grow without bound
+                self._text.clear()
+            s = self._text[row] = ",".join(["" if v is None else fmt_value(v, t) for v, t in zip(row, self.types)])
+        return s
+
+    def write(self, rows: Iterable[Sequence[int | None]]) -> None:
+        """Append rows (a Rows, or any iterable of row tuples) as the next ticks."""
+        if isinstance(rows, Rows):
+            texts = [self._fmt(r) for r in rows.distinct]
+            index = rows.index
+            for a in range(0, len(index), self.BLOCK):
+                t = self.tick + a
+                self.f.write("".join([f"{t + k},{texts[i]}\n" for k, i in enumerate(index[a:a + self.BLOCK])]))
+            self.tick += len(index)
+            return
+        fmt, t, out = self._fmt, self.tick, []
+        for row in rows:
+            out.append(f"{t},{fmt(row if type(row) is tuple else tuple(row))}\n")
+            t += 1
+            if len(out) >= self.BLOCK:
+                self.f.write("".join(out))
+                out.clear()
+        self.f.write("".join(out))
+        self.tick = t
+
+
+def write_csv(path: str, columns: Sequence[Column], rows: Iterable[Sequence[int | None]]) -> None:
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        CsvTraceWriter(f, columns).write(rows)
 
 
 def _vcd_name(name: str) -> str:

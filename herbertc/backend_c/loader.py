@@ -151,6 +151,43 @@ class CController:
             n += 1
         return flat, n
 
+    @property
+    def fields(self) -> list[str]:
+        """Sensor fields in NAME_inputs order (the columns of run_arrays' input matrix)."""
+        return [f for f, _ in self._fields]
+
+    @property
+    def actuators(self) -> list[str]:
+        """Actuators in NAME_outputs order (the columns of run_arrays' commands)."""
+        return [a for a, _ in self._acts]
+
+    def run_arrays(self, inputs, trace: bool = True):
+        """n ticks in one call into C: inputs an (n, len(fields)) int64 array (numpy).
+        Returns (commands, rows): an (n, actuators) int64 array and, if trace, the probe
+        rows as runtime.trace.Rows (each distinct row decoded once), else None."""
+        import numpy as np
+        from herbertc.runtime.trace import Rows
+        n = len(inputs)
+        flat = np.ascontiguousarray(inputs, dtype=np.int64).reshape(n, -1)
+        if not self._fields:
+            flat = np.zeros((n, 1), np.int64)
+        outs = np.zeros((n, max(len(self._acts), 1)), np.int64)
+        st = ctypes.byref(self.state)
+        in_ptr = flat.ctypes.data if n else None
+        out_ptr = outs.ctypes.data if n else None
+        if not trace:
+            self.t.run(st, n, in_ptr, out_ptr)
+            return outs[:, :len(self._acts)], None
+        size = ctypes.sizeof(self.t.Wires)
+        buf = np.zeros(n * size, np.uint8)
+        self.t.run_traced(st, n, in_ptr, out_ptr, buf.ctypes.data if n else None)
+        width = self._wire_fmt.size  # the members, without the struct's tail padding
+        recs = np.ndarray((n,), dtype=f"V{width}" if width else "V1", buffer=buf, strides=(size,))
+        distinct, index = np.unique(recs, return_inverse=True)
+        fmt, row = self._wire_fmt, self._row
+        rows = [row(fmt.unpack(bytes(r))) for r in distinct] if width else [()] * len(distinct)
+        return outs[:, :len(self._acts)], Rows(rows, index.reshape(-1).tolist())
+
     def run_many(self, inputs: Iterable[Mapping[str, int]], trace: bool = True):
         """Run one tick per input dict in a single call into C.  Returns (outputs, rows):
         the command dicts and (if trace) the probe rows of every tick."""
