@@ -23,10 +23,37 @@ _FRIENDLY = {
 }
 
 
+_OPTIONS = dict(parser="lalr", propagate_positions=True, maybe_placeholders=True)
+
+
 @lru_cache(maxsize=1)
 def grammar() -> Lark:
+    """The LALR parser.  Building its tables costs ~0.4 s, most of a small `check`, so the
+    built parser is cached (pickled by Lark.save) in the C build's cache directory, keyed
+    by the grammar, the options and the lark and Python versions; a missing, stale or
+    unreadable cache only costs the rebuild."""
+    import hashlib
+    import pickle
+    import sys
+
     text = resources.files("herbertc.grammar").joinpath("hb.lark").read_text()
-    return Lark(text, parser="lalr", propagate_positions=True, maybe_placeholders=True)
+    key = hashlib.sha256(f"{text}\0{sorted(_OPTIONS.items())}\0{lark.__version__}\0{sys.version_info[:2]}".encode())
+    from .backend_c.build import cache_dir
+    path = cache_dir() / f"parser-{key.hexdigest()[:24]}.pickle"
+    try:
+        with open(path, "rb") as f:
+            return Lark.load(f)
+    except (OSError, EOFError, pickle.UnpicklingError, KeyError, TypeError, ValueError, AttributeError):
+        pass
+    parser = Lark(text, **_OPTIONS)
+    try:
+        from .outputs import atomic_output
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_output(path) as tmp, open(tmp, "wb") as f:
+            parser.save(f)
+    except Exception:  # noqa: BLE001 -- an unwritable cache is not an error
+        pass
+    return parser
 
 
 class _Builder(Transformer):
