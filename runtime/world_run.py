@@ -7,51 +7,46 @@ from pathlib import Path
 from herbertc import ir
 from herbertc.interface_of import interface
 from herbertc.runtime.backends import make_controller
-from herbertc.wires import trace_columns
+from herbertc.wires import trace_columns, winner_column
 
 
 class WorldController:
-    """A backend controller plus the interface and `drivers()` the co-simulation loop wants."""
+    """A backend controller plus the interface and `drivers()` the co-simulation loop wants.
 
-    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str]):
+    keep_rows: record every tick's probe row in `rows` (for --trace, --vcd, --html); off,
+    only the last row is kept, so a long run needs constant memory."""
+
+    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str], *, keep_rows: bool = True):
         self.c = circuit
         self.impl = make_controller(circuit, backend, circuit.param_values, disabled)
         self.interface = interface(circuit)
         self.columns = trace_columns(circuit)
         self.index = {col.key if col.group in ("node", "module") else col.name: i for i, col in enumerate(self.columns)}
+        self.keep_rows = keep_rows
         self.rows: list[tuple] = []
+        self._last: tuple | None = None
+        # the driver of each actuator is its winner wire (herbertc/winners.py), a column of the probe
+        self._winners = [(a.name, self.index[winner_column(a.name)], self.columns[self.index[winner_column(a.name)]].type.labels)
+                         for a in sorted(self.c.actuators.values(), key=lambda a: a.name)]
 
     def reset(self) -> None:
         self.impl.reset()
         self.rows.clear()
+        self._last = None
 
     def step(self, inputs):
         out = self.impl.step(inputs)
-        self.rows.append(tuple(self.impl.probe()))
+        self._last = row = self.impl.probe()
+        if self.keep_rows:
+            self.rows.append(row)
         return out
-
-    def _driver(self, src, row) -> str:
-        if isinstance(src, ir.Output):
-            return src.module.name if row[self.index[src.key]] is not None else ""
-        if row[self.index[src.key]] is None:
-            return ""
-        for p in src.ports:  # the dominant first: whoever's packet is passing
-            name = self._driver(p.source, row)
-            if name:
-                return name
-        return ""
 
     def drivers(self) -> dict[str, str]:
-        row = self.rows[-1] if self.rows else None
-        out = {}
-        for a in self.c.actuators.values():
-            if row is None:
-                out[a.name] = ""
-            elif a.driver is not None:
-                out[a.name] = self._driver(a.driver, row)
-            else:
-                out[a.name] = "+".join(filter(None, (self._driver(s, row) for s in a.wire_drivers.values())))
-        return out
+        """actuator -> the module(s) whose command reached it on the last tick ("" = none)."""
+        row = self._last
+        if row is None:
+            return {a: "" for a, _, _ in self._winners}
+        return {a: labels[row[i]] for a, i, labels in self._winners}
 
 
 @dataclass(frozen=True)
@@ -82,7 +77,7 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
     if max_ticks is not None and ticks > max_ticks:
         what = f"--seconds {seconds:g}" if seconds is not None else f"{scenario} (its duration)"
         raise run_too_long(what, ticks, float(c.clock_hz), max_ticks)
-    ctl = WorldController(c, backend, disabled)
+    ctl = WorldController(c, backend, disabled, keep_rows=bool(outputs.trace or outputs.vcd or outputs.html))
     res = run(sc, ctl, binding=robot, robot=robot, duration=seconds)
     name = Path(scenario).name
     if outputs.trajectory:

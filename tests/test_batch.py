@@ -86,3 +86,22 @@ def test_rows_is_a_sequence_of_rows():
     r = Rows.of(rows)
     assert len(r.distinct) == 2 and len(r) == 4
     assert list(r) == rows and r[1] == (2, 3) and r[-1] == (1, None) and r[1:3] == rows[1:3]
+
+
+def test_world_controller_without_rows_runs_the_same(monkeypatch):
+    """keep_rows=False (simulate --world with no trace output): no per-tick rows are kept,
+    and the run (trajectory, drivers read from the winner wires) is the same."""
+    from herbertc.runtime.cosim import run
+    from herbertc.runtime.world_run import WorldController
+    from herbertc.world.scenario import load_scenario
+    from helpers import CIRCUITS as CIRCUIT_DIR, ROOT
+    c = compile_path(CIRCUIT_DIR / "navigation.hb")
+    sc = ROOT / "world" / "scenarios" / "course.toml"
+    results = []
+    for keep in (True, False):
+        ctl = WorldController(c, "py", set(), keep_rows=keep)
+        results.append(run(load_scenario(sc, 2), ctl, duration=8.0, progress=False))
+        assert len(ctl.rows) == (len(results[-1].rows) if keep else 0)
+    assert results[0].rows == results[1].rows
+    drivers = {row[results[0].columns.index("driver_translate")] for row in results[0].rows}
+    assert len(drivers - {""}) >= 1

@@ -101,9 +101,18 @@ class CController:
         self._in, self._out = self.t.Inputs(), self.t.Outputs()
         self._fields = [(f, m) for f, m in L.inputs]
         self._acts = [(a, m) for a, m in L.outputs]
+        self._actuators = tuple(a for a, _ in L.outputs)
         self._wire_fmt = struct.Struct("@" + "q" * len(L.wire_values) + "?" * len(L.wire_present))
         n = len(L.wire_values)
         self._silent = [(i, n + k) for k, (i, _) in enumerate(L.wire_present)]  # (column, its flag's slot)
+        # the per-tick path packs and unpacks the structs' bytes in one call each (no setattr/getattr)
+        self._pack_in = struct.Struct("@" + "q" * len(L.inputs)).pack_into
+        self._unpack_out = struct.Struct("@" + "q" * len(L.outputs)).unpack_from
+        self._wires_at = self.t.State.wires.offset
+        self._refs = (ctypes.byref(self.state), ctypes.byref(self._in), ctypes.byref(self._out))
+        self._step = self.t.step
+        self._probe_fmt = struct.Struct("@" + "q" * len(L.wire_values) + f"{len(L.wire_present)}s")
+        self._pickers: dict[bytes, object] = {}
         self.reset()
 
     def reset(self) -> None:
@@ -111,12 +120,11 @@ class CController:
 
     def step(self, inputs: Mapping[str, int]) -> dict[str, int]:
         """One tick: {sensor field: int} -> {actuator: command code}."""
-        get, inp = inputs.get, self._in
-        for f, m in self._fields:
-            setattr(inp, m, get(f, 0))
-        self.t.step(ctypes.byref(self.state), ctypes.byref(inp), ctypes.byref(self._out))
-        out = self._out
-        return {a: getattr(out, m) for a, m in self._acts}
+        get = inputs.get
+        if self._fields:
+            self._pack_in(self._in, 0, *[get(f, 0) for f, _ in self._fields])
+        self._step(*self._refs)
+        return dict(zip(self.actuators, self._unpack_out(self._out)))
 
     def _row(self, raw: tuple) -> tuple:
         row = list(raw[:len(self.t.L.wire_values)])
@@ -127,7 +135,24 @@ class CController:
 
     def probe(self) -> tuple:
         """Every traced wire of the last tick, in column order (None: no packet)."""
-        return self._row(self._wire_fmt.unpack(bytes(self.state.wires)[:self._wire_fmt.size]))
+        raw = self._probe_fmt.unpack_from(self.state, self._wires_at)
+        pick = self._pickers.get(raw[-1])  # by the has* flags' bytes: which columns are silent
+        if pick is None:
+            pick = self._picker(raw[-1])
+        return pick(raw)
+
+    def _picker(self, flags: bytes):
+        """A function taking the raw probe (values..., flag bytes, None) to the row tuple."""
+        n = len(self.t.L.wire_values)
+        idx = list(range(n))
+        for k, (i, _) in enumerate(self.t.L.wire_present):
+            if not flags[k]:
+                idx[i] = n + 1  # the None appended below
+        get = operator.itemgetter(*idx) if n > 1 else (lambda r: tuple(r[j] for j in idx))
+        if len(self._pickers) > 4096:  # patterns of silence are few; never grow without bound
+            self._pickers.clear()
+        pick = self._pickers[flags] = lambda raw: get(raw + (None,))
+        return pick
 
     def _pack_inputs(self, inputs: Iterable[Mapping[str, int]]) -> tuple[array, int]:
         """Input dicts -> one flat int64 array laid out as NAME_inputs[n] (missing fields: 0)."""
@@ -157,9 +182,9 @@ class CController:
         return [f for f, _ in self._fields]
 
     @property
-    def actuators(self) -> list[str]:
+    def actuators(self) -> tuple[str, ...]:
         """Actuators in NAME_outputs order (the columns of run_arrays' commands)."""
-        return [a for a, _ in self._acts]
+        return self._actuators
 
     def run_arrays(self, inputs, trace: bool = True):
         """n ticks in one call into C: inputs an (n, len(fields)) int64 array (numpy).
