@@ -36,8 +36,28 @@ def _live(prog: Program) -> set[str]:
     return live
 
 
+def _locals_in(x) -> set[str]:
+    out: set[str] = set()
+
+    def walk(x) -> None:
+        if x[0] == "var":
+            if x[1].space == "local":
+                out.add(x[1].name)
+        elif x[0] != "const":
+            for a in x[1:]:
+                if isinstance(a, tuple):
+                    walk(a)
+    walk(x)
+    return out
+
+
+CHUNK = 600  # statements per part of the tick (see CPrinter.tick); hand and navigation fit in one
+
+
 class CPrinter:
     def __init__(self, prog: Program, sources: list[str]):
+        self._part_of: dict[str, int] = {}
+        self._cur = 0
         self.p = prog
         self.L: Layout = layout_of(prog)
         self.sources = sources
@@ -47,7 +67,9 @@ class CPrinter:
 
     # LIR variables -> C
     def _name(self, var: Var) -> str:
-        return {"state": "s->", "param": "p->", "input": "in->"}.get(var.space, "") + c_ident(var.name)
+        if var.space == "local":
+            return self._local(var.name)
+        return {"state": "s->", "param": "p->", "input": "in->"}[var.space] + c_ident(var.name)
 
     def _kind(self, var: Var) -> str:
         if var.space == "state":
@@ -165,6 +187,7 @@ extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
         o: list[str] = [self.banner("Step function")]
         w = o.append
         w(f'#include <stdbool.h>\n#include <stdint.h>\n#include <string.h>\n\n#include "{X}.h"')
+        w("#if defined(__GNUC__) || defined(__clang__)\n#define HB_NOINLINE __attribute__((noinline))\n#else\n#define HB_NOINLINE\n#endif")
         w(HELPERS)
         names = ", ".join(c_string(c.name) for c in p.columns) or '""'
         w(f"const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1] = {{{names}}};\n")
@@ -188,30 +211,18 @@ extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
         w("}\n")
         w(f"void {X}_reset({X}_state *s)\n{{\n    {X}_params params;\n    {X}_params_default(&params);\n"
           f"    {X}_reset_with(s, &params);\n}}\n")
-        w(f"void {X}_step({X}_state *s, const {X}_inputs *in, {X}_outputs *out)\n{{")
-        w(f"    const {X}_params *p = &s->params;")
-        body = self.body()
-        text = "\n".join(body)
-        if "in->" not in text:
-            w("    (void)in;")
-        if "p->" not in text:
-            w("    (void)p;")
-        o.extend(body)
-        w("    /* outputs */")
-        for (a, m), (_, local, _) in zip(L.outputs, p.outputs):
-            w(f"    out->{m} = {c_ident(local)};")
-        if not L.outputs:
-            w("    (void)out;")
-        w("    /* wires of this tick */")
-        for m, (pr, v) in zip(L.wire_values, p.probes):
-            w(f"    s->wires.{m} = {c_ident(v)};")
-        for (i, m) in L.wire_present:
-            w(f"    s->wires.{m} = {c_ident(p.probes[i][0])} != 0;")
-        w("}\n")
-        w(f"""void {X}_run({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs out[])
+        o.extend(self.tick())
+        w(f"""void {X}_step({X}_state *s, const {X}_inputs *in, {X}_outputs *out)
+{{
+    {X}_tick(s, in, out, &s->wires);
+}}
+
+void {X}_run({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs out[])
 {{
     uint32_t k;
-    for (k = 0; k < n; k++) {X}_step(s, &in[k], &out[k]);
+    if (n == 0) return;
+    for (k = 0; k + 1 < n; k++) {X}_tick(s, &in[k], &out[k], NULL); /* no wires stored */
+    {X}_step(s, &in[n - 1], &out[n - 1]); /* s->wires: the last tick's */
 }}
 
 void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs out[], {X}_wires wires[])
@@ -225,27 +236,117 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
 """)
         return "\n".join(o)
 
-    def body(self) -> list[str]:
-        p = self.p
+    def tick(self) -> list[str]:
+        """`NAME_tick(s, in, out, w)`: one tick, storing the wires into *w unless w is NULL.
+
+        It is inlined into NAME_step (w = &s->wires) and NAME_run (w = NULL, so the ~1 KB
+        of trace stores disappear from the multi-step loop).  A long body is split into
+        parts of at most CHUNK statements, each its own (not inlined) function: gcc's
+        time on one huge function grows faster than linearly with its size.  A value one
+        part computes and a later part reads passes through a frame struct."""
+        p, L, X = self.p, self.L, self.L.prefix
         live = _live(p)
-        o: list[str] = []
+        lets = [st for st in p.body if isinstance(st, Let) and st.name in live]
+        n_parts = max(1, -(-len(lets) // CHUNK))
+        part_of: dict[str, int] = {}
+        k = 0
+        for st in p.body:
+            if isinstance(st, Let) and st.name in live:
+                part_of[st.name] = min(k // CHUNK, n_parts - 1)
+                k += 1
+        last = n_parts - 1
+        # where each probe is stored: the part where both of its locals exist
+        probe_part = [max(part_of.get(v, last), part_of.get(pr, 0) if pr else 0) for pr, v in p.probes]
+        exported: set[str] = set()  # locals read by a later part: members of the frame
+        self._part_of, self._exported = part_of, exported
+
+        def use(name: str, part: int) -> None:
+            if part_of.get(name, part) < part:
+                exported.add(name)
+        for st in lets:
+            for name in _locals_in(st.expr):
+                use(name, part_of[st.name])
+        for _, local in p.commit:
+            use(local, last)
+        for _, local, _ in p.outputs:
+            use(local, last)
+        for (pr, v), part in zip(p.probes, probe_part):
+            use(v, part)
+            if pr:
+                use(pr, part)
+        # print the parts
+        bodies: list[list[str]] = [[] for _ in range(n_parts)]
+        cur = 0
         for st in p.body:
             if isinstance(st, Comment):
-                o.append(f"    /* {c_comment(st.text)} */")
+                bodies[cur].append(f"    /* {c_comment(st.text)} */")
                 continue
+            if st.name in part_of:
+                cur = part_of[st.name]
+            self._cur = cur
             name, comment = st.name, st.comment
             code, kind = self.ex.exact(st.expr)
             self.local_kind[name] = kind
             note = f" /* {c_comment(comment)} */" if comment else ""
             if name not in live:
-                o.append(f"    /* {c_ident(name)} is never read" + (f" ({c_comment(comment)})" if comment else "") + " */")
+                bodies[cur].append(f"    /* {c_ident(name)} is never read" + (f" ({c_comment(comment)})" if comment else "") + " */")
                 continue
             ctype = "uint64_t" if kind == "u" else "int64_t"
-            o.append(f"    const {ctype} {c_ident(name)} = {code};{note}")
-        o.append("    /* commit registers (all at once: two-phase) */")
-        for state, local in p.commit:
-            o.append(f"    s->{c_ident(state)} = {c_ident(local)};")
+            bodies[cur].append(f"    const {ctype} {c_ident(name)} = {code};{note}")
+            if name in exported:
+                bodies[cur].append(f"    f->{c_ident(name)} = {c_ident(name)};")
+        for part in range(n_parts):
+            self._cur = part
+            b = bodies[part]
+            stores = [(m, pr, v) for m, (pr, v), pp in zip(L.wire_values, p.probes, probe_part) if pp == part]
+            present = [(m, p.probes[i][0]) for i, m in L.wire_present if probe_part[i] == part]
+            if stores or present:
+                b.append("    if (w) { /* this tick's wires */")
+                b += [f"        w->{m} = {self._local(v)};" for m, _, v in stores]
+                b += [f"        w->{m} = {self._local(pr)} != 0;" for m, pr in present]
+                b.append("    }")
+            if part == last:
+                b.append("    /* commit registers (all at once: two-phase) */")
+                b += [f"    s->{c_ident(state)} = {self._local(local)};" for state, local in p.commit]
+                b.append("    /* outputs */")
+                b += [f"    out->{m} = {self._local(local)};" for (a, m), (_, local, _) in zip(L.outputs, p.outputs)]
+        o: list[str] = []
+        sig = f"{X}_state *s, const {X}_inputs *in, {X}_outputs *out"
+        if n_parts == 1:
+            o.append(f"static inline void {X}_tick({sig}, {X}_wires *w)\n{{")
+            o += self._prologue(bodies[0], frame=False)
+            o += bodies[0]
+            o.append("}\n")
+            return o
+        o.append(f"/* Values one part of the tick computes and a later part reads. */\ntypedef struct {{")
+        for st in lets:
+            if st.name in exported:
+                o.append(f"    {'uint64_t' if self.local_kind[st.name] == 'u' else 'int64_t'} {c_ident(st.name)};")
+        o.append(f"}} {X}_frame;\n")
+        for part in range(n_parts):
+            o.append(f"HB_NOINLINE static void {X}_part{part}({sig}, {X}_frame *f, {X}_wires *w)\n{{")
+            o += self._prologue(bodies[part], frame=True)
+            o += bodies[part]
+            o.append("}\n")
+        o.append(f"static inline void {X}_tick({sig}, {X}_wires *w)\n{{\n    {X}_frame f;")
+        o += [f"    {X}_part{part}(s, in, out, &f, w);" for part in range(n_parts)]
+        o.append("}\n")
         return o
+
+    def _prologue(self, body: list[str], frame: bool) -> list[str]:
+        """`p` for the params, and (void) for each parameter the part does not use."""
+        text = "\n".join(body)
+        o = [f"    const {self.L.prefix}_params *p = &s->params;"]
+        used = {"in": "in->" in text, "p": "p->" in text, "out": "out->" in text, "w": "(w)" in text}
+        if frame:
+            used["f"] = "f->" in text
+        return o + [f"    (void){name};" for name, u in used.items() if not u]
+
+    def _local(self, name: str) -> str:
+        """A local as the current part sees it: its own, or the frame's copy."""
+        if self._part_of.get(name, self._cur) < self._cur:
+            return f"f->{c_ident(name)}"
+        return c_ident(name)
 
     # ------------------------------------------------------------------ main.c
     def main(self) -> str:
