@@ -47,29 +47,20 @@ int main(int argc, char **argv)
 
 def instructions(path: Path, ticks: int, c_dir: Path | None) -> tuple[float, str]:
     """(instructions per tick inside NAME_run, checksum of the commands)."""
-    from step import _synthetic
+    from step import bench_inputs
     from herbertc.backend_c.build import SIM_FLAGS, find_compiler
     from herbertc.backend_c.emit import generate
     from herbertc.backend_c.layout import layout_of
     from herbertc.driver import compile_file
-    from herbertc.interface_of import interface
     from herbertc.lower import lower
-    from herbertc.runtime.stimulus import load_stimulus
     res = compile_file(str(path))
     if not res.ok:
         raise SystemExit(res.diags.render())
     c = res.circuit
     prog = lower(c)
     L = layout_of(prog)
-    stims = sorted((REPO / "circuits" / "stimuli").glob(f"{c.name}-*"))
-    if stims:
-        stim = load_stimulus(str(stims[0]), interface(c))
-        base = [dict(t) for t in stim.ticks(stim.length)]
-    else:
-        base = _synthetic(c, 1000)
     flat = array("q")
-    for k in range(ticks):
-        d = base[k % len(base)]
+    for d in bench_inputs(c, ticks):
         flat.extend([d.get(f, 0) for f, _ in L.inputs] or [0])
     work = Path(tempfile.mkdtemp(prefix="hb-cinstr-"))
     try:

@@ -38,21 +38,13 @@ def _best(fn, repeat: int) -> float:
 def bench_circuit(path: Path, ticks: int, repeat: int) -> dict[str, float]:
     from herbertc.backend_c.loader import CController
     from herbertc.driver import compile_file
-    from herbertc.interface_of import interface
     from herbertc.runtime.backends import make_controller
-    from herbertc.runtime.stimulus import load_stimulus
 
     res = compile_file(str(path))
     if not res.ok:
         raise SystemExit(res.diags.render())
     c = res.circuit
-    stims = sorted((REPO / "circuits" / "stimuli").glob(f"{c.name}-*"))
-    if stims:
-        stim = load_stimulus(str(stims[0]), interface(c))
-        base = [dict(t) for t in stim.ticks(stim.length)]
-    else:
-        base = _synthetic(c, 1000)
-    inputs = [base[k % len(base)] for k in range(ticks)]
+    inputs = bench_inputs(c, ticks)
     rates: dict[str, float] = {}
     for backend in ("ref", "py"):
         ctl = make_controller(c, backend)
@@ -87,6 +79,20 @@ def bench_circuit(path: Path, ticks: int, repeat: int) -> dict[str, float]:
         cc.t.run(st, raw_ticks, flat_long.buffer_info()[0], outs_long.buffer_info()[0])
     rates["c raw"] = raw_ticks / _best(c_raw, repeat)
     return rates
+
+
+def bench_inputs(c, ticks: int) -> list[dict[str, int]]:
+    """The circuit's first stimulus in circuits/stimuli/ (CIRCUIT-*) cycled to `ticks` ticks
+    (a seeded random one if it has none)."""
+    from herbertc.interface_of import interface
+    from herbertc.runtime.stimulus import load_stimulus
+    stims = sorted((REPO / "circuits" / "stimuli").glob(f"{c.name}-*"))
+    if stims:
+        stim = load_stimulus(str(stims[0]), interface(c))
+        base = [dict(t) for t in stim.ticks(stim.length)]
+    else:
+        base = _synthetic(c, 1000)
+    return [base[k % len(base)] for k in range(ticks)]
 
 
 def _synthetic(c, n: int) -> list[dict[str, int]]:

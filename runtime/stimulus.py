@@ -66,7 +66,7 @@ class Stimulus:
         """The inputs of ticks start..start+n-1 as an (n, len(fields)) int64 array (numpy),
         columns in `fields` order; the same values `ticks` yields."""
         import numpy as np
-        out = np.zeros((n, len(fields)), np.int64)
+        out: np.ndarray = np.zeros((n, len(fields)), np.int64)
         ticks = np.arange(start, start + n)
         for j, f in enumerate(fields):
             at = [(t, vals[f]) for t, vals in self.changes if f in vals]

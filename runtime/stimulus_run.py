@@ -14,9 +14,9 @@ from .trace import Rows
 BLOCK = 1 << 16  # ticks per call into C: bounds the input, command and wire buffers
 
 
-def run_stimulus(ctl, stim: Stimulus, n: int, trace: bool) -> tuple[dict[str, int], Rows | None]:
+def run_stimulus(ctl, stim: Stimulus, n: int, trace: bool) -> tuple[dict[str, int], Rows]:
     """Run `ctl` (a runtime.backends controller, reset) for n ticks of `stim`.  Returns the
-    last tick's commands {actuator: code} and, if trace, every tick's probe row."""
+    last tick's commands {actuator: code} and, if trace, every tick's probe row (else no rows)."""
     run_arrays = getattr(ctl, "run_arrays", None)
     if run_arrays is None:
         return _run_stepwise(ctl, stim, n, trace)
@@ -29,17 +29,17 @@ def run_stimulus(ctl, stim: Stimulus, n: int, trace: bool) -> tuple[dict[str, in
         last = outs[-1]
         if rows is not None:  # merge this block's distinct rows into the run's
             remap = [ids.setdefault(r, len(ids)) for r in rows.distinct]
-            index += [remap[i] for i in rows.index]
+            index += [remap[i] for i in rows.order]
     final = {} if last is None else dict(zip(names, (int(v) for v in last)))
-    return final, Rows(list(ids), index) if trace else None
+    return final, Rows(list(ids), index)
 
 
-def _run_stepwise(ctl, stim: Stimulus, n: int, trace: bool) -> tuple[dict[str, int], Rows | None]:
+def _run_stepwise(ctl, stim: Stimulus, n: int, trace: bool) -> tuple[dict[str, int], Rows]:
     outs: dict[str, int] = {}
     if not trace:
         for inputs in stim.ticks(n):
             outs = ctl.step(inputs)
-        return outs, None
+        return outs, Rows([], [])
     step, probe = ctl.step, ctl.probe
     ids: dict[tuple, int] = {}
     index: list[int] = []

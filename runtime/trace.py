@@ -21,9 +21,9 @@ class Rows(Sequence[tuple]):
     format each distinct row once.  Behaves as a read-only sequence of row tuples.
     """
 
-    def __init__(self, distinct: list[tuple], index: Sequence[int]):
+    def __init__(self, distinct: list[tuple], order: Sequence[int]):
         self.distinct = distinct
-        self.index = index  # tick -> position in distinct
+        self.order = order  # tick -> position in distinct
 
     @classmethod
     def of(cls, rows: Iterable[Sequence[int | None]]) -> "Rows":
@@ -34,16 +34,16 @@ class Rows(Sequence[tuple]):
         return cls(list(ids), index)
 
     def __len__(self) -> int:
-        return len(self.index)
+        return len(self.order)
 
     def __getitem__(self, k):  # type: ignore[override]
         if isinstance(k, slice):
-            return [self.distinct[i] for i in self.index[k]]
-        return self.distinct[self.index[k]]
+            return [self.distinct[i] for i in self.order[k]]
+        return self.distinct[self.order[k]]
 
     def __iter__(self) -> Iterator[tuple]:
         d = self.distinct
-        return (d[i] for i in self.index)
+        return (d[i] for i in self.order)
 
 
 class CsvTraceWriter:
@@ -71,7 +71,7 @@ class CsvTraceWriter:
         """Append rows (a Rows, or any iterable of row tuples) as the next ticks."""
         if isinstance(rows, Rows):
             texts = [self._fmt(r) for r in rows.distinct]
-            index = rows.index
+            index = rows.order
             for a in range(0, len(index), self.BLOCK):
                 t = self.tick + a
                 self.f.write("".join([f"{t + k},{texts[i]}\n" for k, i in enumerate(index[a:a + self.BLOCK])]))

@@ -7,6 +7,7 @@ from pathlib import Path
 from herbertc import ir
 from herbertc.interface_of import interface
 from herbertc.runtime.backends import make_controller
+from herbertc.winners import Tables
 from herbertc.wires import trace_columns, winner_column
 
 
@@ -26,8 +27,8 @@ class WorldController:
         self.rows: list[tuple] = []
         self._last: tuple | None = None
         # the driver of each actuator is its winner wire (herbertc/winners.py), a column of the probe
-        self._winners = [(a.name, self.index[winner_column(a.name)], self.columns[self.index[winner_column(a.name)]].type.labels)
-                         for a in sorted(self.c.actuators.values(), key=lambda a: a.name)]
+        tables = Tables(circuit).actuators  # the label table of each ACTUATOR.winner column
+        self._winners = [(a, self.index[winner_column(a)], labels) for a, labels in sorted(tables.items())]
 
     def reset(self) -> None:
         self.impl.reset()

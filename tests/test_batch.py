@@ -60,7 +60,8 @@ def test_c_blocks_match_single_steps(circuit_path, monkeypatch):
     assert list(rows) == want_rows
     assert len(rows.distinct) == len(set(want_rows))
     ctl.reset()
-    assert stimulus_run.run_stimulus(ctl, stim, 500, trace=False) == (want_outs, None)
+    outs, rows = stimulus_run.run_stimulus(ctl, stim, 500, trace=False)
+    assert outs == want_outs and len(rows) == 0
 
 
 @pytest.mark.parametrize("circuit_path,stim_path", CASES, ids=[s.name for _, s in CASES])

@@ -299,7 +299,7 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
             self._cur = part
             b = bodies[part]
             stores = [(m, pr, v) for m, (pr, v), pp in zip(L.wire_values, p.probes, probe_part) if pp == part]
-            present = [(m, p.probes[i][0]) for i, m in L.wire_present if probe_part[i] == part]
+            present = [(m, p.probes[i][0] or "") for i, m in L.wire_present if probe_part[i] == part]
             if stores or present:
                 b.append("    if (w) { /* this tick's wires */")
                 b += [f"        w->{m} = {self._local(v)};" for m, _, v in stores]
@@ -318,7 +318,7 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
             o += bodies[0]
             o.append("}\n")
             return o
-        o.append(f"/* Values one part of the tick computes and a later part reads. */\ntypedef struct {{")
+        o.append("/* Values one part of the tick computes and a later part reads. */\ntypedef struct {")
         for st in lets:
             if st.name in exported:
                 o.append(f"    {'uint64_t' if self.local_kind[st.name] == 'u' else 'int64_t'} {c_ident(st.name)};")

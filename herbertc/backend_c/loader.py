@@ -12,7 +12,7 @@ import ctypes
 import operator
 import struct
 from array import array
-from typing import Iterable, Mapping, Sequence
+from typing import Callable, Iterable, Mapping, Sequence
 
 from ..lower import Program, lower
 from ..wires import trace_columns
@@ -112,7 +112,7 @@ class CController:
         self._refs = (ctypes.byref(self.state), ctypes.byref(self._in), ctypes.byref(self._out))
         self._step = self.t.step
         self._probe_fmt = struct.Struct("@" + "q" * len(L.wire_values) + f"{len(L.wire_present)}s")
-        self._pickers: dict[bytes, object] = {}
+        self._pickers: dict[bytes, Callable[[tuple], tuple]] = {}
         self.reset()
 
     def reset(self) -> None:
@@ -196,7 +196,7 @@ class CController:
         flat = np.ascontiguousarray(inputs, dtype=np.int64).reshape(n, -1)
         if not self._fields:
             flat = np.zeros((n, 1), np.int64)
-        outs = np.zeros((n, max(len(self._acts), 1)), np.int64)
+        outs: np.ndarray = np.zeros((n, max(len(self._acts), 1)), np.int64)
         st = ctypes.byref(self.state)
         in_ptr = flat.ctypes.data if n else None
         out_ptr = outs.ctypes.data if n else None
@@ -204,7 +204,7 @@ class CController:
             self.t.run(st, n, in_ptr, out_ptr)
             return outs[:, :len(self._acts)], None
         size = ctypes.sizeof(self.t.Wires)
-        buf = np.zeros(n * size, np.uint8)
+        buf: np.ndarray = np.zeros(n * size, np.uint8)
         self.t.run_traced(st, n, in_ptr, out_ptr, buf.ctypes.data if n else None)
         width = self._wire_fmt.size  # the members, without the struct's tail padding
         recs = np.ndarray((n,), dtype=f"V{width}" if width else "V1", buffer=buf, strides=(size,))
