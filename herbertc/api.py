@@ -238,23 +238,14 @@ class Circuit:
         n = ticks if ticks is not None else _length(stim, stimulus)
         if n < 0:
             raise ValueError(f"ticks={n}: give 0 or more")
+        from .runtime.stimulus_run import run_stimulus
         ctl = self.controller(backend)
-        run_many = getattr(ctl, "run_many", None)
-        rows: list[tuple] = []
-        if run_many is not None:  # C: every tick in one call
-            outs, rows = run_many(stim.ticks(n), trace=trace)
-            final = outs[-1] if outs else {}
-        else:
-            final = {}
-            for inputs in stim.ticks(n):
-                final = ctl.step(inputs)
-                if trace:
-                    rows.append(ctl.probe())
+        final, rows = run_stimulus(ctl, stim, n, trace)  # C: in blocks of ticks, one call each
         return Run(self, backend, ctl.columns, rows if trace else None, n, final, stim)
 
     def run_world(self, scenario: Any, *, seconds: float | None = None, seed: int | None = None,
                   robot: str | os.PathLike | None = None, backend: str = "py",
-                  max_ticks: int | None = None, keep_scans: bool = False) -> "WorldRun":
+                  max_ticks: int | None = None, keep_scans: bool = False, trace: bool = True) -> "WorldRun":
         """Let the circuit drive the simulated robot (``herbertc simulate --world``).
 
         Args:
@@ -268,6 +259,8 @@ class Circuit:
             max_ticks: refuse (``UsageError``) a run longer than this many ticks.
             keep_scans: keep every laser-striper sweep (memory), for the striper panel
                 of :meth:`~herbertc.WorldRun.to_html`'s page.
+            trace: keep every wire of every tick (False: the trajectory only, in
+                constant memory for the controller).
 
         Returns:
             The :class:`~herbertc.run.WorldRun`: every wire as in :meth:`simulate`, the
@@ -291,10 +284,10 @@ class Circuit:
             from .errors import run_too_long
             what = f"--seconds {seconds:g}" if seconds is not None else f"{where} (its duration)"
             raise run_too_long(what, n, self.clock_hz, max_ticks)
-        ctl = WorldController(self.ir, backend, set(self.disabled))
+        ctl = WorldController(self.ir, backend, set(self.disabled), keep_rows=trace)
         rob = os.fspath(robot) if robot is not None else None
         res = run(sc, ctl, binding=rob, robot=rob, duration=seconds, keep_scans=keep_scans)
-        return WorldRun(self, backend, ctl.columns, ctl.rows, len(ctl.rows), None, sc, res, where)
+        return WorldRun(self, backend, ctl.columns, ctl.rows if trace else None, len(res.rows), None, sc, res, where)
 
     def __repr__(self) -> str:
         return f"<Circuit {self.name}: {len(self.ir.modules)} modules, {self.clock_hz:g} Hz>"

@@ -191,11 +191,12 @@ def cmd_simulate(args) -> int:
     elif args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot:
         raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world")
     c = _load(args.file, args.params, args.kill, args.disable_level)
-    keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
+    # rows only when something is written (a world run's --plot draws the trajectory, not wires)
+    keep = bool(args.trace or args.vcd or args.html or (args.plot and not args.world))
     limit = (RunLimit(args.max_ticks, "") if args.max_ticks is not None
-             else default_limit(len(trace_columns(c.ir)), keep or bool(args.world)))
+             else default_limit(len(trace_columns(c.ir)), keep))
     if args.world:
-        return _simulate_world(c, args, limit)
+        return _simulate_world(c, args, limit, keep)
     stim = c.stimulus(args.stimulus)
     n = args.ticks if args.ticks is not None else stim.length
     if n > limit.ticks:
@@ -218,10 +219,10 @@ def _write_outputs(run, args, plot: str) -> None:
             getattr(run, writer)(path)
 
 
-def _simulate_world(c, args, limit: RunLimit) -> int:
+def _simulate_world(c, args, limit: RunLimit, keep: bool) -> int:
     """`simulate --world`: each output written atomically (complete or absent), then a summary."""
     run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
-                      max_ticks=limit.ticks, keep_scans=args.html is not None)
+                      max_ticks=limit.ticks, keep_scans=args.html is not None, trace=keep)
     _write_outputs(run, args, plot="plot_map")
     print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {args.backend}; "
           f"contacts {run.contacts}")

@@ -246,7 +246,7 @@ class WorldRun(Run):
     """What :meth:`herbertc.Circuit.run_world` returns: every wire as in :class:`Run`, and
     the robot's trajectory (one row per controller tick) and contacts."""
 
-    def __init__(self, circuit: "Circuit", backend: str, columns: Sequence[Column], rows: Sequence[tuple],
+    def __init__(self, circuit: "Circuit", backend: str, columns: Sequence[Column], rows: Sequence[tuple] | None,
                  ticks: int, final: Mapping[str, int] | None, scenario: Any, result: Any, where: str):
         super().__init__(circuit, backend, columns, rows, ticks, final)
         self.scenario = scenario  # herbertc.world.scenario.Scenario

@@ -5,48 +5,45 @@ from __future__ import annotations
 from herbertc import ir
 from herbertc.interface_of import interface
 from herbertc.runtime.backends import make_controller
-from herbertc.wires import trace_columns
+from herbertc.winners import Tables
+from herbertc.wires import trace_columns, winner_column
 
 
 class WorldController:
-    """A backend controller plus the interface and `drivers()` the co-simulation loop wants."""
+    """A backend controller plus the interface and `drivers()` the co-simulation loop wants.
 
-    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str]):
+    keep_rows: record every tick's probe row in `rows` (for --trace, --vcd, --html); off,
+    only the last row is kept, so a long run needs constant memory."""
+
+    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str], *, keep_rows: bool = True):
         self.c = circuit
         self.impl = make_controller(circuit, backend, circuit.param_values, disabled)
         self.interface = interface(circuit)
         self.columns = trace_columns(circuit)
         self.index = {col.key if col.group in ("node", "module") else col.name: i for i, col in enumerate(self.columns)}
+        self.keep_rows = keep_rows
         self.rows: list[tuple] = []
+        self._last: tuple | None = None
+        # the driver of each actuator is its winner wire (herbertc/winners.py), a column of the probe
+        tables = Tables(circuit).actuators  # the label table of each ACTUATOR.winner column
+        self._winners = [(a, self.index[winner_column(a)], labels) for a, labels in sorted(tables.items())]
 
     def reset(self) -> None:
         self.impl.reset()
         self.rows.clear()
+        self._last = None
 
     def step(self, inputs):
         out = self.impl.step(inputs)
-        self.rows.append(tuple(self.impl.probe()))
+        self._last = row = self.impl.probe()
+        if self.keep_rows:
+            self.rows.append(row)
         return out
-
-    def _driver(self, src, row) -> str:
-        if isinstance(src, ir.Output):
-            return src.module.name if row[self.index[src.key]] is not None else ""
-        if row[self.index[src.key]] is None:
-            return ""
-        for p in src.ports:  # the dominant first: whoever's packet is passing
-            name = self._driver(p.source, row)
-            if name:
-                return name
-        return ""
 
     def drivers(self) -> dict[str, str]:
-        row = self.rows[-1] if self.rows else None
-        out = {}
-        for a in self.c.actuators.values():
-            if row is None:
-                out[a.name] = ""
-            elif a.driver is not None:
-                out[a.name] = self._driver(a.driver, row)
-            else:
-                out[a.name] = "+".join(filter(None, (self._driver(s, row) for s in a.wire_drivers.values())))
-        return out
+        """actuator -> the module(s) whose command reached it on the last tick ("" = none)."""
+        row = self._last
+        if row is None:
+            return {a: "" for a, _, _ in self._winners}
+        return {a: labels[row[i]] for a, i, labels in self._winners}
+
