@@ -20,7 +20,8 @@ from pathlib import Path
 
 from .errors import ScenarioError, from_toml_error
 from .reader import TomlReader
-from .solids import CAN_ALUMINIUM, DARK, INCH, LIGHT, Material, Solid
+from .solids import (CAN_ALUMINIUM, DARK, INCH, LIGHT, Material, Solid, inside_polygon, nearest_on_polygon,
+                     penetration, signed_distance)
 
 Point = tuple[float, float]
 
@@ -81,6 +82,20 @@ class Block:
     material: Material
     on: str | None = None  # a table's name (clutter on a bench, figure 4-16)
     z_bottom: float = 0.0
+
+
+@dataclass(frozen=True)
+class Post:
+    """A pillar, post or waste bin standing on the floor: round (a cylinder of `size[0]`
+    diameter) or square (`size` across, turned by `rotation`)."""
+
+    name: str
+    shape: str  # "round" or "square"
+    center: Point
+    size: Point
+    rotation: float
+    height: float
+    material: Material
 
 
 @dataclass(frozen=True)
@@ -193,6 +208,7 @@ class Scenario:
     doors: list[Door] = field(default_factory=list)
     boxes: list[Block] = field(default_factory=list)
     bookcases: list[Block] = field(default_factory=list)
+    posts: list[Post] = field(default_factory=list)
     tables: list[Table] = field(default_factory=list)
     chairs: list[Chair] = field(default_factory=list)
     cans: list[Can] = field(default_factory=list)
@@ -256,6 +272,7 @@ def _static_solids(sc: Scenario) -> list[Solid]:
     doors_by_wall: dict[int, list[Door]] = {}
     for d in sc.doors:
         doors_by_wall.setdefault(d.wall, []).append(d)
+    mitres = _mitres(sc.walls)
     for wi, w in enumerate(sc.walls):
         length = math.dist(w.start, w.end)
         ux, uy = (w.end[0] - w.start[0]) / length, (w.end[1] - w.start[1]) / length
@@ -265,8 +282,18 @@ def _static_solids(sc: Scenario) -> list[Solid]:
             if lo - pos > 1e-6:
                 a = (w.start[0] + ux * pos, w.start[1] + uy * pos)
                 b = (w.start[0] + ux * lo, w.start[1] + uy * lo)
-                out.append(Solid(f"{w.name}.{piece}", "wall", 0.0, w.height, w.material,
-                                 footprint=_slab(a, b, w.thickness)))
+                poly = _slab(a, b, w.thickness)
+                # a piece that ends at a corner joint takes the mitre's corners there
+                at_start = mitres.get((wi, 0)) if pos < 1e-6 else None
+                at_end = mitres.get((wi, 1)) if lo > length - 1e-6 else None
+                if at_start or at_end:
+                    c0, c1, c2, c3 = poly  # start-right, end-right, end-left, start-left
+                    if at_start:
+                        c0, c3 = at_start
+                    if at_end:
+                        c1, c2 = at_end
+                    poly = (c0, c1, c2, c3)
+                out.append(Solid(f"{w.name}.{piece}", "wall", 0.0, w.height, w.material, footprint=poly))
                 piece += 1
             pos = max(pos, hi)
         for d in doors_by_wall.get(wi, []):
@@ -274,6 +301,11 @@ def _static_solids(sc: Scenario) -> list[Solid]:
     for b in sc.boxes + sc.bookcases:
         out.append(Solid(b.name, b.kind, b.z_bottom, b.z_bottom + b.height, b.material,
                          footprint=_rect(b.center, b.size, b.rotation)))
+    for p in sc.posts:
+        if p.shape == "round":
+            out.append(Solid(p.name, "post", 0.0, p.height, p.material, center=p.center, radius=p.size[0] / 2))
+        else:
+            out.append(Solid(p.name, "post", 0.0, p.height, p.material, footprint=_rect(p.center, p.size, p.rotation)))
     for t in sc.tables:
         out += _legged(t.name, "table", t.center, t.size, t.rotation, t.leg_size,
                        t.height - t.top_thickness, t.material)
@@ -295,6 +327,67 @@ def _static_solids(sc: Scenario) -> list[Solid]:
         out.append(Solid(can.name, "can", can.z_bottom, can.z_bottom + CAN_HEIGHT, can.material,
                          center=can.at, radius=CAN_RADIUS))
     return out
+
+
+JOIN = 1e-3  # m: wall ends closer than this meet
+
+
+def _mitres(walls: list[Wall]) -> dict[tuple[int, int], tuple[Point, Point]]:
+    """Corner joints, mitred: where exactly two walls end at the same point and are not
+    (nearly) collinear, each wall's end corners move to where its faces meet the other
+    wall's faces, so the corner is solid instead of leaving a square notch outside (or,
+    for an obtuse corner, inside).  Key (wall index, 0 start / 1 end) -> the end's
+    (right, left) corners looking from start to end, as `_slab` orders them."""
+    ends: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for wi, w in enumerate(walls):
+        for e, p in enumerate((w.start, w.end)):
+            ends.setdefault((round(p[0] / JOIN), round(p[1] / JOIN)), []).append((wi, e))
+    out: dict[tuple[int, int], tuple[Point, Point]] = {}
+    for group in ends.values():
+        if len(group) != 2:
+            continue
+        (wa, ea), (wb, eb) = group
+        A, B = walls[wa], walls[wb]
+        pa, pb = (A.start, A.end)[ea], (B.start, B.end)[eb]
+        ua = _unit(pa, (A.end, A.start)[ea])  # pointing away from the joint, along each wall
+        ub = _unit(pb, (B.end, B.start)[eb])
+        cross = ua[0] * ub[1] - ua[1] * ub[0]
+        if abs(cross) < math.sin(math.radians(20)):  # collinear or too sharp: square ends
+            continue
+        side = {}
+        for (wi, e, w, p, u, v) in ((wa, ea, A, pa, ua, ub), (wb, eb, B, pb, ub, ua)):
+            n = (-u[1], u[0])  # left of "away from the joint"
+            side[wi] = (p, u, n, w.thickness / 2, 1.0 if n[0] * v[0] + n[1] * v[1] > 0 else -1.0)
+        corners = {}
+        for wi, other in ((wa, wb), (wb, wa)):
+            p, u, n, h, inner = side[wi]
+            q, v, m, k, inner_o = side[other]
+            got = {}
+            for s_ in (1.0, -1.0):  # this wall's face at +n (s_=1) or -n
+                same = s_ * inner  # +1: the face towards the other wall (the inner face)
+                a0 = (p[0] + s_ * h * n[0], p[1] + s_ * h * n[1])
+                b0 = (q[0] + same * inner_o * k * m[0], q[1] + same * inner_o * k * m[1])
+                got[s_] = _meet(a0, u, b0, v)
+            corners[wi] = got
+        for wi, e in ((wa, ea), (wb, eb)):
+            got = corners[wi]
+            # "away" runs start->end at the start, end->start at the end; left of the wall
+            # (start->end) is +n at the start and -n at the end
+            left, right = (got[1.0], got[-1.0]) if e == 0 else (got[-1.0], got[1.0])
+            out[(wi, e)] = (right, left)
+    return out
+
+
+def _unit(a: Point, b: Point) -> Point:
+    d = math.dist(a, b)
+    return ((b[0] - a[0]) / d, (b[1] - a[1]) / d)
+
+
+def _meet(a: Point, u: Point, b: Point, v: Point) -> Point:
+    """Where the lines a + s u and b + t v cross (they are not parallel)."""
+    den = u[0] * v[1] - u[1] * v[0]
+    s_ = ((b[0] - a[0]) * v[1] - (b[1] - a[1]) * v[0]) / den
+    return (a[0] + s_ * u[0], a[1] + s_ * u[1])
 
 
 def _legged(name: str, kind: str, center: Point, size: Point, rotation: float, leg: float,
@@ -338,8 +431,13 @@ def _door_leaf(w: Wall, d: Door, ux: float, uy: float) -> Solid:
 
 
 # ----------------------------------------------------------------------------- loading
-_SECTIONS = {"scenario", "robot", "walls", "doors", "boxes", "bookcases", "tables", "chairs",
+_SECTIONS = {"scenario", "robot", "walls", "doors", "boxes", "bookcases", "posts", "tables", "chairs",
              "cans", "people", "iron", "lights"}
+# The robot the validator checks start poses against: world/robots/herbert.toml's base
+# (an 18" disc, 4 ft tall).  A scenario does not name its robot, so this is the default.
+ROBOT_RADIUS = 9 * INCH
+ROBOT_HEIGHT = 48 * INCH
+OVERLAP = 0.005  # m: solids may touch (a bookcase against a wall); deeper is an overlap
 
 
 def load_scenario(path: str | Path, seed: int | None = None) -> Scenario:
@@ -404,6 +502,9 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
         wall = sc.walls[wi]
         at, width = r.length(t["at"], f"{k}.at", False), r.length(t["width"], f"{k}.width")
         length = math.dist(wall.start, wall.end)
+        if width > length:
+            raise r.fail(f"{k}.width", f"the door ({width / INCH:.0f} in) is wider than wall '{wall.name}' "
+                         f"({length / INCH:.0f} in long)")
         if at - width / 2 < 0 or at + width / 2 > length:
             raise r.fail(f"{k}.at", f"the opening [{at - width / 2:.2f} m, {at + width / 2:.2f} m] runs off "
                          f"wall '{wall.name}' ({length:.2f} m long)")
@@ -426,6 +527,24 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
                 r.name(t, k, kind, i), kind, r.point(t["center"], f"{k}.center"), r.size(t["size"], f"{k}.size"),
                 r.angle(t.get("rotation", "0 deg"), f"{k}.rotation"),
                 r.length(t.get("height", height), f"{k}.height"), r.material(t, k, albedo), t.get("on")))
+
+    for i, t in enumerate(r.array(data, "posts")):
+        k = f"posts[{i}]"
+        r.table(t, k, {"name", "center", "shape", "diameter", "size", "rotation", "height", "material",
+                       "finish"}, {"center"})
+        shape = r.choice(t, k, "shape", ("round", "square"), "round")
+        if shape == "round":
+            if "size" in t:
+                raise r.fail(f"{k}.size", "a round post has a `diameter`, not a `size`")
+            d = r.length(t.get("diameter", "1 ft"), f"{k}.diameter")
+            size = (d, d)
+        else:
+            if "diameter" in t:
+                raise r.fail(f"{k}.diameter", "a square post has a `size` [width, depth], not a `diameter`")
+            size = r.size(t.get("size", ["1 ft", "1 ft"]), f"{k}.size")
+        sc.posts.append(Post(r.name(t, k, "post", i), shape, r.point(t["center"], f"{k}.center"), size,
+                             r.angle(t.get("rotation", "0 deg"), f"{k}.rotation"),
+                             r.length(t.get("height", "8 ft"), f"{k}.height"), r.material(t, k, LIGHT)))
 
     for i, t in enumerate(r.array(data, "tables")):
         k = f"tables[{i}]"
@@ -514,12 +633,128 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
                                r.length(t["radius"], f"{k}.radius"), float(rate)))
 
     names: dict[str, str] = {}
-    for plural in ("walls", "doors", "boxes", "bookcases", "tables", "chairs", "cans", "people"):
+    for plural in ("walls", "doors", "boxes", "bookcases", "posts", "tables", "chairs", "cans", "people"):
         for i, obj in enumerate(getattr(sc, plural)):
             if obj.name in names:
                 raise r.fail(f"{plural}[{i}].name", f"name {obj.name!r} is already used by {names[obj.name]}")
             names[obj.name] = f"{plural}[{i}]"
+    _validate_layout(sc, r, names)
+    problem = start_problem(sc, sc.start)
+    if problem:
+        raise r.fail("robot.start", problem, hint="move the start pose into free floor inside the walls")
     return sc
+
+
+# ----------------------------------------------------------------------------- validation
+def _key_of(solid_name: str, names: dict[str, str]) -> str:
+    """The key path of the scenario entry a solid comes from ("tables[0]" for "desk.leg2")."""
+    if solid_name in names:
+        return names[solid_name]
+    head = solid_name.rsplit(".", 1)[0]
+    return names.get(head, solid_name)
+
+
+def _validate_layout(sc: Scenario, r: TomlReader, names: dict[str, str]) -> None:
+    """Worlds that cannot exist: duplicate or overlapping walls, overlapping door
+    openings, solids standing in one another (or in a wall, or in a door's swing)."""
+    for i, a in enumerate(sc.walls):
+        for j in range(i + 1, len(sc.walls)):
+            b = sc.walls[j]
+            overlap = _collinear_overlap(a, b)
+            if overlap > max(a.thickness, b.thickness):
+                raise r.fail(f"walls[{j}]", f"wall '{b.name}' lies along wall '{a.name}' for "
+                             f"{overlap / INCH:.0f} in (a duplicate wall)", hint="remove one of them, or shorten it")
+    for i, a in enumerate(sc.doors):
+        for j in range(i + 1, len(sc.doors)):
+            b = sc.doors[j]
+            if a.wall == b.wall and abs(a.at - b.at) < (a.width + b.width) / 2:
+                raise r.fail(f"doors[{j}].at", f"door '{b.name}' overlaps door '{a.name}' in wall "
+                             f"'{sc.walls[a.wall].name}'", hint="doors in one wall need separate openings")
+    solids = [s for s in sc.static_solids() if s.z_bottom < s.z_top]
+    walls = [s for s in solids if s.kind == "wall"]
+    things = [s for s in solids if s.kind != "wall"]
+    for i, a in enumerate(things):
+        others = things[i + 1:] + (walls if a.kind != "door" else [])
+        for b in others:
+            if _key_of(a.name, names) == _key_of(b.name, names) and a.kind != "door":
+                continue  # a table's own legs and top
+            if min(a.z_top, b.z_top) - max(a.z_bottom, b.z_bottom) <= 0.01:
+                continue  # one above the other (a box on a table, a chair under its top)
+            depth = penetration(a, b)
+            if depth > OVERLAP:
+                ka, kb = _key_of(a.name, names), _key_of(b.name, names)
+                what = "the swing of door" if a.kind == "door" else ""
+                raise r.fail(ka, f"{what + ' ' if what else ''}'{a.name}' overlaps '{b.name}' ({kb}) by "
+                             f"{depth / INCH:.1f} in", hint="solids may touch but not stand in one another")
+
+
+def _collinear_overlap(a: Wall, b: Wall) -> float:
+    """Length two walls share along one line (0 unless they are collinear)."""
+    L = math.dist(a.start, a.end)
+    ux, uy = (a.end[0] - a.start[0]) / L, (a.end[1] - a.start[1]) / L
+    tol = max(a.thickness, b.thickness) / 2
+    along = []
+    for p in (b.start, b.end):
+        dx, dy = p[0] - a.start[0], p[1] - a.start[1]
+        if abs(dx * uy - dy * ux) > tol:
+            return 0.0
+        along.append(dx * ux + dy * uy)
+    lo, hi = sorted(along)
+    return max(0.0, min(hi, L) - max(lo, 0.0))
+
+
+def start_problem(sc: Scenario, pose: Pose) -> str | None:
+    """Why the robot cannot start at `pose` (None: it can): its disc stands in a solid,
+    or the pose is outside the building its walls close."""
+    p = (pose.x, pose.y)
+    for s in sc.static_solids():
+        if s.z_bottom >= ROBOT_HEIGHT or s.z_top <= 0:
+            continue
+        d = signed_distance(p, s)
+        if d < ROBOT_RADIUS - OVERLAP:
+            where = "centre is inside" if d < 0 else f"18 in disc overlaps by {(ROBOT_RADIUS - d) / INCH:.1f} in"
+            return f"the start pose ({pose.x:.2f} m, {pose.y:.2f} m) is not free: the robot's {where} '{s.name}'"
+    if _closed(sc.walls) and not _enclosed(sc.walls, p):
+        return f"the start pose ({pose.x:.2f} m, {pose.y:.2f} m) is outside the walls"
+    return None
+
+
+def _closed(walls: list[Wall]) -> bool:
+    """Every wall end meets another wall (at its end or along it): the walls close rooms."""
+    if len(walls) < 3:
+        return False
+    for i, w in enumerate(walls):
+        for p in (w.start, w.end):
+            if not any(_on_wall(p, o) for j, o in enumerate(walls) if j != i):
+                return False
+    return True
+
+
+def _on_wall(p: Point, w: Wall) -> bool:
+    d, _ = nearest_on_polygon(p, (w.start, w.end))
+    return d <= w.thickness / 2 + JOIN
+
+
+def _enclosed(walls: list[Wall], p: Point) -> bool:
+    """Every ray from p (16 directions) meets a wall's centreline (doors ignored)."""
+    for k in range(16):
+        a = 2 * math.pi * (k + 0.5) / 16
+        dx, dy = math.cos(a), math.sin(a)
+        hit = False
+        for w in walls:
+            (x0, y0), (x1, y1) = w.start, w.end
+            ex, ey = x1 - x0, y1 - y0
+            den = dx * ey - dy * ex
+            if abs(den) < 1e-12:
+                continue
+            t = ((x0 - p[0]) * ey - (y0 - p[1]) * ex) / den
+            u = ((x0 - p[0]) * dy - (y0 - p[1]) * dx) / den
+            if t > 0 and -1e-9 <= u <= 1 + 1e-9:
+                hit = True
+                break
+        if not hit:
+            return False
+    return True
 
 
 def _inside(p: Point, poly: tuple[Point, ...]) -> bool:

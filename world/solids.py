@@ -8,6 +8,7 @@ inches and degrees appear only at the edges where TR 1151 quotes them.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 INCH = 0.0254  # metres
@@ -60,3 +61,78 @@ class Solid:
     @property
     def is_circle(self) -> bool:
         return self.footprint is None
+
+
+# ----------------------------------------------------------------------------- geometry
+# Small 2-D predicates over footprints, for the scenario validator and the generator.
+Point = tuple[float, float]
+
+
+def _axes(poly: tuple[Point, ...]) -> list[Point]:
+    out = []
+    for i in range(len(poly)):
+        (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
+        d = math.hypot(x1 - x0, y1 - y0)
+        if d > 1e-12:
+            out.append(((y1 - y0) / d, (x0 - x1) / d))
+    return out
+
+
+def _project(poly: tuple[Point, ...], ax: Point) -> tuple[float, float]:
+    vals = [p[0] * ax[0] + p[1] * ax[1] for p in poly]
+    return min(vals), max(vals)
+
+
+def nearest_on_polygon(p: Point, poly: tuple[Point, ...]) -> tuple[float, Point]:
+    """(distance, nearest point) from p to a polygon's boundary."""
+    best = (math.inf, p)
+    for i in range(len(poly)):
+        (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
+        ex, ey = x1 - x0, y1 - y0
+        L = ex * ex + ey * ey
+        u = 0.0 if L == 0 else min(1.0, max(0.0, ((p[0] - x0) * ex + (p[1] - y0) * ey) / L))
+        q = (x0 + u * ex, y0 + u * ey)
+        d = math.dist(p, q)
+        if d < best[0]:
+            best = (d, q)
+    return best
+
+
+def inside_polygon(p: Point, poly: tuple[Point, ...]) -> bool:
+    """Point in a convex polygon (either winding)."""
+    sign = 0.0
+    for i in range(len(poly)):
+        (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
+        c = (x1 - x0) * (p[1] - y0) - (y1 - y0) * (p[0] - x0)
+        if abs(c) < 1e-12:
+            continue
+        if sign and (c > 0) != (sign > 0):
+            return False
+        sign = c
+    return True
+
+
+def signed_distance(p: Point, s: Solid) -> float:
+    """Distance from p to the solid's footprint; negative inside it."""
+    if s.is_circle:
+        return math.dist(p, s.center) - s.radius
+    d, _ = nearest_on_polygon(p, s.footprint)
+    return -d if inside_polygon(p, s.footprint) else d
+
+
+def penetration(a: Solid, b: Solid) -> float:
+    """How deep the footprints of two solids overlap (m; <= 0: they do not), by the
+    separating-axis test; the vertical extents are not considered."""
+    if a.is_circle and b.is_circle:
+        return a.radius + b.radius - math.dist(a.center, b.center)
+    if a.is_circle or b.is_circle:
+        c, poly = (a, b.footprint) if a.is_circle else (b, a.footprint)
+        return c.radius - signed_distance(c.center, Solid("", "", 0, 0, footprint=poly))
+    depth = math.inf
+    for ax in _axes(a.footprint) + _axes(b.footprint):
+        lo1, hi1 = _project(a.footprint, ax)
+        lo2, hi2 = _project(b.footprint, ax)
+        depth = min(depth, min(hi1, hi2) - max(lo1, lo2))
+        if depth <= 0:
+            return depth
+    return depth
