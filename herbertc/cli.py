@@ -96,6 +96,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-ticks", type=positive_int, default=MAX_TICKS, metavar="N",
                    help=f"refuse runs longer than N controller ticks (default {MAX_TICKS:,})")
     p.add_argument("--seed", type=seed, metavar="N", help="(world) override the scenario's seed (an integer >= 0)")
+    p.add_argument("--start", metavar="X,Y,HEADING",
+                   help="(world) override the start pose: metres, metres, degrees CCW from east (units allowed: "
+                        "5ft,3ft,90deg); checked like the scenario's own")
     p.add_argument("--backend", choices=["ref", "py", "c"], default="py",
                    help="ref: the reference evaluator; py: generated Python (default); c: generated C (needs cc)")
     p.add_argument("--trace", type=output_path(".csv", devices=True), metavar="OUT.csv", help="every wire, one row per tick")
@@ -216,8 +219,9 @@ def cmd_simulate(args) -> int:
     if args.world:
         if args.ticks is not None:
             raise UsageError("--ticks is for --stimulus; give --seconds with --world")
-    elif args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot:
-        raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world")
+    elif (args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot
+          or args.start):
+        raise UsageError("--seconds, --seed, --start, --robot, --trajectory and --animate need --world")
     c = _compile(args.file, args.params).circuit
     disabled = set(_check_disabled(c, args.disable_level, "level")) | set(_check_disabled(c, args.kill, "module"))
     clock = float(c.clock_hz)
@@ -225,8 +229,10 @@ def cmd_simulate(args) -> int:
         from herbertc.runtime.world_run import WorldOutputs, simulate_world
         outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
                             animate=args.animate, html=args.html)
+        from herbertc.cli_world import _pose
+        start = _pose(args.start, "--start") if args.start else None
         return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
-                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks)
+                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks, start=start)
     from herbertc.interface_of import interface
     from herbertc.runtime.backends import make_controller
     from herbertc.runtime.stimulus import load_stimulus

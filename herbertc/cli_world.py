@@ -29,13 +29,68 @@ def register(sub) -> None:
     p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="IMAGE.png",
                    help="the disparity image with a legend (.png, .svg or .pdf)")
     p.set_defaults(func=cmd_striper)
+    p = sub.add_parser("world", help="world files: `world generate` writes a seeded office layout")
+    p.set_defaults(func=lambda a: _world_usage())
+    wsub = p.add_subparsers(dest="world_cmd", parser_class=type(p))
+    g = wsub.add_parser("generate", help="a seeded office layout (rooms, corridors, doors, furniture, posts) "
+                        "as a scenario file")
+    g.add_argument("--seed", type=seed, required=True, help="the layout's seed (an integer >= 0); the same "
+                   "seed writes the same file")
+    g.add_argument("--rooms", type=_rooms, default=None, metavar="N", help="grid cells, 1..12 (default: 2-6, drawn)")
+    g.add_argument("--dark", type=_fraction, default=0.3, metavar="F",
+                   help="the chance that each item is dark, 0..1 (default 0.3; 0: light materials only)")
+    g.add_argument("--duration", type=finite_float, default=150.0, metavar="S",
+                   help="the scenario's run length in seconds (default 150)")
+    g.add_argument("-o", dest="output", required=True, type=output_path(".toml"), metavar="LAYOUT.toml")
+    g.set_defaults(func=cmd_generate)
 
 
-def _pose(text: str) -> tuple[float, float, float]:
+def _world_usage() -> int:
+    raise UsageError("give a subcommand: generate\n  help: run `herbertc world generate --help`")
+
+
+def _rooms(text: str) -> int:
+    import argparse
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not an integer") from None
+    if not 1 <= v <= 12:
+        raise argparse.ArgumentTypeError(f"{v}: expected 1..12 rooms")
+    return v
+
+
+def _fraction(text: str) -> float:
+    import argparse
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not 0.0 <= v <= 1.0:
+        raise argparse.ArgumentTypeError(f"{v:g}: expected a fraction 0..1")
+    return v
+
+
+def cmd_generate(args) -> int:
+    from herbertc.world.generate import generate_layout
+    if not args.duration > 0:
+        raise UsageError(f"--duration {args.duration:g}: expected a positive number of seconds")
+    lay = generate_layout(args.seed, rooms=args.rooms, dark=args.dark, duration=args.duration)
+    with atomic_output(args.output) as tmp:
+        Path(tmp).write_text(lay.text, encoding="utf-8")
+    sc = lay.scenario()
+    print(f"{args.output}: {lay.rooms} room(s){', corridor ' + lay.corridor if lay.corridor else ''}; "
+          f"{len(sc.doors)} door(s), {len(sc.posts)} post(s), "
+          f"{len(sc.tables) + len(sc.chairs) + len(sc.bookcases) + len(sc.boxes)} piece(s) of furniture")
+    return 0
+
+
+def _pose(text: str, flag: str = "--pose") -> tuple[float, float, float]:
+    """X,Y,HEADING in metres, metres, degrees (or with units: 5ft,3ft,90deg)."""
     from .units import dimension, parse_quantity, si
     parts = [t.strip() for t in text.split(",")]
     if len(parts) != 3:
-        raise UsageError(f"--pose {text}: expected X,Y,HEADING (e.g. --pose 1.5,2,90 or --pose 5ft,3ft,90deg)")
+        raise UsageError(f"{flag} {text}: expected X,Y,HEADING (e.g. {flag} 1.5,2,90 or {flag} 5ft,3ft,90deg)")
     out = []
     for k, (part, dim) in enumerate(zip(parts, ("length", "length", "angle"))):
         q = parse_quantity(part)
@@ -43,14 +98,14 @@ def _pose(text: str) -> tuple[float, float, float]:
             try:
                 v = float(part)
             except ValueError:
-                raise UsageError(f"--pose {text}: '{part}' is not a number")
+                raise UsageError(f"{flag} {text}: '{part}' is not a number")
             out.append(math.radians(v) if dim == "angle" else v)
         elif dimension(q[1]) != dim:
-            raise UsageError(f"--pose {text}: '{part}' is not a{'n' if dim == 'angle' else ''} {dim}")
+            raise UsageError(f"{flag} {text}: '{part}' is not a{'n' if dim == 'angle' else ''} {dim}")
         else:
             out.append(float(si(*q)))
         if not math.isfinite(out[-1]):
-            raise UsageError(f"--pose {text}: '{part}' is not a finite number")
+            raise UsageError(f"{flag} {text}: '{part}' is not a finite number")
     return out[0], out[1], out[2]
 
 
@@ -93,11 +148,29 @@ def _read_run(path: str) -> _Run:
     return _Run(head, [tuple(r) for r in rows[1:]])
 
 
+def _outside(sc, run: _Run) -> str | None:
+    """Where a trajectory leaves the world's bounds (the extent of its solids, with the
+    robot's radius to spare), or None."""
+    x0, y0, x1, y1 = sc.bounds(margin=0.25)
+    for row in run.rows:
+        x, y = float(row[1]), float(row[2])
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            return (f"the trajectory leaves the bounds of {{world}} (x {x0:.2f}..{x1:.2f} m, y {y0:.2f}..{y1:.2f} m) at "
+                    f"t = {float(row[0]):.2f} s, ({x:.2f} m, {y:.2f} m)")
+    return None
+
+
 def cmd_plot(args) -> int:
     from herbertc.world.plot import plot_runs
     from herbertc.world.scenario import load_scenario
     sc = load_scenario(args.world)
     runs = [_read_run(r) for r in args.runs]
+    for path, run in zip(args.runs, runs):
+        warning = _outside(sc, run)
+        if warning:
+            import sys
+            print(f"{path}: warning: {warning.format(world=args.world)}; was the run made in another world?",
+                  file=sys.stderr)
     with atomic_output(args.output) as tmp:
         plot_runs(sc, runs, tmp, labels=[Path(r).stem for r in args.runs])
     print(args.output)

@@ -68,15 +68,29 @@ class WorldOutputs:
 
 def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disabled: set[str] = frozenset(),
                    seconds: float | None = None, seed: int | None = None, robot: str | None = None,
-                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None) -> int:
+                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None,
+                   start: tuple[float, float, float] | None = None) -> int:
     """Run circuit `c` in `scenario` for `seconds` (default: the scenario's), write `outputs`
-    (each atomically: complete or absent), print a summary; returns the exit status."""
+    (each atomically: complete or absent), print a summary; returns the exit status.
+    `start` (x m, y m, heading rad) replaces the scenario's start pose, checked as the
+    scenario's own is (inside the walls, clear of every solid)."""
     from herbertc.errors import run_too_long
     from herbertc.outputs import atomic_output
     from herbertc.runtime.cosim import run
     from herbertc.runtime.trace import write_csv, write_vcd
     from herbertc.world.scenario import load_scenario
     sc = load_scenario(scenario, seed)
+    if start is not None:
+        from herbertc.errors import UsageError
+        from herbertc.world.scenario import Pose, start_problem
+        pose = Pose(*start)
+        problem = start_problem(sc, pose)
+        if problem:
+            raise UsageError(f"--start: {problem} in {scenario}\n  help: pick free floor inside the walls "
+                             f"(herbertc plot draws the map)")
+        if sc.home == sc.start:  # no home of its own: it follows the start
+            sc.home = pose
+        sc.start = pose
     duration = seconds if seconds is not None else sc.duration
     ticks = round(duration * float(c.clock_hz))
     if max_ticks is not None and ticks > max_ticks:

@@ -450,7 +450,8 @@ def load_scenario(path: str | Path, seed: int | None = None) -> Scenario:
     return parse_scenario(source, path, seed)
 
 
-def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = None) -> Scenario:
+def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = None,
+                   check_start: bool = True) -> Scenario:
     try:
         data = tomllib.loads(source)
     except tomllib.TOMLDecodeError as e:
@@ -639,7 +640,7 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
                 raise r.fail(f"{plural}[{i}].name", f"name {obj.name!r} is already used by {names[obj.name]}")
             names[obj.name] = f"{plural}[{i}]"
     _validate_layout(sc, r, names)
-    problem = start_problem(sc, sc.start)
+    problem = start_problem(sc, sc.start) if check_start else None
     if problem:
         raise r.fail("robot.start", problem, hint="move the start pose into free floor inside the walls")
     return sc
@@ -712,8 +713,9 @@ def start_problem(sc: Scenario, pose: Pose) -> str | None:
             continue
         d = signed_distance(p, s)
         if d < ROBOT_RADIUS - OVERLAP:
-            where = "centre is inside" if d < 0 else f"18 in disc overlaps by {(ROBOT_RADIUS - d) / INCH:.1f} in"
-            return f"the start pose ({pose.x:.2f} m, {pose.y:.2f} m) is not free: the robot's {where} '{s.name}'"
+            where = (f"centre is inside '{s.name}'" if d < 0 else
+                     f"18 in disc overlaps '{s.name}' by {(ROBOT_RADIUS - d) / INCH:.1f} in")
+            return f"the start pose ({pose.x:.2f} m, {pose.y:.2f} m) is not free: the robot's {where}"
     if _closed(sc.walls) and not _enclosed(sc.walls, p):
         return f"the start pose ({pose.x:.2f} m, {pose.y:.2f} m) is outside the walls"
     return None
