@@ -46,6 +46,7 @@ class WorldRun:
     drivers_t: list
     drivers_r: list
     csv_text: str
+    stalled: np.ndarray | None = None  # the base's stall sensor per tick (0/1)
 
 
 def expand_kill(circuit, names) -> set[str]:
@@ -107,21 +108,23 @@ class _LastRow(list):
             super().append(row)
 
 
-def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> WorldRun:
+def world_run(exp: Experiment, seed: int, variant: Variant, backend: str, scenario=None) -> WorldRun:
+    """The trial's run in the experiment's scenario file loaded with `seed`, or in
+    `scenario` (a Scenario already built, e.g. a generated layout)."""
     from herbertc.runtime.cosim import run
     from herbertc.world.scenario import load_scenario
     path = str(registry.circuit_path(exp))
     c = _compiled(path, variant.params)
     disabled = frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
     ctl = _controller(path, variant.params, disabled, backend)
-    sc = load_scenario(registry.scenario_path(exp), seed)
+    sc = scenario if scenario is not None else load_scenario(registry.scenario_path(exp), seed)
     seconds = variant.seconds if variant.seconds is not None else exp.seconds
     r = run(sc, ctl, duration=seconds, progress=False)
     col = r.columns.index
     a = np.array([[row[col("time_s")], row[col("x_m")], row[col("y_m")], row[col("heading_deg")]] for row in r.rows])
     return WorldRun(seed, a[:, 0], a[:, 1], a[:, 2], a[:, 3], r.contacts, list(r.touched),
                     [row[col("driver_translate")] for row in r.rows], [row[col("driver_rotate")] for row in r.rows],
-                    r.csv_text())
+                    r.csv_text(), np.array([row[col("stalled")] for row in r.rows]))
 
 
 def execute(spec: TrialSpec) -> dict:
