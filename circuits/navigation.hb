@@ -13,7 +13,13 @@ import "devices/herbert.hb"  # the IR rings, stalled; translate (Drive), rotate 
 signal raw = ir_bottom | ir_top
 # A reading counts only when an adjacent sensor corroborates it: bright-light false
 # triggers and cosine drop-outs are angularly localised (figure 5-7 right).
-signal seen = raw & (rotl(raw, 1) | rotr(raw, 1))
+signal near = ir_bottom_near | ir_top_near
+# ... or, for the forward two, when it is close (the nearest range bin): a post, a bin or
+# a door leaf's edge fills one beam only, and pruned it was not there for BLOCK and VEER
+# until the robot touched it (not in TR 1151; docs/navigation.md, "Generated layouts").
+# Not the flanks: in a 26" doorway sensors 1 and 14 read both jambs close.
+const FRONT2 = 0b1000000000000001      # sensors 0 and 15: "the forward two sensor positions"
+signal seen = (raw & (rotl(raw, 1) | rotr(raw, 1))) | (near & FRONT2)
 
 # Sectors of figure 5-9.  Avoid reads the cleaned map `seen`; Thigmo reads `raw` (the
 # plain OR of figure 5-7 left, "adequate for most purposes"): seeking needs every hint
@@ -26,12 +32,12 @@ param hug_front : u16 = 0xe007         # HUG's "front portion": the front 6 sens
 signal in_quadrant = (seen & FRONT4) != 0
 signal in_front_half = (raw & FRONT_HALF) != 0
 signal open_zone = raw == 0
-signal near = ir_bottom_near | ir_top_near
 # A face close on one flank and ahead of abeam: sensor 1 or 2 at the nearest bin, or 3
 # when 2 sees the same thing (a face running forward, not a jamb or a corner abeam).
 signal near_left = near[1] or near[2] or (near[3] and raw[2])
 signal near_right = near[14] or near[13] or (near[12] and raw[13])
 signal between = near_left and near_right  # in a doorway: both jambs close
+signal behind = near[6] or near[7] or near[8] or near[9]  # something close behind (UNWEDGE)
 
 # VEER's free-space map (§5.2): grow every obstacle by one sensor position on each side,
 # then remove lone pixels of free space; what is left are gaps the robot fits through.
@@ -47,11 +53,22 @@ level Stall {
 
   # STUCK: the base exerts itself but the robot does not move (an obstacle the IRs
   # missed, figure 5-2): back up for a while.
+  # Only a stall while driving forward (or standing) sets it: a stall while backing is
+  # the robot backing into something, and backing on then scraped it along a wall.
   module stuck -> translate {
     param backup = 1500 ms
-    mode retrig for backup set when stalled
+    mode retrig for backup set when stalled and translate != back
     when mode
     output back
+  }
+
+  # UNSTICK (not in TR 1151): stalled while backing up -- it backed into something the
+  # rear beams did not stop it for -- so drive forward for a while instead.
+  module unstick -> translate {
+    param ahead = 1 s
+    mode retrig for ahead set when stalled and translate == back
+    when mode
+    output forward
   }
 
   # TWIST: waits for the robot to start backing up, then turns it briefly right so the
@@ -91,6 +108,38 @@ level Avoid {
     when mode or (in_quadrant and free[i])
 
     output if i < 8 then left else right
+  }
+
+  # PERSIST: while the robot stands still (translate holds) with something in the front
+  # quadrant, keep turning the way it was turning.  VEER's nearest free pixel flips from
+  # side to side as the robot turns in a concave corner or a door's mouth (the jamb, the
+  # leaf and the wall take turns in the beams), and the robot swung +-15 deg for the rest
+  # of the run; TR 1151's robot "rotated back and forth a number of times before finding
+  # a clear direction of travel" -- and found one.  Each reads the rotate wire through a
+  # 300 ms mode memory (a register, so not a cycle), as TUCK watches the base.
+  module persist_left -> rotate {
+    param keep = 300 ms
+    mode retrig for keep set when rotate == left
+    when mode and in_quadrant and held(translate == hold, 1500 ms)
+    output left
+  }
+
+  module persist_right -> rotate {
+    param keep = 300 ms
+    mode retrig for keep set when rotate == right
+    when mode and in_quadrant and held(translate == hold, 1500 ms)
+    output right
+  }
+
+  # UNWEDGE: stood still for 5 s (BLOCK, BRAKE or LIMBO holding translate): back up for
+  # a while, as STUCK does after a stall.  A robot wedged in a corner or against a jamb
+  # is not stalled -- nothing drives it forward -- so STUCK never fires; turning in place
+  # alone does not free a body that is a couple of inches off the line through a door.
+  module unwedge -> translate {
+    param backup = 1500 ms
+    mode pulse for backup set when held(translate == hold, 5 s) and not behind
+    when mode
+    output back
   }
 
   # BRAKE: a face that close on one flank, ahead of abeam, is one the robot would
@@ -196,6 +245,6 @@ level Thigmo {
 # its ring differently; here the two nearest free pixels either side of the nose are
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
-translate <- stuck > retrace > limbo > block > brake > seek_stop > trek
-rotate <- twist > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
+translate <- stuck > unstick > unwedge > retrace > limbo > block > brake > seek_stop > trek
+rotate <- twist > persist_right > persist_left > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
     > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

@@ -19,6 +19,7 @@ import time
 import pytest
 
 from herbertc.experiment.generated import DARK, format_summary, summary
+from herbertc.experiment.registry import Variant
 from herbertc.experiment.runner import default_backend, run_seeds
 from herbertc.experiment.seeding import trial_seed
 
@@ -57,10 +58,13 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--backend", default=None)
     ap.add_argument("--verbose", action="store_true", help="one line per run")
+    ap.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
+                    help="a parameter override, as herbertc experiment run -P")
     a = ap.parse_args()
     seeds = seeds_of(a.seed, a.trials, a.name, a.first)
     t0 = time.perf_counter()
-    rows = run_seeds(a.name, seeds, backend=a.backend or default_backend(), workers=a.workers)
+    variant = Variant.make(dict(p.split("=", 1) for p in a.params))
+    rows = run_seeds(a.name, seeds, variant, backend=a.backend or default_backend(), workers=a.workers)
     if a.verbose:
         for i, r in zip(range(a.first, a.first + a.trials), rows):
             m = r["measures"]
@@ -68,7 +72,7 @@ def main() -> None:
             print(f"{i:3d} {r['seed']:>10} contacts {m['contacts']:3d} contact_s {m['contact_s']:5.1f} "
                   f"locked {int(m['locked'])} wall {m['wall_median_in'] or 0:4.1f} "
                   f"convex {m['convex_median_in'] or 0:4.1f} doors {doors}")
-    print(f"{a.name}, base seed {a.seed}, trials {a.first}..{a.first + a.trials - 1} "
+    print(f"{a.name} {variant.label()}, base seed {a.seed}, trials {a.first}..{a.first + a.trials - 1} "
           f"({time.perf_counter() - t0:.0f} s wall)")
     print(format_summary(summary(rows)))
 
