@@ -1,6 +1,6 @@
 # Herbert's tactical navigation (AI-TR 1151 §5.2, figure 5-5, lower three levels):
-# Stall (TREK, STUCK, TWIST), Avoid (BLOCK, VEER; BRAKE and SHY added) and Thigmo
-# (LIMBO, RETRACE, HUG; SEEK added).
+# Stall (TREK, STUCK, TWIST; UNSTICK added), Avoid (BLOCK, VEER; PERSIST, UNWEDGE, BRAKE
+# and SHY added) and Thigmo (LIMBO, RETRACE, HUG; SEEK added).
 # Between the urge to avoid obstacles and the urge to stay within sight of them the
 # robot follows walls at a set distance (figures 5-9, 5-10).  See docs/navigation.md.
 circuit navigation
@@ -18,7 +18,7 @@ signal near = ir_bottom_near | ir_top_near
 # a door leaf's edge fills one beam only, and pruned it was not there for BLOCK and VEER
 # until the robot touched it (not in TR 1151; docs/navigation.md, "Generated layouts").
 # Not the flanks: in a 26" doorway sensors 1 and 14 read both jambs close.
-const FRONT2 = 0b1000000000000001      # sensors 0 and 15: "the forward two sensor positions"
+const FRONT2 = 0b1000000000000001  # sensors 0 and 15: "the forward two sensor positions"
 signal seen = (raw & (rotl(raw, 1) | rotr(raw, 1))) | (near & FRONT2)
 
 # Sectors of figure 5-9.  Avoid reads the cleaned map `seen`; Thigmo reads `raw` (the
@@ -36,7 +36,7 @@ signal open_zone = raw == 0
 # when 2 sees the same thing (a face running forward, not a jamb or a corner abeam).
 signal near_left = near[1] or near[2] or (near[3] and raw[2])
 signal near_right = near[14] or near[13] or (near[12] and raw[13])
-signal between = near_left and near_right  # in a doorway: both jambs close
+signal between = near_left and near_right                 # in a doorway: both jambs close
 signal behind = near[6] or near[7] or near[8] or near[9]  # something close behind (UNWEDGE)
 
 # VEER's free-space map (§5.2): grow every obstacle by one sensor position on each side,
@@ -110,8 +110,10 @@ level Avoid {
     output if i < 8 then left else right
   }
 
-  # PERSIST: while the robot stands still (translate holds) with something in the front
-  # quadrant, keep turning the way it was turning.  VEER's nearest free pixel flips from
+  # PERSIST (not in TR 1151): once the robot has stood still for 1.5 s (translate holds)
+  # with something in the front quadrant, keep turning the way it was turning.  (Without
+  # the 1.5 s, every brief BLOCK stop turned the robot on, and on the course it missed
+  # the narrow corridor: 11/20 reached instead of 18/20.)  VEER's nearest free pixel flips from
   # side to side as the robot turns in a concave corner or a door's mouth (the jamb, the
   # leaf and the wall take turns in the beams), and the robot swung +-15 deg for the rest
   # of the run; TR 1151's robot "rotated back and forth a number of times before finding
@@ -246,5 +248,6 @@ level Thigmo {
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
 translate <- stuck > unstick > unwedge > retrace > limbo > block > brake > seek_stop > trek
-rotate <- twist > persist_right > persist_left > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
+rotate <- twist > persist_right > persist_left
+    > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
     > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

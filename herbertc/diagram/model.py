@@ -181,7 +181,10 @@ def build(c: ir.Circuit) -> Model:
         if key.startswith(("module:", "signal:", "mono:")) and key in m.vertices:
             for src in _inputs(c, key):
                 if src in m.vertices and not src.startswith("node:"):
-                    m.connect(src, key, color="gray40")
+                    if src.startswith("actuator:"):  # a tap reads a wire back: drawn, not ranked
+                        m.connect(src, key, color="gray40", constraint="false")  # (dot's init_rank fails on the cycle)
+                    else:
+                        m.connect(src, key, color="gray40")
     _arbitration(c, m, level_of)
     return m
 
