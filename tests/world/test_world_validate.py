@@ -167,3 +167,45 @@ def test_generator_options_are_checked():
     with pytest.raises(ValueError):
         generate_layout(1, dark=2)
     assert generate_layout(3, rooms=6).rooms == 6
+
+
+# ------------------------------------------------------------------------------ the CLI
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def cli(*args: str) -> tuple[int, str, str]:
+    out = subprocess.run([sys.executable, "-m", "herbertc.cli", *args], capture_output=True, text=True, cwd=ROOT)
+    return out.returncode, out.stdout, out.stderr
+
+
+def test_world_generate_writes_the_same_file_for_a_seed(tmp_path):
+    a, b = tmp_path / "a.toml", tmp_path / "b.toml"
+    assert cli("world", "generate", "--seed", "5", "-o", str(a))[0] == 0
+    assert cli("world", "generate", "--seed", "5", "-o", str(b))[0] == 0
+    assert a.read_text() == b.read_text() == generate_layout(5).text
+    rc, _, err = cli("world", "generate", "--seed", "5", "--rooms", "40", "-o", str(a))
+    assert rc == 2 and "expected 1..12 rooms" in err and "Traceback" not in err
+
+
+def test_simulate_start_is_checked_and_used(tmp_path):
+    door = "world/scenarios/door.toml"
+    rc, _, err = cli("simulate", "circuits/navigation.hb", "--world", door, "--seconds", "1", "--start", "0,0,90")
+    assert rc == 2 and "--start: the start pose (0.00 m, 0.00 m) is not free" in err and "Traceback" not in err
+    rc, _, err = cli("simulate", "circuits/navigation.hb", "--world", door, "--seconds", "1", "--start", "5ft,3ft")
+    assert rc == 2 and "expected X,Y,HEADING" in err
+    traj = tmp_path / "t.csv"
+    rc, _, err = cli("simulate", "circuits/navigation.hb", "--world", door, "--seconds", "0.5",
+                     "--start", "5ft,3ft,45deg", "--trajectory", str(traj))
+    assert rc == 0, err
+    first = traj.read_text().splitlines()[1].split(",")
+    assert math.isclose(float(first[1]), 5 * FT, abs_tol=1e-6) and math.isclose(float(first[3]), 45, abs_tol=1e-6)
+    # the same run drawn on a 4 ft room: it leaves the bounds, and the plot says so
+    small = tmp_path / "small.toml"
+    small.write_text(room().replace('"10 ft"', '"4 ft"').replace('"5 ft"', '"2 ft"'))
+    rc, _, err = cli("plot", str(traj), "--world", str(small), "-o", str(tmp_path / "p.png"))
+    assert rc == 0 and "warning: the trajectory leaves the bounds of" in err
+    rc, _, err = cli("plot", str(traj), "--world", door, "-o", str(tmp_path / "q.png"))
+    assert rc == 0 and "warning" not in err
