@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import UsageError, UserError
-from .cli_args import finite_float, output_path, seed
+from .cli_args import finite_float, output_path, positive_int, positive_seconds, seed
 from .outputs import atomic_output
 
 IMAGE_FORMATS = (".png", ".svg", ".pdf")
@@ -39,7 +39,7 @@ def register(sub) -> None:
     g.add_argument("--rooms", type=_rooms, default=None, metavar="N", help="grid cells, 1..12 (default: 2-6, drawn)")
     g.add_argument("--dark", type=_fraction, default=0.3, metavar="F",
                    help="the chance that each item is dark, 0..1 (default 0.3; 0: light materials only)")
-    g.add_argument("--duration", type=finite_float, default=150.0, metavar="S",
+    g.add_argument("--duration", type=positive_seconds, default=150.0, metavar="S",
                    help="the scenario's run length in seconds (default 150)")
     g.add_argument("-o", dest="output", required=True, type=output_path(".toml"), metavar="LAYOUT.toml")
     g.set_defaults(func=cmd_generate)
@@ -51,21 +51,15 @@ def _world_usage() -> int:
 
 def _rooms(text: str) -> int:
     import argparse
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not an integer") from None
-    if not 1 <= v <= 12:
+    v = positive_int(text)
+    if v > 12:
         raise argparse.ArgumentTypeError(f"{v}: expected 1..12 rooms")
     return v
 
 
 def _fraction(text: str) -> float:
     import argparse
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    v = finite_float(text)
     if not 0.0 <= v <= 1.0:
         raise argparse.ArgumentTypeError(f"{v:g}: expected a fraction 0..1")
     return v
@@ -73,8 +67,6 @@ def _fraction(text: str) -> float:
 
 def cmd_generate(args) -> int:
     from herbertc.world.generate import generate_layout
-    if not args.duration > 0:
-        raise UsageError(f"--duration {args.duration:g}: expected a positive number of seconds")
     lay = generate_layout(args.seed, rooms=args.rooms, dark=args.dark, duration=args.duration)
     with atomic_output(args.output) as tmp:
         Path(tmp).write_text(lay.text, encoding="utf-8")
