@@ -245,7 +245,8 @@ class Circuit:
 
     def run_world(self, scenario: Any, *, seconds: float | None = None, seed: int | None = None,
                   robot: str | os.PathLike | None = None, backend: str = "py",
-                  max_ticks: int | None = None, keep_scans: bool = False, trace: bool = True) -> "WorldRun":
+                  max_ticks: int | None = None, keep_scans: bool = False, trace: bool = True,
+                  start: tuple[float, float, float] | None = None) -> "WorldRun":
         """Let the circuit drive the simulated robot (``herbertc simulate --world``).
 
         Args:
@@ -261,6 +262,9 @@ class Circuit:
                 of :meth:`~herbertc.WorldRun.to_html`'s page.
             trace: keep every wire of every tick (False: the trajectory only, in
                 constant memory for the controller).
+            start: (x m, y m, heading rad CCW from east) replacing the scenario's start
+                pose, checked as the scenario's own is (inside the walls, clear of every
+                solid; ``UsageError`` otherwise).
 
         Returns:
             The :class:`~herbertc.run.WorldRun`: every wire as in :meth:`simulate`, the
@@ -278,6 +282,8 @@ class Circuit:
             sc, where = scenario, scenario.path
         else:
             sc, where = load_scenario(os.fspath(scenario), seed), os.fspath(scenario)
+        if start is not None:
+            _place_start(sc, start, where)
         duration = seconds if seconds is not None else sc.duration
         n = round(duration * self.clock_hz)
         if max_ticks is not None and n > max_ticks:
@@ -291,6 +297,21 @@ class Circuit:
 
     def __repr__(self) -> str:
         return f"<Circuit {self.name}: {len(self.ir.modules)} modules, {self.clock_hz:g} Hz>"
+
+
+def _place_start(sc, start: tuple[float, float, float], where: str) -> None:
+    """Move the scenario's start pose (and a home that follows it) to `start`, refused
+    where the robot could not stand (`simulate --world --start`)."""
+    from .errors import UsageError
+    from .world.scenario import Pose, start_problem
+    pose = Pose(*start)
+    problem = start_problem(sc, pose)
+    if problem:
+        raise UsageError(f"--start: {problem} in {where}\n  help: pick free floor inside the walls "
+                         "(herbertc plot draws the map)")
+    if sc.home == sc.start:  # no home of its own: it follows the start
+        sc.home = pose
+    sc.start = pose
 
 
 def _ints(values) -> list[int]:

@@ -97,6 +97,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-ticks", type=positive_int, default=None, metavar="N",
                    help=f"refuse runs longer than N controller ticks (default {MAX_TICKS:,}, or what fits in memory)")
     p.add_argument("--seed", type=seed, metavar="N", help="(world) override the scenario's seed (an integer >= 0)")
+    p.add_argument("--start", metavar="X,Y,HEADING",
+                   help="(world) override the start pose: metres, metres, degrees CCW from east (units allowed: "
+                        "5ft,3ft,90deg); checked like the scenario's own")
     p.add_argument("--backend", choices=["ref", "py", "c"], default="py",
                    help="ref: the reference evaluator; py: generated Python (default); c: generated C (needs cc)")
     p.add_argument("--trace", type=output_path(".csv", devices=True), metavar="OUT.csv", help="every wire, one row per tick")
@@ -188,8 +191,9 @@ def cmd_simulate(args) -> int:
     if args.world:
         if args.ticks is not None:
             raise UsageError("--ticks is for --stimulus; give --seconds with --world")
-    elif args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot:
-        raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world")
+    elif (args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot
+          or args.start):
+        raise UsageError("--seconds, --seed, --start, --robot, --trajectory and --animate need --world")
     c = _load(args.file, args.params, args.kill, args.disable_level)
     # rows only when something is written (a world run's --plot draws the trajectory, not wires)
     keep = bool(args.trace or args.vcd or args.html or (args.plot and not args.world))
@@ -221,8 +225,10 @@ def _write_outputs(run, args, plot: str) -> None:
 
 def _simulate_world(c, args, limit: RunLimit, keep: bool) -> int:
     """`simulate --world`: each output written atomically (complete or absent), then a summary."""
+    from .cli_world import _pose
+    start = _pose(args.start, "--start") if args.start else None
     run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
-                      max_ticks=limit.ticks, keep_scans=args.html is not None, trace=keep)
+                      max_ticks=limit.ticks, keep_scans=args.html is not None, trace=keep, start=start)
     _write_outputs(run, args, plot="plot_map")
     print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {args.backend}; "
           f"contacts {run.contacts}")

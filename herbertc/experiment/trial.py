@@ -53,6 +53,7 @@ class WorldRun:
     drivers_t: list
     drivers_r: list
     csv_text: str
+    stalled: np.ndarray | None = None  # the base's stall sensor per tick (0/1)
 
 
 def expand_kill(circuit, names) -> set[str]:
@@ -118,11 +119,13 @@ def _disabled(c, variant: Variant) -> frozenset:
     return frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
 
 
-def _run_world(exp: Experiment, seed: int, variant: Variant, ctl, keep_scans: bool = False):
-    """The trial's world run with controller `ctl`: (scenario, cosim Result)."""
+def _run_world(exp: Experiment, seed: int, variant: Variant, ctl, keep_scans: bool = False, scenario=None):
+    """The trial's world run with controller `ctl`: (scenario, cosim Result), in the
+    experiment's scenario file loaded with `seed`, or in `scenario` (a Scenario already
+    built, e.g. a generated layout)."""
     from herbertc.runtime.cosim import run
     from herbertc.world.scenario import load_scenario
-    sc = load_scenario(registry.scenario_path(exp), seed)
+    sc = scenario if scenario is not None else load_scenario(registry.scenario_path(exp), seed)
     seconds = variant.seconds if variant.seconds is not None else exp.seconds
     return sc, run(sc, ctl, duration=seconds, progress=False, keep_scans=keep_scans)
 
@@ -154,16 +157,17 @@ def replay(exp: Experiment, seed: int, variant: Variant, backend: str) -> Replay
     return Replay(c, ctl, sc, r)
 
 
-def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> WorldRun:
+def world_run(exp: Experiment, seed: int, variant: Variant, backend: str, scenario=None) -> WorldRun:
+    """The trial's run (in `scenario` when given: a generated layout)."""
     path = str(registry.circuit_path(exp))
     c = _compiled(path, variant.params)
     ctl = _controller(path, variant.params, _disabled(c, variant), backend)
-    sc, r = _run_world(exp, seed, variant, ctl)
+    sc, r = _run_world(exp, seed, variant, ctl, scenario=scenario)
     col = r.columns.index
     a = np.array([[row[col("time_s")], row[col("x_m")], row[col("y_m")], row[col("heading_deg")]] for row in r.rows])
     return WorldRun(seed, a[:, 0], a[:, 1], a[:, 2], a[:, 3], r.contacts, list(r.touched),
                     [row[col("driver_translate")] for row in r.rows], [row[col("driver_rotate")] for row in r.rows],
-                    r.csv_text())
+                    r.csv_text(), np.array([row[col("stalled")] for row in r.rows]))
 
 
 def execute(spec: TrialSpec) -> dict:
