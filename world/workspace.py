@@ -168,10 +168,23 @@ class HandWorld:
         self.hand_body = pymunk.Body(self.hand_mass, float("inf"))
         self.hand_body.position = tuple(self.arm.hand)
 
-        def no_gravity(body: pymunk.Body, gravity, damping, dt) -> None:
-            pymunk.Body.update_velocity(body, (0.0, 0.0), 1.0, dt)
+        damping = 2.0 * math.sqrt(self.servo_stiffness * self.hand_mass)
 
-        self.hand_body.velocity_func = no_gravity
+        def servo_damping(body: pymunk.Body, gravity, _damping, dt) -> None:
+            # pymunk's DampedSpring damps only along its axis; with a zero rest length the
+            # motion across it was undamped and the hand orbited its target (0.07" at
+            # 5 Hz after every change of direction).  The servo damps every direction:
+            # here the component across the error, at the spring's own coefficient.
+            vx, vy = body.velocity
+            tx, ty = self.target_body.position
+            px, py = body.position
+            ex, ey = tx - px, ty - py
+            n2 = ex * ex + ey * ey
+            along = (vx * ex + vy * ey) / n2 if n2 > 1e-18 else 0.0
+            g = -damping / self.hand_mass
+            pymunk.Body.update_velocity(body, (g * (vx - along * ex), g * (vy - along * ey)), 1.0, dt)
+
+        self.hand_body.velocity_func = servo_damping
         d = hg.finger_depth
         self.finger_shape = pymunk.Poly(self.hand_body, [(-d / 2, 0), (d / 2, 0), (d / 2, hg.finger_length),
                                                           (-d / 2, hg.finger_length)], radius=0.0)
@@ -186,7 +199,6 @@ class HandWorld:
             sh.filter = pymunk.ShapeFilter(group=1)
         self.target_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.target_body.position = tuple(self.arm.target)
-        damping = 2.0 * math.sqrt(self.servo_stiffness * self.hand_mass)
         self.servo_spring = pymunk.DampedSpring(self.target_body, self.hand_body, (0, 0), (0, 0), 0.0,
                                                 self.servo_stiffness, damping)
         self.space.add(self.hand_body, self.finger_shape, self.palm_shape, self.target_body, self.servo_spring)

@@ -1,0 +1,173 @@
+# Herbert's arm controller (AI-TR 1151 §3.4-3.5, figure 3-8): 14 behaviours in four
+# levels over the hand of hand.hb.  Local snatches a can the crossed hand IRs see; Skim
+# finds a surface and hops along it; Park deploys the arm from home and brings it back;
+# Path lifts a can clear of the clutter before bringing it home.
+#
+# The commands are figure 3-10's ten directions (type Direction), the spatial knowledge
+# figure 3-11's eight position predicates and the motion predicate of §3.5.  Figure 3-8
+# (the priorities) is not in the stored text: each ordering in the chain at the end is
+# derived from a sentence of §3.4-3.5, quoted beside it.  See docs/arm.md.
+circuit arm
+clock 100 Hz  # the hand's (hand.hb): the Cradle loop needs it; hand sensors update at 9.8 Hz, the mutant at 14.3 Hz
+
+import "hand.hb"  # Grip and Cradle; the devices (beam, tips, wrist, the hand IRs, the predicates)
+
+signal both_ir = ir_left and ir_right
+signal one_ir = ir_left != ir_right
+
+level Local {
+  # EGYPT: "freezes the arm in whatever awkward angular configuration it happens to be
+  # in at the time" -- the zero-velocity default every other command overrides
+  module egypt -> arm {
+    output stop
+  }
+
+  # OVER: both front IRs see something: an ungraspable obstacle, raise the hand
+  module over -> arm {
+    when both_ir
+    output up
+  }
+
+  # EXTEND: the IRs have seen something recently: drive straight out.  The monostable
+  # moves the hand about the farthest sensor range (4" at ~1.3"/s).
+  module extend -> arm {
+    param reach = 4 s
+    mode retrig for reach set when both_ir
+    when both_ir or mode
+    output out
+  }
+
+  # BACK: one IR only (a laterally offset object): briefly back and down
+  module back -> arm {
+    param hold = 500 ms
+    mode retrig for hold set when one_ir
+    when one_ir or mode
+    output down_in
+  }
+
+  # STOP: a rising or (depositing) falling edge of the finger beam locks the arm for
+  # several seconds so that the fingers can close or open; using the edge keeps the hand
+  # from being frozen forever by something between the fingers.  Long enough for the
+  # motion predicate (sampled every 5 s) to see a whole still interval: that is what
+  # starts HOME and hauls the can in (§3.5).
+  module stop -> arm {
+    param lock = 10 s
+    mode pulse for lock set when rise(beam) or fall(beam)
+    when mode
+    output stop
+  }
+}
+
+level Skim {
+  # DESCEND: straight down to find a surface to explore.  Not while the arm is parked:
+  # IN-YARD "is useful for behaviors which want to know whether the arm has been safely
+  # parked yet" (§3.5) -- the gate is derived, not quoted.
+  module descend -> arm {
+    when not in_yard
+    output down
+  }
+
+  # DIAGONAL: holding a can (the beam broken), descend with a slight outward component
+  # matched to the workspace's diagonal, so the wrist rolls and the can is set down
+  # rather than spiked
+  module diagonal -> arm {
+    when beam and not in_yard
+    output diagonal
+  }
+
+  # BOUNCE: a tip switch: recoil upward, and keep recoiling for a while (the length of
+  # the continuation sets the ~1/2" rise)
+  module bounce -> arm {
+    param rise_for = 400 ms
+    mode retrig for rise_for set when tip
+    when tip or mode
+    output up
+  }
+
+  # SURFACE: after a contact, forward and slightly down; a watchdog: for a flat surface
+  # the next contact retriggers it before it times out, over a gap it times out and
+  # DESCEND takes over (figure 3-16)
+  module surface -> arm {
+    param watchdog = 3 s
+    mode retrig for watchdog set when tip or wrist
+    when mode
+    output skim
+  }
+
+  # UNCRASH: the wrist without the tips: the hand ran into something (or has just set a
+  # can down): back away and rise
+  module uncrash -> arm {
+    param hold = 600 ms
+    mode retrig for hold set when wrist and not tip
+    when (wrist and not tip) or mode
+    output up_in
+  }
+}
+
+level Park {
+  # ENGARDE: after the arm has been parked a while, diagonally up to near the top of the
+  # workspace, then straight out to the farther inner boundary (IN-SPACE); a refractory
+  # period keeps it from restarting at once
+  module engarde -> arm {
+    param parked = 2 s
+    param rest = 10 s
+    mode retrig for 30 s set when held(at_home, parked) clear when in_space refractory rest
+    when mode and not in_space
+    output if above_space then out else up_out
+  }
+
+  # HOME: the hand has stopped away from home: retract along one of the four main
+  # diagonals, for up to about a minute.  TR 1151's flaw kept: no satisfaction clause,
+  # so the monostable is never reset and a parked hand is held at home until it expires.
+  module home -> arm {
+    param allow = 60 s
+    mode retrig for allow set when arm_stopped and not at_home
+    when mode
+    output if at_home then stop
+      else if beyond_home then (if above_home then down_in else up_in)
+      else (if above_home then down_out else up_out)
+  }
+}
+
+level Path {
+  # HOIST: on the same conditions as HOME, but first up to near the top of the
+  # workspace, then straight back to its inner edge; outside the workspace it is silent
+  # and HOME finishes the retraction
+  module hoist -> arm {
+    param allow = 60 s
+    mode retrig for allow set when arm_stopped and not at_home
+    when mode and not behind_space
+    output if above_space then in else up
+  }
+
+  # EDGE: stop the hand beyond the far edge of the workspace (and hence retract)
+  module edge -> arm {
+    when beyond_space
+    output stop
+  }
+}
+
+# Figure 3-8's priorities, each from TR 1151's text:
+#   hoist > home    "This is another case where a more specific behavior (HOIST)
+#                   suppresses a general purpose behavior (HOME)."
+#   home > edge     EDGE "stops the hand (and hence causes retraction)": the retraction
+#                   it causes must be able to move the hand.
+#   home > engarde  HOME "successfully parks the arm and then holds it at home for the
+#                   remainder of the allotted time."
+#   engarde > Skim  ENGARDE "helps the DESCEND behavior find a suitable surface" by
+#                   placing the hand first.
+#   edge > extend   EDGE "makes sure the hand does not go beyond the point where the
+#                   HOIST strategy will operate properly."
+#   stop > Local    STOP "locks the arm in the current configuration".
+#   over > extend   "to assure the hand's safety we give the OVER module a higher priority"
+#   extend > back   "the BACK module is inferior to the EXTEND module"
+#   Local > Skim    skimming "hopefully brings a can within range of the IR sensors thus
+#                   allowing the local grasping routine to run".
+#   uncrash > bounce > surface > diagonal > descend: BOUNCE "prevents the robot from
+#                   jamming its fingers through table tops"; SURFACE leads until "DESCEND
+#                   will take over once SURFACE times out"; "DIAGONAL ... overrides the
+#                   more general purpose DESCEND"; UNCRASH's "backward component causes
+#                   the finger beam sensor to clear the back edge of the can" after a
+#                   deposit, when DIAGONAL would still press down.
+#   egypt last      "The new command produced overrides this zero velocity default."
+arm <- hoist > home > edge > engarde > stop > over > extend > back > uncrash > bounce > surface > diagonal > descend > egypt
