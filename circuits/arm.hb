@@ -31,7 +31,7 @@ level Local {
   # EXTEND: the IRs have seen something recently: drive straight out.  The monostable
   # moves the hand about the farthest sensor range (4" at ~1.3"/s).
   module extend -> arm {
-    param reach = 4 s
+    param reach = 5 s
     mode retrig for reach set when both_ir
     when both_ir or mode
     output out

@@ -19,7 +19,7 @@ from typing import Any, Callable, Mapping
 from herbertc.errors import UserError
 
 # Topic modules that register experiments (importing one registers its entries).
-ENTRY_MODULES = ("herbertc.experiment.navigation",)
+ENTRY_MODULES = ("herbertc.experiment.navigation", "herbertc.experiment.arm")
 
 Measures = Mapping[str, float | int | None]
 
@@ -91,7 +91,8 @@ class Experiment:
     paper: Paper
     seconds: float | None = None     # run length (None: the scenario's duration)
     description: str = ""
-    trial: Callable[..., Any] | None = None  # custom trial(seed, variant, backend) -> run (default: a world run)
+    trial: Callable[..., Any] | None = None  # custom trial(exp, seed, variant, backend) -> run (default: a world run)
+    indexed: bool = False  # the custom trial also takes the trial's index i (-1 for an explicit --seeds seed)
     units: Mapping[str, str] = field(default_factory=dict)  # measure -> unit, for tables
 
 

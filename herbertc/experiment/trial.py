@@ -128,7 +128,10 @@ def execute(spec: TrialSpec) -> dict:
     """Run one trial; the store's row (without the key columns the parent adds)."""
     exp = registry.get(spec.experiment)
     t0 = time.perf_counter()
-    run = (exp.trial or world_run)(exp, spec.seed, spec.variant, spec.backend)
+    if exp.trial is not None and exp.indexed:
+        run = exp.trial(exp, spec.seed, spec.variant, spec.backend, spec.index)
+    else:
+        run = (exp.trial or world_run)(exp, spec.seed, spec.variant, spec.backend)
     measures = {k: _plain(v) for k, v in exp.measure(run).items()}
     files = {}
     digest = None

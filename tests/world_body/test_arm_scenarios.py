@@ -15,7 +15,7 @@ from herbertc.world.workspace import HandWorld
 SCENARIOS = Path(__file__).resolve().parents[2] / "world" / "scenarios"
 
 
-@pytest.mark.parametrize("name", ["arm-nominal", "arm-obstacle", "arm-barrier"])
+@pytest.mark.parametrize("name", ["arm-nominal", "arm-obstacle", "arm-edge", "arm-barrier"])
 def test_arm_environment(name):
     sc = load_scenario(SCENARIOS / f"{name}.toml")
     hw = HandWorld(sc.static_solids(), (sc.start.x, sc.start.y, sc.start.heading), seed=sc.seed)

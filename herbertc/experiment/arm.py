@@ -1,0 +1,178 @@
+"""The arm experiments of TR 1151 §3.7 on circuits/swivel.hb (the arm's four levels, the
+hand's two and Swivel): `swivel` (centring a can offset from the arm's plane) and
+`grope` (finding and retrieving a can in the three environments of figures 3-14..3-16).
+
+Each trial's world is one of the arm scenarios with the can placed from the trial's seed
+(`default_rng([seed, PLACEMENT])`): TR 1151 gives each environment's layout, not the
+exact place of the can, so the can is varied within the workspace (docs/arm.md gives
+the ranges).  The measures come from the run's per-tick body columns.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from herbertc.world.arm import ArmGeometry
+from herbertc.world.hand_sensors import position_predicates
+from herbertc.world.solids import INCH
+from herbertc.world.workspace import BODY_RADIUS
+
+from . import registry, trial
+from .registry import Experiment, Paper, Variant, register
+
+CIRCUIT = "circuits/swivel.hb"
+PLACEMENT = 310  # the can-placement stream: default_rng([seed, PLACEMENT])
+SECONDS = 120.0  # "A complete run takes approximately 2 minutes"
+SWIVEL_OFFSETS_IN = (-1.5, -0.5, 0.5, 1.5)  # "left and right offsets of 0.5" and 1.5""
+ENVIRONMENTS = ("arm-nominal.toml", "arm-edge.toml", "arm-barrier.toml")  # figures 3-14, 3-15 (edge), 3-16
+
+
+# ------------------------------------------------------------------------------ placement
+def can_place(env: str, seed: int, offset_in: float | None) -> tuple[float, float]:
+    """(u, w) of the can's centre in inches: u beyond the body's front edge, w to the left
+    of the arm's plane.  Swivel (offset given): the workspace centre +-0.5" in u.  Grope:
+    anywhere on the table top in reach of the workspace, w within +-0.5" (the grab zone)."""
+    rng = np.random.default_rng([seed, PLACEMENT])
+    if offset_in is not None:
+        return 20.0 + rng.uniform(-0.5, 0.5), offset_in
+    lo = {"arm-nominal.toml": 17.0, "arm-edge.toml": 19.0, "arm-barrier.toml": 21.5}[env]
+    return rng.uniform(lo, 24.5), rng.uniform(-0.5, 0.5)
+
+
+def placed_scenario(env: str, seed: int, offset_in: float | None = None):
+    """The environment's scenario, loaded with `seed`, its can moved to `can_place`."""
+    from herbertc.world.scenario import load_scenario
+    sc = load_scenario(registry.scenarios_dir() / env, seed)
+    u, w = can_place(env, seed, offset_in)
+    x = sc.start.x + (u * INCH + BODY_RADIUS) * math.cos(sc.start.heading) - w * INCH * math.sin(sc.start.heading)
+    y = sc.start.y + (u * INCH + BODY_RADIUS) * math.sin(sc.start.heading) + w * INCH * math.cos(sc.start.heading)
+    sc.cans = [dataclasses.replace(c, at=(x, y)) for c in sc.cans[:1]]
+    sc._static = None  # the solids are rebuilt with the can where it now stands
+    return sc
+
+
+# ------------------------------------------------------------------------------ a trial's run
+@dataclass
+class ArmRun:
+    """A trial's run: the per-tick columns the measures need, and where the can ended."""
+
+    env: str
+    offset_in: float | None
+    t: np.ndarray
+    u: np.ndarray        # fingertip centre, metres beyond the body's front edge
+    z: np.ndarray        # fingertip height, metres
+    holding: np.ndarray  # bool per tick: the can is grasped
+    heading: np.ndarray  # degrees
+    twist: np.ndarray    # bool per tick: TWIST drives the base's rotation
+    driver_arm: list
+    can_upright: bool
+    csv_text: str
+
+
+def run_arm(exp: Experiment, seed: int, variant: Variant, backend: str, index: int) -> ArmRun:
+    """One trial: the environment and offset from the index (swivel: offsets in turn;
+    grope: environments in turn), the can's place from the seed."""
+    from herbertc.runtime.cosim import run
+    k = index if index >= 0 else seed
+    if exp.name == "swivel":
+        env, offset = "arm-nominal.toml", SWIVEL_OFFSETS_IN[k % len(SWIVEL_OFFSETS_IN)]
+    else:
+        env, offset = ENVIRONMENTS[k % len(ENVIRONMENTS)], None
+    path = str(registry.circuit_path(exp))
+    c = trial.compile_circuit(path, variant.params)
+    disabled = frozenset(trial.expand_kill(c, variant.kill) | set(variant.disable_level))
+    ctl = trial._controller(path, variant.params, disabled, backend)
+    r = run(placed_scenario(env, seed, offset), ctl,
+            duration=variant.seconds if variant.seconds is not None else exp.seconds, progress=False)
+    return arm_run_of(r, env, offset)
+
+
+def arm_run_of(r, env: str, offset_in: float | None) -> ArmRun:
+    """The ArmRun of a cosim Result (the body columns of world/body.py)."""
+    col = {n: i for i, n in enumerate(r.columns)}
+    rows = r.rows
+    a = np.array([[row[col[k]] for k in ("time_s", "x_m", "y_m", "heading_deg", "tip_x_m", "tip_y_m", "tip_z_m")]
+                  for row in rows], dtype=float)
+    t, x, y, hd, tx, ty, tz = a.T
+    h = np.radians(hd)
+    u = (tx - x) * np.cos(h) + (ty - y) * np.sin(h) - BODY_RADIUS
+    rot = col.get("driver_rotate")
+    return ArmRun(env, offset_in, t, u, tz, np.array([row[col["holding"]] != "-" for row in rows]), hd,
+                  np.array([rot is not None and row[rot] == "twist" for row in rows]),
+                  [row[col["driver_arm"]] for row in rows], bool(r.cans[0].upright) if r.cans else False,
+                  r.csv_text())
+
+
+# ------------------------------------------------------------------------------ measures
+def in_yard(u: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Figure 3-11's IN-YARD, per tick (the arm has been parked)."""
+    g = ArmGeometry()
+    return np.array([position_predicates(g, (float(a), float(b)))["in_yard"] for a, b in zip(u, z)], dtype=bool)
+
+
+def rising(x: np.ndarray) -> int:
+    return int(np.count_nonzero(x[1:] & ~x[:-1]) + (1 if len(x) and x[0] else 0))
+
+
+def arm_measures(r: ArmRun) -> dict:
+    """grasped: the can was held at some tick; parked_s: the first time the hand is in
+    the yard holding it (None: never); held_end: holding it when the run ends; knocked:
+    the can ends lying down; turns: TWIST's turns; heading_deg: the base's net turn."""
+    parked = r.holding & in_yard(r.u, r.z)
+    k = int(np.argmax(parked)) if parked.any() else None
+    first_hold = int(np.argmax(r.holding)) if r.holding.any() else None
+    return {"env": ENVIRONMENTS.index(r.env) if r.env in ENVIRONMENTS else -1,
+            "offset_in": r.offset_in,
+            "grasped": bool(r.holding.any()),
+            "grasp_s": None if first_hold is None else float(r.t[first_hold]),
+            "parked_s": None if k is None else float(r.t[k]),
+            "held_end": bool(r.holding[-1]),
+            "knocked": not r.can_upright,
+            "turns": rising(r.twist),
+            "heading_deg": float(((r.heading[-1] - r.heading[0] + 180.0) % 360.0) - 180.0)}
+
+
+def reliable_grasp(m) -> bool:
+    """Swivel's success: "the robot eventually achieved a reliable grasp on the can" --
+    held when the run ends (carried home, not dropped)."""
+    return bool(m["held_end"])
+
+
+def retrieved(m) -> bool:
+    """Grope's success: the can grasped and the arm parked with it."""
+    return m["parked_s"] is not None
+
+
+# ------------------------------------------------------------------------------ entries
+_UNITS = {"grasp_s": "s", "parked_s": "s", "offset_in": "in", "heading_deg": "deg"}
+
+register(Experiment(
+    name="swivel", title="Swivel centring of a can offset from the arm's plane (§3.7)",
+    circuit=CIRCUIT, scenario=None, measure=arm_measures, success=reliable_grasp,
+    main_measure="turns", worse="higher", seconds=SECONDS, trial=run_arm, indexed=True,
+    paper=Paper(trials=40, successes=36, claim="a reliable grasp on the can", source="TR 1151 §3.7",
+                quote="In a series of 40 consecutive trials the robot achieved a 90% overall success rate. "
+                      "A trial was considered successful if the robot eventually achieved a reliable grasp "
+                      "on the can."),
+    description="arm-nominal.toml, the can at the workspace centre (+-0.5\" in depth) offset -1.5, -0.5, +0.5, "
+                "+1.5 in from the arm's plane (trial i: offset i mod 4); success: the can held when the run "
+                "ends (120 s).  Also: TWIST's turns per trial (TR 1151: a second turn on 25% of the successes), "
+                "knocked-over cans.",
+    units=_UNITS))
+
+register(Experiment(
+    name="grope", title="Groping for a can in the three environments (§3.7, figures 3-14..3-16)",
+    circuit=CIRCUIT, scenario=None, measure=arm_measures, success=retrieved,
+    main_measure="parked_s", worse="higher", seconds=SECONDS, trial=run_arm, indexed=True,
+    paper=Paper(trials=30, successes=27, claim="the can grasped and brought home", source="TR 1151 §3.7",
+                quote="On 30 consecutive trials, evenly distributed between the three environments shown in "
+                      "this section, the hand achieved a 90% overall success rate."),
+    description="trial i in environment i mod 3: arm-nominal (figure 3-14), arm-edge (the hand just misses "
+                "the table's edge), arm-barrier (figure 3-16, the can behind a book); the can anywhere on the "
+                "table within the workspace, within the grab zone of the arm's plane.  Success: the hand "
+                "parked in the yard holding the can within 120 s; parked_s is the time that took "
+                "(TR 1151: a complete run takes approximately 2 minutes).",
+    units=_UNITS))
