@@ -357,6 +357,10 @@ class HandWorld:
         self._sample()
 
     def _in_jaws(self, c: CanState) -> bool:
+        """An upright can between the fingers.  A can knocked over is not graspable (the
+        swivel failures of §3.7): lying, it is wider than the fingers' reach round it."""
+        if not c.upright:
+            return False
         hx, hz = self.hand_body.position
         d = self.hand_geometry.finger_depth
         cx, cz = c.body.position
