@@ -97,7 +97,7 @@ level Skim {
   # UNCRASH: the wrist without the tips: the hand ran into something (or has just set a
   # can down): back away and rise
   module uncrash -> arm {
-    param hold = 600 ms
+    param hold = 1500 ms
     mode retrig for hold set when wrist and not tip
     when (wrist and not tip) or mode
     output up_in

@@ -28,6 +28,9 @@ PLACEMENT = 310  # the can-placement stream: default_rng([seed, PLACEMENT])
 SECONDS = 120.0  # "A complete run takes approximately 2 minutes"
 SWIVEL_OFFSETS_IN = (-1.5, -0.5, 0.5, 1.5)  # "left and right offsets of 0.5" and 1.5""
 ENVIRONMENTS = ("arm-nominal.toml", "arm-edge.toml", "arm-barrier.toml")  # figures 3-14, 3-15 (edge), 3-16
+# grope: the can centre's range beyond the body's front edge (in): on the table top, inside
+# the workspace (13.75-26.25"), clear of the table's near edge and (barrier) of the book
+CAN_RANGE_IN = {"arm-nominal.toml": (17.0, 24.5), "arm-edge.toml": (19.0, 24.5), "arm-barrier.toml": (20.5, 25.0)}
 
 
 # ------------------------------------------------------------------------------ placement
@@ -38,8 +41,8 @@ def can_place(env: str, seed: int, offset_in: float | None) -> tuple[float, floa
     rng = np.random.default_rng([seed, PLACEMENT])
     if offset_in is not None:
         return 20.0 + rng.uniform(-0.5, 0.5), offset_in
-    lo = {"arm-nominal.toml": 17.0, "arm-edge.toml": 19.0, "arm-barrier.toml": 21.5}[env]
-    return rng.uniform(lo, 24.5), rng.uniform(-0.5, 0.5)
+    lo, hi = CAN_RANGE_IN[env]
+    return rng.uniform(lo, hi), rng.uniform(-0.5, 0.5)
 
 
 def placed_scenario(env: str, seed: int, offset_in: float | None = None):
