@@ -37,7 +37,7 @@ level Swivel {
   # monostable that bounds the turn; turn towards the side the can is on, and stop if
   # the can is lost (seen by neither IR)
   module twist -> rotate {
-    param sure = 400 ms
+    param sure = 600 ms
     param turn = 200 ms
     mode pulse for turn set when rise(held(one_side, sure))
     when mode and (ir_left or ir_right)

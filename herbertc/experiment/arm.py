@@ -25,7 +25,7 @@ from .registry import Experiment, Paper, Variant, register
 
 CIRCUIT = "circuits/swivel.hb"
 PLACEMENT = 310  # the can-placement stream: default_rng([seed, PLACEMENT])
-SECONDS = 120.0  # "A complete run takes approximately 2 minutes"
+SECONDS = 90.0  # every retrieval measured so far was parked by 60 s (TR 1151: "approximately 2 minutes")
 SWIVEL_OFFSETS_IN = (-1.5, -0.5, 0.5, 1.5)  # "left and right offsets of 0.5" and 1.5""
 ENVIRONMENTS = ("arm-nominal.toml", "arm-edge.toml", "arm-barrier.toml")  # figures 3-14, 3-15 (edge), 3-16
 # grope: the can centre's range beyond the body's front edge (in): on the table top, inside
@@ -162,7 +162,7 @@ register(Experiment(
                       "on the can."),
     description="arm-nominal.toml, the can at the workspace centre (+-0.5\" in depth) offset -1.5, -0.5, +0.5, "
                 "+1.5 in from the arm's plane (trial i: offset i mod 4); success: the can held when the run "
-                "ends (120 s).  Also: TWIST's turns per trial (TR 1151: a second turn on 25% of the successes), "
+                "ends (90 s).  Also: TWIST's turns per trial (TR 1151: a second turn on 25% of the successes), "
                 "knocked-over cans.",
     units=_UNITS))
 
@@ -176,6 +176,6 @@ register(Experiment(
     description="trial i in environment i mod 3: arm-nominal (figure 3-14), arm-edge (the hand just misses "
                 "the table's edge), arm-barrier (figure 3-16, the can behind a book); the can anywhere on the "
                 "table within the workspace, within the grab zone of the arm's plane.  Success: the hand "
-                "parked in the yard holding the can within 120 s; parked_s is the time that took "
+                "parked in the yard holding the can within 90 s; parked_s is the time that took "
                 "(TR 1151: a complete run takes approximately 2 minutes).",
     units=_UNITS))
