@@ -100,3 +100,36 @@ def _trace(seed: int) -> list[dict[str, int]]:
 def test_same_seed_same_trace():
     assert _trace(7) == _trace(7)
     assert _trace(7) != _trace(8)   # the force noise is seeded
+
+
+def test_a_knocked_over_can_is_not_graspable():
+    """§3.7's swivel failures: a can knocked over is lost, even between closing fingers."""
+    c, _ = _sweep_out(4.0 * INCH, 1.8 * INCH)
+    assert not c.upright
+    hw = HandWorld([table(), can_at(22 * INCH, 0.0)], (0.0, 0.0, 0.0), seed=0)
+    can = hw.cans[0]
+    can.body.angle = math.pi / 2  # lying on the table, across the fingers' path
+    can.body.position = (22 * INCH, TABLE_H + can.radius)
+    hw.place_hand((22 * INCH, TABLE_H + 0.2 * INCH))
+    hw.step(2.0, "stop", 0b01)
+    assert not can.grasped
+    upright = HandWorld([table(), can_at(22 * INCH, 0.0)], (0.0, 0.0, 0.0), seed=0)
+    upright.place_hand((22.4 * INCH, TABLE_H + 1.0 * INCH))
+    upright.step(2.0, "stop", 0b01)
+    assert upright.cans[0].grasped  # the same closing grasps it standing
+
+
+def test_the_hand_settles_after_a_change_of_direction():
+    """The servo damps motion across its error as well as along it: after up-out then out
+    then stop the hand comes to rest (a zero-length pymunk spring alone left it orbiting
+    its target 0.07" away)."""
+    hw = HandWorld([], (0.0, 0.0, 0.0), seed=0)
+    hw.place_hand((4 * INCH, 30 * INCH))
+    hw.step(3.0, "up_out", 0b11)
+    hw.step(2.0, "out", 0b11)
+    hw.step(1.0, "stop", 0b11)
+    errs = []
+    for _ in range(20):
+        hw.step(0.05, "stop", 0b11)
+        errs.append(float(np.hypot(*(hw.arm.target - np.array(hw.hand_body.position)))))
+    assert max(errs) < 0.005 * INCH
