@@ -1,14 +1,16 @@
-"""docs/arm.md's figures: the fingertip paths of figure 3-14 (a composite of runs on the
-nominal environment) and one run of each environment with the module driving the arm
-marked along the path (figures 3-14..3-16), side views through the arm's plane.
+"""docs/arm.md's figures from a store of grope trials: the fingertip paths of figure 3-14
+(the first 10 trials on the nominal environment) and the first trial of each environment
+with the module driving the arm marked along the path (figures 3-14..3-16), side views
+through the arm's plane; and the kill table of a store of `--kill` runs.
 
-    python -m herbertc.experiment.arm_figures docs/figures [--runs 10] [--seed 0] [--backend py]
-
-runs the trials itself (the grope experiment's placement: trial i's seed from (S, grope, i)).
+    python -m herbertc.experiment.arm_figures STORE docs/figures [--kill-store STORE]
 """
 from __future__ import annotations
 
 import argparse
+import csv
+import json
+import sqlite3
 import sys
 from pathlib import Path
 
@@ -16,10 +18,9 @@ import numpy as np
 
 from herbertc.world.arm import ArmGeometry
 from herbertc.world.solids import INCH
-from herbertc.world.workspace import _clip_slab, world_to_arm
+from herbertc.world.workspace import BODY_RADIUS, _clip_slab, world_to_arm
 
-from . import arm, registry, trial
-from .seeding import trial_seed
+from . import arm
 
 # a colour per arm module (figure 3-8's 14), for the marked paths
 MODULE_COLOURS = {
@@ -65,78 +66,117 @@ def side_view(ax, sc, can_uw: tuple[float, float] | None = None) -> None:
     ax.set_ylabel("height (in)")
 
 
-def run_one(env: str, seed: int, backend: str):
-    exp = registry.get("grope")
-    path = str(registry.circuit_path(exp))
-    ctl = trial._controller(path, (), frozenset(), backend)
-    from herbertc.runtime.cosim import run
-    sc = arm.placed_scenario(env, seed)
-    r = run(sc, ctl, duration=exp.seconds, progress=False)
-    return sc, arm.arm_run_of(r, env, None)
+def stored_trials(store: str, name: str, kill: str | None = None) -> list[dict]:
+    """The store's trials of experiment `name` (as committed, or with module `kill` killed):
+    seed, index, success, measures, trajectory file; the latest code version's, by index."""
+    db = sqlite3.connect(store)
+    out = []
+    for trial_i, seed, ok, measures, params, files, code in db.execute(
+            "SELECT trial, seed, success, measures, params, files, code_version FROM trials WHERE experiment = ?",
+            (name,)):
+        v = json.loads(params)
+        if v["kill"] != ([kill] if kill else []) or v["disable_level"] or v["P"]:
+            continue
+        out.append({"i": trial_i, "seed": seed, "success": bool(ok), "m": json.loads(measures),
+                    "file": json.loads(files).get("trajectory"), "code": code, "seconds": v["seconds"]})
+    return sorted(out, key=lambda r: r["i"])
 
 
-def composite(out: Path, runs: int, base: int, backend: str) -> list[dict]:
-    """Figure 3-14: `runs` grope placements on the nominal environment, one path each."""
+def run_of_csv(path: str, env: str) -> arm.ArmRun:
+    """An ArmRun from a trial's trajectory CSV (the cosim's columns)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+
+    def col(k: str) -> np.ndarray:
+        return np.array([float(r[k]) for r in rows])
+
+    t, x, y, h = col("time_s"), col("x_m"), col("y_m"), np.radians(col("heading_deg"))
+    u = (col("tip_x_m") - x) * np.cos(h) + (col("tip_y_m") - y) * np.sin(h) - BODY_RADIUS
+    return arm.ArmRun(env, None, t, u, col("tip_z_m"), np.array([r["holding"] != "-" for r in rows]),
+                      np.degrees(h), np.array([r.get("driver_rotate") == "twist" for r in rows]),
+                      [r["driver_arm"] for r in rows], True, "")
+
+
+def composite(out: Path, trials: list[dict]) -> None:
+    """Figure 3-14: the nominal environment's trials, one fingertip path each."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 5))
-    sc0 = None
-    results = []
-    for i in range(runs):
-        seed = trial_seed(base, "grope", 3 * i)  # grope's nominal trials are i = 0, 3, 6, ...
-        sc, r = run_one("arm-nominal.toml", seed, backend)
-        sc0 = sc0 or sc
-        m = arm.arm_measures(r)
-        results.append(m)
-        ax.plot(r.u / INCH, r.z / INCH, lw=0.8, color="tab:green" if arm.retrieved(m) else "tab:red", alpha=0.8)
-        ax.plot([arm.can_place("arm-nominal.toml", seed, None)[0]] * 2, [28, 32.83], color="tab:red", lw=0.6,
-                alpha=0.5)
-    assert sc0 is not None
-    side_view(ax, sc0)
-    ok = sum(arm.retrieved(m) for m in results)
-    ax.set_title(f"figure 3-14: {runs} runs on the nominal environment ({ok} retrieved), fingertip paths\n"
-                 "can centres varied 17-24.5\" (red ticks; the box is trial 0's can)", fontsize=9)
+    for tr in trials:
+        r = run_of_csv(tr["file"], "arm-nominal.toml")
+        ax.plot(r.u / INCH, r.z / INCH, lw=0.8, color="tab:green" if tr["success"] else "tab:red", alpha=0.8)
+        u, _ = arm.can_place("arm-nominal.toml", tr["seed"], None)
+        ax.plot([u, u], [28, 32.83], color="tab:red", lw=0.6, alpha=0.5)
+    side_view(ax, arm.placed_scenario("arm-nominal.toml", trials[0]["seed"]))
+    ok = sum(tr["success"] for tr in trials)
+    ax.set_title(f"figure 3-14: {len(trials)} grope trials on the nominal environment ({ok} retrieved; green), "
+                 "fingertip paths\ncan centres varied 17-24.5\" (red ticks; the box: the first trial's can)",
+                 fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
-    return results
 
 
-def marked(out: Path, base: int, backend: str) -> None:
-    """One run of each environment, the path coloured by the module driving the arm."""
+def marked(out: Path, trials: list[dict]) -> None:
+    """One trial of each environment, the path coloured by the module driving the arm."""
     plt = _plt()
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
-    for k, (ax, env) in enumerate(zip(axes, arm.ENVIRONMENTS)):
-        seed = trial_seed(base, "grope", k)
-        sc, r = run_one(env, seed, backend)
-        side_view(ax, sc)
+    for ax, env, tr in zip(axes, arm.ENVIRONMENTS, trials):
+        r = run_of_csv(tr["file"], env)
+        side_view(ax, arm.placed_scenario(env, tr["seed"]))
         d = r.driver_arm
         for j in range(1, len(d)):
             ax.plot(r.u[j - 1:j + 1] / INCH, r.z[j - 1:j + 1] / INCH, color=MODULE_COLOURS.get(d[j], "#999"), lw=1.6)
-        m = arm.arm_measures(r)
-        ax.set_title(f"{env}: {'retrieved at %.0f s' % m['parked_s'] if m['parked_s'] else 'not retrieved'}",
-                     fontsize=9)
-    used = sorted({d for ax in axes for d in MODULE_COLOURS})
+        parked = tr["m"]["parked_s"]
+        ax.set_title(f"{env} (trial {tr['i']}): " + (f"retrieved, parked at {parked:.0f} s" if parked else
+                                                    "not retrieved"), fontsize=9)
     from matplotlib.lines import Line2D
-    fig.legend([Line2D([], [], color=MODULE_COLOURS[n], lw=2) for n in used], used, loc="lower center", ncol=14,
+    names = list(MODULE_COLOURS)
+    fig.legend([Line2D([], [], color=MODULE_COLOURS[n], lw=2) for n in names], names, loc="lower center", ncol=14,
                fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(out, dpi=100)
     plt.close(fig)
 
 
+KILLABLE = ("egypt", "over", "extend", "back", "stop", "descend", "diagonal", "bounce", "surface", "uncrash",
+            "engarde", "home", "hoist", "edge", "freeze", "limp", "twist", "quench")
+
+
+def kill_table(store: str) -> str:
+    """Markdown: per killed module, each experiment's successes / trials in the store."""
+    lines = ["| module killed | swivel | grope | grope by environment (nominal, edge, barrier) |",
+             "|---|---:|---:|---|"]
+    for m in (None, *KILLABLE):
+        cells = []
+        envs = ""
+        for name in ("swivel", "grope"):
+            rows = stored_trials(store, name, m)
+            cells.append(f"{sum(r['success'] for r in rows)}/{len(rows)}" if rows else "–")
+            if name == "grope" and rows:
+                envs = ", ".join("ok" if r["success"] else "fail" for r in rows)
+        lines.append(f"| {m or '(none: intact)'} | {cells[0]} | {cells[1]} | {envs} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m herbertc.experiment.arm_figures", description=__doc__.splitlines()[0])
+    ap.add_argument("store", help="the results store of `herbertc experiment run grope` (with trajectory files)")
     ap.add_argument("outdir")
-    ap.add_argument("--runs", type=int, default=10)
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--backend", default="py", choices=["ref", "py", "c"])
+    ap.add_argument("--kill-store", metavar="STORE", help="also print the kill table of this store (markdown)")
     a = ap.parse_args(argv)
     out = Path(a.outdir)
     out.mkdir(parents=True, exist_ok=True)
-    res = composite(out / "arm-composite.png", a.runs, a.seed, a.backend)
-    print(f"arm-composite.png: {sum(arm.retrieved(m) for m in res)}/{len(res)} retrieved")
-    marked(out / "arm-environments.png", a.seed, a.backend)
-    print("arm-environments.png")
+    grope = [r for r in stored_trials(a.store, "grope") if r["file"] and Path(r["file"]).exists()]
+    nominal = [r for r in grope if r["m"]["env"] == 0][:10]
+    if not nominal:
+        raise SystemExit(f"{a.store}: no grope trials with trajectory files (run without --no-files)")
+    composite(out / "arm-composite.png", nominal)
+    firsts = [next(r for r in grope if r["m"]["env"] == k) for k in range(3)]
+    marked(out / "arm-environments.png", firsts)
+    print(f"{out / 'arm-composite.png'}: {sum(r['success'] for r in nominal)}/{len(nominal)} retrieved; "
+          f"{out / 'arm-environments.png'}: trials {[r['i'] for r in firsts]}")
+    if a.kill_store:
+        print(kill_table(a.kill_store))
     return 0
 
 

@@ -23,7 +23,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests/helpers.py
 from arm_helpers import TABLE_H, can_at, table  # noqa: E402
 from helpers import CIRCUITS, compile_path  # noqa: E402
 
-from herbertc.experiment import arm  # noqa: E402
 from herbertc.runtime.binding import load_binding  # noqa: E402
 from herbertc.runtime.cosim import run  # noqa: E402
 from herbertc.runtime.world_run import WorldController  # noqa: E402
