@@ -18,7 +18,7 @@ import numpy as np
 
 from herbertc.world.arm import ArmGeometry
 from herbertc.world.solids import INCH
-from herbertc.world.workspace import BODY_RADIUS, _clip_slab, world_to_arm
+from herbertc.world.workspace import BODY_RADIUS, slab_extent, world_to_arm
 
 from . import arm
 
@@ -45,8 +45,8 @@ def side_view(ax, sc, can_uw: tuple[float, float] | None = None) -> None:
     for s in sc.static_solids():
         if s.footprint is None or s.z_bottom > 45 * INCH:
             continue
-        ext = _clip_slab(np.array([world_to_arm(pose, p) for p in s.footprint]), 0.05 * INCH)
-        if ext is None or ext[1] < 0 or ext[0] > 40 * INCH:
+        ext = slab_extent(pose, s, 0.05 * INCH)
+        if ext is None:
             continue
         ax.add_patch(Rectangle((ext[0] / INCH, s.z_bottom / INCH), (ext[1] - ext[0]) / INCH,
                                (s.z_top - s.z_bottom) / INCH, color="#c8b89a" if "leg" not in s.kind else "#ddd"))
