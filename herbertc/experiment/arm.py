@@ -31,25 +31,29 @@ ENVIRONMENTS = ("arm-nominal.toml", "arm-edge.toml", "arm-barrier.toml")  # figu
 # grope: the can centre's range beyond the body's front edge (in): on the table top, inside
 # the workspace (13.75-26.25"), clear of the table's near edge and (barrier) of the book
 CAN_RANGE_IN = {"arm-nominal.toml": (17.0, 24.5), "arm-edge.toml": (19.0, 24.5), "arm-barrier.toml": (20.5, 25.0)}
+# grope-placed: within 0.5" of where each scenario file stands its can (20", 22", 25")
+PLACED_RANGE_IN = {"arm-nominal.toml": (19.5, 20.5), "arm-edge.toml": (21.5, 22.5), "arm-barrier.toml": (24.5, 25.5)}
 
 
 # ------------------------------------------------------------------------------ placement
-def can_place(env: str, seed: int, offset_in: float | None) -> tuple[float, float]:
+def can_place(env: str, seed: int, offset_in: float | None,
+              ranges: dict[str, tuple[float, float]] = CAN_RANGE_IN) -> tuple[float, float]:
     """(u, w) of the can's centre in inches: u beyond the body's front edge, w to the left
     of the arm's plane.  Swivel (offset given): the workspace centre +-0.5" in u.  Grope:
     anywhere on the table top in reach of the workspace, w within +-0.5" (the grab zone)."""
     rng = np.random.default_rng([seed, PLACEMENT])
     if offset_in is not None:
         return 20.0 + rng.uniform(-0.5, 0.5), offset_in
-    lo, hi = CAN_RANGE_IN[env]
+    lo, hi = ranges[env]
     return rng.uniform(lo, hi), rng.uniform(-0.5, 0.5)
 
 
-def placed_scenario(env: str, seed: int, offset_in: float | None = None):
+def placed_scenario(env: str, seed: int, offset_in: float | None = None,
+                    ranges: dict[str, tuple[float, float]] = CAN_RANGE_IN):
     """The environment's scenario, loaded with `seed`, its can moved to `can_place`."""
     from herbertc.world.scenario import load_scenario
     sc = load_scenario(registry.scenarios_dir() / env, seed)
-    u, w = can_place(env, seed, offset_in)
+    u, w = can_place(env, seed, offset_in, ranges)
     x = sc.start.x + (u * INCH + BODY_RADIUS) * math.cos(sc.start.heading) - w * INCH * math.sin(sc.start.heading)
     y = sc.start.y + (u * INCH + BODY_RADIUS) * math.sin(sc.start.heading) + w * INCH * math.cos(sc.start.heading)
     sc.cans = [dataclasses.replace(c, at=(x, y)) for c in sc.cans[:1]]
@@ -88,7 +92,8 @@ def run_arm(exp: Experiment, seed: int, variant: Variant, backend: str, index: i
     c = trial.compile_circuit(path, variant.params)
     disabled = frozenset(trial.expand_kill(c, variant.kill) | set(variant.disable_level))
     ctl = trial._controller(path, variant.params, disabled, backend)
-    r = run(placed_scenario(env, seed, offset), ctl,
+    ranges = PLACED_RANGE_IN if exp.name == "grope-placed" else CAN_RANGE_IN
+    r = run(placed_scenario(env, seed, offset, ranges), ctl,
             duration=variant.seconds if variant.seconds is not None else exp.seconds, progress=False)
     return arm_run_of(r, env, offset)
 
@@ -178,4 +183,16 @@ register(Experiment(
                 "table within the workspace, within the grab zone of the arm's plane.  Success: the hand "
                 "parked in the yard holding the can within 90 s; parked_s is the time that took "
                 "(TR 1151: a complete run takes approximately 2 minutes).",
+    units=_UNITS))
+
+register(Experiment(
+    name="grope-placed", title="Groping, the can where each environment's scenario file stands it (+-0.5\")",
+    circuit=CIRCUIT, scenario=None, measure=arm_measures, success=retrieved,
+    main_measure="parked_s", worse="higher", seconds=SECONDS, trial=run_arm, indexed=True,
+    paper=Paper(trials=30, successes=27, claim="the can grasped and brought home", source="TR 1151 §3.7",
+                quote="On 30 consecutive trials, evenly distributed between the three environments shown in "
+                      "this section, the hand achieved a 90% overall success rate."),
+    description="as grope, but the can within 0.5\" (depth and side) of the scenario file's place: 20\" "
+                "(nominal), 22\" (edge), 25\" (barrier) beyond the body.  TR 1151 does not say where its "
+                "cans stood; grope's wider placement finds where the circuit fails (docs/arm.md).",
     units=_UNITS))

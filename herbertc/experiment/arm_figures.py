@@ -77,7 +77,7 @@ def stored_trials(store: str, name: str, kill: str | None = None) -> list[dict]:
         v = json.loads(params)
         if v["kill"] != ([kill] if kill else []) or v["disable_level"] or v["P"]:
             continue
-        out.append({"i": trial_i, "seed": seed, "success": bool(ok), "m": json.loads(measures),
+        out.append({"name": name, "i": trial_i, "seed": seed, "success": bool(ok), "m": json.loads(measures),
                     "file": json.loads(files).get("trajectory"), "code": code, "seconds": v["seconds"]})
     return sorted(out, key=lambda r: r["i"])
 
@@ -119,15 +119,16 @@ def composite(out: Path, trials: list[dict]) -> None:
 def marked(out: Path, trials: list[dict]) -> None:
     """One trial of each environment, the path coloured by the module driving the arm."""
     plt = _plt()
+    placed = trials[0]["name"] == "grope-placed"
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     for ax, env, tr in zip(axes, arm.ENVIRONMENTS, trials):
         r = run_of_csv(tr["file"], env)
-        side_view(ax, arm.placed_scenario(env, tr["seed"]))
+        side_view(ax, arm.placed_scenario(env, tr["seed"], None, arm.PLACED_RANGE_IN if placed else arm.CAN_RANGE_IN))
         d = r.driver_arm
         for j in range(1, len(d)):
             ax.plot(r.u[j - 1:j + 1] / INCH, r.z[j - 1:j + 1] / INCH, color=MODULE_COLOURS.get(d[j], "#999"), lw=1.6)
         parked = tr["m"]["parked_s"]
-        ax.set_title(f"{env} (trial {tr['i']}): " + (f"retrieved, parked at {parked:.0f} s" if parked else
+        ax.set_title(f"{env} ({tr['name']} trial {tr['i']}): " + (f"retrieved, parked at {parked:.0f} s" if parked else
                                                     "not retrieved"), fontsize=9)
     from matplotlib.lines import Line2D
     names = list(MODULE_COLOURS)
@@ -158,11 +159,60 @@ def kill_table(store: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _cause(m: dict) -> str:
+    if m["knocked"]:
+        return "knocked over"
+    if not m["grasped"]:
+        return "never grasped"
+    if not m["held_end"]:
+        return "dropped"
+    return "not parked"
+
+
+def tables(store: str) -> str:
+    """Markdown: the paper beside the measured figures, per offset and per environment,
+    with the failure causes."""
+    from .stats import wilson
+    out = []
+    sw, gr = stored_trials(store, "swivel"), stored_trials(store, "grope")
+    for name, rows, paper in (("swivel", sw, "36/40 (90%)"), ("grope", gr, "27/30 (90%)")):
+        if not rows:
+            continue
+        k, n = sum(r["success"] for r in rows), len(rows)
+        lo, hi = wilson(k, n)
+        out.append(f"| {name} | {paper} | {k}/{n} ({k / n:.0%}; 95% {lo:.0%}–{hi:.0%}) |")
+    head = ["| experiment | TR 1151 | measured (seed 0) |", "|---|---:|---:|"]
+    text = "\n".join(head + out) + "\n\n"
+    if sw:
+        text += "| swivel offset | successes | turns per trial (0/1/2+) | failures |\n|---:|---:|---|---|\n"
+        for off in arm.SWIVEL_OFFSETS_IN:
+            rs = [r for r in sw if r["m"]["offset_in"] == off]
+            turns = [r["m"]["turns"] for r in rs]
+            fails = ", ".join(_cause(r["m"]) for r in rs if not r["success"]) or "–"
+            text += (f"| {off:+.1f}\" | {sum(r['success'] for r in rs)}/{len(rs)} | "
+                     f"{turns.count(0)}/{turns.count(1)}/{sum(t >= 2 for t in turns)} | {fails} |\n")
+        ok = [r for r in sw if r["success"]]
+        text += (f"\nSecond turns: {sum(r['m']['turns'] >= 2 for r in ok)} of {len(ok)} successes "
+                 f"(TR 1151: 25%); successes with no turn at all: {sum(r['m']['turns'] == 0 for r in ok)}.\n\n")
+    if gr:
+        text += "| grope environment | successes | parked at (s): min / median / max | failures |\n|---|---:|---|---|\n"
+        for e, env in enumerate(arm.ENVIRONMENTS):
+            rs = [r for r in gr if r["m"]["env"] == e]
+            ts = sorted(r["m"]["parked_s"] for r in rs if r["m"]["parked_s"] is not None)
+            when = f"{ts[0]:.0f} / {ts[len(ts) // 2]:.0f} / {ts[-1]:.0f}" if ts else "–"
+            causes = [_cause(r["m"]) for r in rs if not r["success"]]
+            fails = ", ".join(f"{c} {causes.count(c)}" for c in sorted(set(causes))) or "–"
+            text += f"| {env} | {sum(r['success'] for r in rs)}/{len(rs)} | {when} | {fails} |\n"
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m herbertc.experiment.arm_figures", description=__doc__.splitlines()[0])
     ap.add_argument("store", help="the results store of `herbertc experiment run grope` (with trajectory files)")
     ap.add_argument("outdir")
     ap.add_argument("--kill-store", metavar="STORE", help="also print the kill table of this store (markdown)")
+    ap.add_argument("--marked", default="grope", metavar="NAME",
+                    help="the experiment whose first trial per environment is drawn marked (default grope)")
     a = ap.parse_args(argv)
     out = Path(a.outdir)
     out.mkdir(parents=True, exist_ok=True)
@@ -171,10 +221,13 @@ def main(argv: list[str] | None = None) -> int:
     if not nominal:
         raise SystemExit(f"{a.store}: no grope trials with trajectory files (run without --no-files)")
     composite(out / "arm-composite.png", nominal)
-    firsts = [next(r for r in grope if r["m"]["env"] == k) for k in range(3)]
+    pool = grope if a.marked == "grope" else [r for r in stored_trials(a.store, a.marked)
+                                              if r["file"] and Path(r["file"]).exists()]
+    firsts = [next(r for r in pool if r["m"]["env"] == k) for k in range(3)]
     marked(out / "arm-environments.png", firsts)
     print(f"{out / 'arm-composite.png'}: {sum(r['success'] for r in nominal)}/{len(nominal)} retrieved; "
           f"{out / 'arm-environments.png'}: trials {[r['i'] for r in firsts]}")
+    print(tables(a.store))
     if a.kill_store:
         print(kill_table(a.kill_store))
     return 0
