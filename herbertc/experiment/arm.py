@@ -157,42 +157,37 @@ def retrieved(m) -> bool:
 # ------------------------------------------------------------------------------ entries
 _UNITS = {"grasp_s": "s", "parked_s": "s", "offset_in": "in", "heading_deg": "deg"}
 
-register(Experiment(
-    name="swivel", title="Swivel centring of a can offset from the arm's plane (§3.7)",
-    circuit=CIRCUIT, scenario=None, measure=arm_measures, success=reliable_grasp,
-    main_measure="turns", worse="higher", seconds=SECONDS, trial=run_arm, indexed=True,
-    paper=Paper(trials=40, successes=36, claim="a reliable grasp on the can", source="TR 1151 §3.7",
-                quote="In a series of 40 consecutive trials the robot achieved a 90% overall success rate. "
-                      "A trial was considered successful if the robot eventually achieved a reliable grasp "
-                      "on the can."),
-    description="arm-nominal.toml, the can at the workspace centre (+-0.5\" in depth) offset -1.5, -0.5, +0.5, "
-                "+1.5 in from the arm's plane (trial i: offset i mod 4); success: the can held when the run "
-                "ends (90 s).  Also: TWIST's turns per trial (TR 1151: a second turn on 25% of the successes), "
-                "knocked-over cans.",
-    units=_UNITS))
+def _entry(name: str, title: str, paper: Paper, success, main_measure: str, worse: str, description: str) -> None:
+    register(Experiment(name=name, title=title, circuit=CIRCUIT, scenario=None, measure=arm_measures,
+                        success=success, main_measure=main_measure, worse=worse, seconds=SECONDS, trial=run_arm,
+                        indexed=True, paper=paper, description=description, units=_UNITS))
 
-register(Experiment(
-    name="grope", title="Groping for a can in the three environments (§3.7, figures 3-14..3-16)",
-    circuit=CIRCUIT, scenario=None, measure=arm_measures, success=retrieved,
-    main_measure="parked_s", worse="higher", seconds=SECONDS, trial=run_arm, indexed=True,
-    paper=Paper(trials=30, successes=27, claim="the can grasped and brought home", source="TR 1151 §3.7",
-                quote="On 30 consecutive trials, evenly distributed between the three environments shown in "
-                      "this section, the hand achieved a 90% overall success rate."),
-    description="trial i in environment i mod 3: arm-nominal (figure 3-14), arm-edge (the hand just misses "
-                "the table's edge), arm-barrier (figure 3-16, the can behind a book); the can anywhere on the "
-                "table within the workspace, within the grab zone of the arm's plane.  Success: the hand "
-                "parked in the yard holding the can within 90 s; parked_s is the time that took "
-                "(TR 1151: a complete run takes approximately 2 minutes).",
-    units=_UNITS))
 
-register(Experiment(
-    name="grope-placed", title="Groping, the can where each environment's scenario file stands it (+-0.5\")",
-    circuit=CIRCUIT, scenario=None, measure=arm_measures, success=retrieved,
-    main_measure="parked_s", worse="higher", seconds=SECONDS, trial=run_arm, indexed=True,
-    paper=Paper(trials=30, successes=27, claim="the can grasped and brought home", source="TR 1151 §3.7",
-                quote="On 30 consecutive trials, evenly distributed between the three environments shown in "
-                      "this section, the hand achieved a 90% overall success rate."),
-    description="as grope, but the can within 0.5\" (depth and side) of the scenario file's place: 20\" "
-                "(nominal), 22\" (edge), 25\" (barrier) beyond the body.  TR 1151 does not say where its "
-                "cans stood; grope's wider placement finds where the circuit fails (docs/arm.md).",
-    units=_UNITS))
+_GROPE_PAPER = Paper(trials=30, successes=27, claim="the can grasped and brought home", source="TR 1151 §3.7",
+                     quote="On 30 consecutive trials, evenly distributed between the three environments shown in "
+                           "this section, the hand achieved a 90% overall success rate.")
+
+_entry("swivel", "Swivel centring of a can offset from the arm's plane (§3.7)",
+       Paper(trials=40, successes=36, claim="a reliable grasp on the can", source="TR 1151 §3.7",
+             quote="In a series of 40 consecutive trials the robot achieved a 90% overall success rate. "
+                   "A trial was considered successful if the robot eventually achieved a reliable grasp "
+                   "on the can."),
+       reliable_grasp, "turns", "higher",
+       "arm-nominal.toml, the can at the workspace centre (+-0.5\" in depth) offset -1.5, -0.5, +0.5, "
+       "+1.5 in from the arm's plane (trial i: offset i mod 4); success: the can held when the run "
+       "ends (90 s).  Also: TWIST's turns per trial (TR 1151: a second turn on 25% of the successes), "
+       "knocked-over cans.")
+
+_entry("grope", "Groping for a can in the three environments (§3.7, figures 3-14..3-16)", _GROPE_PAPER,
+       retrieved, "parked_s", "higher",
+       "trial i in environment i mod 3: arm-nominal (figure 3-14), arm-edge (the hand just misses "
+       "the table's edge), arm-barrier (figure 3-16, the can behind a book); the can anywhere on the "
+       "table within the workspace, within the grab zone of the arm's plane.  Success: the hand "
+       "parked in the yard holding the can within 90 s; parked_s is the time that took "
+       "(TR 1151: a complete run takes approximately 2 minutes).")
+
+_entry("grope-placed", "Groping, the can where each environment's scenario file stands it (+-0.5\")", _GROPE_PAPER,
+       retrieved, "parked_s", "higher",
+       "as grope, but the can within 0.5\" (depth and side) of the scenario file's place: 20\" "
+       "(nominal), 22\" (edge), 25\" (barrier) beyond the body.  TR 1151 does not say where its "
+       "cans stood; grope's wider placement finds where the circuit fails (docs/arm.md).")

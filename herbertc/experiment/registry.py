@@ -148,7 +148,7 @@ def circuit_path(exp: Experiment) -> Path:
 
 def scenarios_dir() -> Path:
     """The installed world/scenarios directory."""
-    from herbertc import world
+    import herbertc.world as world
     return Path(world.__file__).resolve().parent / "scenarios"
 
 
