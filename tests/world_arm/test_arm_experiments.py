@@ -17,6 +17,7 @@ from herbertc.world.solids import INCH
 
 def test_entries_quote_the_paper_and_take_their_trial_index():
     sw, gr = registry.get("swivel"), registry.get("grope")
+    assert registry.get("grope-placed").paper == gr.paper
     assert (sw.paper.trials, sw.paper.successes) == (40, 36)
     assert (gr.paper.trials, gr.paper.successes) == (30, 27)
     assert sw.indexed and gr.indexed and sw.circuit == gr.circuit == "circuits/swivel.hb"
@@ -44,18 +45,18 @@ def test_swivel_offsets_and_grope_environments_follow_the_trial_index():
 
 
 def test_reduced_swivel_and_grope_runs(tmp_path):
-    """4 swivel trials (one per offset) and 3 grope trials (one per environment) through the
+    """4 swivel trials (one per offset) and 3 grope-placed trials (one per environment) through the
     experiment runner: each offset and each environment once, most of them successes, and a
     retrieved can parked within the paper's ~2 minutes."""
     store = str(tmp_path / "s.sqlite")
     assert main(["experiment", "run", "swivel", "--trials", "4", "--quiet", "--no-files", "--store", store,
                  "--workers", "1"]) == 0
-    assert main(["experiment", "run", "grope", "--trials", "3", "--quiet", "--no-files", "--store", store,
+    assert main(["experiment", "run", "grope-placed", "--trials", "3", "--quiet", "--no-files", "--store", store,
                  "--workers", "1"]) == 0
     db = sqlite3.connect(store)
     got = [(e, json.loads(m), bool(ok)) for e, m, ok in db.execute("select experiment, measures, success from trials")]
     sw = [(m, ok) for e, m, ok in got if e == "swivel"]
-    gr = [(m, ok) for e, m, ok in got if e == "grope"]
+    gr = [(m, ok) for e, m, ok in got if e == "grope-placed"]
     assert sorted(m["offset_in"] for m, _ in sw) == [-1.5, -0.5, 0.5, 1.5]
     assert sorted(m["env"] for m, _ in gr) == [0, 1, 2]
     assert sum(ok for _, ok in sw) >= 3 and sum(ok for _, ok in gr) >= 2
