@@ -20,14 +20,18 @@ def register(sub) -> None:
     p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="OUT.png",
                    help="the map (.png, .svg or .pdf)")
     p.set_defaults(func=cmd_plot)
-    p = sub.add_parser("striper", help="one laser-striper sweep from a pose, with the LOVP chain's verdict")
-    p.add_argument("scenario", metavar="SCENARIO")
-    p.add_argument("--pose", required=True, metavar="X,Y,HEADING",
+    p = sub.add_parser("striper", help="one laser-striper sweep from a pose, with the LOVP chain's verdict; "
+                                        "--calibrate writes the Seek level's calibration table")
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?")
+    p.add_argument("--calibrate", action="store_true",
+                   help="image a plane at the workspace's near and far boundaries and a post at the grab zone's "
+                        "edges (TR 1151 §4.3) and write the constants circuits/vision.hb imports to -o FILE.hb")
+    p.add_argument("--pose", metavar="X,Y,HEADING",
                    help="metres, metres, degrees counter-clockwise from east (units allowed: 3ft,2ft,90deg)")
     p.add_argument("--seed", type=seed, default=None, help="override the scenario's seed (an integer >= 0)")
     p.add_argument("--time", type=finite_float, default=0.0, metavar="S", help="scenario time (people move)")
-    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS), metavar="IMAGE.png",
-                   help="the disparity image with a legend (.png, .svg or .pdf)")
+    p.add_argument("-o", dest="output", required=True, type=output_path(*IMAGE_FORMATS, ".hb"), metavar="IMAGE.png",
+                   help="the disparity image with a legend (.png, .svg or .pdf); with --calibrate, the table (.hb)")
     p.set_defaults(func=cmd_striper)
 
 
@@ -105,6 +109,12 @@ def cmd_plot(args) -> int:
 
 
 def cmd_striper(args) -> int:
+    if args.calibrate:
+        return _calibrate(args)
+    if args.scenario is None or args.pose is None:
+        raise UsageError("striper: give SCENARIO and --pose X,Y,HEADING (or --calibrate -o TABLE.hb)")
+    if Path(args.output).suffix == ".hb":
+        raise UsageError(f"-o {args.output}: an image is .png, .svg or .pdf (a .hb table is written by --calibrate)")
     from herbertc.world.scenario import load_scenario
     from herbertc.world.striper_image import render_striper_image
     pose = _pose(args.pose)
@@ -113,4 +123,18 @@ def cmd_striper(args) -> int:
         rep = render_striper_image(sc.solids(args.time), pose, tmp, seed=sc.seed if hasattr(sc, "seed") else 0)
     found = f"can at x={rep.x}, y={rep.y}, disparity={rep.disparity}" if rep.seen else "no can"
     print(f"{args.output}: {found}; {len(rep.rejected)} rejected candidate(s)")
+    return 0
+
+
+def _calibrate(args) -> int:
+    from herbertc.world.striper_calibration import calibrate, write_table
+    if args.scenario is not None or args.pose is not None or args.time != 0.0:
+        raise UsageError("striper --calibrate takes no SCENARIO, --pose or --time: it images its own planes")
+    if Path(args.output).suffix != ".hb":
+        raise UsageError(f"-o {args.output}: --calibrate writes a .hb table (e.g. -o circuits/vision-calibration.hb)")
+    cal = calibrate(seed=args.seed or 0)
+    with atomic_output(args.output) as tmp:
+        Path(tmp).write_text(write_table(cal), encoding="utf-8")
+    print(f"{args.output}: ALIGN slice {cal.ws_left}..{cal.ws_right}; APPROACH region {cal.x0}.."
+          f"{cal.x0 + 8 * cal.bin_width - 1} in bins of {cal.bin_width}")
     return 0

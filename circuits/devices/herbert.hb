@@ -36,3 +36,17 @@ actuator rotate : Turn idle hold
 
 # ------------------------------------------------------------------ compass (§5.3)
 sensor compass : u8 unit 1.40625 deg @ 10 Hz  # bearing clockwise from north, 256 counts a turn
+
+# ------------------------------------------------------------------ arm (§3.2, figure 3-11)
+# What the Seek and Lock levels (vision.hb) read and drive; world/hand_sensors.py has the
+# encodings and rates.
+sensor at_home : bit @ 14.3 Hz                 # the hand is parked (figure 3-11's AT-HOME)
+sensor sep : u7 unit 0.0625 in @ 14.3 Hz       # finger separation, 1/16" counts
+type Direction = enum { stop, up, down, out, in, up_out, up_in, down_out, down_in, skim, diagonal }
+actuator arm : Direction idle stop             # hand velocity direction (figure 3-10)
+
+# ------------------------------------------------------------------ laser striper (§4.2)
+# "I see a soda can at (110, 15, 60)": the image coordinates of the can's bottom (scan
+# line, laser deflection) and a typical raw disparity; one report per sweep (32/30 s).
+type CanReport = record { seen : bit, x : u8, y : u8, disparity : u8 }
+sensor can : CanReport @ 0.9375 Hz
