@@ -107,7 +107,9 @@ class _LastRow(list):
             super().append(row)
 
 
-def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> WorldRun:
+def world_run(exp: Experiment, seed: int, variant: Variant, backend: str, prepare=None) -> WorldRun:
+    """`prepare(scenario, seed)`, if given, returns the scenario to run instead (a trial that
+    places its objects by the seed, e.g. the visual-centring can)."""
     from herbertc.runtime.cosim import run
     from herbertc.world.scenario import load_scenario
     path = str(registry.circuit_path(exp))
@@ -115,6 +117,8 @@ def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> Wor
     disabled = frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
     ctl = _controller(path, variant.params, disabled, backend)
     sc = load_scenario(registry.scenario_path(exp), seed)
+    if prepare is not None:
+        sc = prepare(sc, seed)
     seconds = variant.seconds if variant.seconds is not None else exp.seconds
     r = run(sc, ctl, duration=seconds, progress=False)
     col = r.columns.index
