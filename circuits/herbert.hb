@@ -1,15 +1,18 @@
-# The whole creature, composed: the hand (hand.hb) and navigation (navigation.hb) as
-# their files leave them, and one more level that adds nodes to both chains without
-# editing either (subsumption by addition, §2.2; docs/language.md, "Composing a robot").
+# The whole creature, composed: the hand (hand.hb), navigation (navigation.hb) and
+# vision (vision.hb: Seek and Lock, added into navigation's chains) as their files leave
+# them, and one more level that adds nodes to the chains without editing any of them
+# (subsumption by addition, §2.2; docs/language.md, "Composing a robot").
 # Strategic (§5.3), in part: ORIENT and BALK bring the robot home through doors once it
 # holds a can; LOST closes the hand when a door is approached from the wrong side, which
-# makes the robot behave as if it had a can.  The door detector is simplified (see
-# `door`) and TAIL, which turns the robot round, is not here yet.
+# makes the robot behave as if it had a can (and TAIL, in vision.hb, turn round once the
+# hand is parked closed).  The door detector is simplified (see `door`).  The arm
+# (arm.hb, swivel.hb) is not composed here yet: TUCK is the arm's only driver.
 circuit herbert
 clock 100 Hz  # the hand's; navigation.hb's durations are re-derived at this clock
 
 import "hand.hb"
 import "navigation.hb"
+import "vision.hb"  # Seek (ALIGN, APPROACH, STARE, TAIL), Lock (TUCK, POINT)
 
 param home : u8 = 0  # the home vector, in compass counts (0: north)
 

@@ -3,6 +3,12 @@
 # "To grab a can, the robot simply moves itself so that the image of the object lies in
 # the image of the workspace, then releases the arm.  The rest happens automatically
 # thanks to the collective competence of the arm behaviors." (chapter 4)
+# Seek and Lock are added to the tactical navigation's chains (navigation.hb, not
+# edited): "Although the default behavior for the robot's base is to stay exactly where
+# it is, this will change later when we add several levels of navigation to the
+# system."  Chapter 4's robot, which only looks and aligns, is this circuit with those
+# levels switched off (§2.3's per-board switches): `--disable-level Stall
+# --disable-level Avoid --disable-level Thigmo` (the visual-centring experiment).
 # All Seek sees is the striper's report, once a sweep: "I see a soda can at (110, 15,
 # 60)" -- the image coordinates of the can's bottom and a typical raw disparity (§4.2).
 # See docs/creature.md.
@@ -10,6 +16,7 @@ circuit vision
 clock 20 Hz
 
 import "devices/herbert.hb"       # can (the striper's report), at_home, sep; translate, rotate, arm
+import "navigation.hb"            # the base's chains: Stall, Avoid, Thigmo (§5.2)
 import "vision-calibration.hb"    # WS_LEFT/WS_RIGHT, APPROACH_X0/BIN, NEAR/FAR (herbertc striper --calibrate)
 
 signal scan = updated(can)             # the tick a new sweep's report arrives
@@ -102,9 +109,16 @@ level Lock {
 }
 
 # Figure 4-15: Lock above Seek on the base; within Seek, ALIGN and APPROACH over STARE
-# ("the lowest priority behavior is STARE").  TAIL's ballistic turn beats ALIGN: it turns
-# the robot away from the table it has just cleared.  APPROACH's agents: "Since the visual
-# preprocessing we currently perform will activate only a single module, the details of
-# this network do not matter" -- the whole array in order.
-translate <- point > approach > stare
-rotate <- point > tail > align > stare
+# ("the lowest priority behavior is STARE").  Against navigation: POINT above everything
+# (the arm out, nothing may move the base); TAIL's ballistic turn under TWIST only (it
+# turns on the spot; cut short it would leave the robot facing the table it has just
+# cleared); ALIGN, APPROACH and STARE under Avoid ("The light striper tells the robot to
+# advance but the robot's proximity sensors detect an obstacle ahead and enforce a
+# stop", §4.3) and over the wandering of Thigmo and TREK, which STARE is there to block.
+# APPROACH's agents: "Since the visual preprocessing we currently perform will activate
+# only a single module, the details of this network do not matter" -- the array in order.
+translate <+ point
+translate <+ approach > stare below Avoid
+rotate <+ point
+rotate <+ tail below twist
+rotate <+ align > stare below Avoid

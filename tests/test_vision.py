@@ -13,6 +13,11 @@ from helpers import CIRCUITS, compile_path, piecewise, run
 TABLE = CIRCUITS / "vision-calibration.hb"
 HZ = 20
 PARKED = {"at_home": 1, "sep": 68}  # hand at home, fingers open (4.25")
+NAV_OFF = ("Stall", "Avoid", "Thigmo")  # chapter 4's robot: navigation's levels switched off
+
+
+def go(circuit, inputs, backend):
+    return run(circuit, inputs, backend, disabled=NAV_OFF)
 
 
 @lru_cache(maxsize=None)
@@ -53,7 +58,7 @@ def test_align_emits_one_brief_rotation_pulse_per_scan(backend, side, x):
     includes the object ... This in turn emits a brief rotation pulse"; its length is the
     module's monostable (200 ms), then nothing until the next scan."""
     n = 5 * HZ
-    r = run(vision(), piecewise(n, {0: {**PARKED, **report(x, 15, 150)}}), backend)
+    r = go(vision(), piecewise(n, {0: {**PARKED, **report(x, 15, 150)}}), backend)
     turning = [k for k in range(n) if r.at("rotate", k) == side]
     s = scans(r)
     assert len(s) >= 4
@@ -68,7 +73,7 @@ def test_align_is_quiet_inside_the_workspace_slice(backend):
     mid = (t["WS_LEFT"] + t["WS_RIGHT"]) // 2
     x, near, far = agent_pixel(20, 4)
     inside = (near + far) // 2
-    r = run(vision(), piecewise(4 * HZ, {0: {**PARKED, **report(mid, 20, inside)}}), backend)
+    r = go(vision(), piecewise(4 * HZ, {0: {**PARKED, **report(mid, 20, inside)}}), backend)
     assert all(v == "hold" for v in r.series("rotate"))
     assert all(v == "hold" for v in r.series("translate"))
     assert r.present("align[0]") == [] and r.present("align[1]") == []
@@ -83,7 +88,7 @@ def test_approach_agent_compares_raw_disparity_with_its_pixels_thresholds(backen
     x, near, far = agent_pixel(row, b)
     n = 3 * HZ
     seq = {0: {**PARKED, **report(x, row, far - 3)}, n: report(x, row, near + 3), 2 * n: report(x, row, (near + far) // 2)}
-    r = run(vision(), piecewise(3 * n + HZ, seq), backend)
+    r = go(vision(), piecewise(3 * n + HZ, seq), backend)
     s = scans(r)
     k1 = next(k for k in s if k >= 0) + 2
     k2 = next(k for k in s if k >= n) + 2
@@ -101,7 +106,7 @@ def test_approach_responds_only_around_the_workspace(backend):
     workspace" -- a can far off to the side is turned towards, not driven at."""
     t = table()
     x = t["APPROACH_X0"] - 10
-    r = run(vision(), piecewise(2 * HZ, {0: {**PARKED, **report(x, 20, 10)}}), backend)
+    r = go(vision(), piecewise(2 * HZ, {0: {**PARKED, **report(x, 20, 10)}}), backend)
     assert "forward" not in r.series("translate")
     assert "left" in r.series("rotate")
 
@@ -114,7 +119,7 @@ def test_stare_holds_the_base_for_two_scans_after_a_sighting(backend):
     mid = (t["WS_LEFT"] + t["WS_RIGHT"]) // 2
     x, near, far = agent_pixel(20, 4)
     n = 6 * HZ
-    r = run(vision(), piecewise(n, {0: {**PARKED, **report(mid, 20, (near + far) // 2)}, 10: report(0, 0, 0, 0)}),
+    r = go(vision(), piecewise(n, {0: {**PARKED, **report(mid, 20, (near + far) // 2)}, 10: report(0, 0, 0, 0)}),
             backend)
     held = r.present("stare>translate")
     assert held[0] <= 1
@@ -132,7 +137,7 @@ def test_stare_gets_bored_and_disregards_sightings_for_a_while(backend):
     x, near, far = agent_pixel(20, 4)
     c = vision(observe="5 s")
     n = 45 * HZ
-    r = run(c, piecewise(n, {0: {**PARKED, **report(mid, 20, (near + far) // 2)}}), backend)
+    r = go(c, piecewise(n, {0: {**PARKED, **report(mid, 20, (near + far) // 2)}}), backend)
     on = [r.raw("stare>translate", k) is not None for k in range(n)]
     first_off = on.index(False, 2)
     assert 7 * HZ <= first_off <= 8 * HZ     # 5 s of observation, then the 2.2 s memory runs out
@@ -147,7 +152,7 @@ def test_tail_turns_round_ballistically_when_the_hand_parks_closed(backend):
     -- 7.2 s at 25 deg/s, once: it does not turn again while the hand stays so."""
     n = 20 * HZ
     seq = {0: {"at_home": 0, "sep": 42, **report(0, 0, 0, 0)}, 2 * HZ: {"at_home": 1}}
-    r = run(vision(), piecewise(n, seq), backend)
+    r = go(vision(), piecewise(n, seq), backend)
     turning = [k for k in range(n) if r.raw("tail", k) is not None]
     assert turning and r.at("rotate", turning[0]) == "left"
     assert len(turning) == 144  # 7.2 s
@@ -156,7 +161,7 @@ def test_tail_turns_round_ballistically_when_the_hand_parks_closed(backend):
 
 
 def test_tail_ignores_an_open_hand_coming_home(backend):
-    r = run(vision(), piecewise(10 * HZ, {0: {"at_home": 0, "sep": 68, **report(0, 0, 0, 0)}, 20: {"at_home": 1}}),
+    r = go(vision(), piecewise(10 * HZ, {0: {"at_home": 0, "sep": 68, **report(0, 0, 0, 0)}, 20: {"at_home": 1}}),
             backend)
     assert not r.present("tail")
 
@@ -168,7 +173,7 @@ def test_tuck_freezes_the_arm_while_the_base_advances_and_a_while_after(backend)
     x, near, far = agent_pixel(20, 4)
     n = 8 * HZ
     seq = {0: {**PARKED, **report(x, 20, far - 5)}, 2 * HZ: report(x, 20, (near + far) // 2)}
-    r = run(vision(), piecewise(n, seq), backend)
+    r = go(vision(), piecewise(n, seq), backend)
     fwd = [k for k in range(n) if r.at("translate", k) == "forward"]
     assert fwd
     assert all(r.raw("tuck", k) is not None and r.at("arm", k) == "stop" for k in fwd[1:])
@@ -182,7 +187,7 @@ def test_point_holds_the_base_while_the_hand_is_out(backend):
     location": APPROACH and ALIGN are overridden."""
     x, near, far = agent_pixel(20, 4)
     n = 4 * HZ
-    r = run(vision(), piecewise(n, {0: {"at_home": 0, "sep": 68, **report(40, 20, 10)}}), backend)
+    r = go(vision(), piecewise(n, {0: {"at_home": 0, "sep": 68, **report(40, 20, 10)}}), backend)
     assert r.present("align[0]")  # ALIGN still asks to turn ...
     assert all(r.at("rotate", k) == "hold" and r.at("translate", k) == "hold" for k in range(n))  # ... POINT wins
     assert len(r.present("point>translate")) == n

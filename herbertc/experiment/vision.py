@@ -10,6 +10,7 @@
   counted (the oversized printer, the fragmented legs: "as the robot tries to approach
   ... the image of this object will grow in size").
 
+Both run chapter 4's robot: vision.hb with the navigation levels switched off.
 Definitions and figures: docs/creature.md.
 """
 from __future__ import annotations
@@ -32,6 +33,14 @@ CIRCUIT = "circuits/vision.hb"
 GRAB_HALF_WIDTH = 1.5 * INCH    # "the arm's 3" by 12" grab zone"
 CAN_X = (34 * INCH, 60 * INCH)  # the can's distance ahead (the desk spans 30"-66")
 CAN_BEARING = math.radians(25)  # "within 30 degrees of the robot's direction of travel"
+# Chapter 4's robot: vision.hb with navigation's levels switched off ("the default
+# behavior for the robot's base is to stay exactly where it is", §4.3)
+NAVIGATION_LEVELS = ("Stall", "Avoid", "Thigmo")
+
+
+def chapter4(variant):
+    """The variant with the navigation levels switched off as well."""
+    return dataclasses.replace(variant, disable_level=tuple(sorted(set(variant.disable_level) | set(NAVIGATION_LEVELS))))
 
 
 @dataclass
@@ -80,12 +89,12 @@ def centring_trial(exp: Experiment, seed: int, variant, backend: str) -> SeekRun
         sc = _place_can(sc, s)
         placed.append(sc.cans[0].at)
         return sc
-    r = world_run(exp, seed, variant, backend, prepare=prepare)
+    r = world_run(exp, seed, chapter4(variant), backend, prepare=prepare)
     return SeekRun(r, placed[0], _report(r.csv_text))
 
 
 def phantom_trial(exp: Experiment, seed: int, variant, backend: str) -> SeekRun:
-    r = world_run(exp, seed, variant, backend, prepare=_no_can_start)
+    r = world_run(exp, seed, chapter4(variant), backend, prepare=_no_can_start)
     return SeekRun(r, None, _report(r.csv_text))
 
 
