@@ -219,3 +219,33 @@ def test_calibrate_flag_errors_are_usage_errors(tmp_path, capsys):
     assert "writes a .hb table" in capsys.readouterr().err
     assert main(["striper", "world/scenarios/bench.toml", "-o", str(tmp_path / "x.png")]) == 2
     assert "--pose" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ experiments (§4.4)
+def test_one_visual_centring_trial_centres_its_can():
+    """A trial of the registered `visual-centring` experiment: the can starts off to the
+    side and far, ends in the grab zone with the base still (trial 1 of base seed 1,
+    centred in docs/creature.md's run)."""
+    from herbertc.experiment import registry
+    from herbertc.experiment.registry import Variant
+    from herbertc.experiment.seeding import trial_seed
+    from herbertc.experiment.trial import TrialSpec, execute
+    assert {"visual-centring", "phantom", "phantom-bench"} <= set(registry.names())
+    seed = trial_seed(1, "visual-centring", 1)
+    row = execute(TrialSpec("visual-centring", 1, 1, seed, Variant.make(), "py", None))
+    m = row["measures"]
+    assert abs(m["start_w_in"]) > 1.5 and m["align_pulses"] >= 1  # ALIGN had to turn
+    assert row["success"] and m["in_zone"] and abs(m["w_in"]) <= 1.5
+
+
+def test_phantom_window_matches_the_calibration():
+    """A report in ALIGN's slice between its pixel's thresholds is in the grab window;
+    one beyond the far plane or off the slice is not."""
+    from herbertc.experiment.vision import in_window
+    t = table()
+    mid = (t["WS_LEFT"] + t["WS_RIGHT"]) // 2
+    _, near, far = agent_pixel(20, 4)
+    assert in_window(1, mid, 20, (near + far) // 2)
+    assert not in_window(1, mid, 20, far - 5)
+    assert not in_window(1, t["WS_LEFT"] - 5, 20, (near + far) // 2)
+    assert not in_window(0, mid, 20, (near + far) // 2)

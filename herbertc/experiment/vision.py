@@ -212,3 +212,65 @@ for _name, _scene, _what in (("phantom", "clutter.toml", "a printer on a stand, 
                     "+-15 deg (from the seed); success: no phantom held in the grab window for two scans with the "
                     "base still.",
         trial=phantom_trial, units=_PHANTOM_UNITS))
+
+
+# ------------------------------------------------------------------------------ figure
+def plot_creature(store: str, out: str, base_seeds: tuple[int, ...] = ()) -> None:
+    """docs/creature.md's composite: figure 4-19 (each centring trial's can path in the
+    arm's moving frame, its end marked, the grab zone drawn) beside the phantom trials'
+    pursuits begun and phantoms grasped.  Reads the store (and its trajectory CSVs)."""
+    import json
+    import sqlite3
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from herbertc.world.arm import ArmGeometry
+    from herbertc.world.scenario import load_scenario
+    from .registry import scenarios_dir
+
+    con = sqlite3.connect(store)
+    rows = con.execute("select experiment, base_seed, seed, success, measures, files from trials "
+                       "order by experiment, base_seed, trial").fetchall()
+    if base_seeds:
+        rows = [r for r in rows if r[1] in base_seeds]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 5.2), gridspec_kw={"width_ratios": [1.4, 1]})
+    u0, u1 = (v / INCH for v in ArmGeometry().ws_u)
+    hw = GRAB_HALF_WIDTH / INCH
+    ax.add_patch(plt.Rectangle((-hw, u0), 2 * hw, u1 - u0, fill=False, lw=2, color="black", label="grab zone"))
+    base = load_scenario(scenarios_dir() / "centring.toml")
+    from .trial import WorldRun
+    for exp, _bs, seed, ok, m, files in rows:
+        if exp != "visual-centring":
+            continue
+        path = json.loads(files).get("trajectory")
+        if not path:
+            continue
+        a = np.genfromtxt(path, delimiter=",", names=True, usecols=(0, 1, 2, 3))
+        can = _place_can(base, seed).cans[0].at
+        w = WorldRun(seed, a["time_s"], a["x_m"], a["y_m"], a["heading_deg"], 0, [], [], [], "")
+        u, wl = can_path(SeekRun(w, can, np.zeros((0, 4))))
+        colour = "tab:green" if ok else "tab:red"
+        ax.plot(-wl, u, color=colour, lw=0.8, alpha=0.7)
+        ax.plot(-wl[-1], u[-1], "o", mfc="none", color=colour, ms=7)
+    ax.set_xlabel("to the right of the arm's plane (in)")
+    ax.set_ylabel("beyond the body's front edge (in)")
+    ax.set_title("visual-centring: the can's apparent path (figure 4-19)\ngreen: centred, red: not", fontsize=9)
+    ax.set_aspect("equal")
+    ax.set_xlim(-30, 30)
+    ax.set_ylim(0, 56)
+    ax.legend(loc="upper right", fontsize=8)
+    names = [n for n in ("phantom", "phantom-bench") if any(r[0] == n for r in rows)]
+    pursued = [sum(json.loads(r[4])["pursuits"] > 0 for r in rows if r[0] == n) for n in names]
+    grasped = [sum(bool(json.loads(r[4])["grasped"]) for r in rows if r[0] == n) for n in names]
+    trials = [sum(1 for r in rows if r[0] == n) for n in names]
+    x = np.arange(len(names))
+    bx.bar(x - 0.2, trials, 0.2, label="trials", color="0.8")
+    bx.bar(x, pursued, 0.2, label="a phantom pursued", color="tab:orange")
+    bx.bar(x + 0.2, grasped, 0.2, label="a phantom grasped", color="tab:red")
+    bx.set_xticks(x, names)
+    bx.set_title("phantoms: pursued, then dropped", fontsize=9)
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
