@@ -15,6 +15,24 @@ sensor force : s8 @ 14.3 Hz     # grip force from the finger servo error, 0.1 lb
 
 actuator hand : Fingers idle none
 
+# ------------------------------------------------------------------ arm (§3.2, §3.4-3.5)
+sensor ir_left : bit @ 9.8 Hz     # left crossed hand IR: mounted on the left, looks right (figure 3-5)
+sensor ir_right : bit @ 9.8 Hz    # right crossed hand IR
+# figure 3-11: the only spatial knowledge the arm's behaviours use
+sensor at_home : bit @ 14.3 Hz       # the ~4" square parking zone in front of the body
+sensor in_yard : bit @ 14.3 Hz       # the looser zone round it: the arm is parked
+sensor above_home : bit @ 14.3 Hz    # half-plane: higher than home
+sensor beyond_home : bit @ 14.3 Hz   # half-plane: farther out than home
+sensor beyond_space : bit @ 14.3 Hz  # past the workspace's far edge
+sensor above_space : bit @ 14.3 Hz   # near the top of the workspace
+sensor in_space : bit @ 14.3 Hz      # past the farther of the two inner boundaries
+sensor behind_space : bit @ 14.3 Hz  # nearer the body than the inner edge
+sensor arm_stopped : bit  # §3.5's motion predicate: moved < 1/2" in the last ~5 s
+
+# figure 3-10's ten directions (world/arm.py gives their vectors); stop is EGYPT's
+type Direction = enum { stop, up, down, out, in, up_out, up_in, down_out, down_in, skim, diagonal }
+actuator arm : Direction idle stop
+
 # ------------------------------------------------------------------ base (§5.1)
 # The body IR rings.  Bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise
 # from straight ahead: bits 0 and 15 are the forward pair, 0..7 the left side, 8..15
@@ -37,13 +55,8 @@ actuator rotate : Turn idle hold
 # ------------------------------------------------------------------ compass (§5.3)
 sensor compass : u8 unit 1.40625 deg @ 10 Hz  # bearing clockwise from north, 256 counts a turn
 
-# ------------------------------------------------------------------ arm (§3.2, figure 3-11)
-# What the Seek and Lock levels (vision.hb) read and drive; world/hand_sensors.py has the
-# encodings and rates.
-sensor at_home : bit @ 14.3 Hz                 # the hand is parked (figure 3-11's AT-HOME)
-sensor sep : u7 unit 0.0625 in @ 14.3 Hz       # finger separation, 1/16" counts
-type Direction = enum { stop, up, down, out, in, up_out, up_in, down_out, down_in, skim, diagonal }
-actuator arm : Direction idle stop             # hand velocity direction (figure 3-10)
+# ------------------------------------------------------------------ fingers (§3.2)
+sensor sep : u7 unit 0.0625 in @ 14.3 Hz       # finger separation, 1/16" counts (TAIL: fingers closed)
 
 # ------------------------------------------------------------------ laser striper (§4.2)
 # "I see a soda can at (110, 15, 60)": the image coordinates of the can's bottom (scan
