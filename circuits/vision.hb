@@ -15,18 +15,18 @@
 circuit vision
 clock 20 Hz
 
-import "devices/herbert.hb"       # can (the striper's report), at_home, sep; translate, rotate, arm
-import "navigation.hb"            # the base's chains: Stall, Avoid, Thigmo (§5.2)
-import "vision-calibration.hb"    # WS_LEFT/WS_RIGHT, APPROACH_X0/BIN, NEAR/FAR (herbertc striper --calibrate)
+import "devices/herbert.hb"              # can (the striper's report), at_home, sep; translate, rotate, arm
+import "navigation.hb"                   # the base's chains: Stall, Avoid, Thigmo (§5.2)
+import "devices/striper-calibration.hb"  # WS_LEFT/WS_RIGHT, APPROACH_X0/BIN, NEAR/FAR (herbertc striper --calibrate)
 
-signal scan = updated(can)             # the tick a new sweep's report arrives
-signal sighted = can.seen              # the LOVPs' best candidate, held until the next sweep
-signal closed = sep < 3 in             # fingers closed (on a 2.6" can or on nothing)
+signal scan = updated(can)  # the tick a new sweep's report arrives
+signal sighted = can.seen   # the LOVPs' best candidate, held until the next sweep
+signal closed = sep < 3 in  # fingers closed (on a 2.6" can or on nothing)
 
 # STARE's two monostables.  "If a can has been spotted recently (within the last two
 # scans) ..." (2 x 32/30 s); "If the robot has continually observed something for long
 # time, STARE gets bored and, for a while, disregards all objects sighted."
-param observe = 30 s                   # how long "a long time" is (not in TR 1151: chosen)
+param observe = 30 s  # how long "a long time" is (not in TR 1151: chosen)
 monostable recent for 2200 ms set when sighted and not bored
 monostable bored for 30 s set when held(recent, observe)
 

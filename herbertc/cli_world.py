@@ -131,7 +131,7 @@ def _calibrate(args) -> int:
     if args.scenario is not None or args.pose is not None or args.time != 0.0:
         raise UsageError("striper --calibrate takes no SCENARIO, --pose or --time: it images its own planes")
     if Path(args.output).suffix != ".hb":
-        raise UsageError(f"-o {args.output}: --calibrate writes a .hb table (e.g. -o circuits/vision-calibration.hb)")
+        raise UsageError(f"-o {args.output}: --calibrate writes a .hb table (e.g. -o circuits/devices/striper-calibration.hb)")
     cal = calibrate(seed=args.seed or 0)
     with atomic_output(args.output) as tmp:
         Path(tmp).write_text(write_table(cal), encoding="utf-8")

@@ -10,7 +10,7 @@ import pytest
 
 from helpers import CIRCUITS, compile_path, piecewise, run
 
-TABLE = CIRCUITS / "vision-calibration.hb"
+TABLE = CIRCUITS / "devices" / "striper-calibration.hb"
 HZ = 20
 PARKED = {"at_home": 1, "sep": 68}  # hand at home, fingers open (4.25")
 NAV_OFF = ("Stall", "Avoid", "Thigmo")  # chapter 4's robot: navigation's levels switched off

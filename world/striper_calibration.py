@@ -15,7 +15,7 @@ centred on the arm's plane, at the workspace's middle depth) on a desk, imaged t
 the LOVP chain; the scan lines it is reported at bound the slice ALIGN ignores.
 
 `write_table` renders the result as a `.hb` file of constants that circuits/vision.hb
-imports (`herbertc striper --calibrate -o circuits/vision-calibration.hb`); the test
+imports (`herbertc striper --calibrate -o circuits/devices/striper-calibration.hb`); the test
 recalibrates and compares with the committed file.
 """
 from __future__ import annotations
@@ -121,7 +121,7 @@ def write_table(cal: Calibration) -> str:
     cols = cal.agent_columns()
     head = f"""\
 # The Seek level's calibration (TR 1151 §4.3), generated -- do not edit; regenerate with
-#   herbertc striper --calibrate -o circuits/vision-calibration.hb
+#   herbertc striper --calibrate -o circuits/devices/striper-calibration.hb
 # (world/striper_calibration.py).  Raw striper numbers, as the seed keeps them.
 circuit vision_calibration
 

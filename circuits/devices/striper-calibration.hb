@@ -1,5 +1,5 @@
 # The Seek level's calibration (TR 1151 §4.3), generated -- do not edit; regenerate with
-#   herbertc striper --calibrate -o circuits/vision-calibration.hb
+#   herbertc striper --calibrate -o circuits/devices/striper-calibration.hb
 # (world/striper_calibration.py).  Raw striper numbers, as the seed keeps them.
 circuit vision_calibration
 
