@@ -176,8 +176,8 @@ def phantom_measures(r: SeekRun) -> dict:
             "sighted_s": float(np.sum(rep[:, 0] > 0) * dt)}
 
 
-_CENTRING_QUOTE = ("Figure 4-19 shows the results of 10 centering trials. ... Overall, the robot has a 70% success "
-                   "rate. Many of the errors are due to over-rotation of the base (e.g. trace \"G\").")
+_CENTRING_QUOTE = ("Overall, the robot has a 70% success rate. Many of the errors are due to over-rotation of the "
+                   "base (e.g. trace \"G\").")
 
 register(Experiment(
     name="visual-centring", title="Visual centring of a can in the grab zone (figure 4-19)",
