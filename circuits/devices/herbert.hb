@@ -54,3 +54,12 @@ actuator rotate : Turn idle hold
 
 # ------------------------------------------------------------------ compass (§5.3)
 sensor compass : u8 unit 1.40625 deg @ 10 Hz  # bearing clockwise from north, 256 counts a turn
+
+# ------------------------------------------------------------------ fingers (§3.2)
+sensor sep : u7 unit 0.0625 in @ 14.3 Hz       # finger separation, 1/16" counts (TAIL: fingers closed)
+
+# ------------------------------------------------------------------ laser striper (§4.2)
+# "I see a soda can at (110, 15, 60)": the image coordinates of the can's bottom (scan
+# line, laser deflection) and a typical raw disparity; one report per sweep (32/30 s).
+type CanReport = record { seen : bit, x : u8, y : u8, disparity : u8 }
+sensor can : CanReport @ 0.9375 Hz

@@ -84,6 +84,14 @@ def _packets(m: ir.Module) -> str:
     return ""
 
 
+def _other_params(m: ir.Module) -> str:
+    """The module's parameters the mode and packet lines do not show (one read only in a
+    condition, `held(x, parked)`): an edit of any parameter shows in the diagram."""
+    durs = [m.every, m.phase] + ([m.mode.duration, m.mode.refractory] if m.mode else [])
+    shown = {d.param.name for d in durs if d is not None and d.param is not None}
+    return ", ".join(f"{p.name.split('.')[-1]} = {p.source_text}" for p in m.params if p.name not in shown)
+
+
 def vid(src: ir.Source) -> str:
     return src.module.key if isinstance(src, ir.Output) else src.key
 
@@ -170,7 +178,7 @@ def build(c: ir.Circuit) -> Model:
             m.add(Vertex(mono.key, {"label": _label(mono.name, _mode(mono), "set when " + expr_text(mono.set_when)),
                                     "shape": "box", "style": "rounded", "peripheries": "2"}))
     for mod in c.modules.values():
-        lines = [_mode(mod.mode) if mod.mode else "", _packets(mod)]
+        lines = [_mode(mod.mode) if mod.mode else "", _packets(mod), _other_params(mod)]
         attrs = {"label": _label(mod.name.upper(), *lines), "shape": "box"}
         if mod.mode is not None:
             attrs["peripheries"] = "2"  # mode memory: the doubled box

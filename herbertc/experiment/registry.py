@@ -19,7 +19,8 @@ from typing import Any, Callable, Mapping
 from herbertc.errors import UserError
 
 # Topic modules that register experiments (importing one registers its entries).
-ENTRY_MODULES = ("herbertc.experiment.navigation", "herbertc.experiment.generated", "herbertc.experiment.arm")
+ENTRY_MODULES = ("herbertc.experiment.navigation", "herbertc.experiment.generated", "herbertc.experiment.arm",
+                 "herbertc.experiment.vision")
 
 Measures = Mapping[str, float | int | None]
 

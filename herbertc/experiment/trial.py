@@ -119,13 +119,18 @@ def _disabled(c, variant: Variant) -> frozenset:
     return frozenset(expand_kill(c, variant.kill) | set(variant.disable_level))
 
 
-def _run_world(exp: Experiment, seed: int, variant: Variant, ctl, keep_scans: bool = False, scenario=None):
+def _run_world(exp: Experiment, seed: int, variant: Variant, ctl, keep_scans: bool = False, scenario=None,
+               prepare=None):
     """The trial's world run with controller `ctl`: (scenario, cosim Result), in the
     experiment's scenario file loaded with `seed`, or in `scenario` (a Scenario already
-    built, e.g. a generated layout)."""
+    built, e.g. a generated layout).  `prepare(scenario, seed)`, if given, returns the
+    scenario to run instead (a trial that places its objects by the seed, e.g. the
+    visual-centring can)."""
     from herbertc.runtime.cosim import run
     from herbertc.world.scenario import load_scenario
     sc = scenario if scenario is not None else load_scenario(registry.scenario_path(exp), seed)
+    if prepare is not None:
+        sc = prepare(sc, seed)
     seconds = variant.seconds if variant.seconds is not None else exp.seconds
     return sc, run(sc, ctl, duration=seconds, progress=False, keep_scans=keep_scans)
 
@@ -157,12 +162,13 @@ def replay(exp: Experiment, seed: int, variant: Variant, backend: str) -> Replay
     return Replay(c, ctl, sc, r)
 
 
-def world_run(exp: Experiment, seed: int, variant: Variant, backend: str, scenario=None) -> WorldRun:
-    """The trial's run (in `scenario` when given: a generated layout)."""
+def world_run(exp: Experiment, seed: int, variant: Variant, backend: str, scenario=None,
+              prepare=None) -> WorldRun:
+    """The trial's run (in `scenario` when given: a generated layout; `prepare`: see _run_world)."""
     path = str(registry.circuit_path(exp))
     c = _compiled(path, variant.params)
     ctl = _controller(path, variant.params, _disabled(c, variant), backend)
-    sc, r = _run_world(exp, seed, variant, ctl, scenario=scenario)
+    sc, r = _run_world(exp, seed, variant, ctl, scenario=scenario, prepare=prepare)
     col = r.columns.index
     a = np.array([[row[col("time_s")], row[col("x_m")], row[col("y_m")], row[col("heading_deg")]] for row in r.rows])
     return WorldRun(seed, a[:, 0], a[:, 1], a[:, 2], a[:, 3], r.contacts, list(r.touched),
