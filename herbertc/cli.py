@@ -72,6 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="check with a parameter overridden, e.g. -P deposit.hold=1.5s")
     p.add_argument("--format", choices=["text", "json"], default="text",
                    help="json: one JSON array of diagnostics on stdout (docs/schema/diagnostics.schema.json)")
+    p.add_argument("--hardware", action="store_true",
+                   help="also check each board's budget (RAM, operations per packet, serial links; docs/multiprocessor.md)")
     p = sub.add_parser("compile", help="emit a step function")
     p.set_defaults(func=cmd_compile)
     p.add_argument("file", metavar="FILE")
@@ -125,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     return args.func(args)
 
 
-def _compile(path: str, params: list[str]):
+def _compile(path: str, params: list[str], hardware: bool = False):
     """The compiled circuit's Result; CompileFailed (diagnostics printed) when it has errors."""
     from .driver import compile_file
     from .params import parse_overrides
@@ -136,6 +138,9 @@ def _compile(path: str, params: list[str]):
         print(pre.render(), end="", file=sys.stderr)
         raise CompileFailed(Exit.USAGE)
     res = compile_file(path, Options(params=overrides))
+    if hardware and res.ok:
+        from .hardware.report import budget_warnings
+        budget_warnings(res.circuit, res.diags)
     text = res.diags.render()
     if text:
         print(text, end="", file=sys.stderr)
@@ -151,7 +156,7 @@ def cmd_check(args) -> int:
     status = Exit.OK
     for f in args.files:
         try:
-            _compile(f, args.params)
+            _compile(f, args.params, getattr(args, "hardware", False))
         except CompileFailed as e:
             status = max(status, e.status)
     return status

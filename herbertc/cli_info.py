@@ -56,7 +56,9 @@ def describe(c) -> dict:
         params.append({"name": p.name, "file": _rel(p.span.file), "kind": p.kind, "written": p.source_text,
                        "unit": "ticks" if p.kind == "duration" else str(p.type),
                        "value": c.param_values.get(p.name, p.default)})
-    return {"circuit": c.name, "clock_hz": float(c.clock_hz), "files": [_rel(f) for f in c.files],
+    from .hardware.partition import partition
+    from .hardware.report import describe as describe_boards
+    return {"boards": describe_boards(partition(c)), "circuit": c.name, "clock_hz": float(c.clock_hz), "files": [_rel(f) for f in c.files],
             "namespaces": {_rel(f): ns for f, ns in c.names.ns_of_file.items()},
             "levels": levels, "modules_outside_levels": loose,
             "sensors": sensors, "actuators": actuators, "params": params}
@@ -89,7 +91,8 @@ def render(d: dict) -> str:
         out.append("params")
         for p in d["params"]:
             out.append(f"    {p['name']:<24} = {p['written']:<10} ({p['value']} {p['unit']})")
-    return "\n".join(out) + "\n"
+    from .hardware.report import render as render_boards
+    return "\n".join(out) + "\n" + render_boards(d["boards"])
 
 
 def cmd_info(args) -> int:

@@ -23,6 +23,8 @@ def register(sub) -> None:
     p.add_argument("--actuator", metavar="NAME", help="draw only what drives this actuator")
     p.add_argument("--agents", action="store_true",
                    help="draw every agent of a space table (default: one box per table, as figure 5-5)")
+    p.add_argument("--boards", action="store_true",
+                   help="draw the partition: boards as clusters, serial lines as cables (docs/multiprocessor.md)")
 
     p = sub.add_parser("diff", help="the semantic difference of two circuits (files or REV:path)",
                        epilog="exit codes, like diff(1): 0 same meaning (only layout or comments changed), "
@@ -91,6 +93,11 @@ def cmd_diagram(args) -> int:
         return 1
     _check_choice(args.level, list(c.levels), "--level", "level")
     _check_choice(args.actuator, list(c.actuators), "--actuator", "actuator")
+    if args.boards:
+        if args.level or args.actuator:
+            raise UsageError("--boards draws the whole circuit on its boards: drop --level/--actuator")
+        from .hardware.report import board_dot
+        return _write_diagram(board_dot(c, args.agents), args.output)
     from .diagram import circuit_dot
     return _write_diagram(circuit_dot(c, args.level, args.actuator, args.agents), args.output)
 

@@ -1,0 +1,241 @@
+"""The partition of a circuit onto processor boards (TR 1151 §2.3).
+
+Herbert's 41 behaviours ran on 13 boards, "grouping together related behaviors into
+'levels of competence' and assigning one of these per processor"; so by default each
+level is one board (modules outside every level share one board, `UNLEVELLED`).  From
+the modules' placement everything else follows:
+
+* an arbitration node whose inputs all come from one board's software is simulated in
+  that board's software ("we internally simulate all the suppression interactions
+  between modules within a small task-oriented group");
+* where a chain of suppressors takes its dominant inputs from one board and its
+  weakest input from elsewhere, the board's software arbitrates its own modules (the
+  chain with that input cut) and the result is the dominant input of one *hardware*
+  suppressor on that board, whose inferior input is the cable from elsewhere: "The
+  output of this arbitration then goes to the hardware suppression node to be combined
+  with commands from other clumps of behaviors" (an inhibitor likewise, alone);
+* any other node kind fed from several boards runs in the software of the board of its
+  first input, reading the others over serial links (a board has no hardware for it);
+* every wire whose source and consumer are in different places (a board's software, a
+  hardware node, an actuator's driver) is a serial *line*: 24-bit packets with a strobe.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping, Union
+
+from .. import ir
+
+UNLEVELLED = "unlevelled"
+HARDWARE_KINDS = ("suppress", "inhibit")  # what a board's hardware node can do (§2.3)
+
+
+@dataclass(frozen=True)
+class BoardType:
+    """A processor board's limits, defaults from §2.3 (Hitachi HD63P01M1, a CMOS 6800)."""
+
+    name: str = "6301"
+    ram_bytes: int = 128  # "128 bytes of RAM"
+    serial_in: int = 3  # "3 simultaneous serial inputs and 3 serial outputs"
+    serial_out: int = 3
+    ops_per_packet: int = 6000  # "over 6000 operations per packet" at 10 packets a second
+    packet_hz: float = 10.0  # "there are 10 packets a second"
+    suppressors: int = 1  # one hardware suppressor node on a standard board
+    packet_bits: int = 24  # "24 bit packets"
+
+
+@dataclass(frozen=True)
+class Sw:
+    """A board's software."""
+    board: str
+
+
+@dataclass(frozen=True)
+class Hw:
+    """A hardware suppressor/inhibitor node on `board`: it stands for the chain of IR
+    nodes `members` (weakest first; the last is the head, whose output it drives), the
+    board's software giving its dominant input, `inferior` its inferior input."""
+    node: str  # the head's id
+    board: str
+    kind: str = "suppress"
+    members: tuple[str, ...] = ()
+    inferior: ir.Key = ir.Key("")
+
+    @property
+    def dominant(self) -> ir.Key:
+        """The key of the line from the board's software into this node."""
+        return ir.Key.of("hwdom", self.node)
+
+
+@dataclass(frozen=True)
+class Act:
+    """An actuator's driver (the motor controller end of a cable)."""
+    actuator: str
+
+
+Loc = Union[Sw, Hw, Act]
+
+
+@dataclass
+class Line:
+    """A serial line: one source's packet stream, and where it goes."""
+
+    name: str  # the source's name: a module output's label or a node id
+    source: ir.Source
+    src: Loc
+    dests: list[Loc]  # the places that read it (each a cable, daisy-chained on paired jacks)
+
+    @property
+    def key(self) -> ir.Key:
+        if isinstance(self.src, Sw) and isinstance(self.dests[0], Hw) and self.name.endswith(".dominant"):
+            return self.dests[0].dominant
+        return self.source.key
+
+    @property
+    def width(self) -> int:
+        return self.source.type.width
+
+
+@dataclass
+class Board:
+    name: str
+    modules: list[str] = field(default_factory=list)
+    software_nodes: list[str] = field(default_factory=list)
+    hardware_nodes: list[str] = field(default_factory=list)
+    inputs: list[Line] = field(default_factory=list)  # lines its software reads
+    outputs: list[Line] = field(default_factory=list)  # lines its software sends
+    type: BoardType = BoardType()
+
+
+@dataclass
+class Partition:
+    circuit: ir.Circuit
+    boards: dict[str, Board]
+    loc: dict[ir.Key, Loc]  # every module output and node: where it is computed
+    lines: dict[ir.Key, Line]  # by source key
+
+    def board_of_module(self, name: str) -> str:
+        return self.loc[self.circuit.modules[name].outputs[0].key].board  # type: ignore[union-attr]
+
+    def hardware(self) -> list[Hw]:
+        """The hardware nodes, one per chain (by head id)."""
+        return sorted({h.node: h for h in self.loc.values() if isinstance(h, Hw)}.values(), key=lambda h: h.node)
+
+    def order(self) -> list[str]:
+        """Boards in an order that lets same-instant packets flow (a board after the boards
+        whose software feeds its inputs), ties by name; boards in a cycle by name."""
+        import networkx as nx
+        g = nx.DiGraph()
+        g.add_nodes_from(self.boards)
+        for b in self.boards.values():
+            for line in b.inputs:
+                for src in self.feeders(line):
+                    if src != b.name:
+                        g.add_edge(src, b.name)
+        cond = nx.condensation(g)
+        order: list[str] = []
+        for comp in nx.lexicographical_topological_sort(cond, key=lambda n: min(cond.nodes[n]["members"])):
+            order += sorted(cond.nodes[comp]["members"])
+        return order
+
+    def feeders(self, line: Line) -> set[str]:
+        """The boards whose software puts packets on `line` (through hardware nodes)."""
+        if isinstance(line.src, Sw):
+            return {line.src.board}
+        h: Hw = line.src  # type: ignore[assignment]
+        return {h.board} | self.feeders(self.lines[h.inferior])
+
+
+def level_boards(c: ir.Circuit) -> dict[str, str]:
+    """The seed's rule: module -> board, one board per level."""
+    out = {m: lv for lv, mods in c.levels.items() for m in mods}
+    for m in c.modules.values():
+        out.setdefault(m.name, m.level or UNLEVELLED)
+    return out
+
+
+def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
+              board_type: BoardType = BoardType()) -> Partition:
+    """Place circuit `c` on boards; `assign` maps module names to boards (default: one
+    board per level)."""
+    where = dict(level_boards(c))
+    where.update(assign or {})
+    boards = {b: Board(b, type=board_type) for b in sorted(set(where.values()))}
+    loc: dict[ir.Key, Loc] = {}
+    for m in c.modules.values():
+        boards[where[m.name]].modules.append(m.name)
+        for o in m.outputs:
+            loc[o.key] = Sw(where[m.name])
+
+    def host(lc: Loc) -> str:
+        assert not isinstance(lc, Act)
+        return lc.board
+
+    fanout: dict[ir.Key, int] = {}
+    for n in c.nodes.values():
+        for p in n.ports:
+            fanout[p.source.key] = fanout.get(p.source.key, 0) + 1
+    for a in c.actuators.values():
+        for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values()):
+            fanout[s.key] = fanout.get(s.key, 0) + 1
+    for key in c.schedule:
+        if key.kind != "node":
+            continue
+        n: ir.Node = c.entity(key)  # type: ignore[assignment]
+        srcs = [loc[p.source.key] for p in n.ports]
+        hw_able = n.kind in HARDWARE_KINDS and n.wire is None and n.lock is None
+        if len(set(srcs)) == 1 and isinstance(srcs[0], Sw):
+            loc[n.key] = srcs[0]
+            boards[srcs[0].board].software_nodes.append(n.id)
+        elif hw_able and isinstance(dom := loc[n.port("dominant").source.key], Sw):
+            inf_src = n.port("inferior").source
+            below = loc[inf_src.key]
+            b = dom.board
+            if (n.kind == "suppress" and isinstance(below, Hw) and below.board == b and below.kind == "suppress"
+                    and fanout.get(inf_src.key, 0) == 1):
+                group = Hw(n.id, b, n.kind, below.members + (n.id,), below.inferior)
+                boards[b].hardware_nodes.remove(below.node)
+                for m in below.members:
+                    loc[c.nodes[m].key] = group
+            else:
+                group = Hw(n.id, b, n.kind, (n.id,), inf_src.key)
+            loc[n.key] = group
+            boards[b].hardware_nodes.append(n.id)
+        else:
+            b = host(srcs[0])
+            loc[n.key] = Sw(b)
+            boards[b].software_nodes.append(n.id)
+    groups = {h.node: h for h in loc.values() if isinstance(h, Hw)}
+    for h in groups.values():  # the chain's arbitration is the board's software
+        boards[h.board].software_nodes += list(h.members)
+    consumers: dict[ir.Key, list[Loc]] = {}
+    for n in c.nodes.values():
+        for p in n.ports:
+            where_n = loc[n.key]
+            if isinstance(where_n, Hw):
+                if p.role == "dominant":
+                    where_n = Sw(where_n.board)
+                elif p.source.key != where_n.inferior:
+                    continue  # inside the chain
+            consumers.setdefault(p.source.key, []).append(where_n)
+    sources: dict[ir.Key, ir.Source] = {o.key: o for o in c.outputs()}
+    sources.update({n.key: n for n in c.nodes.values()})
+    for a in c.actuators.values():
+        for s in ([a.driver] if a.driver is not None else []) + [a.wire_drivers[w] for w in sorted(a.wire_drivers)]:
+            consumers.setdefault(s.key, []).append(Act(a.name))
+    lines: dict[ir.Key, Line] = {}
+    for key, src in sources.items():
+        dests = [d for d in dict.fromkeys(consumers.get(key, [])) if d != loc[key]]
+        if dests:
+            name = src.label if isinstance(src, ir.Output) else src.id
+            lines[key] = Line(name, src, loc[key], dests)
+    for h in groups.values():
+        head = c.nodes[h.node]
+        lines[h.dominant] = Line(f"{h.node}.dominant", head, Sw(h.board), [h])
+    for line in lines.values():
+        if isinstance(line.src, Sw):
+            boards[line.src.board].outputs.append(line)
+        for d in line.dests:
+            if isinstance(d, Sw):
+                boards[d.board].inputs.append(line)
+    return Partition(c, boards, loc, lines)
