@@ -1,0 +1,328 @@
+"""The hardware simulator: every board on its own clock, packets on serial lines,
+hardware suppressor nodes with time constants (TR 1151 §2.3; docs/multiprocessor.md).
+
+Each board runs the reference evaluator's semantics (herbertc/evaluator.py) for its own
+modules and its software arbitration, at its own rate: the circuit's clock times
+(1 + skew), skew drawn uniformly within ±`skew`, and a random phase -- both from the
+run's seed (`default_rng([seed, COMPONENT, board index])`).  What crosses a board goes
+as packets: a line's transmitter sends the newest packet its board produced as soon as
+the line is free (strobe, then the bits, content-dependent duration; link.py); a
+receiver sees a packet on the board's first tick after the packet's last bit.  A
+hardware suppressor switches to its dominant input at each dominant strobe and back
+`suppressor_s` seconds later; a packet that does not pass the switch whole is
+truncated and dropped (its receiver sees either a new strobe or no strobe at all).
+The actuators (the motor controllers) take the last whole packet on their cables at
+the circuit's nominal clock, the rate the world steps the controller.
+
+Limit: with no skew and no phase, infinite baud and a suppressor time constant below
+one tick, this is the synchronous run tick for tick (tests/test_hardware.py).
+"""
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from .. import ir
+from ..evaluator import Evaluator
+from ..types import Type
+from ..wires import Column, trace_columns
+from .link import LinkTiming
+from .partition import Act, Hw, Line, Partition, Sw, partition
+
+COMPONENT = 0x2E3  # §2.3: this component's word in default_rng([seed, COMPONENT, i])
+ABSENT = (False, 0, ())
+
+
+@dataclass(frozen=True)
+class HardwareConfig:
+    seed: int = 0
+    skew: float = 0.2  # each board's clock within ±skew of nominal ("as much as 20%")
+    phase: bool = True  # a random phase per board ("an arbitrary phase")
+    baud: float = 300.0
+    suppressor_s: float | None = None  # None: slightly longer than the interpacket time (§2.3)
+
+    def timing(self) -> LinkTiming:
+        return LinkTiming(self.baud)
+
+
+@dataclass
+class Packet:
+    start: float
+    end: float
+    value: int
+    winner: tuple[str, ...]
+
+
+class BoardEvaluator(Evaluator):
+    """The full circuit's evaluator, restricted to one board: its modules, its software
+    nodes; what comes over serial lines read from `inbox`; an arbitration chain that
+    ends in a hardware node evaluated with its foreign input cut."""
+
+    def __init__(self, circuit: ir.Circuit, modules: set[str], nodes: set[str], cut: set[ir.Key],
+                 params=None, disabled=frozenset()):
+        self.board_modules = modules
+        self.board_nodes = nodes
+        self.cut = cut
+        self.inbox: dict[ir.Key, tuple] = {}
+        self.taps: dict[str, int] = {}  # actuator -> the motor controller's last command
+        super().__init__(circuit, params, disabled)
+
+    def _module(self, m, env, out_vals) -> None:
+        if m.name in self.board_modules:
+            super()._module(m, env, out_vals)
+        else:
+            for o in m.outputs:
+                out_vals[o] = ABSENT
+
+    def _node(self, n, out_vals, node_vals):
+        return super()._node(n, out_vals, node_vals) if n.id in self.board_nodes else ABSENT
+
+    def _source(self, src, out_vals, node_vals):
+        k = src.key
+        if k in self.inbox:
+            return self.inbox[k]
+        if k in self.cut:
+            return ABSENT
+        return super()._source(src, out_vals, node_vals)
+
+    def _actuator(self, a, out_vals, node_vals):
+        return self.taps.get(a.name, 0), ()
+
+    def _commit_mono(self, m, env) -> None:
+        if m.module is None or m.module in self.board_modules:
+            super()._commit_mono(m, env)
+
+    def _wires(self, env, out_vals, node_vals):
+        self.out_vals, self.node_vals = out_vals, node_vals
+        return super()._wires(env, out_vals, node_vals)
+
+
+class MotorEvaluator(BoardEvaluator):
+    """The actuators' end of the cables: no modules, no nodes, the actuators' own logic
+    (expiry, idle, two-wire) on the packets received."""
+
+    def __init__(self, circuit, params=None, disabled=frozenset()):
+        super().__init__(circuit, set(), set(), set(), params, disabled)
+
+    def _actuator(self, a, out_vals, node_vals):
+        return Evaluator._actuator(self, a, out_vals, node_vals)
+
+
+@dataclass
+class Transmitter:
+    line: Line
+    packets: list[Packet] = field(default_factory=list)
+    pending: tuple[int, tuple[str, ...]] | None = None
+    free_at: float = -math.inf
+
+
+@dataclass
+class BoardClock:
+    name: str
+    period: float
+    phase: float
+    skew: float
+    n: int = 0
+
+    def time(self, n: int) -> float:
+        return self.phase + n * self.period
+
+
+class HardwareController:
+    """reset() / step(inputs) -> {actuator: code} / probe(): the controller face of
+    runtime/backends.py, one step per nominal tick of the circuit's clock."""
+
+    def __init__(self, circuit: ir.Circuit, config: HardwareConfig = HardwareConfig(),
+                 params: Mapping[str, int] | None = None, disabled=frozenset(), part: Partition | None = None):
+        self.c = circuit
+        self.cfg = config
+        self.p = part or partition(circuit)
+        self.timing = config.timing()
+        self.period = 1.0 / float(circuit.clock_hz)
+        self.disabled = set(disabled)
+        self.params = params
+        self.columns: list[Column] = trace_columns(circuit) + [
+            Column(f"link:{ln.name}", "link", _type(ln), ln.key, ln) for ln in sorted(self.p.lines.values(),
+                                                                                    key=lambda ln: ln.name)]
+        # hardware suppressor time constant: slightly longer than the interpacket time
+        # (the longest packet plus the rest, or a (slow) board's tick if that is longer)
+        slow_tick = self.period / (1 - config.skew) if config.skew < 1 else self.period
+        self.tau = config.suppressor_s if config.suppressor_s is not None else \
+            1.25 * max(self.timing.longest_s + self.timing.gap_s, slow_tick)
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        c, p = self.c, self.p
+        self.order = p.order()
+        self.evals: dict[str, BoardEvaluator] = {}
+        self.clocks: dict[str, BoardClock] = {}
+        for i, name in enumerate(sorted(p.boards)):
+            b = p.boards[name]
+            rng = np.random.default_rng([self.cfg.seed, COMPONENT, i])
+            skew = float(rng.uniform(-self.cfg.skew, self.cfg.skew)) if self.cfg.skew > 0 else 0.0
+            period = self.period / (1.0 + skew)
+            phase = float(rng.uniform(0.0, period)) if self.cfg.phase else 0.0
+            self.clocks[name] = BoardClock(name, period, phase, skew)
+            cut = {h.inferior for h in p.hardware() if h.board == name}
+            self.evals[name] = BoardEvaluator(c, set(b.modules), set(b.software_nodes), cut, self.params,
+                                              self.disabled)
+        self.motor = MotorEvaluator(c, self.params, self.disabled)
+        self.tx: dict[ir.Key, Transmitter] = {k: Transmitter(ln) for k, ln in p.lines.items() if isinstance(ln.src, Sw)}
+        self.heard: dict[tuple[str, ir.Key], float] = {}  # (receiver, line) -> packets up to this time are taken
+        self.queue: list[tuple] = []
+        self.seq = 0
+        for name, clk in self.clocks.items():
+            if name not in self.disabled:  # a board's shutdown switch (§2.3): it never runs
+                self._push(clk.time(0), 0, self.order.index(name), ("tick", name))
+        self.k = 0
+        self.inputs: Mapping[str, int] = {}
+        self.dropped: dict[ir.Key, int] = {}
+        self.last_outputs: dict[str, int] = {}
+        self.arrivals: dict[ir.Key, int | None] = {}
+
+    def _push(self, t: float, prio: int, sub: int, ev: tuple) -> None:
+        self.seq += 1
+        heapq.heappush(self.queue, (t, prio, sub, self.seq, ev))
+
+    # ------------------------------------------------------------------ lines
+    def packets(self, key: ir.Key, t0: float, t1: float) -> list[Packet]:
+        """The whole packets on line `key` whose last bit falls in (t0, t1]."""
+        ln = self.p.lines[key]
+        if isinstance(ln.src, Sw):
+            pk = self.tx[key].packets
+            return [q for q in pk if t0 < q.end <= t1]
+        h: Hw = ln.src  # type: ignore[assignment]
+        return self._switch(h, t0, t1)
+
+    def _switch(self, h: Hw, t0: float, t1: float) -> list[Packet]:
+        """A hardware node's output: its dominant packets that end within `tau` of their
+        strobe (suppressor only), and its inferior's packets during which no dominant
+        strobe came or was still holding the switch."""
+        tau = self.tau
+        dom = self.tx[h.dominant].packets
+        out: list[Packet] = []
+        if h.kind == "suppress":
+            for q in dom:
+                if t0 < q.end <= t1:
+                    if q.end <= q.start + tau or q.end == q.start:
+                        out.append(q)
+                    else:
+                        self.dropped[h.dominant] = self.dropped.get(h.dominant, 0) + 1
+        strobes = [q.start for q in dom]
+        lo = max(t0 - 10 * tau - 1.0, -math.inf)
+        for q in self.packets(h.inferior, lo, t1):
+            if not (t0 < q.end <= t1):
+                continue
+            if any(q.start - tau < s <= q.end for s in strobes):
+                continue  # switched away for some of it: truncated (or inhibited)
+            out.append(q)
+        out.sort(key=lambda q: (q.end, q.start))
+        return out
+
+    def _receive(self, who: str, key: ir.Key, t: float) -> tuple:
+        t0 = self.heard.get((who, key), -math.inf)
+        got = self.packets(key, t0, t)
+        self.heard[(who, key)] = t
+        if not got:
+            return ABSENT
+        q = got[-1]
+        return (True, q.value, q.winner)
+
+    def _send(self, tx: Transmitter, t: float) -> None:
+        if tx.pending is None or t < tx.free_at:
+            return
+        value, winner = tx.pending
+        tx.pending = None
+        end = t + self.timing.duration(value)
+        tx.packets.append(Packet(t, end, value, winner))
+        tx.free_at = end + self.timing.gap_s
+        if tx.free_at > t:
+            self._push(tx.free_at, 1, 0, ("free", tx.line.key))
+        self._trim(tx, t)
+
+    def _trim(self, tx: Transmitter, t: float) -> None:
+        """Forget packets long past (every receiver has taken them)."""
+        horizon = t - 4 * max(self.tau, self.period * 2, self.timing.longest_s) - 1.0
+        if len(tx.packets) > 64 and tx.packets[0].end < horizon:
+            tx.packets = [q for q in tx.packets if q.end >= horizon]
+
+    # ------------------------------------------------------------------ time
+    def _tick(self, name: str, t: float) -> None:
+        ev = self.evals[name]
+        b = self.p.boards[name]
+        ev.inbox = {ln.key: self._receive(name, ln.key, t) for ln in b.inputs}
+        ev.taps = self.last_outputs
+        ev.step(self.inputs)
+        for ln in b.outputs:
+            src = ln.source
+            val = ev.out_vals[src] if isinstance(src, ir.Output) else ev.node_vals[src.id]
+            tx = self.tx[ln.key]
+            if val[0]:
+                tx.pending = (val[1], val[2])
+            self._send(tx, t)
+        clk = self.clocks[name]
+        clk.n += 1
+        self._push(clk.time(clk.n), 0, self.order.index(name), ("tick", name))
+
+    def _run_until(self, t: float, inclusive: bool) -> None:
+        while self.queue and (self.queue[0][0] < t or (inclusive and self.queue[0][0] == t)):
+            tm, _, _, _, ev = heapq.heappop(self.queue)
+            if ev[0] == "tick":
+                self._tick(ev[1], tm)
+            else:
+                self._send(self.tx[ev[1]], tm)
+
+    def step(self, inputs: Mapping[str, int]) -> dict[str, int]:
+        t = self.k * self.period
+        self._run_until(t, inclusive=False)
+        self.inputs = dict(inputs)
+        self._run_until(t, inclusive=True)
+        m = self.motor
+        drivers = {s.key for a in self.c.actuators.values()
+                   for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values())}
+        m.inbox = {k: self._receive("motor", k, t) for k in drivers}
+        self.arrivals = {}
+        t_prev = (self.k - 1) * self.period if self.k else -math.inf
+        for k in self.p.lines:
+            got = self.packets(k, t_prev, t)
+            self.arrivals[k] = got[-1].value if got else None
+        out = m.step(self.inputs)
+        self.last_outputs = dict(out)
+        self.k += 1
+        return out
+
+    # ------------------------------------------------------------------ probe
+    def probe(self) -> tuple:
+        row = []
+        owner: dict[str, str] = {}
+        for name, b in self.p.boards.items():
+            for mname in b.modules:
+                owner[mname] = name
+        for col in self.columns:
+            if col.group == "link":
+                row.append(self.arrivals.get(col.key))
+                continue
+            ev: Evaluator = self.motor
+            ent = col.entity
+            if col.group == "module":
+                ev = self.evals[owner[ent.module.name]]
+            elif col.group == "mono" and ent.module is not None:
+                ev = self.evals[owner[ent.module]]
+            elif col.group == "node":
+                lc = self.p.loc[ent.key]
+                ev = self.evals[lc.board]  # type: ignore[union-attr]
+            row.append(ev.values.get(col.name) if ev.values else None)
+        return tuple(row)
+
+    def describe_clocks(self) -> list[str]:
+        return [f"board {n}: clock {1 / c.period:.3f} Hz (skew {c.skew * 100:+.1f}%), phase {c.phase * 1e3:.1f} ms"
+                for n, c in sorted(self.clocks.items())]
+
+
+def _type(ln: Line) -> Type:
+    return ln.source.type
