@@ -112,6 +112,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="(world) robot binding: which device drives each sensor and actuator "
                         "(default: herbert; see docs/world.md, \"Binding a circuit to the robot\")")
     _add_run_flags(p)
+    from .hardware.cli import add_flags as add_hardware_flags
+    add_hardware_flags(p)
     for name in SUBCOMMANDS:
         importlib.import_module(name).register(sub)
     return ap
@@ -221,8 +223,11 @@ def cmd_simulate(args) -> int:
     if args.world:
         if args.ticks is not None:
             raise UsageError("--ticks is for --stimulus; give --seconds with --world")
-    elif args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot:
-        raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world")
+    elif args.seconds is not None or args.trajectory or args.animate or args.robot \
+            or (args.seed is not None and not args.hardware):
+        raise UsageError("--seconds, --seed, --robot, --trajectory and --animate need --world (--seed: or --hardware)")
+    from .hardware.cli import config as hardware_config
+    hw = hardware_config(args)
     c = _compile(args.file, args.params).circuit
     disabled = set(_check_disabled(c, args.disable_level, "level")) | set(_check_disabled(c, args.kill, "module"))
     clock = float(c.clock_hz)
@@ -231,7 +236,7 @@ def cmd_simulate(args) -> int:
         outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
                             animate=args.animate, html=args.html)
         return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
-                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks)
+                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks, hardware=hw)
     from herbertc.interface_of import interface
     from herbertc.runtime.backends import make_controller
     from herbertc.runtime.stimulus import load_stimulus
@@ -241,7 +246,11 @@ def cmd_simulate(args) -> int:
     n = args.ticks if args.ticks is not None else stim.length
     if n > args.max_ticks:
         raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
-    ctl = make_controller(c, args.backend, c.param_values, disabled)
+    if hw is not None:
+        from .hardware.sim import HardwareController
+        ctl = HardwareController(c, hw, c.param_values, disabled)
+    else:
+        ctl = make_controller(c, args.backend, c.param_values, disabled)
     keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
     rows = []
     outs = {}
@@ -264,7 +273,8 @@ def cmd_simulate(args) -> int:
         write_run_page(args.html, c, ctl.columns, rows, f"{c.name} on {Path(args.stimulus).name}")
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
-    print(f"{c.name}: {n} ticks ({n / clock:g} s) on {args.backend}; final commands: {final}")
+    where = args.backend if hw is None else f"hardware ({hw.label()})"
+    print(f"{c.name}: {n} ticks ({n / clock:g} s) on {where}; final commands: {final}")
     return Exit.OK
 
 

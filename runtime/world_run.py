@@ -13,9 +13,9 @@ from herbertc.wires import trace_columns
 class WorldController:
     """A backend controller plus the interface and `drivers()` the co-simulation loop wants."""
 
-    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str]):
+    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str], impl=None):
         self.c = circuit
-        self.impl = make_controller(circuit, backend, circuit.param_values, disabled)
+        self.impl = impl if impl is not None else make_controller(circuit, backend, circuit.param_values, disabled)
         self.interface = interface(circuit)
         self.columns = trace_columns(circuit)
         self.index = {col.key if col.group in ("node", "module") else col.name: i for i, col in enumerate(self.columns)}
@@ -68,7 +68,7 @@ class WorldOutputs:
 
 def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disabled: set[str] = frozenset(),
                    seconds: float | None = None, seed: int | None = None, robot: str | None = None,
-                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None) -> int:
+                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None, hardware=None) -> int:
     """Run circuit `c` in `scenario` for `seconds` (default: the scenario's), write `outputs`
     (each atomically: complete or absent), print a summary; returns the exit status."""
     from herbertc.errors import run_too_long
@@ -82,7 +82,12 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
     if max_ticks is not None and ticks > max_ticks:
         what = f"--seconds {seconds:g}" if seconds is not None else f"{scenario} (its duration)"
         raise run_too_long(what, ticks, float(c.clock_hz), max_ticks)
-    ctl = WorldController(c, backend, disabled)
+    impl = None
+    if hardware is not None:  # the boards of §2.3 (herbertc/hardware)
+        from herbertc.hardware.sim import HardwareController
+        impl = HardwareController(c, hardware, c.param_values, disabled)
+        backend = f"hardware ({hardware.label()})"
+    ctl = WorldController(c, backend, disabled, impl)
     res = run(sc, ctl, binding=robot, robot=robot, duration=seconds, keep_scans=outputs.html is not None)
     name = Path(scenario).name
     if outputs.trajectory:

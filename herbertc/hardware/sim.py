@@ -19,6 +19,7 @@ one tick, this is the synchronous run tick for tick (tests/test_hardware.py).
 """
 from __future__ import annotations
 
+import bisect
 import heapq
 import math
 from dataclasses import dataclass, field
@@ -47,6 +48,10 @@ class HardwareConfig:
 
     def timing(self) -> LinkTiming:
         return LinkTiming(self.baud)
+
+    def label(self) -> str:
+        return (f"seed {self.seed}, skew ±{self.skew * 100:g}%{'' if self.phase else ', no phase'}, "
+                f"{self.baud:g} baud")
 
 
 @dataclass
@@ -181,9 +186,7 @@ class HardwareController:
                 self._push(clk.time(0), 0, self.order.index(name), ("tick", name))
         self.k = 0
         self.inputs: Mapping[str, int] = {}
-        self.dropped: dict[ir.Key, int] = {}
         self.last_outputs: dict[str, int] = {}
-        self.arrivals: dict[ir.Key, int | None] = {}
 
     def _push(self, t: float, prio: int, sub: int, ev: tuple) -> None:
         self.seq += 1
@@ -194,8 +197,10 @@ class HardwareController:
         """The whole packets on line `key` whose last bit falls in (t0, t1]."""
         ln = self.p.lines[key]
         if isinstance(ln.src, Sw):
-            pk = self.tx[key].packets
-            return [q for q in pk if t0 < q.end <= t1]
+            pk = self.tx[key].packets  # in time order: ends increase
+            lo = bisect.bisect_right(pk, t0, key=_end)
+            hi = bisect.bisect_right(pk, t1, key=_end)
+            return pk[lo:hi]
         h: Hw = ln.src  # type: ignore[assignment]
         return self._switch(h, t0, t1)
 
@@ -207,19 +212,14 @@ class HardwareController:
         dom = self.tx[h.dominant].packets
         out: list[Packet] = []
         if h.kind == "suppress":
-            for q in dom:
-                if t0 < q.end <= t1:
-                    if q.end <= q.start + tau or q.end == q.start:
-                        out.append(q)
-                    else:
-                        self.dropped[h.dominant] = self.dropped.get(h.dominant, 0) + 1
-        strobes = [q.start for q in dom]
-        lo = max(t0 - 10 * tau - 1.0, -math.inf)
-        for q in self.packets(h.inferior, lo, t1):
-            if not (t0 < q.end <= t1):
-                continue
-            if any(q.start - tau < s <= q.end for s in strobes):
-                continue  # switched away for some of it: truncated (or inhibited)
+            lo = bisect.bisect_right(dom, t0, key=_end)
+            hi = bisect.bisect_right(dom, t1, key=_end)
+            out += [q for q in dom[lo:hi] if q.end <= q.start + tau]  # else cut off when the switch fell back
+        for q in self.packets(h.inferior, t0, t1):
+            # any dominant strobe in (start - tau, end]: switched away for some of it
+            i = bisect.bisect_right(dom, q.start - tau, key=_start)
+            if i < len(dom) and dom[i].start <= q.end:
+                continue  # truncated (or inhibited)
             out.append(q)
         out.sort(key=lambda q: (q.end, q.start))
         return out
@@ -286,18 +286,24 @@ class HardwareController:
         drivers = {s.key for a in self.c.actuators.values()
                    for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values())}
         m.inbox = {k: self._receive("motor", k, t) for k in drivers}
-        self.arrivals = {}
-        t_prev = (self.k - 1) * self.period if self.k else -math.inf
-        for k in self.p.lines:
-            got = self.packets(k, t_prev, t)
-            self.arrivals[k] = got[-1].value if got else None
         out = m.step(self.inputs)
         self.last_outputs = dict(out)
         self.k += 1
         return out
 
     # ------------------------------------------------------------------ probe
+    def arrivals(self) -> dict[ir.Key, int | None]:
+        """Per line: the last whole packet that arrived during the last nominal tick."""
+        t = (self.k - 1) * self.period
+        t_prev = (self.k - 2) * self.period if self.k > 1 else -math.inf
+        out = {}
+        for k in self.p.lines:
+            got = self.packets(k, t_prev, t)
+            out[k] = got[-1].value if got else None
+        return out
+
     def probe(self) -> tuple:
+        arrivals = self.arrivals()
         row = []
         owner: dict[str, str] = {}
         for name, b in self.p.boards.items():
@@ -305,7 +311,7 @@ class HardwareController:
                 owner[mname] = name
         for col in self.columns:
             if col.group == "link":
-                row.append(self.arrivals.get(col.key))
+                row.append(arrivals.get(col.key))
                 continue
             ev: Evaluator = self.motor
             ent = col.entity
@@ -322,6 +328,14 @@ class HardwareController:
     def describe_clocks(self) -> list[str]:
         return [f"board {n}: clock {1 / c.period:.3f} Hz (skew {c.skew * 100:+.1f}%), phase {c.phase * 1e3:.1f} ms"
                 for n, c in sorted(self.clocks.items())]
+
+
+def _end(q: Packet) -> float:
+    return q.end
+
+
+def _start(q: Packet) -> float:
+    return q.start
 
 
 def _type(ln: Line) -> Type:
