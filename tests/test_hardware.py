@@ -1,0 +1,199 @@
+"""The multiprocessor of TR 1151 §2.3 (herbertc/hardware): the partition onto boards,
+the budgets, the packet protocol's timing, hardware suppressors, and the simulator's
+limit case and determinism."""
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+
+import pytest
+
+from herbertc.cli import main
+from herbertc.hardware import partition
+from herbertc.hardware.budget import budgets
+from herbertc.hardware.link import LinkTiming
+from herbertc.hardware.partition import BoardType, Hw, Sw
+from herbertc.hardware.sim import HardwareConfig, HardwareController, Packet
+from herbertc.interface_of import interface
+from herbertc.runtime.backends import make_controller
+from herbertc.runtime.stimulus import load_stimulus
+
+from helpers import ROOT, compile_path
+
+
+def cli(*args: str) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main(list(args))
+    return rc, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def nav():
+    return compile_path(ROOT / "circuits/navigation.hb")
+
+
+# ------------------------------------------------------------------ partition
+def test_navigation_is_one_board_per_level_with_hardware_suppressors_where_levels_meet(nav):
+    p = partition(nav)
+    assert sorted(p.boards) == ["Avoid", "Stall", "Thigmo"]
+    assert p.boards["Stall"].modules == ["trek", "stuck", "twist"]
+    heads = {h.node: (h.board, len(h.members), p.lines[h.inferior].name) for h in p.hardware()}
+    # VEER and SHY arbitrate in Avoid's software; one hardware suppressor takes THIGMO's rotate stream
+    assert heads["rotate.S_veer[15]"] == ("Avoid", 19, "rotate.S_hug[12]")
+    assert heads["translate.S_seek_stop"] == ("Thigmo", 1, "trek")
+    assert heads["translate.S_stuck"] == ("Stall", 1, "translate.S_retrace")
+    assert len(heads) == 6
+    # software nodes stay on their board: HUG's and SEEK's chain is all Thigmo
+    assert isinstance(p.loc[nav.nodes["rotate.S_hug[12]"].key], Sw)
+    assert isinstance(p.loc[nav.nodes["rotate.S_veer[0]"].key], Hw)
+    assert p.order()[0] in ("Avoid", "Stall", "Thigmo")
+
+
+def test_one_board_has_no_links_but_the_actuators(nav):
+    p = partition(nav, assign={m: "all" for m in nav.modules})
+    assert list(p.boards) == ["all"] and p.hardware() == []
+    assert sorted(ln.name for ln in p.lines.values()) == ["rotate.S_twist", "translate.S_stuck"]
+
+
+def test_budgets_report_numbers_and_warn_over_a_board_types_limits(nav):
+    b = {x.board: x for x in budgets(partition(nav))}
+    assert b["Avoid"].modules == 21 and b["Avoid"].suppressors == 2
+    assert 0 < b["Stall"].state_bytes < b["Avoid"].state_bytes
+    assert b["Stall"].ops_per_packet < b["Thigmo"].ops_per_packet < b["Avoid"].ops_per_packet
+    small = partition(nav, board_type=BoardType(ram_bytes=64, ops_per_packet=1000, suppressors=2))
+    over = {x.board: x.over(small.boards[x.board]) for x in budgets(small)}
+    assert over["Stall"] == []
+    assert f"{b['Avoid'].state_bytes} bytes of state > 64 bytes of RAM" in over["Avoid"]
+    assert any("operations per packet > 1000" in s for s in over["Avoid"])
+
+
+def test_check_hardware_warns_with_the_numbers(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    rc, _, err = cli("check", "--hardware", "circuits/navigation.hb")
+    assert rc == 0
+    assert "warning[W0901]: board Avoid (6301) is over budget: 2 hardware suppressor nodes > 1" in err
+    rc, _, err = cli("check", "circuits/navigation.hb")
+    assert "W0901" not in err
+
+
+def test_info_shows_the_partition_and_diagram_draws_boards(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    rc, out, _ = cli("info", "circuits/navigation.hb")
+    assert rc == 0 and "board Avoid" in out and "hardware suppress rotate.S_veer[15]" in out
+    rc, out, _ = cli("info", "--json", "circuits/navigation.hb")
+    d = json.loads(out)["boards"]
+    assert [b["name"] for b in d["boards"]] == ["Avoid", "Stall", "Thigmo"]
+    assert {"name": "trek", "width": 2, "from": "Stall", "to": ["Thigmo/translate.S_seek_stop (S)"]} in d["lines"]
+    rc, out, _ = cli("diagram", "--boards", "circuits/navigation.hb")
+    assert rc == 0 and '"cluster_level:Thigmo"' in out and 'label="board Thigmo (6301)"' in out
+    assert out.count('penwidth="3"') >= 8  # the cables between boards and to the actuators
+
+
+# ------------------------------------------------------------------ protocol
+def test_a_packets_duration_follows_its_ones():
+    t = LinkTiming(300)
+    assert t.unit_s == pytest.approx(1 / 900)
+    assert t.duration(0) == pytest.approx((2 + 24 * 2) / 900)  # 55.6 ms
+    assert t.duration(0xFFFFFF) == pytest.approx((2 + 24 * 4) / 900)  # 108.9 ms
+    assert t.duration(0b1011) == pytest.approx((2 + 3 * 4 + 21 * 2) / 900)
+    assert LinkTiming(1200).duration(5) == pytest.approx(t.duration(5) / 4)
+    assert LinkTiming(math.inf).duration(0xFFFFFF) == 0
+
+
+def test_a_suppressor_switching_mid_packet_drops_it(nav):
+    hw = HardwareController(nav, HardwareConfig(seed=0, suppressor_s=0.1), nav.param_values)
+    h = next(x for x in hw.p.hardware() if x.node == "translate.S_seek_stop")
+    dom, inf = hw.tx[h.dominant], hw.tx[h.inferior]
+    dom.packets = [Packet(1.00, 1.08, 1, ("seek_stop",)), Packet(2.00, 2.15, 1, ("seek_stop",))]
+    inf.packets = [Packet(0.90, 0.96, 2, ("trek",)),   # whole, before the strobe: passes
+                   Packet(0.95, 1.05, 2, ("trek",)),   # the dominant strobe at 1.00 cuts it: dropped
+                   Packet(1.06, 1.09, 2, ("trek",)),   # inside the time constant: blocked
+                   Packet(1.30, 1.38, 2, ("trek",)),   # after it (1.10): passes
+                   Packet(2.05, 2.12, 2, ("trek",))]   # under a dominant packet: blocked
+    got = [(q.start, q.value) for q in hw.packets(nav.nodes[h.node].key, 0.0, 3.0)]
+    # the second dominant packet outlasts the 0.1 s time constant: the switch falls back mid-packet
+    assert got == [(0.90, 2), (1.00, 1), (1.30, 2)]
+
+
+# ------------------------------------------------------------------ the simulator
+LIMIT_RUNS = [("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None),
+              ("circuits/snail.hb", "circuits/stimuli/snail-shore.toml", None),
+              ("circuits/hand.hb", "circuits/stimuli/hand-grasp.toml", None),
+              ("circuits/hand.hb", "circuits/stimuli/hand-deposit.toml", None),
+              ("circuits/herbert.hb", "circuits/stimuli/herbert-door.toml", 150)]
+
+
+@pytest.mark.parametrize("circuit,stim,ticks", LIMIT_RUNS)
+def test_no_skew_infinite_baud_is_the_synchronous_run(circuit, stim, ticks):
+    c = compile_path(ROOT / circuit)
+    s = load_stimulus(str(ROOT / stim), interface(c))
+    ref = make_controller(c, "ref", c.param_values)
+    tick = 1 / float(c.clock_hz)
+    hw = HardwareController(c, HardwareConfig(skew=0, phase=False, baud=math.inf, suppressor_s=tick / 2),
+                            c.param_values)
+    n = ticks or s.length
+    for i, inp in enumerate(s.ticks(n)):
+        assert hw.step(inp) == ref.step(inp), f"tick {i}"
+
+
+def test_skew_and_slow_links_change_the_run(nav):
+    s = load_stimulus(str(ROOT / "circuits/stimuli/navigation-space.toml"), interface(nav))
+    ref = make_controller(nav, "ref", nav.param_values)
+    hw = HardwareController(nav, HardwareConfig(seed=3), nav.param_values)
+    differ = sum(hw.step(inp) != ref.step(inp) for inp in s.ticks(s.length))
+    assert differ > 0
+    assert all(abs(c.skew) <= 0.2 for c in hw.clocks.values())
+    assert len({round(c.period, 9) for c in hw.clocks.values()}) == 3
+
+
+def test_same_seed_same_bytes_and_packet_arrivals_in_the_trace(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    args = ["simulate", "circuits/navigation.hb", "--stimulus", "circuits/stimuli/navigation-space.toml",
+            "--hardware", "--ticks", "200"]
+    for name, extra in (("a", []), ("b", []), ("c", ["--seed", "7"])):
+        rc, out, err = cli(*args, *extra, "--trace", str(tmp_path / f"{name}.csv"), "--vcd", str(tmp_path / f"{name}.vcd"))
+        assert rc == 0, err
+    a = (tmp_path / "a.csv").read_bytes()
+    assert a == (tmp_path / "b.csv").read_bytes()
+    assert (tmp_path / "a.vcd").read_bytes() == (tmp_path / "b.vcd").read_bytes()
+    assert a != (tmp_path / "c.csv").read_bytes()
+    header = a.decode().splitlines()[0].split(",")
+    col = header.index("link:trek")
+    cells = [r.split(",")[col] for r in a.decode().splitlines()[1:]]
+    assert "forward" in cells and "" in cells  # packets arrive on some ticks only
+    assert b"link:trek" in (tmp_path / "a.vcd").read_bytes()
+
+
+def test_a_world_run_on_hardware_is_deterministic(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    for name in ("a", "b"):
+        rc, out, err = cli("simulate", "circuits/navigation.hb", "--world", "world/scenarios/door.toml", "--hardware",
+                           "--seconds", "4", "--trajectory", str(tmp_path / f"{name}.csv"))
+        assert rc == 0, err
+        assert "on hardware (seed" in out
+    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
+
+
+def test_a_shut_down_board_sends_nothing_but_its_suppressor_passes_the_rest(nav):
+    s = load_stimulus(str(ROOT / "circuits/stimuli/navigation-space.toml"), interface(nav))
+    hw = HardwareController(nav, HardwareConfig(seed=1), nav.param_values, disabled={"Thigmo"})
+    for inp in s.ticks(100):
+        hw.step(inp)
+    p = hw.p
+    thigmo_lines = [k for k, ln in p.lines.items() if ln.src == Sw("Thigmo")]
+    assert thigmo_lines and all(not hw.tx[k].packets for k in thigmo_lines)
+    assert hw.packets(nav.nodes["translate.S_seek_stop"].key, 0, 100)  # TREK's packets through Thigmo's suppressor
+
+
+@pytest.mark.parametrize("argv,msg", [
+    (["--hardware", "--skew", "150"], "give a clock skew from 0 to below 100"),
+    (["--baud", "1200"], "--skew, --baud and --no-phase need --hardware"),
+    (["--hardware", "--backend", "c"], "--hardware runs each board on the reference semantics"),
+])
+def test_bad_hardware_flags_are_usage_errors(argv, msg, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    rc, _, err = cli("simulate", "circuits/snail.hb", "--stimulus", "circuits/stimuli/snail-shore.toml", *argv)
+    assert rc == 2 and msg in err and "Traceback" not in err
