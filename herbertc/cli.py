@@ -82,6 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output file OUT.py (py) or directory, created if missing (c); default: stdout (py)")
     p.add_argument("--standalone", action="store_true",
                    help="(c only) also write main.c: sensor rows on stdin, actuator rows on stdout")
+    p.add_argument("--per-board", action="store_true",
+                   help="(c only) one freestanding C unit per board, hb_serial.[ch] and boards.json (docs/multiprocessor.md)")
     p.add_argument("--dump-ir", action="store_true", help="print the IR (entities, schedule) instead of code")
     p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
                    help="compile with a parameter's default overridden")
@@ -181,6 +183,13 @@ def cmd_compile(args) -> int:
         from .dump import dump_ir
         sys.stdout.write(dump_ir(c))
         return Exit.OK
+    if args.per_board:
+        if args.backend != "c" or not args.output or args.standalone:
+            raise UsageError("--per-board writes C into a directory: give --backend c -o DIR (without --standalone)")
+        from .hardware.firmware import write_per_board
+        for path in write_per_board(c, args.output):
+            print(path)
+        return Exit.OK
     from .lower import lower
     prog = lower(c)
     if args.backend == "py":
@@ -236,7 +245,8 @@ def cmd_simulate(args) -> int:
         outs = WorldOutputs(trace=args.trace, vcd=args.vcd, plot=args.plot, trajectory=args.trajectory,
                             animate=args.animate, html=args.html)
         return simulate_world(c, args.world, backend=args.backend, disabled=disabled, seconds=args.seconds,
-                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks, hardware=hw)
+                              seed=args.seed, robot=args.robot, outputs=outs, max_ticks=args.max_ticks, hardware=hw,
+                              engine="c" if args.backend == "c" else "ref")
     from herbertc.interface_of import interface
     from herbertc.runtime.backends import make_controller
     from herbertc.runtime.stimulus import load_stimulus
@@ -248,7 +258,8 @@ def cmd_simulate(args) -> int:
         raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
     if hw is not None:
         from .hardware.sim import HardwareController
-        ctl = HardwareController(c, hw, c.param_values, disabled)
+        from .hardware.cli import engine
+        ctl = HardwareController(c, hw, c.param_values, disabled, engine=engine(args))
     else:
         ctl = make_controller(c, args.backend, c.param_values, disabled)
     keep = bool(args.trace or args.vcd or args.plot or args.html)  # rows only when something is written
@@ -273,7 +284,7 @@ def cmd_simulate(args) -> int:
         write_run_page(args.html, c, ctl.columns, rows, f"{c.name} on {Path(args.stimulus).name}")
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
-    where = args.backend if hw is None else f"hardware ({hw.label()})"
+    where = args.backend if hw is None else f"hardware ({hw.label()}; boards on {engine(args)})"
     print(f"{c.name}: {n} ticks ({n / clock:g} s) on {where}; final commands: {final}")
     return Exit.OK
 

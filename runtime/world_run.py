@@ -68,7 +68,8 @@ class WorldOutputs:
 
 def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disabled: set[str] = frozenset(),
                    seconds: float | None = None, seed: int | None = None, robot: str | None = None,
-                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None, hardware=None) -> int:
+                   outputs: WorldOutputs = WorldOutputs(), max_ticks: int | None = None, hardware=None,
+                   engine: str = "ref") -> int:
     """Run circuit `c` in `scenario` for `seconds` (default: the scenario's), write `outputs`
     (each atomically: complete or absent), print a summary; returns the exit status."""
     from herbertc.errors import run_too_long
@@ -85,8 +86,8 @@ def simulate_world(c: ir.Circuit, scenario: str, *, backend: str = "py", disable
     impl = None
     if hardware is not None:  # the boards of §2.3 (herbertc/hardware)
         from herbertc.hardware.sim import HardwareController
-        impl = HardwareController(c, hardware, c.param_values, disabled)
-        backend = f"hardware ({hardware.label()})"
+        impl = HardwareController(c, hardware, c.param_values, disabled, engine=engine)
+        backend = f"hardware ({hardware.label()}; boards on {engine})"
     ctl = WorldController(c, backend, disabled, impl)
     res = run(sc, ctl, binding=robot, robot=robot, duration=seconds, keep_scans=outputs.html is not None)
     name = Path(scenario).name

@@ -20,7 +20,7 @@ from herbertc.interface_of import interface
 from herbertc.runtime.backends import make_controller
 from herbertc.runtime.stimulus import load_stimulus
 
-from helpers import ROOT, compile_path
+from helpers import ROOT, c_backend_available, compile_path
 
 
 def cli(*args: str) -> tuple[int, str, str]:
@@ -191,9 +191,90 @@ def test_a_shut_down_board_sends_nothing_but_its_suppressor_passes_the_rest(nav)
 @pytest.mark.parametrize("argv,msg", [
     (["--hardware", "--skew", "150"], "give a clock skew from 0 to below 100"),
     (["--baud", "1200"], "--skew, --baud and --no-phase need --hardware"),
-    (["--hardware", "--backend", "c"], "--hardware runs each board on the reference semantics"),
 ])
 def test_bad_hardware_flags_are_usage_errors(argv, msg, monkeypatch):
     monkeypatch.chdir(ROOT)
     rc, _, err = cli("simulate", "circuits/snail.hb", "--stimulus", "circuits/stimuli/snail-shore.toml", *argv)
     assert rc == 2 and msg in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("name", ["navigation", "herbert"])
+def test_docs_board_diagrams_are_current(name):
+    """docs/diagrams/NAME-boards.svg (docs/multiprocessor.md); regenerate with
+    HERBERTC_REGEN=1 pytest tests/test_hardware.py."""
+    import os
+    import shutil
+    from herbertc.diagram import render
+    from herbertc.hardware.report import board_dot
+    from test_diagram import svg_content
+    if shutil.which("dot") is None:
+        pytest.skip("graphviz's dot is not installed")
+    svg = ROOT / "docs" / "diagrams" / f"{name}-boards.svg"
+    data = render(board_dot(compile_path(ROOT / "circuits" / f"{name}.hb")), "svg")
+    if os.environ.get("HERBERTC_REGEN"):
+        svg.write_bytes(data)
+    assert svg_content(svg.read_bytes()) == svg_content(data), \
+        f"{svg.name} is stale: HERBERTC_REGEN=1 pytest tests/test_hardware.py"
+
+
+# ------------------------------------------------------------------ per-board firmware
+needs_cc = pytest.mark.skipif(c_backend_available() is not None, reason=str(c_backend_available()))
+HARNESS_RUNS = [(c, s, 200 if "herbert.hb" in c else None) for c, s, _ in LIMIT_RUNS] + [
+    ("circuits/hand.hb", "circuits/stimuli/hand-crush.csv", None),
+    ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None)]
+
+
+@needs_cc
+@pytest.mark.parametrize("circuit", ["navigation", "snail", "hand", "herbert"])
+def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, monkeypatch):
+    import subprocess
+    from herbertc.backend_c.build import find_compiler
+    monkeypatch.chdir(ROOT)
+    rc, out, err = cli("compile", f"circuits/{circuit}.hb", "--backend", "c", "--per-board", "-o", str(tmp_path))
+    assert rc == 0, err
+    manifest = json.loads((tmp_path / "boards.json").read_text())
+    units = sorted(tmp_path.glob("*.c"))
+    assert len(units) == len(manifest["boards"]) + 1  # one per board, and hb_serial.c
+    for unit in units:
+        text = unit.read_text()
+        for banned in ("malloc", "printf", "<stdio.h>", "<stdlib.h>"):
+            assert banned not in text, (unit.name, banned)
+        r = subprocess.run([find_compiler(), "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic",
+                            "-ffreestanding", "-c", str(unit), "-o", str(tmp_path / (unit.stem + ".o"))],
+                           capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+
+
+@needs_cc
+@pytest.mark.parametrize("circuit,stim,ticks", HARNESS_RUNS)
+def test_the_firmware_harness_is_bit_identical_to_simulate_hardware(circuit, stim, ticks):
+    c = compile_path(ROOT / circuit)
+    s = load_stimulus(str(ROOT / stim), interface(c))
+    cfg = HardwareConfig(seed=11)
+    ref = HardwareController(c, cfg, c.param_values)
+    fw = HardwareController(c, cfg, c.param_values, engine="c")
+    for i, inp in enumerate(s.ticks(ticks or s.length)):
+        assert fw.step(inp) == ref.step(inp), f"tick {i}"
+        assert fw.probe() == ref.probe(), f"tick {i}"
+
+
+@needs_cc
+def test_hb_serial_round_trips_and_drops_truncated_packets(tmp_path):
+    import ctypes
+    import subprocess
+    from herbertc.backend_c.build import find_compiler
+    from herbertc.hardware.firmware import serial_source
+    h, src = serial_source()
+    (tmp_path / "hb_serial.h").write_text(h)
+    (tmp_path / "hb_serial.c").write_text(src)
+    lib = tmp_path / "libhbs.so"
+    subprocess.run([find_compiler(), "-std=c99", "-Wall", "-Werror", "-fPIC", "-shared", str(tmp_path / "hb_serial.c"),
+                    "-o", str(lib)], check=True)
+    so = ctypes.CDLL(str(lib))
+    pulses = (ctypes.c_uint8 * 24)()
+    for value in (0, 1, 0b1011, 0xABCDE, 0xFFFFFF):
+        units = so.hb_serial_encode(ctypes.c_uint32(value), pulses)
+        assert units == LinkTiming().units(value)
+        out = ctypes.c_uint32()
+        assert so.hb_serial_decode(pulses, ctypes.c_uint8(24), ctypes.byref(out)) == 1 and out.value == value
+        assert so.hb_serial_decode(pulses, ctypes.c_uint8(17), ctypes.byref(out)) == 0  # truncated

@@ -19,7 +19,7 @@ from typing import Any, Callable, Mapping
 from herbertc.errors import UserError
 
 # Topic modules that register experiments (importing one registers its entries).
-ENTRY_MODULES = ("herbertc.experiment.navigation",)
+ENTRY_MODULES = ("herbertc.experiment.navigation", "herbertc.experiment.hardware")
 
 Measures = Mapping[str, float | int | None]
 

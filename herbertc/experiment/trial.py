@@ -151,7 +151,11 @@ def world_run(exp: Experiment, seed: int, variant: Variant, backend: str) -> Wor
     path = str(registry.circuit_path(exp))
     c = _compiled(path, variant.params)
     ctl = _controller(path, variant.params, _disabled(c, variant), backend)
-    sc, r = _run_world(exp, seed, variant, ctl)
+    return pack_world_run(seed, *_run_world(exp, seed, variant, ctl))
+
+
+def pack_world_run(seed: int, sc, r) -> WorldRun:
+    """A cosim Result as the WorldRun the measures read."""
     col = r.columns.index
     a = np.array([[row[col("time_s")], row[col("x_m")], row[col("y_m")], row[col("heading_deg")]] for row in r.rows])
     return WorldRun(seed, a[:, 0], a[:, 1], a[:, 2], a[:, 3], r.contacts, list(r.touched),

@@ -41,6 +41,11 @@ def add_flags(p: argparse.ArgumentParser) -> None:
     g.add_argument("--no-phase", action="store_true", help="(--hardware) every board's clock starts at 0")
 
 
+def engine(args) -> str:
+    """Boards on their C firmware (--backend c) or on the reference semantics (ref, py)."""
+    return "c" if args.backend == "c" else "ref"
+
+
 def config(args, stimulus_seed: int = 0):
     """The run's HardwareConfig, or None without --hardware (usage errors for misuse)."""
     from .sim import HardwareConfig
@@ -48,8 +53,5 @@ def config(args, stimulus_seed: int = 0):
         if args.skew != 20.0 or args.baud != 300.0 or args.no_phase:
             raise UsageError("--skew, --baud and --no-phase need --hardware")
         return None
-    if args.backend == "c":
-        raise UsageError("--hardware runs each board on the reference semantics; drop --backend c "
-                         "(per-board C firmware is not built yet: docs/multiprocessor.md)")
     seed = args.seed if args.seed is not None else stimulus_seed
     return HardwareConfig(seed=seed, skew=args.skew / 100, phase=not args.no_phase, baud=args.baud)

@@ -105,6 +105,15 @@ class BoardEvaluator(Evaluator):
         self.out_vals, self.node_vals = out_vals, node_vals
         return super()._wires(env, out_vals, node_vals)
 
+    def run(self, inputs, inbox, taps) -> None:
+        """One tick of this board (the face shared with firmware.CBoard)."""
+        self.inbox, self.taps = inbox, taps
+        self.step(inputs)
+
+    def sent(self, src: ir.Source) -> tuple:
+        """(present, value, winner) of a source this board computed in its last tick."""
+        return self.out_vals[src] if isinstance(src, ir.Output) else self.node_vals[src.id]
+
 
 class MotorEvaluator(BoardEvaluator):
     """The actuators' end of the cables: no modules, no nodes, the actuators' own logic
@@ -142,8 +151,10 @@ class HardwareController:
     runtime/backends.py, one step per nominal tick of the circuit's clock."""
 
     def __init__(self, circuit: ir.Circuit, config: HardwareConfig = HardwareConfig(),
-                 params: Mapping[str, int] | None = None, disabled=frozenset(), part: Partition | None = None):
+                 params: Mapping[str, int] | None = None, disabled=frozenset(), part: Partition | None = None,
+                 engine: str = "ref"):
         self.c = circuit
+        self.engine = engine  # "ref": each board on the reference evaluator; "c": on its firmware (firmware.py)
         self.cfg = config
         self.p = part or partition(circuit)
         self.timing = config.timing()
@@ -174,8 +185,12 @@ class HardwareController:
             phase = float(rng.uniform(0.0, period)) if self.cfg.phase else 0.0
             self.clocks[name] = BoardClock(name, period, phase, skew)
             cut = {h.inferior for h in p.hardware() if h.board == name}
-            self.evals[name] = BoardEvaluator(c, set(b.modules), set(b.software_nodes), cut, self.params,
-                                              self.disabled)
+            if self.engine == "c":
+                from .firmware import CBoard
+                self.evals[name] = CBoard(p, name, self.params, self.disabled)  # type: ignore[assignment]
+            else:
+                self.evals[name] = BoardEvaluator(c, set(b.modules), set(b.software_nodes), cut, self.params,
+                                                  self.disabled)
         self.motor = MotorEvaluator(c, self.params, self.disabled)
         self.tx: dict[ir.Key, Transmitter] = {k: Transmitter(ln) for k, ln in p.lines.items() if isinstance(ln.src, Sw)}
         self.heard: dict[tuple[str, ir.Key], float] = {}  # (receiver, line) -> packets up to this time are taken
@@ -255,12 +270,9 @@ class HardwareController:
     def _tick(self, name: str, t: float) -> None:
         ev = self.evals[name]
         b = self.p.boards[name]
-        ev.inbox = {ln.key: self._receive(name, ln.key, t) for ln in b.inputs}
-        ev.taps = self.last_outputs
-        ev.step(self.inputs)
+        ev.run(self.inputs, {ln.key: self._receive(name, ln.key, t) for ln in b.inputs}, self.last_outputs)
         for ln in b.outputs:
-            src = ln.source
-            val = ev.out_vals[src] if isinstance(src, ir.Output) else ev.node_vals[src.id]
+            val = ev.sent(ln.source)
             tx = self.tx[ln.key]
             if val[0]:
                 tx.pending = (val[1], val[2])

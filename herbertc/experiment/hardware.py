@@ -1,0 +1,49 @@
+"""The navigation experiments on the hardware of TR 1151 §2.3 (herbertc/hardware):
+course and door with every level on its own board, clocks skewed up to 0, 10 or 20%
+with random phase, links at 300 or 1200 baud.  Entry names: `course-hw-s20-b300` etc.
+The same trial seed draws the world and the boards' clocks (the clocks under their own
+component word, herbertc/hardware/sim.py).  --disable-level LEVEL is the board's
+shutdown switch.  Results: docs/multiprocessor.md."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+from . import registry
+from .navigation import course_measures, door_measures
+from .registry import register
+
+SKEWS = (0, 10, 20)
+BAUDS = (300, 1200)
+
+
+def hardware_trial(skew: int, baud: int):
+    def trial(exp, seed, variant, backend):
+        from herbertc.hardware.sim import HardwareConfig, HardwareController
+        from herbertc.runtime.world_run import WorldController
+
+        from . import trial as T
+        from .registry import circuit_path
+        c = T._compiled(str(circuit_path(exp)), variant.params)
+        disabled = set(T._disabled(c, variant))
+        impl = HardwareController(c, HardwareConfig(seed=seed, skew=skew / 100, baud=float(baud)),
+                                  c.param_values, disabled)
+        ctl = WorldController(c, "ref", disabled, impl)
+        ctl.rows = T._LastRow()
+        return T.pack_world_run(seed, *T._run_world(exp, seed, variant, ctl))
+    return trial
+
+
+def _register() -> None:
+    for base, measure in (("course", course_measures), ("door", door_measures)):
+        sync = registry._REGISTRY[base]  # registered by .navigation, imported above
+        for s in SKEWS:
+            for b in BAUDS:
+                register(replace(
+                    sync, name=f"{base}-hw-s{s}-b{b}", title=f"{sync.title} — on boards, skew ±{s}%, {b} baud",
+                    measure=measure, trial=hardware_trial(s, b),
+                    description=f"{sync.name} with each level on its own board (§2.3): clocks within ±{s}% "
+                                f"and random phase, serial links at {b} baud, hardware suppressors. "
+                                + sync.description))
+
+
+_register()
