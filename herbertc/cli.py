@@ -13,6 +13,7 @@ import argparse
 import importlib
 import sys
 from pathlib import Path
+from typing import Any
 
 from . import __version__
 from .cli_args import output_path, positive_int, positive_seconds, seed
@@ -142,7 +143,7 @@ def _compile(path: str, params: list[str], hardware: bool = False):
         print(pre.render(), end="", file=sys.stderr)
         raise CompileFailed(Exit.USAGE)
     res = compile_file(path, Options(params=overrides))
-    if hardware and res.ok:
+    if hardware and res.ok and res.circuit is not None:
         from .hardware.report import budget_warnings
         budget_warnings(res.circuit, res.diags)
     text = res.diags.render()
@@ -187,8 +188,8 @@ def cmd_compile(args) -> int:
         if args.backend != "c" or not args.output or args.standalone:
             raise UsageError("--per-board writes C into a directory: give --backend c -o DIR (without --standalone)")
         from .hardware.firmware import write_per_board
-        for path in write_per_board(c, args.output):
-            print(path)
+        for written in write_per_board(c, args.output):
+            print(written)
         return Exit.OK
     from .lower import lower
     prog = lower(c)
@@ -256,6 +257,7 @@ def cmd_simulate(args) -> int:
     n = args.ticks if args.ticks is not None else stim.length
     if n > args.max_ticks:
         raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, clock, args.max_ticks)
+    ctl: Any
     if hw is not None:
         from .hardware.sim import HardwareController
         from .hardware.cli import engine

@@ -108,8 +108,8 @@ def budget(p: Partition, b: Board) -> Budget:
         exprs += [mono.set_when, mono.clear_when]
         state += nbytes(mono.duration.ticks) + (nbytes(mono.refractory.ticks) if mono.refractory else 0)
         ops += OPS_PER_MONO
-    for e in exprs:
-        o, r = _expr_cost(e)
+    for x in exprs:
+        o, r = _expr_cost(x)
         ops += o
         state += r
     for nid in b.software_nodes:

@@ -172,12 +172,12 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
         return lc.board
 
     fanout: dict[ir.Key, int] = {}
-    for n in c.nodes.values():
-        for p in n.ports:
-            fanout[p.source.key] = fanout.get(p.source.key, 0) + 1
+    for nd in c.nodes.values():
+        for port in nd.ports:
+            fanout[port.source.key] = fanout.get(port.source.key, 0) + 1
     for a in c.actuators.values():
-        for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values()):
-            fanout[s.key] = fanout.get(s.key, 0) + 1
+        for drv in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values()):
+            fanout[drv.key] = fanout.get(drv.key, 0) + 1
     for key in c.schedule:
         if key.kind != "node":
             continue
@@ -195,8 +195,8 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
                     and fanout.get(inf_src.key, 0) == 1):
                 group = Hw(n.id, b, n.kind, below.members + (n.id,), below.inferior)
                 boards[b].hardware_nodes.remove(below.node)
-                for m in below.members:
-                    loc[c.nodes[m].key] = group
+                for member in below.members:
+                    loc[c.nodes[member].key] = group
             else:
                 group = Hw(n.id, b, n.kind, (n.id,), inf_src.key)
             loc[n.key] = group

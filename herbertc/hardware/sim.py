@@ -23,7 +23,7 @@ import bisect
 import heapq
 import math
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -323,10 +323,10 @@ class HardwareController:
                 owner[mname] = name
         for col in self.columns:
             if col.group == "link":
-                row.append(arrivals.get(col.key))
+                row.append(arrivals.get(ir.Key(col.key)))
                 continue
             ev: Evaluator = self.motor
-            ent = col.entity
+            ent: Any = col.entity
             if col.group == "module":
                 ev = self.evals[owner[ent.module.name]]
             elif col.group == "mono" and ent.module is not None:
