@@ -283,7 +283,11 @@ def cmd_simulate(args) -> int:
                        phases=[(p.name, p.start) for p in stim.phases])
     if args.html:
         from .viewer import write_run_page
-        write_run_page(args.html, c, ctl.columns, rows, f"{c.name} on {Path(args.stimulus).name}")
+        cols, page_rows = ctl.columns, rows
+        if hw is not None:
+            from .hardware.sim import without_links
+            cols, page_rows = without_links(cols, rows)
+        write_run_page(args.html, c, cols, page_rows, f"{c.name} on {Path(args.stimulus).name}")
     from .types import fmt_value
     final = ", ".join(f"{a}={fmt_value(v, c.actuators[a].type)}" for a, v in sorted(outs.items()))
     where = args.backend if hw is None else f"hardware ({hw.label()}; boards on {engine(args)})"

@@ -278,3 +278,11 @@ def test_hb_serial_round_trips_and_drops_truncated_packets(tmp_path):
         out = ctypes.c_uint32()
         assert so.hb_serial_decode(pulses, ctypes.c_uint8(24), ctypes.byref(out)) == 1 and out.value == value
         assert so.hb_serial_decode(pulses, ctypes.c_uint8(17), ctypes.byref(out)) == 0  # truncated
+
+
+def test_html_replay_of_a_hardware_stimulus_run(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    rc, out, err = cli("simulate", "circuits/snail.hb", "--stimulus", "circuits/stimuli/snail-shore.toml", "--hardware",
+                       "--html", str(tmp_path / "run.html"))
+    assert rc == 0, err
+    assert (tmp_path / "run.html").stat().st_size > 0

@@ -352,3 +352,10 @@ def _start(q: Packet) -> float:
 
 def _type(ln: Line) -> Type:
     return ln.source.type
+
+
+def without_links(columns: list[Column], rows: list) -> tuple[list[Column], list]:
+    """The trace without its link columns (what a synchronous run's reader expects: the
+    HTML replay checks its columns against the circuit's)."""
+    keep = [i for i, col in enumerate(columns) if col.group != "link"]
+    return [columns[i] for i in keep], [tuple(row[i] for i in keep) for row in rows]
