@@ -286,3 +286,18 @@ def test_html_replay_of_a_hardware_stimulus_run(tmp_path, monkeypatch):
                        "--html", str(tmp_path / "run.html"))
     assert rc == 0, err
     assert (tmp_path / "run.html").stat().st_size > 0
+
+
+def test_hardware_experiments_run_through_the_runner_and_fill_the_table(tmp_path, monkeypatch):
+    from herbertc.experiment import registry
+    from herbertc.experiment.hardware import asynchrony_tables
+    monkeypatch.chdir(tmp_path)
+    names = registry.names()
+    assert {f"{b}-hw-s{s}-b{r}" for b in ("course", "door") for s in (0, 10, 20) for r in (300, 1200)} <= set(names)
+    store = str(tmp_path / "t.sqlite")
+    rc, out, err = cli("experiment", "run", "door-hw-s20-b300", "--trials", "2", "--seconds", "3", "--store", store,
+                       "--workers", "1", "--no-files", "--quiet")
+    assert rc == 0, err
+    table = asynchrony_tables(store)
+    door = next(line for line in table.splitlines() if line.startswith("| door |"))
+    assert door.split(" | ")[1:5] == ["–", "–", "–", door.split(" | ")[4]] and "/2 (" in door.split(" | ")[4]

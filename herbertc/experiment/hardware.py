@@ -47,3 +47,44 @@ def _register() -> None:
 
 
 _register()
+
+
+def asynchrony_tables(store_path: str) -> str:
+    """The tables of docs/multiprocessor.md from a results store: per scenario, success
+    (k/n, Wilson 95%) and median contacts synchronously and on boards at each skew and
+    baud rate; then the course with each board switched off.  The newest code version's
+    rows of each trial count.  `python -m herbertc.experiment.hardware STORE`."""
+    from .stats import median, wilson
+    from .store import Store
+    from .registry import Variant
+    latest: dict[tuple[str, str, int], object] = {}
+    with Store(store_path) as st:
+        for r in sorted(st.rows(), key=lambda r: r.finished_at):
+            latest[(r.experiment, r.params, r.trial)] = r
+    cells: dict[tuple[str, tuple], list] = {}
+    for (exp, params, _), r in latest.items():
+        cells.setdefault((exp, Variant.from_key(params).disable_level), []).append(r)
+
+    def cell(exp: str, off: tuple = ()) -> str:
+        rows = cells.get((exp, off), [])
+        if not rows:
+            return "–"
+        k, n = sum(r.success for r in rows), len(rows)  # type: ignore[attr-defined]
+        lo, hi = wilson(k, n)
+        med = median([r.measures["contacts"] for r in rows])  # type: ignore[attr-defined]
+        return f"{k}/{n} ({lo:.0%}–{hi:.0%}), {med:g}"
+
+    out = ["| scenario | synchronous | " + " | ".join(f"±{s}%, {b} baud" for b in BAUDS for s in SKEWS) + " |",
+           "|---|---|" + "---|" * (len(SKEWS) * len(BAUDS))]
+    for base in ("course", "door"):
+        out.append(f"| {base} | {cell(base)} | "
+                   + " | ".join(cell(f"{base}-hw-s{s}-b{b}") for b in BAUDS for s in SKEWS) + " |")
+    out += ["", "| board switched off | course, synchronous | course on boards, ±20%, 300 baud |", "|---|---|---|"]
+    for off in ((), ("Stall",), ("Avoid",), ("Thigmo",)):
+        out.append(f"| {off[0] if off else '(none)'} | {cell('course', off)} | {cell('course-hw-s20-b300', off)} |")
+    return "\n".join(out) + "\n"
+
+
+if __name__ == "__main__":
+    import sys
+    sys.stdout.write(asynchrony_tables(sys.argv[1] if len(sys.argv) > 1 else "experiments.sqlite"))
