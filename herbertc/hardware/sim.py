@@ -87,6 +87,8 @@ class BoardEvaluator(Evaluator):
         return super()._node(n, out_vals, node_vals) if n.id in self.board_nodes else ABSENT
 
     def _source(self, src, out_vals, node_vals):
+        if src is None:  # an actuator nothing drives (a device file alone)
+            return ABSENT
         k = src.key
         if k in self.inbox:
             return self.inbox[k]
