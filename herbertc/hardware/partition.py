@@ -84,12 +84,11 @@ class Line:
     source: ir.Source
     src: Loc
     dests: list[Loc]  # the places that read it (each a cable, daisy-chained on paired jacks)
+    own_key: ir.Key | None = None  # a hardware node's dominant input: the chain's software output
 
     @property
     def key(self) -> ir.Key:
-        if isinstance(self.src, Sw) and isinstance(self.dests[0], Hw) and self.name.endswith(".dominant"):
-            return self.dests[0].dominant
-        return self.source.key
+        return self.own_key or self.source.key
 
     @property
     def width(self) -> int:
@@ -231,7 +230,7 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
             lines[key] = Line(name, src, loc[key], dests)
     for h in groups.values():
         head = c.nodes[h.node]
-        lines[h.dominant] = Line(f"{h.node}.dominant", head, Sw(h.board), [h])
+        lines[h.dominant] = Line(f"{h.node}.dominant", head, Sw(h.board), [h], h.dominant)
     for line in lines.values():
         if isinstance(line.src, Sw):
             boards[line.src.board].outputs.append(line)
