@@ -58,9 +58,11 @@ def asynchrony_tables(store_path: str) -> str:
     from .store import Store
     from .registry import Variant
     latest: dict[tuple[str, str, int], object] = {}
+    hashes: dict[tuple[str, str, int], set] = {}
     with Store(store_path) as st:
         for r in sorted(st.rows(), key=lambda r: r.finished_at):
             latest[(r.experiment, r.params, r.trial)] = r
+            hashes.setdefault((r.experiment, r.params, r.trial), set()).add(r.trajectory_sha256)
     cells: dict[tuple[str, tuple], list] = {}
     for (exp, params, _), r in latest.items():
         cells.setdefault((exp, Variant.from_key(params).disable_level), []).append(r)
@@ -82,6 +84,11 @@ def asynchrony_tables(store_path: str) -> str:
     out += ["", "| board switched off | course, synchronous | course on boards, ±20%, 300 baud |", "|---|---|---|"]
     for off in ((), ("Stall",), ("Avoid",), ("Thigmo",)):
         out.append(f"| {off[0] if off else '(none)'} | {cell('course', off)} | {cell('course-hw-s20-b300', off)} |")
+    trials = len(hashes)
+    differ = sorted(f"{k[0]} #{k[2]}" for k, h in hashes.items() if len(h) > 1)
+    out += ["", f"{trials} trials; " + (f"run again under a later code version with a different trajectory: "
+                                        f"{', '.join(differ)}" if differ else
+                                        "every trial run under several code versions had the same trajectory")]
     return "\n".join(out) + "\n"
 
 
