@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from . import registry
-from .navigation import course_measures, door_measures
+from .navigation import corridor_reached, course_measures, door_measures
 from .registry import register
 
 SKEWS = (0, 10, 20)
@@ -81,9 +81,15 @@ def asynchrony_tables(store_path: str) -> str:
     for base in ("course", "door"):
         out.append(f"| {base} | {cell(base)} | "
                    + " | ".join(cell(f"{base}-hw-s{s}-b{b}") for b in BAUDS for s in SKEWS) + " |")
-    out += ["", "| board switched off | course, synchronous | course on boards, ±20%, 300 baud |", "|---|---|---|"]
+    def reached(exp: str, off: tuple) -> str:
+        rows = cells.get((exp, off), [])
+        return f"{sum(corridor_reached(r.measures) for r in rows)}/{len(rows)}" if rows else "–"  # type: ignore
+
+    out += ["", "| board switched off | course, synchronous | corridor reached | course on boards, ±20%, 300 baud "
+                "| corridor reached |", "|---|---|---|---|---|"]
     for off in ((), ("Stall",), ("Avoid",), ("Thigmo",)):
-        out.append(f"| {off[0] if off else '(none)'} | {cell('course', off)} | {cell('course-hw-s20-b300', off)} |")
+        out.append(f"| {off[0] if off else '(none)'} | {cell('course', off)} | {reached('course', off)} "
+                   f"| {cell('course-hw-s20-b300', off)} | {reached('course-hw-s20-b300', off)} |")
     trials = len(hashes)
     differ = sorted(f"{k[0]} #{k[2]}" for k, h in hashes.items() if len(h) > 1)
     out += ["", f"{trials} trials; " + (f"run again under a later code version with a different trajectory: "
