@@ -55,25 +55,25 @@ def asynchrony_tables(store_path: str) -> str:
     baud rate; then the course with each board switched off.  The newest code version's
     rows of each trial count.  `python -m herbertc.experiment.hardware STORE`."""
     from .stats import median, wilson
-    from .store import Store
     from .registry import Variant
-    latest: dict[tuple[str, str, int], object] = {}
+    from .store import Row, Store
+    latest: dict[tuple[str, str, int], Row] = {}
     hashes: dict[tuple[str, str, int], set] = {}
     with Store(store_path) as st:
         for r in sorted(st.rows(), key=lambda r: r.finished_at):
             latest[(r.experiment, r.params, r.trial)] = r
             hashes.setdefault((r.experiment, r.params, r.trial), set()).add(r.trajectory_sha256)
     cells: dict[tuple[str, tuple], list] = {}
-    for (exp, params, _), r in latest.items():
-        cells.setdefault((exp, Variant.from_key(params).disable_level), []).append(r)
+    for (exp, params, _), row in latest.items():
+        cells.setdefault((exp, Variant.from_key(params).disable_level), []).append(row)
 
     def cell(exp: str, off: tuple = ()) -> str:
         rows = cells.get((exp, off), [])
         if not rows:
             return "–"
-        k, n = sum(r.success for r in rows), len(rows)  # type: ignore[attr-defined]
+        k, n = sum(r.success for r in rows), len(rows)
         lo, hi = wilson(k, n)
-        med = median([r.measures["contacts"] for r in rows])  # type: ignore[attr-defined]
+        med = median([r.measures["contacts"] for r in rows])
         return f"{k}/{n} ({lo:.0%}–{hi:.0%}), {med:g}"
 
     out = ["| scenario | synchronous | " + " | ".join(f"±{s}%, {b} baud" for b in BAUDS for s in SKEWS) + " |",
@@ -83,7 +83,7 @@ def asynchrony_tables(store_path: str) -> str:
                    + " | ".join(cell(f"{base}-hw-s{s}-b{b}") for b in BAUDS for s in SKEWS) + " |")
     def reached(exp: str, off: tuple) -> str:
         rows = cells.get((exp, off), [])
-        return f"{sum(corridor_reached(r.measures) for r in rows)}/{len(rows)}" if rows else "–"  # type: ignore
+        return f"{sum(corridor_reached(r.measures) for r in rows)}/{len(rows)}" if rows else "–"
 
     out += ["", "| board switched off | course, synchronous | corridor reached | course on boards, ±20%, 300 baud "
                 "| corridor reached |", "|---|---|---|---|---|"]
