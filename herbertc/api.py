@@ -187,11 +187,17 @@ class Circuit:
                                         sources=[Path(f).name for f in self.ir.files[-1:]])]
 
     # ------------------------------------------------------------ running it
-    def controller(self, backend: str = "py"):
+    def controller(self, backend: str = "py", hardware: Any = None):
         """A fresh controller (runtime/backends.py): ``reset()``, ``step(inputs) ->
-        {actuator: code}``, ``probe()`` -> every traced wire."""
+        {actuator: code}``, ``probe()`` -> every traced wire.  ``hardware``: a
+        ``herbertc.hardware.sim.HardwareConfig`` runs the levels on their boards (§2.3;
+        on the boards' C firmware with backend ``"c"``, else on the reference semantics)."""
         if backend not in BACKENDS:
             raise ValueError(f"backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+        if hardware is not None:
+            from .hardware.sim import HardwareController
+            return HardwareController(self.ir, hardware, self.ir.param_values, set(self.disabled),
+                                      engine="c" if backend == "c" else "ref")
         from .runtime.backends import make_controller
         return make_controller(self.ir, backend, self.ir.param_values, self.disabled)
 
@@ -217,7 +223,8 @@ class Circuit:
         raise TypeError("a stimulus is a .toml/.csv path, a list or dict of phases, or a dict/DataFrame of "
                         f"per-tick sensor values, not {type(stimulus).__name__}")
 
-    def simulate(self, stimulus: Any, *, ticks: int | None = None, backend: str = "py", trace: bool = True) -> "Run":
+    def simulate(self, stimulus: Any, *, ticks: int | None = None, backend: str = "py", trace: bool = True,
+                 hardware: Any = None) -> "Run":
         """Run the circuit tick by tick against scripted sensor values (``herbertc simulate``).
 
         Args:
@@ -229,6 +236,9 @@ class Circuit:
             backend: ``"py"`` (generated Python), ``"c"`` (generated C, needs a C
                 compiler) or ``"ref"`` (the reference evaluator); all give the same trace.
             trace: keep every wire of every tick (False: only the final commands).
+            hardware: a ``herbertc.hardware.sim.HardwareConfig``: the levels on boards
+                with their own clocks and serial links (docs/multiprocessor.md); the
+                trace gains a ``link:LINE`` column per serial line.
 
         Returns:
             The :class:`~herbertc.run.Run`.
@@ -239,14 +249,14 @@ class Circuit:
         if n < 0:
             raise ValueError(f"ticks={n}: give 0 or more")
         from .runtime.stimulus_run import run_stimulus
-        ctl = self.controller(backend)
+        ctl = self.controller(backend, hardware)
         final, rows = run_stimulus(ctl, stim, n, trace)  # C: in blocks of ticks, one call each
         return Run(self, backend, ctl.columns, rows if trace else None, n, final, stim)
 
     def run_world(self, scenario: Any, *, seconds: float | None = None, seed: int | None = None,
                   robot: str | os.PathLike | None = None, backend: str = "py",
                   max_ticks: int | None = None, keep_scans: bool = False, trace: bool = True,
-                  start: tuple[float, float, float] | None = None) -> "WorldRun":
+                  start: tuple[float, float, float] | None = None, hardware: Any = None) -> "WorldRun":
         """Let the circuit drive the simulated robot (``herbertc simulate --world``).
 
         Args:
@@ -262,6 +272,7 @@ class Circuit:
                 of :meth:`~herbertc.WorldRun.to_html`'s page.
             trace: keep every wire of every tick (False: the trajectory only, in
                 constant memory for the controller).
+            hardware: as in :meth:`simulate` (the boards drive the robot).
             start: (x m, y m, heading rad CCW from east) replacing the scenario's start
                 pose, checked as the scenario's own is (inside the walls, clear of every
                 solid; ``UsageError`` otherwise).
@@ -290,7 +301,8 @@ class Circuit:
             from .errors import run_too_long
             what = f"--seconds {seconds:g}" if seconds is not None else f"{where} (its duration)"
             raise run_too_long(what, n, self.clock_hz, max_ticks)
-        ctl = WorldController(self.ir, backend, set(self.disabled), keep_rows=trace)
+        impl = self.controller(backend, hardware) if hardware is not None else None
+        ctl = WorldController(self.ir, backend, set(self.disabled), keep_rows=trace, impl=impl)
         rob = os.fspath(robot) if robot is not None else None
         res = run(sc, ctl, binding=rob, robot=rob, duration=seconds, keep_scans=keep_scans)
         return WorldRun(self, backend, ctl.columns, ctl.rows if trace else None, len(res.rows), None, sc, res, where)

@@ -73,6 +73,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="check with a parameter overridden, e.g. -P deposit.hold=1.5s")
     p.add_argument("--format", choices=["text", "json"], default="text",
                    help="json: one JSON array of diagnostics on stdout (docs/schema/diagnostics.schema.json)")
+    p.add_argument("--hardware", action="store_true",
+                   help="also check each board's budget (RAM, operations per packet, serial links; docs/multiprocessor.md)")
     p = sub.add_parser("compile", help="emit a step function")
     p.set_defaults(func=cmd_compile)
     p.add_argument("file", metavar="FILE")
@@ -81,6 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output file OUT.py (py) or directory, created if missing (c); default: stdout (py)")
     p.add_argument("--standalone", action="store_true",
                    help="(c only) also write main.c: sensor rows on stdin, actuator rows on stdout")
+    p.add_argument("--per-board", action="store_true",
+                   help="(c only) one freestanding C unit per board, hb_serial.[ch] and boards.json (docs/multiprocessor.md)")
     p.add_argument("--dump-ir", action="store_true", help="print the IR (entities, schedule) instead of code")
     p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
                    help="compile with a parameter's default overridden")
@@ -114,6 +118,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="(world) robot binding: which device drives each sensor and actuator "
                         "(default: herbert; see docs/world.md, \"Binding a circuit to the robot\")")
     _add_run_flags(p)
+    from .hardware.cli import add_flags as add_hardware_flags
+    add_hardware_flags(p)
     for name in SUBCOMMANDS:
         importlib.import_module(name).register(sub)
     return ap
@@ -138,6 +144,17 @@ def _load(path: str, params: list[str], kill: Sequence[str] = (), disable_level:
     return c
 
 
+def _budget_warnings(c) -> None:
+    """`check --hardware`: W0901 for each board over its limits (herbertc/hardware)."""
+    from .diagnostics import Diagnostics
+    from .hardware.report import budget_warnings
+    d = Diagnostics()
+    budget_warnings(c.ir, d)
+    text = d.render()
+    if text:
+        print(text, end="", file=sys.stderr)
+
+
 def cmd_check(args) -> int:
     if args.format == "json":
         from .check_json import cmd_check_json
@@ -145,7 +162,9 @@ def cmd_check(args) -> int:
     status = 0
     for f in args.files:
         try:
-            _load(f, args.params)
+            c = _load(f, args.params)
+            if getattr(args, "hardware", False):
+                _budget_warnings(c)
         except CircuitError as e:
             print(e.text, end="", file=sys.stderr)
             status = max(status, e.status)
@@ -169,6 +188,13 @@ def cmd_compile(args) -> int:
         from .dump import dump_ir
         sys.stdout.write(dump_ir(c.ir))
         return Exit.OK
+    if args.per_board:
+        if args.backend != "c" or not args.output or args.standalone:
+            raise UsageError("--per-board writes C into a directory: give --backend c -o DIR (without --standalone)")
+        from .hardware.firmware import write_per_board
+        for written in write_per_board(c.ir, args.output):
+            print(written)
+        return Exit.OK
     if args.backend == "py":
         src = c.python_source()
         if args.output:
@@ -191,25 +217,28 @@ def cmd_simulate(args) -> int:
     if args.world:
         if args.ticks is not None:
             raise UsageError("--ticks is for --stimulus; give --seconds with --world")
-    elif (args.seconds is not None or args.trajectory or args.animate or args.seed is not None or args.robot
-          or args.start):
-        raise UsageError("--seconds, --seed, --start, --robot, --trajectory and --animate need --world")
+    elif (args.seconds is not None or args.trajectory or args.animate or args.robot or args.start
+          or (args.seed is not None and not args.hardware)):
+        raise UsageError("--seconds, --seed, --start, --robot, --trajectory and --animate need --world "
+                         "(--seed: or --hardware)")
+    from .hardware.cli import config as hardware_config
+    hw = hardware_config(args)
     c = _load(args.file, args.params, args.kill, args.disable_level)
     # rows only when something is written (a world run's --plot draws the trajectory, not wires)
     keep = bool(args.trace or args.vcd or args.html or (args.plot and not args.world))
     limit = (RunLimit(args.max_ticks, "") if args.max_ticks is not None
              else default_limit(len(trace_columns(c.ir)), keep))
     if args.world:
-        return _simulate_world(c, args, limit, keep)
+        return _simulate_world(c, args, limit, keep, hw)
     stim = c.stimulus(args.stimulus)
     n = args.ticks if args.ticks is not None else stim.length
     if n > limit.ticks:
         raise run_too_long(f"--ticks {n}" if args.ticks is not None else f"{args.stimulus}", n, c.clock_hz,
                            limit.ticks, limit.reason)
-    run = c.simulate(stim, ticks=n, backend=args.backend, trace=keep)
+    run = c.simulate(stim, ticks=n, backend=args.backend, trace=keep, hardware=hw)
     _write_outputs(run, args, plot="timing_diagram")
     final = ", ".join(f"{a}={v}" for a, v in run.final.items())
-    print(f"{c.name}: {n} ticks ({n / c.clock_hz:g} s) on {args.backend}; final commands: {final}")
+    print(f"{c.name}: {n} ticks ({n / c.clock_hz:g} s) on {_where(args, hw)}; final commands: {final}")
     return Exit.OK
 
 
@@ -223,14 +252,22 @@ def _write_outputs(run, args, plot: str) -> None:
             getattr(run, writer)(path)
 
 
-def _simulate_world(c, args, limit: RunLimit, keep: bool) -> int:
+def _where(args, hw) -> str:
+    if hw is None:
+        return args.backend
+    from .hardware.cli import engine
+    return f"hardware ({hw.label()}; boards on {engine(args)})"
+
+
+def _simulate_world(c, args, limit: RunLimit, keep: bool, hw=None) -> int:
     """`simulate --world`: each output written atomically (complete or absent), then a summary."""
     from .cli_world import _pose
     start = _pose(args.start, "--start") if args.start else None
     run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
-                      max_ticks=limit.ticks, keep_scans=args.html is not None, trace=keep, start=start)
+                      max_ticks=limit.ticks, keep_scans=args.html is not None, trace=keep, start=start,
+                      hardware=hw)
     _write_outputs(run, args, plot="plot_map")
-    print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {args.backend}; "
+    print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {_where(args, hw)}; "
           f"contacts {run.contacts}")
     return Exit.OK
 

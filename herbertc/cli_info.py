@@ -42,7 +42,8 @@ def render(d: dict) -> str:
         out.append("params")
         for p in d["params"]:
             out.append(f"    {p['name']:<24} = {p['written']:<10} ({p['value']} {p['unit']})")
-    return "\n".join(out) + "\n"
+    from .hardware.report import render as render_boards
+    return "\n".join(out) + "\n" + render_boards(d["boards"])
 
 
 def cmd_info(args) -> int:

@@ -76,6 +76,7 @@ class CircuitInfo:
     sensors: list[SensorInfo]
     actuators: list[ActuatorInfo]
     params: list[ParamInfo] = field(default_factory=list)
+    boards: dict = field(default_factory=dict)  # the default partition onto processor boards (herbertc/hardware)
 
     @property
     def modules(self) -> list[ModuleInfo]:
@@ -121,5 +122,8 @@ def describe(c) -> CircuitInfo:
     params = [ParamInfo(p.name, _rel(p.span.file), p.kind, p.source_text,
                         "ticks" if p.kind == "duration" else str(p.type), c.param_values.get(p.name, p.default))
               for p in sorted(c.params.values(), key=lambda p: p.name)]
+    from .hardware.partition import partition
+    from .hardware.report import describe as describe_boards
     return CircuitInfo(c.name, float(c.clock_hz), [_rel(f) for f in c.files],
-                       {_rel(f): ns for f, ns in c.names.ns_of_file.items()}, levels, loose, sensors, actuators, params)
+                       {_rel(f): ns for f, ns in c.names.ns_of_file.items()}, levels, loose, sensors, actuators, params,
+                       describe_boards(partition(c)))

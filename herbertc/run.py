@@ -202,7 +202,16 @@ class Run:
     def to_html(self, path: str | os.PathLike) -> None:
         """The run as one self-contained HTML replay (``--html``, docs/viewer.md)."""
         from .viewer import write_run_page
-        write_run_page(os.fspath(path), self.circuit.ir, self.columns, self._rows(), self.title())
+        columns, rows = self._page()
+        write_run_page(os.fspath(path), self.circuit.ir, columns, rows, self.title())
+
+    def _page(self) -> tuple[Sequence[Column], Sequence[tuple]]:
+        """The columns and rows the HTML replay reads: the circuit's (a hardware run's
+        link columns dropped: the page checks its columns against the circuit's)."""
+        if any(c.group == "link" for c in self.columns):
+            from .hardware.sim import without_links
+            return without_links(list(self.columns), self._rows())
+        return self.columns, self._rows()
 
     def plot(self, *wires: str, ax=None):
         """Plot wires against time on matplotlib axes (a new figure if ``ax`` is None) and
@@ -318,7 +327,7 @@ class WorldRun(Run):
 
     def to_html(self, path: str | os.PathLike) -> None:
         from .viewer import write_run_page
-        write_run_page(os.fspath(path), self.circuit.ir, self.columns, self._rows(), self.title(), self.scenario,
+        write_run_page(os.fspath(path), self.circuit.ir, *self._page(), self.title(), self.scenario,
                        self.result, self.result.robot)
 
     def __repr__(self) -> str:

@@ -15,9 +15,11 @@ class WorldController:
     keep_rows: record every tick's probe row in `rows` (for --trace, --vcd, --html); off,
     only the last row is kept, so a long run needs constant memory."""
 
-    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str], *, keep_rows: bool = True):
+    def __init__(self, circuit: ir.Circuit, backend: str, disabled: set[str], *, keep_rows: bool = True,
+                 impl=None):
         self.c = circuit
-        self.impl = make_controller(circuit, backend, circuit.param_values, disabled)
+        # impl: a controller built elsewhere (the boards of herbertc/hardware), else the backend's
+        self.impl = impl if impl is not None else make_controller(circuit, backend, circuit.param_values, disabled)
         self.interface = interface(circuit)
         self.columns = trace_columns(circuit)
         self.index = {col.key if col.group in ("node", "module") else col.name: i for i, col in enumerate(self.columns)}
