@@ -96,3 +96,16 @@ def piecewise(n: int, changes: dict[int, dict[str, int]]) -> list[dict[str, int]
         cur.update(changes.get(t, {}))
         out.append(dict(cur))
     return out
+
+
+def scenario_error(text: str, tmp_path: Path):
+    """The ScenarioError loading `text` as a scenario file raises (the test fails if none)."""
+    import pytest
+
+    from herbertc.world.errors import ScenarioError
+    from herbertc.world.scenario import load_scenario
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    with pytest.raises(ScenarioError) as e:
+        load_scenario(f)
+    return e.value

@@ -9,17 +9,14 @@ import pytest
 from herbertc.world.errors import ScenarioError
 from herbertc.world.scenario import load_scenario, parse_scenario
 from herbertc.world.solids import FOOT as FT, INCH
+from tests.helpers import scenario_error
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "world" / "scenarios"
 HEAD = '[scenario]\nseed = 3\n[robot]\nstart = { x = "1 ft", y = "1 ft" }\n'
 
 
 def error_of(text: str, tmp_path: Path) -> ScenarioError:
-    f = tmp_path / "bad.toml"
-    f.write_text(text)
-    with pytest.raises(ScenarioError) as e:
-        load_scenario(f)
-    return e.value
+    return scenario_error(text, tmp_path)
 
 
 def test_toml_syntax_errors_carry_line_and_column(tmp_path):

@@ -10,8 +10,9 @@ import pytest
 
 from herbertc.world.errors import ScenarioError
 from herbertc.world.generate import generate_layout
-from herbertc.world.scenario import Pose, load_scenario, parse_scenario, start_problem
+from herbertc.world.scenario import Pose, parse_scenario, start_problem
 from herbertc.world.solids import FOOT as FT, INCH, signed_distance
+from tests.helpers import scenario_error
 
 ROOM = '''[scenario]
 seed = 3
@@ -41,11 +42,7 @@ def room(extra: str = "", x: str = "5 ft") -> str:
 
 
 def error_of(text: str, tmp_path: Path) -> ScenarioError:
-    f = tmp_path / "bad.toml"
-    f.write_text(text)
-    with pytest.raises(ScenarioError) as e:
-        load_scenario(f)
-    return e.value
+    return scenario_error(text, tmp_path)
 
 
 def test_start_inside_a_solid_is_an_error_at_the_start_key(tmp_path):
