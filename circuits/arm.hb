@@ -123,9 +123,7 @@ level Park {
     param allow = 60 s
     mode retrig for allow set when arm_stopped and not at_home
     when mode
-    output if at_home then stop
-      else if beyond_home then (if above_home then down_in else up_in)
-      else (if above_home then down_out else up_out)
+    output if at_home then stop else if beyond_home then (if above_home then down_in else up_in) else (if above_home then down_out else up_out)
   }
 }
 
@@ -170,4 +168,5 @@ level Path {
 #                   the finger beam sensor to clear the back edge of the can" after a
 #                   deposit, when DIAGONAL would still press down.
 #   egypt last      "The new command produced overrides this zero velocity default."
-arm <- hoist > home > edge > engarde > stop > over > extend > back > uncrash > bounce > surface > diagonal > descend > egypt
+arm <- hoist > home > edge > engarde > stop > over > extend > back > uncrash > bounce > surface
+    > diagonal > descend > egypt

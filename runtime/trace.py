@@ -36,6 +36,14 @@ class Rows(Sequence[tuple]):
     def __len__(self) -> int:
         return len(self.order)
 
+    def __eq__(self, other: object) -> bool:
+        """Equal to any sequence of the same row tuples, tick by tick."""
+        if not isinstance(other, Sequence):
+            return NotImplemented
+        return len(self) == len(other) and all(a == tuple(b) for a, b in zip(self, other))
+
+    __hash__ = None  # type: ignore[assignment]  # mutable-content sequence: unhashable, like list
+
     def __getitem__(self, k):  # type: ignore[override]
         if isinstance(k, slice):
             return [self.distinct[i] for i in self.order[k]]

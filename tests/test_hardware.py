@@ -30,9 +30,15 @@ def cli(*args: str) -> tuple[int, str, str]:
     return rc, out.getvalue(), err.getvalue()
 
 
+# The hardware figures are pinned on a frozen copy of navigation.hb (tests/hardware/): the
+# shipped one now has taps (modules reading an actuator's command), which the board model
+# does not carry yet (test_per_board_c_refuses_taps; docs/multiprocessor.md).
+NAV = "tests/hardware/navigation.hb"
+
+
 @pytest.fixture(scope="module")
 def nav():
-    return compile_path(ROOT / "circuits/navigation.hb")
+    return compile_path(ROOT / NAV)
 
 
 # ------------------------------------------------------------------ partition
@@ -72,22 +78,22 @@ def test_budgets_report_numbers_and_warn_over_a_board_types_limits(nav):
 
 def test_check_hardware_warns_with_the_numbers(monkeypatch):
     monkeypatch.chdir(ROOT)
-    rc, _, err = cli("check", "--hardware", "circuits/navigation.hb")
+    rc, _, err = cli("check", "--hardware", NAV)
     assert rc == 0
     assert "warning[W0901]: board Avoid (6301) is over budget: 2 hardware suppressor nodes > 1" in err
-    rc, _, err = cli("check", "circuits/navigation.hb")
+    rc, _, err = cli("check", NAV)
     assert "W0901" not in err
 
 
 def test_info_shows_the_partition_and_diagram_draws_boards(monkeypatch):
     monkeypatch.chdir(ROOT)
-    rc, out, _ = cli("info", "circuits/navigation.hb")
+    rc, out, _ = cli("info", NAV)
     assert rc == 0 and "board Avoid" in out and "hardware suppress rotate.S_veer[15]" in out
-    rc, out, _ = cli("info", "--json", "circuits/navigation.hb")
+    rc, out, _ = cli("info", "--json", NAV)
     d = json.loads(out)["boards"]
     assert [b["name"] for b in d["boards"]] == ["Avoid", "Stall", "Thigmo"]
     assert {"name": "trek", "width": 2, "from": "Stall", "to": ["Thigmo/translate.S_seek_stop (S)"]} in d["lines"]
-    rc, out, _ = cli("diagram", "--boards", "circuits/navigation.hb")
+    rc, out, _ = cli("diagram", "--boards", NAV)
     assert rc == 0 and '"cluster_level:Thigmo"' in out and 'label="board Thigmo (6301)"' in out
     assert out.count('penwidth="3"') >= 8  # the cables between boards and to the actuators
 
@@ -119,7 +125,7 @@ def test_a_suppressor_switching_mid_packet_drops_it(nav):
 
 
 # ------------------------------------------------------------------ the simulator
-LIMIT_RUNS = [("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None),
+LIMIT_RUNS = [(NAV, "circuits/stimuli/navigation-space.toml", None),
               ("circuits/snail.hb", "circuits/stimuli/snail-shore.toml", None),
               ("circuits/hand.hb", "circuits/stimuli/hand-grasp.toml", None),
               ("circuits/hand.hb", "circuits/stimuli/hand-deposit.toml", None),
@@ -151,7 +157,7 @@ def test_skew_and_slow_links_change_the_run(nav):
 
 def test_same_seed_same_bytes_and_packet_arrivals_in_the_trace(tmp_path, monkeypatch):
     monkeypatch.chdir(ROOT)
-    args = ["simulate", "circuits/navigation.hb", "--stimulus", "circuits/stimuli/navigation-space.toml",
+    args = ["simulate", NAV, "--stimulus", "circuits/stimuli/navigation-space.toml",
             "--hardware", "--ticks", "200"]
     for name, extra in (("a", []), ("b", []), ("c", ["--seed", "7"])):
         rc, out, err = cli(*args, *extra, "--trace", str(tmp_path / f"{name}.csv"), "--vcd", str(tmp_path / f"{name}.vcd"))
@@ -170,7 +176,7 @@ def test_same_seed_same_bytes_and_packet_arrivals_in_the_trace(tmp_path, monkeyp
 def test_a_world_run_on_hardware_is_deterministic(tmp_path, monkeypatch):
     monkeypatch.chdir(ROOT)
     for name in ("a", "b"):
-        rc, out, err = cli("simulate", "circuits/navigation.hb", "--world", "world/scenarios/door.toml", "--hardware",
+        rc, out, err = cli("simulate", NAV, "--world", "world/scenarios/door.toml", "--hardware",
                            "--seconds", "4", "--trajectory", str(tmp_path / f"{name}.csv"))
         assert rc == 0, err
         assert "on hardware (seed" in out
@@ -219,18 +225,18 @@ def test_docs_board_diagrams_are_current(name):
 
 # ------------------------------------------------------------------ per-board firmware
 needs_cc = pytest.mark.skipif(c_backend_available() is not None, reason=str(c_backend_available()))
-HARNESS_RUNS = [(c, s, 200 if "herbert.hb" in c else None) for c, s, _ in LIMIT_RUNS] + [
+HARNESS_RUNS = [(c, s, None) for c, s, _ in LIMIT_RUNS if "herbert.hb" not in c] + [
     ("circuits/hand.hb", "circuits/stimuli/hand-crush.csv", None),
     ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None)]
 
 
 @needs_cc
-@pytest.mark.parametrize("circuit", ["navigation", "snail", "hand", "herbert"])
+@pytest.mark.parametrize("circuit", [NAV, "circuits/snail.hb", "circuits/hand.hb"])
 def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, monkeypatch):
     import subprocess
     from herbertc.backend_c.build import find_compiler
     monkeypatch.chdir(ROOT)
-    rc, out, err = cli("compile", f"circuits/{circuit}.hb", "--backend", "c", "--per-board", "-o", str(tmp_path))
+    rc, out, err = cli("compile", circuit, "--backend", "c", "--per-board", "-o", str(tmp_path))
     assert rc == 0, err
     manifest = json.loads((tmp_path / "boards.json").read_text())
     units = sorted(tmp_path.glob("*.c"))
@@ -301,3 +307,12 @@ def test_hardware_experiments_run_through_the_runner_and_fill_the_table(tmp_path
     table = asynchrony_tables(store)
     door = next(line for line in table.splitlines() if line.startswith("| door |"))
     assert door.split(" | ")[1:5] == ["–", "–", "–", door.split(" | ")[4]] and "/2 (" in door.split(" | ")[4]
+
+
+@pytest.mark.parametrize("circuit", ["circuits/navigation.hb", "circuits/herbert.hb"])
+def test_per_board_c_refuses_taps_with_a_clear_message(circuit, tmp_path, monkeypatch):
+    """Not done yet: a module reading an actuator's command across boards (a tap)."""
+    monkeypatch.chdir(ROOT)
+    rc, _, err = cli("compile", circuit, "--backend", "c", "--per-board", "-o", str(tmp_path))
+    assert rc == 1 and "(a tap); per-board firmware cannot receive actuator commands yet" in err
+    assert "Traceback" not in err and "internal error" not in err

@@ -101,6 +101,11 @@ def board_model(c: ir.Circuit, agents: bool = False):
             attrs.update(peripheries="2", tooltip="hardware suppressor node (§2.3)")
         out.add(Vertex(v.id, attrs, lc.board if isinstance(lc, Sw) else None, v.rank))
     for e in m.edges.values():
+        if e.attrs.get("constraint") == "false":
+            # a tap (an actuator's command read back into a module) is left off the board
+            # diagram: dot's init_rank fails on such edges inside clusters, and the boards
+            # do not carry taps yet (docs/multiprocessor.md, "Not done")
+            continue
         a, b = where(e.src), where(e.dst)
         cross = a is not None and b is not None and a != b
         h = p.loc.get(ir.Key(members.get(e.dst, e.dst)))
