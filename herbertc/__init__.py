@@ -17,14 +17,14 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 from .api import Circuit, load  # noqa: E402  (after __version__: modules below import it)
-from .errors import CircuitError, Problem, UsageError, UserError  # noqa: E402
+from .errors import CircuitError, Note, Problem, UsageError, UserError  # noqa: E402
 
 if TYPE_CHECKING:
     from .diagram.figure import Diagram
     from .info import ActuatorInfo, CircuitInfo, LevelInfo, ModuleInfo, ParamInfo, SensorInfo
     from .run import Run, WorldRun
 
-__all__ = ["load", "Circuit", "Run", "WorldRun", "Diagram", "CircuitError", "Problem", "UserError", "UsageError",
+__all__ = ["load", "Circuit", "Run", "WorldRun", "Diagram", "CircuitError", "Problem", "Note", "UserError", "UsageError",
            "CircuitInfo", "LevelInfo", "ModuleInfo", "SensorInfo", "ActuatorInfo", "ParamInfo", "__version__"]
 
 _LAZY = {"Run": "run", "WorldRun": "run", "Diagram": "diagram.figure", "CircuitInfo": "info", "LevelInfo": "info",

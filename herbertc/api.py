@@ -10,12 +10,13 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
-from .errors import CircuitError, Exit, Problem
+from .errors import CircuitError, Exit, Note, Problem
 
 if TYPE_CHECKING:
     from . import ir
     from .diagnostics import Diagnostics
     from .diagram.figure import Diagram
+    from .source import Span
     from .info import CircuitInfo
     from .run import Run, WorldRun
     from .runtime.stimulus import Stimulus
@@ -26,9 +27,19 @@ TEXT_NAME = "<string>"  # the file name diagnostics give a circuit passed as tex
 __all__ = ["load", "Circuit", "parse_params", "BACKENDS"]
 
 
-def _problems(diags: "Diagnostics") -> list[Problem]:
-    return [Problem(d.severity, d.code, d.message, d.span.file if d.span else None, d.span.line if d.span else None,
-                    d.span.col if d.span else None, d.help) for d in diags.sorted()]
+def _where(span: "Span | None", rename: tuple[str, str] | None) -> dict[str, Any]:
+    if span is None:
+        return {}
+    file = rename[1] if rename and span.file == rename[0] else span.file
+    return dict(file=file, line=span.line, column=span.col, end_line=span.end_line, end_column=span.end_col)
+
+
+def _problems(diags: "Diagnostics", rename: tuple[str, str] | None = None) -> list[Problem]:
+    """Every diagnostic, in file order, with all the text form shows (`rename`: (the
+    scratch file of a circuit given as text, the name shown for it))."""
+    return [Problem(d.severity, d.code, d.message, help=d.help, **_where(d.span, rename),
+                    notes=tuple(Note(msg, **_where(span, rename)) for msg, span in d.notes))
+            for d in diags.sorted()]
 
 
 def _is_text(source: str | os.PathLike) -> bool:
@@ -76,16 +87,14 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
             path = Path(tmp) / "circuit.hb"
             path.write_text(text, encoding="utf-8")
             res = compile_file(str(path), Options(params=overrides))
-            shown = (str(path), TEXT_NAME)
+            shown: tuple[str, str] | None = (str(path), TEXT_NAME)
     else:
         res = compile_file(os.fspath(source), Options(params=overrides))
         shown = None
-    problems = _problems(res.diags)
+    problems = _problems(res.diags, shown)
     rendered = res.diags.render()
     if shown is not None:
         rendered = rendered.replace(*shown)
-        problems = [p if p.file != shown[0] else Problem(p.severity, p.code, p.message, TEXT_NAME, p.line, p.column,
-                                                           p.help) for p in problems]
     if not res.ok:
         from .diagnostics import failure_status
         raise CircuitError(problems, rendered, failure_status(res.diags))

@@ -1,48 +1,45 @@
 """`herbertc check --format json`: the diagnostics as one JSON array on stdout, one
-object per diagnostic, for editors and CI annotations.  The shape is
-docs/schema/diagnostics.schema.json (a test validates against it)."""
+object per diagnostic, for editors and CI annotations.  Built on `herbertc.load` (the
+`Problem` records it returns or raises), so the JSON, the text form and the API cannot
+disagree.  The shape is docs/schema/diagnostics.schema.json (a test validates against it)."""
 from __future__ import annotations
 
 import json
 import sys
 
-from .diagnostics import Diagnostic, Diagnostics, failure_status
-from .source import Span
+from .errors import CircuitError, Exit, Note, Problem
 
 
-def _where(span: Span | None) -> dict:
-    if span is None:
-        return {"file": None, "line": None, "column": None, "end": None}
-    return {"file": span.file, "line": span.line, "column": span.col,
-            "end": {"line": span.end_line, "column": span.end_col}}
+def _where(p: Problem | Note) -> dict:
+    if p.line is None:
+        return {"file": p.file, "line": None, "column": None, "end": None}
+    return {"file": p.file, "line": p.line, "column": p.column,
+            "end": {"line": p.end_line, "column": p.end_column}}
 
 
-def diagnostic_dict(d: Diagnostic) -> dict:
+def problem_dict(p: Problem) -> dict:
     """One diagnostic; columns are 1-based, `end` is exclusive (as in Span)."""
-    out = _where(d.span)
-    out.update(severity=d.severity, code=d.code, message=d.message,
-               notes=[dict(_where(span), message=msg) for msg, span in d.notes],
-               help=d.help)
+    out = _where(p)
+    out.update(severity=p.severity, code=p.code, message=p.message,
+               notes=[dict(_where(n), message=n.message) for n in p.notes], help=p.help)
     return out
 
 
 def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
-    """Run the checker on every file; (exit status, diagnostics)."""
-    from .driver import compile_file
-    from .errors import Exit
-    from .params import parse_overrides
-    from .passes.context import Options
-    pre = Diagnostics()
-    overrides = parse_overrides(params, pre)
-    if pre.has_errors:
-        return Exit.USAGE, [diagnostic_dict(d) for d in pre.sorted()]
+    """Load every file (herbertc.load); (exit status, diagnostics)."""
+    from .api import load, parse_params
+    try:
+        overrides = parse_params(params)
+    except CircuitError as e:
+        return e.status, [problem_dict(p) for p in e.problems]
     status: int = Exit.OK
     out: list[dict] = []
     for f in files:
-        res = compile_file(f, Options(params=overrides))
-        out += [diagnostic_dict(d) for d in res.diags.sorted()]
-        if not res.ok:  # the status `check` gives
-            status = max(status, failure_status(res.diags))
+        try:
+            problems = load(f, params=overrides).warnings
+        except CircuitError as e:  # the status `check` gives
+            problems, status = e.problems, max(status, e.status)
+        out += [problem_dict(p) for p in problems]
     return status, out
 
 

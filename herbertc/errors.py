@@ -40,11 +40,26 @@ class CompileFailed(Exception):
 
 
 @dataclass(frozen=True)
+class Note:
+    """A place a diagnostic points to besides its own (`note:` in the text form): the
+    message, and where (None for a note with no position).  Columns are 1-based; the end
+    is exclusive."""
+
+    message: str
+    file: str | None = None
+    line: int | None = None
+    column: int | None = None
+    end_line: int | None = None
+    end_column: int | None = None
+
+
+@dataclass(frozen=True)
 class Problem:
     """One diagnostic of a circuit, as plain data (herbertc.diagnostics.Diagnostic without
-    its spans' internals): where (file, line, column; None for a problem with a flag or
-    argument such as a parameter override), its stable code (docs/diagnostics.md; "" for
-    an unknown module or level name), the message and the help line."""
+    its spans' internals): where (file, line, column and the exclusive end; None for a
+    problem with a flag or argument such as a parameter override), its stable code
+    (docs/diagnostics.md; "" for an unknown module or level name), the message, the help
+    line and the notes.  `herbertc check --format json` prints these (check_json.py)."""
 
     severity: str  # "error" | "warning"
     code: str
@@ -53,6 +68,9 @@ class Problem:
     line: int | None = None
     column: int | None = None
     help: str | None = None
+    end_line: int | None = None
+    end_column: int | None = None  # exclusive
+    notes: tuple[Note, ...] = ()
 
 
 class CircuitError(Exception):

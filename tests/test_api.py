@@ -63,6 +63,26 @@ def test_a_broken_file_reports_its_path(tmp_path):
     assert any(p.code == "E0102" and p.file == str(f) and p.line == 4 for p in e.value.problems)
 
 
+def test_problems_carry_the_span_end_notes_and_help():
+    src = "circuit x\nclock 10 Hz\nsensor beam : bit\nsensor beam : u8\n"
+    with pytest.raises(herbertc.CircuitError) as e:
+        herbertc.load(src)
+    [p] = e.value.errors
+    assert (p.code, p.line, p.column, p.end_line, p.end_column) == ("E0102", 4, 8, 4, 12)
+    assert p.notes == (herbertc.Note("first declared here", "<string>", 3, 8, 3, 12),)  # renamed like the text
+    assert p.help and p.help in str(e.value) and "note: <string>:3:8: first declared here" in str(e.value)
+
+
+def test_check_json_is_built_on_load():
+    from herbertc.check_json import problem_dict
+    bad = str(ROOT / "tests/bad/09-two-drivers.hb")
+    with pytest.raises(herbertc.CircuitError) as e:
+        herbertc.load(bad)
+    rc, out, _ = cli("check", "--format", "json", bad)
+    assert json.loads(out) == [problem_dict(p) for p in e.value.problems] and rc == e.value.status
+    assert any(d["notes"] and d["end"] for d in json.loads(out))
+
+
 @pytest.mark.parametrize("kw, text", [({"kill": ["grib"]}, "did you mean 'grab'"),
                                       ({"disable_levels": ["grip"]}, "did you mean 'Grip'"),
                                       ({"params": {"deposit.hold": "3"}}, "deposit.hold is a duration"),
