@@ -242,6 +242,21 @@ class LevelDecl(Decl):
     modules: list[ModuleDecl]
 
 
+@dataclass(eq=False)
+class BoardTypeDecl(Decl):
+    """`board type NAME { ram = 128, serial_in = 3, ... }`: a board type's limits."""
+    limits: list[tuple[str, int, Span]]
+
+
+@dataclass(eq=False)
+class BoardDecl(Decl):
+    """`board NAME [: TYPE] { levels A, B  modules m }`: what one board runs."""
+    type_name: str | None
+    type_span: Span | None
+    levels: list[tuple[str, Span]]
+    modules: list[tuple[str, Span]]
+
+
 # ---------------------------------------------------------------- arbitration
 @dataclass(eq=False)
 class ArbExpr:

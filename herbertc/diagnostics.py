@@ -45,6 +45,8 @@ CODES: dict[str, str] = {
     "E0407": "invalid addition to an imported chain (`<+`)",
     "E0501": "combinational cycle",
     "E0601": "invalid parameter override",
+    "E0901": "invalid board declaration (unknown level, module, board type or limit)",
+    "E0902": "a level or module placed on two boards, or a board declared twice",
     "W0001": "unused sensor",
     "W0002": "unused declaration",
     "W0003": "module can never win arbitration",

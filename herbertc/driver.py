@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from .diagnostics import Diagnostics
 from .ir import Circuit
 from .passes import (build_arbitration, check_causality, check_nesting, check_types, convert_durations, declare,
-                     expand_arrays, lint, load_imports, prune_unused, resolve_names, schedule)
+                     expand_arrays, lint, load_imports, place_boards, prune_unused, resolve_names, schedule)
 from .params import apply_overrides
 from .passes.context import Options, PassContext
 from .source import Span
@@ -28,6 +28,7 @@ PASSES = [
     ("check-causality", check_causality, True),
     ("prune-unused", prune_unused, False),
     ("schedule", schedule, True),
+    ("place-boards", place_boards, True),  # `board` declarations -> circuit.boards (docs/multiprocessor.md)
     ("lint", lint, False),
 ]
 

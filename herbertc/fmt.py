@@ -1,7 +1,7 @@
 """`herbertc fmt`: the canonical layout of a .hb file (the gofmt of .hb).
 
 Rules: one declaration or module clause per line, in the order written; 2 spaces of
-indentation per block (`level`, `module`); single spaces between tokens except around
+indentation per block (`level`, `module`, `board`); single spaces between tokens except around
 `.`/`..`, inside brackets, before `,` and after unary `-`/`~`; quantities as `1.5 s`;
 at most one blank line between statements and none just inside a block; statements
 are joined onto one line unless a comment sits inside them (the statement then
@@ -24,7 +24,7 @@ from importlib import resources
 
 from lark import Lark, Token, Tree
 
-_BLOCKS = ("level_decl", "module_decl")
+_BLOCKS = ("level_decl", "module_decl", "board_decl")
 _QUANTITY = re.compile(r"(\d+(?:\.\d+)?|\.\d+)[ \t]*([A-Za-z]+)")
 CONT = 4  # extra indentation of a statement's continuation lines
 WIDTH = 100  # an arbitration chain longer than this is wrapped before a `>`

@@ -243,6 +243,19 @@ class Actuator:
 Entity = Union[Sensor, Const, Param, Signal, Monostable, Module, Node, Actuator, Output]
 
 
+@dataclass
+class BoardSpec:
+    """A `board` declaration, resolved (passes/place_boards.py): the board type's name and
+    limits (BoardType field -> value; the rest default to §2.3's), and the levels and
+    modules it runs (entity names)."""
+    name: str
+    span: Span
+    type_name: str | None = None
+    limits: dict[str, int] = field(default_factory=dict)
+    levels: list[str] = field(default_factory=list)
+    modules: list[str] = field(default_factory=list)
+
+
 @dataclass(eq=False)
 class Circuit:
     name: str
@@ -262,6 +275,7 @@ class Circuit:
     types: dict[str, Type] = field(default_factory=dict)
     param_values: dict[str, int] = field(default_factory=dict)  # defaults with -P overrides applied
     names: Namespaces = field(default_factory=Namespaces)  # which file declared what (namespaces.py)
+    boards: dict[str, BoardSpec] = field(default_factory=dict)  # declared boards (docs/multiprocessor.md)
 
     def outputs(self) -> Iterator[Output]:
         for m in self.modules.values():

@@ -189,6 +189,28 @@ class _Builder(Transformer):
     def dur_param(self, meta, c):
         return A.NameRef(self._tok(c[0]), str(c[0]))
 
+    # boards (docs/multiprocessor.md) ---------------------------------------------
+    @v_args(meta=True)
+    def board_type_decl(self, meta, c):
+        return A.BoardTypeDecl(self._span(meta), str(c[0]), self._tok(c[0]), [x for x in c[1:] if x is not None])
+
+    def board_limit(self, c):
+        return (str(c[0]), _int(c[1]), self._tok(c[0]))
+
+    @v_args(meta=True)
+    def board_decl(self, meta, c):
+        items = c[2:]
+        return A.BoardDecl(self._span(meta), str(c[0]), self._tok(c[0]), str(c[1]) if c[1] is not None else None,
+                           self._tok(c[1]) if c[1] is not None else None,
+                           [n for kind, names in items if kind == "levels" for n in names],
+                           [n for kind, names in items if kind == "modules" for n in names])
+
+    def board_levels(self, c):
+        return ("levels", [(str(t), self._tok(t)) for t in c])
+
+    def board_modules(self, c):
+        return ("modules", [(str(t), self._tok(t)) for t in c])
+
     # levels and modules -------------------------------------------------------
     @v_args(meta=True)
     def level_decl(self, meta, c):

@@ -9,9 +9,10 @@ from pygments.token import (Comment, Keyword, Name, Number, Operator, Punctuatio
                             Whitespace)
 
 DECLARATIONS = ("circuit", "clock", "import", "const", "param", "type", "sensor", "actuator", "signal",
-                "monostable", "level", "module", "let", "mode")
+                "monostable", "level", "module", "let", "mode", "board")
 CLAUSES = ("when", "output", "packets", "every", "phase", "once", "for", "set", "clear", "refractory",
-           "retrig", "pulse", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else", "above", "below", "as")
+           "retrig", "pulse", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else", "above", "below", "as",
+           "levels", "modules")
 WORD_OPS = ("and", "or", "not")
 TYPES = ("bits", "enum", "twowire", "record", "bit")
 BUILTINS = ("held", "rise", "fall", "count", "any", "all", "rotl", "rotr", "shl", "shr", "grow", "erode",
@@ -36,6 +37,7 @@ class HbLexer(RegexLexer):
             (r'"[^"\n]*"', String.Double),
             (rf"(circuit)(\s+)({_NAME})", bygroups(Keyword.Declaration, Whitespace, Name.Namespace)),
             (rf"(level)(\s+)({_NAME})", bygroups(Keyword.Declaration, Whitespace, Name.Label)),
+            (rf"(board)(\s+)(?!type\b)({_NAME})", bygroups(Keyword.Declaration, Whitespace, Name.Label)),
             (rf"(module)(\s+)({_NAME})", bygroups(Keyword.Declaration, Whitespace, Name.Function)),
             (rf"(type)(\s+)({_NAME})", bygroups(Keyword.Declaration, Whitespace, Name.Class)),
             (rf"(sensor|actuator|signal|monostable|const|param|let)(\s+)({_NAME})",

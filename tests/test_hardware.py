@@ -64,6 +64,48 @@ def test_one_board_has_no_links_but_the_actuators(nav):
     assert sorted(ln.name for ln in p.lines.values()) == ["rotate.S_twist", "translate.S_stuck"]
 
 
+# ------------------------------------------------------------------ boards in the language
+DECLARED = """
+board type big6301 { ram = 512, serial_in = 4, serial_out = 4, suppressors = 3 }
+board reflexes : big6301 { levels Stall, Avoid }
+board wall { levels Thigmo modules trek }
+"""
+
+
+def declared_nav(tmp_path):
+    f = tmp_path / "navigation.hb"
+    text = (ROOT / NAV).read_text().replace('import "../../circuits/', f'import "{ROOT / "circuits"}/')
+    f.write_text(text + DECLARED)
+    return f
+
+
+def test_board_declarations_place_levels_and_modules_with_their_types_limits(tmp_path):
+    c = compile_path(declared_nav(tmp_path))
+    p = partition(c)
+    assert sorted(p.boards) == ["reflexes", "wall"]
+    assert "trek" in p.boards["wall"].modules and "stuck" in p.boards["reflexes"].modules  # trek left Stall
+    assert set(p.boards["reflexes"].modules) >= set(c.levels["Avoid"])
+    t = p.boards["reflexes"].type
+    assert (t.name, t.ram_bytes, t.serial_in, t.suppressors, t.ops_per_packet) == ("big6301", 512, 4, 3, 6000)
+    assert p.boards["wall"].type == BoardType()
+    b = {x.board: x for x in budgets(p)}
+    assert b["reflexes"].over(p.boards["reflexes"]) == []  # its type's limits, not 6301's
+
+
+def test_declared_boards_in_info_diagram_and_fmt(tmp_path, monkeypatch):
+    f = declared_nav(tmp_path)
+    rc, out, _ = cli("info", "--json", str(f))
+    boards = {b["name"]: b for b in json.loads(out)["boards"]["boards"]}
+    assert rc == 0 and boards["reflexes"]["declared"] and boards["reflexes"]["type"] == "big6301"
+    rc, out, _ = cli("info", str(f))
+    assert "boards (as declared; one per other level)" in out and "board reflexes     big6301:" in out
+    rc, _, _ = cli("diagram", "--boards", str(f), "-o", str(tmp_path / "b.dot"))
+    dot = (tmp_path / "b.dot").read_text()
+    assert rc == 0 and 'label="board reflexes (big6301)"' in dot and "cluster_level:wall" in dot
+    from herbertc.fmt import format_text
+    assert "board reflexes : big6301 {\n  levels Stall, Avoid\n}\n" in format_text(f.read_text())
+
+
 def test_budgets_report_numbers_and_warn_over_a_board_types_limits(nav):
     b = {x.board: x for x in budgets(partition(nav))}
     assert b["Avoid"].modules == 21 and b["Avoid"].suppressors == 2

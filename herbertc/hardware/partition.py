@@ -21,7 +21,7 @@ the modules' placement everything else follows:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Mapping, Union
 
 from .. import ir
@@ -42,6 +42,11 @@ class BoardType:
     packet_hz: float = 10.0  # "there are 10 packets a second"
     suppressors: int = 1  # one hardware suppressor node on a standard board
     packet_bits: int = 24  # "24 bit packets"
+
+
+# a board type's limits as `board type` declares them -> BoardType fields
+LIMITS = {"ram": "ram_bytes", "serial_in": "serial_in", "serial_out": "serial_out", "ops": "ops_per_packet",
+          "packet_hz": "packet_hz", "suppressors": "suppressors"}
 
 
 @dataclass(frozen=True)
@@ -146,20 +151,35 @@ class Partition:
 
 
 def level_boards(c: ir.Circuit) -> dict[str, str]:
-    """The seed's rule: module -> board, one board per level."""
+    """module -> board: the circuit's `board` declarations, and for every level they do
+    not name the seed's rule, one board per level.  A module a board names runs there,
+    whichever board its level is on."""
     out = {m: lv for lv, mods in c.levels.items() for m in mods}
     for m in c.modules.values():
         out.setdefault(m.name, m.level or UNLEVELLED)
+    for spec in c.boards.values():
+        for lv in spec.levels:
+            out.update({m: spec.name for m in c.levels[lv]})
+    for spec in c.boards.values():
+        out.update({m: spec.name for m in spec.modules})
     return out
+
+
+def board_types(c: ir.Circuit, default: BoardType = BoardType()) -> dict[str, BoardType]:
+    """The declared boards' types (a board no declaration names has `default`)."""
+    return {name: replace(default, name=spec.type_name or default.name, **spec.limits)
+            for name, spec in c.boards.items()}
 
 
 def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
               board_type: BoardType = BoardType()) -> Partition:
-    """Place circuit `c` on boards; `assign` maps module names to boards (default: one
-    board per level)."""
+    """Place circuit `c` on boards: its `board` declarations, one board per level they do
+    not name; `assign` maps module names to boards over both (a board with no module is
+    left out)."""
     where = dict(level_boards(c))
     where.update(assign or {})
-    boards = {b: Board(b, type=board_type) for b in sorted(set(where.values()))}
+    declared = board_types(c, board_type)
+    boards = {b: Board(b, type=declared.get(b, board_type)) for b in sorted(set(where.values()))}
     loc: dict[ir.Key, Loc] = {}
     for m in c.modules.values():
         boards[where[m.name]].modules.append(m.name)

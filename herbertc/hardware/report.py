@@ -21,7 +21,8 @@ def describe(p: Partition) -> dict:
     boards = []
     for b in p.boards.values():
         bu = budget(p, b)
-        boards.append({"name": b.name, "type": b.type.name, "modules": list(b.modules),
+        boards.append({"name": b.name, "type": b.type.name, "declared": b.name in p.circuit.boards,
+                       "modules": list(b.modules),
                        "software_nodes": len(b.software_nodes),
                        "hardware_nodes": [{"node": h.node, "kind": h.kind, "chain": len(h.members),
                                            "inferior": p.lines[h.inferior].name}
@@ -37,7 +38,8 @@ def describe(p: Partition) -> dict:
 
 
 def render(d: dict) -> str:
-    out = ["boards (one level per board, TR 1151 §2.3)"]
+    declared = any(b.get("declared") for b in d["boards"])
+    out = ["boards (as declared; one per other level)" if declared else "boards (one level per board, TR 1151 §2.3)"]
     for b in d["boards"]:
         bu = b["budget"]
         out.append(f"    board {b['name']:<12} {b['type']}: {len(b['modules'])} modules, "
@@ -53,12 +55,13 @@ def render(d: dict) -> str:
 
 
 def budget_warnings(c: ir.Circuit, diags) -> None:
-    """One warning per board over its limits, at its first module."""
+    """One warning per board over its limits, at its `board` declaration or its first module."""
     p = partition(c)
     for b in p.boards.values():
         over = budget(p, b).over(b)
         if over:
-            span = c.modules[b.modules[0]].span if b.modules else None
+            spec = c.boards.get(b.name)  # a declared board: at its declaration, else at its first module
+            span = spec.span if spec is not None else c.modules[b.modules[0]].span if b.modules else None
             diags.warning("W0901", f"board {b.name} ({b.type.name}) is over budget: " + "; ".join(over), span,
                           help="move modules to another board, or raise the board type's limits "
                                "(docs/multiprocessor.md, \"Budgets\")")
