@@ -20,7 +20,12 @@ from herbertc.interface_of import interface
 from herbertc.runtime.backends import make_controller
 from herbertc.runtime.stimulus import load_stimulus
 
-from helpers import ROOT, c_backend_available, compile_path
+from helpers import ROOT, c_backend_available, compile_path, compile_text
+
+
+def load_stimulus_columns(c, columns):
+    from herbertc.runtime.stimulus import from_columns
+    return from_columns(columns, interface(c))
 
 
 def cli(*args: str) -> tuple[int, str, str]:
@@ -30,9 +35,11 @@ def cli(*args: str) -> tuple[int, str, str]:
     return rc, out.getvalue(), err.getvalue()
 
 
-# The hardware figures are pinned on a frozen copy of navigation.hb (tests/hardware/): the
-# shipped one now has taps (modules reading an actuator's command), which the board model
-# does not carry yet (test_per_board_c_refuses_taps; docs/multiprocessor.md).
+# The partition's figures and the synchronous limit are pinned on a frozen copy of
+# navigation.hb (tests/hardware/): the shipped one has taps that close a loop between boards
+# (Avoid reads translate, which Avoid helps drive), heard one tick late on boards, so its
+# limit run is not the synchronous run (docs/multiprocessor.md, "Taps across boards").  The
+# firmware tests run on the shipped one too.
 NAV = "tests/hardware/navigation.hb"
 
 
@@ -268,12 +275,13 @@ def test_docs_board_diagrams_are_current(name):
 # ------------------------------------------------------------------ per-board firmware
 needs_cc = pytest.mark.skipif(c_backend_available() is not None, reason=str(c_backend_available()))
 HARNESS_RUNS = [(c, s, None) for c, s, _ in LIMIT_RUNS if "herbert.hb" not in c] + [
+    ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None),  # the shipped one: taps
     ("circuits/hand.hb", "circuits/stimuli/hand-crush.csv", None),
     ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None)]
 
 
 @needs_cc
-@pytest.mark.parametrize("circuit", [NAV, "circuits/snail.hb", "circuits/hand.hb"])
+@pytest.mark.parametrize("circuit", [NAV, "circuits/navigation.hb", "circuits/snail.hb", "circuits/hand.hb"])
 def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, monkeypatch):
     import subprocess
     from herbertc.backend_c.build import find_compiler
@@ -351,10 +359,48 @@ def test_hardware_experiments_run_through_the_runner_and_fill_the_table(tmp_path
     assert door.split(" | ")[1:5] == ["–", "–", "–", door.split(" | ")[4]] and "/2 (" in door.split(" | ")[4]
 
 
+# ------------------------------------------------------------------ taps across boards
+TAPPED = """circuit tapped
+clock 10 Hz
+sensor go : bit
+type Drive = enum { stop, fwd }
+actuator drive : Drive idle stop expire 200 ms
+actuator lamp : bit idle 0
+level Motion { module forward -> drive { when go output fwd } }
+level Watch { module shine -> lamp { when held(drive == fwd, 300 ms) output 1 } }
+"""
+TAPPED_GO = [0] * 3 + [1] * 8 + [0] * 4 + [1] * 2 + [0] * 3
+
+
+def test_a_tap_across_boards_is_a_serial_line_into_the_reading_board():
+    """Watch reads drive's command: it listens on the cable into drive's motor controller."""
+    c = compile_text(TAPPED)
+    p = partition(c)
+    [line] = p.boards["Watch"].inputs
+    assert line.name == "forward" and Sw("Watch") in line.dests and p.order() == ["Motion", "Watch"]
+    nav = partition(compile_path(ROOT / "circuits/navigation.hb"))  # PERSIST and UNWEDGE (Avoid) read translate
+    assert {"translate.S_stuck", "rotate.S_twist"} <= {ln.name for ln in nav.boards["Avoid"].inputs}
+
+
+@pytest.mark.parametrize("engine", ["ref", pytest.param("c", marks=needs_cc)])
+def test_a_tap_from_an_earlier_board_is_heard_the_same_tick_in_the_limit(engine):
+    """No skew, infinite baud: Watch ticks after Motion, so it hears this tick's command
+    (reading the motor controller's last command instead would light the lamp a tick late)."""
+    c = compile_text(TAPPED)
+    s = load_stimulus_columns(c, {"go": TAPPED_GO})
+    ref = make_controller(c, "ref", c.param_values)
+    hw = HardwareController(c, HardwareConfig(skew=0, phase=False, baud=math.inf, suppressor_s=0.05),
+                            c.param_values, engine=engine)
+    got = [(ref.step(inp), hw.step(inp)) for inp in s.ticks(len(TAPPED_GO))]
+    assert [a for a, _ in got] == [b for _, b in got]
+    assert [a["lamp"] for a, _ in got].index(1) == 5  # fwd from tick 3, held 300 ms
+
+
 @pytest.mark.parametrize("circuit", ["circuits/navigation.hb", "circuits/herbert.hb"])
-def test_per_board_c_refuses_taps_with_a_clear_message(circuit, tmp_path, monkeypatch):
-    """Not done yet: a module reading an actuator's command across boards (a tap)."""
+def test_per_board_c_carries_the_shipped_circuits_taps(circuit, tmp_path, monkeypatch):
     monkeypatch.chdir(ROOT)
     rc, _, err = cli("compile", circuit, "--backend", "c", "--per-board", "-o", str(tmp_path))
-    assert rc == 1 and "(a tap); per-board firmware cannot receive actuator commands yet" in err
-    assert "Traceback" not in err and "internal error" not in err
+    assert rc == 0, err
+    avoid = json.loads((tmp_path / "boards.json").read_text())["boards"]["Avoid"]
+    head = compile_path(ROOT / circuit).actuators["translate"].driver.id  # the cable into translate's motor
+    assert head in [r["line"] for r in avoid["receivers"]]

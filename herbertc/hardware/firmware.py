@@ -5,7 +5,9 @@ A board's circuit keeps its modules, its software arbitration and the signals an
 monostables they read; every packet stream that reaches its software from elsewhere (a
 serial input line, or the input a hardware suppressor takes instead of the software:
 "cut") becomes a receiver module `rx.N` gated by two sensors, `rx_N_present` (a whole
-packet arrived since the last tick) and `rx_N_value` (its bits).  The board's outputs
+packet arrived since the last tick) and `rx_N_value` (its bits).  An actuator whose
+command the board's modules read (a tap) is in the board's circuit too, driven by the
+receivers of its cables, so the board applies the actuator's rules to what it hears.  The board's outputs
 are wires of its own trace (the module outputs and node outputs that the partition's
 lines carry).  The generated C has a fixed-size state struct and no heap or stdio; a
 serial unit `hb_serial.h` encodes and decodes a 24-bit packet as §2.3's pulse lengths.
@@ -20,9 +22,8 @@ import networkx as nx
 
 from .. import ast as A
 from .. import ir
-from ..errors import UserError
 from ..types import BIT
-from .partition import Partition, Sw
+from .partition import Partition, Sw, board_reads, drivers
 
 
 @dataclass
@@ -50,18 +51,7 @@ def _ref(ent, span) -> A.NameRef:
 def board_circuit(p: Partition, board: str) -> BoardCircuit:
     c = p.circuit
     b = p.boards[board]
-    keep: set[ir.Key] = set()
-    for m in b.modules:
-        keep.add(c.modules[m].key)
-        keep |= {ir.Key(k) for k in nx.ancestors(c.graph, c.modules[m].key)}
-    keep = {k for k in keep if k.kind in ("sensor", "const", "param", "signal", "mono", "module")}
-    for k in keep:
-        if k.kind in ("signal", "mono", "module"):
-            for pred in c.graph.predecessors(k):
-                if ir.Key(pred).kind == "actuator":
-                    raise UserError(None, f"board {board}: {k.name} reads actuator {ir.Key(pred).name}'s command "
-                                          "(a tap); per-board firmware cannot receive actuator commands yet",
-                                    hint="docs/multiprocessor.md, \"Missing\"")
+    keep, taps = board_reads(c, b.modules)
     sub = ir.Circuit(f"{c.name}_{board}", c.clock_hz, files=list(c.files))
     sub.consts, sub.params, sub.param_values, sub.types, sub.names = c.consts, c.params, c.param_values, c.types, c.names
     sub.sensors = {s.name: s for s in c.sensors.values() if s.key in keep}
@@ -78,6 +68,26 @@ def board_circuit(p: Partition, board: str) -> BoardCircuit:
     rx_out: dict[ir.Key, ir.Output] = {}
     nodes: dict[str, ir.Node] = {}
     span = c.modules[b.modules[0]].span if b.modules else ir.Span(c.files[-1], 1, 1, 1, 1)  # type: ignore[attr-defined]
+
+    def receiver(key: ir.Key, ty, actuator: str) -> ir.Output:
+        """The packet stream `key` heard from elsewhere, as a module gated by two sensors."""
+        if key not in rx_out:
+            i = len(rxs)
+            pres = ir.Sensor(f"rx_{i}_present", span, BIT)
+            val = ir.Sensor(f"rx_{i}_value", span, ty)
+            mod = ir.Module(f"rx.{i}", span, board, _ref(pres, span), None)
+            out = ir.Output(mod, actuator, None, _ref(val, span), ty, span)
+            mod.outputs.append(out)
+            sub.sensors[pres.name], sub.sensors[val.name] = pres, val
+            sub.modules[mod.name] = mod
+            for e in (pres, val, mod):
+                g.add_node(e.key, entity=e)
+            g.add_edge(pres.key, mod.key)
+            g.add_edge(val.key, mod.key)
+            rx_out[key] = out
+            rxs.append(Rx(key, pres.name, val.name, mod.name))
+        return rx_out[key]
+
     for nid in [k.name for k in c.schedule if k.kind == "node" and k.name in b.software_nodes]:
         n = c.nodes[nid]
         ports = []
@@ -86,22 +96,7 @@ def board_circuit(p: Partition, board: str) -> BoardCircuit:
             if isinstance(src, ir.Node) and src.id in nodes:
                 src = nodes[src.id]
             elif p.loc[port.source.key] != Sw(board) or (isinstance(src, ir.Node) and src.id not in b.software_nodes):
-                if port.source.key not in rx_out:
-                    i = len(rxs)
-                    pres = ir.Sensor(f"rx_{i}_present", span, BIT)
-                    val = ir.Sensor(f"rx_{i}_value", span, port.source.type)
-                    mod = ir.Module(f"rx.{i}", span, board, _ref(pres, span), None)
-                    out = ir.Output(mod, n.target.split(".")[0], None, _ref(val, span), port.source.type, span)
-                    mod.outputs.append(out)
-                    sub.sensors[pres.name], sub.sensors[val.name] = pres, val
-                    sub.modules[mod.name] = mod
-                    for e in (pres, val, mod):
-                        g.add_node(e.key, entity=e)
-                    g.add_edge(pres.key, mod.key)
-                    g.add_edge(val.key, mod.key)
-                    rx_out[port.source.key] = out
-                    rxs.append(Rx(port.source.key, pres.name, val.name, mod.name))
-                src = rx_out[port.source.key]
+                src = receiver(port.source.key, port.source.type, n.target.split(".")[0])
             ports.append(ir.Port(port.role, src))
         nn = copy.copy(n)
         nn.ports = ports
@@ -110,14 +105,31 @@ def board_circuit(p: Partition, board: str) -> BoardCircuit:
         for port in ports:
             g.add_edge(port.source.module.key if isinstance(port.source, ir.Output) else port.source.key, nn.key)
     sub.nodes = nodes
+    for name in taps:  # a tapped actuator: its rules over what the board hears on its cables
+        a = copy.copy(c.actuators[name])
+        heard = {}
+        for s in drivers(a):
+            local = p.loc[s.key] == Sw(board)
+            heard[s.key] = (nodes[s.id] if isinstance(s, ir.Node) else s) if local else receiver(s.key, s.type, name)
+        if a.driver is not None:
+            a.driver = heard[a.driver.key]
+        a.wire_drivers = {w: heard[d.key] for w, d in a.wire_drivers.items()}
+        sub.actuators[name] = a
+        g.add_node(a.key, entity=a)
+        for s in heard.values():
+            g.add_edge(s.module.key if isinstance(s, ir.Output) else s.key, a.key)
+        for reader in c.graph.successors(a.key):
+            if ir.Key(reader) in keep:
+                g.add_edge(a.key, reader, **c.graph.edges[a.key, reader])
     sub.levels = {board: list(sub.modules)}
     sub.graph = g
     from ..passes.schedule import ORDER
     sub.schedule = list(nx.lexicographical_topological_sort(
         nx.DiGraph([(u, v) for u, v, d in g.edges(data=True) if not d.get("register")]) if g.edges else g,
         key=lambda k: (ORDER.get(ir.Key(k).kind, 9), k)))
-    sub.schedule = [ir.Key(k) for k in sub.schedule if ir.Key(k).kind in ("mono", "signal", "module", "node")]
-    missing = [k for k in g.nodes if ir.Key(k).kind in ("mono", "signal", "module", "node") and k not in sub.schedule]
+    stepped = ("mono", "signal", "module", "node", "actuator")
+    sub.schedule = [ir.Key(k) for k in sub.schedule if ir.Key(k).kind in stepped]
+    missing = [k for k in g.nodes if ir.Key(k).kind in stepped and k not in sub.schedule]
     sub.schedule += sorted(ir.Key(k) for k in missing)
     return BoardCircuit(board, sub, rxs)
 
@@ -137,7 +149,7 @@ class CBoard:
         self.rx_mod = {r.module: r for r in self.bc.rx}
         self.inbox: dict = {}
 
-    def run(self, inputs, inbox, taps) -> None:
+    def run(self, inputs, inbox) -> None:
         self.inbox = inbox
         feed = dict(inputs)
         for r in self.bc.rx:

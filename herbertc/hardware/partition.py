@@ -17,7 +17,10 @@ the modules' placement everything else follows:
 * any other node kind fed from several boards runs in the software of the board of its
   first input, reading the others over serial links (a board has no hardware for it);
 * every wire whose source and consumer are in different places (a board's software, a
-  hardware node, an actuator's driver) is a serial *line*: 24-bit packets with a strobe.
+  hardware node, an actuator's driver) is a serial *line*: 24-bit packets with a strobe;
+* a board whose modules read an actuator's command (a tap) listens on the cables into
+  that actuator's motor controller (one more destination of those lines) and applies the
+  actuator's own rules (expiry, idle, two-wire) to what it hears.
 """
 from __future__ import annotations
 
@@ -109,6 +112,35 @@ class Board:
     inputs: list[Line] = field(default_factory=list)  # lines its software reads
     outputs: list[Line] = field(default_factory=list)  # lines its software sends
     type: BoardType = BoardType()
+
+
+READ_KINDS = ("sensor", "const", "param", "signal", "mono", "module")
+
+
+def board_reads(c: ir.Circuit, modules: list[str]) -> tuple[set[ir.Key], list[str]]:
+    """What a board's modules read: the sensors, constants, parameters, signals and
+    monostables it must compute itself (and the modules), and the actuators whose
+    commands they read (taps: those come over the actuator's cables, as packets)."""
+    keep: set[ir.Key] = set()
+    taps: set[str] = set()
+    todo = [c.modules[m].key for m in modules]
+    while todo:
+        k = todo.pop()
+        if k in keep:
+            continue
+        keep.add(k)
+        for pred in c.graph.predecessors(k):
+            pk = ir.Key(pred)
+            if pk.kind == "actuator":
+                taps.add(pk.name)
+            elif pk.kind in READ_KINDS:
+                todo.append(pk)
+    return keep, sorted(taps)
+
+
+def drivers(a: ir.Actuator) -> list[ir.Source]:
+    """What drives an actuator: its driver, or each wire's (a two-wire bundle split)."""
+    return ([a.driver] if a.driver is not None else []) + [a.wire_drivers[w] for w in sorted(a.wire_drivers)]
 
 
 @dataclass
@@ -240,7 +272,7 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
     sources: dict[ir.Key, ir.Source] = {o.key: o for o in c.outputs()}
     sources.update({n.key: n for n in c.nodes.values()})
     for a in c.actuators.values():
-        for s in ([a.driver] if a.driver is not None else []) + [a.wire_drivers[w] for w in sorted(a.wire_drivers)]:
+        for s in drivers(a):
             consumers.setdefault(s.key, []).append(Act(a.name))
     lines: dict[ir.Key, Line] = {}
     for key, src in sources.items():
@@ -251,6 +283,11 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
     for h in groups.values():
         head = c.nodes[h.node]
         lines[h.dominant] = Line(f"{h.node}.dominant", head, Sw(h.board), [h], h.dominant)
+    for b in boards.values():  # a tap: the board listens on the tapped actuator's cables too
+        for a in board_reads(c, b.modules)[1]:
+            for s in drivers(c.actuators[a]):
+                if loc[s.key] != Sw(b.name) and Sw(b.name) not in lines[s.key].dests:
+                    lines[s.key].dests.append(Sw(b.name))
     for line in lines.values():
         if isinstance(line.src, Sw):
             boards[line.src.board].outputs.append(line)

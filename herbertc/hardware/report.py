@@ -106,8 +106,8 @@ def board_model(c: ir.Circuit, agents: bool = False):
     for e in m.edges.values():
         if e.attrs.get("constraint") == "false":
             # a tap (an actuator's command read back into a module) is left off the board
-            # diagram: dot's init_rank fails on such edges inside clusters, and the boards
-            # do not carry taps yet (docs/multiprocessor.md, "Not done")
+            # diagram: dot's init_rank fails on such edges inside clusters.  On the boards
+            # it is a cable from the actuator's driver (`info` lists it under serial lines)
             continue
         a, b = where(e.src), where(e.dst)
         cross = a is not None and b is not None and a != b

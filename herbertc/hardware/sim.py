@@ -32,7 +32,7 @@ from ..evaluator import Evaluator
 from ..types import Type
 from ..wires import Column, trace_columns
 from .link import LinkTiming
-from .partition import Act, Hw, Line, Partition, Sw, partition
+from .partition import Act, Hw, Line, Partition, Sw, board_reads, partition
 
 COMPONENT = 0x2E3  # §2.3: this component's word in default_rng([seed, COMPONENT, i])
 ABSENT = (False, 0, ())
@@ -68,12 +68,12 @@ class BoardEvaluator(Evaluator):
     ends in a hardware node evaluated with its foreign input cut."""
 
     def __init__(self, circuit: ir.Circuit, modules: set[str], nodes: set[str], cut: set[ir.Key],
-                 params=None, disabled=frozenset()):
+                 params=None, disabled=frozenset(), taps: frozenset[str] = frozenset()):
         self.board_modules = modules
         self.board_nodes = nodes
         self.cut = cut
         self.inbox: dict[ir.Key, tuple] = {}
-        self.taps: dict[str, int] = {}  # actuator -> the motor controller's last command
+        self.taps = taps  # the actuators whose commands its modules read (heard on their cables)
         super().__init__(circuit, params, disabled)
 
     def _module(self, m, env, out_vals) -> None:
@@ -97,7 +97,11 @@ class BoardEvaluator(Evaluator):
         return super()._source(src, out_vals, node_vals)
 
     def _actuator(self, a, out_vals, node_vals):
-        return self.taps.get(a.name, 0), ()
+        """A tapped actuator: its rules applied to the packets the board hears on its
+        cables (inbox), on the board's own clock; any other: nothing (not this board's)."""
+        if a.name in self.taps:
+            return Evaluator._actuator(self, a, out_vals, node_vals)
+        return 0, ()
 
     def _commit_mono(self, m, env) -> None:
         if m.module is None or m.module in self.board_modules:
@@ -107,9 +111,9 @@ class BoardEvaluator(Evaluator):
         self.out_vals, self.node_vals = out_vals, node_vals
         return super()._wires(env, out_vals, node_vals)
 
-    def run(self, inputs, inbox, taps) -> None:
+    def run(self, inputs, inbox) -> None:
         """One tick of this board (the face shared with firmware.CBoard)."""
-        self.inbox, self.taps = inbox, taps
+        self.inbox = inbox
         self.step(inputs)
 
     def sent(self, src: ir.Source) -> tuple:
@@ -192,10 +196,11 @@ class HardwareController:
                 self.evals[name] = CBoard(p, name, self.params, self.disabled)  # type: ignore[assignment]
             else:
                 self.evals[name] = BoardEvaluator(c, set(b.modules), set(b.software_nodes), cut, self.params,
-                                                  self.disabled)
+                                                  self.disabled, frozenset(board_reads(c, b.modules)[1]))
         self.motor = MotorEvaluator(c, self.params, self.disabled)
         self.tx: dict[ir.Key, Transmitter] = {k: Transmitter(ln) for k, ln in p.lines.items() if isinstance(ln.src, Sw)}
-        self.heard: dict[tuple[str, ir.Key], float] = {}  # (receiver, line) -> packets up to this time are taken
+        # (receiver, line) -> (the time it last listened, the (end, start) of the last packet it took)
+        self.heard: dict[tuple[str, ir.Key], tuple[float, tuple[float, float]]] = {}
         self.queue: list[tuple] = []
         self.seq = 0
         for name, clk in self.clocks.items():
@@ -203,7 +208,6 @@ class HardwareController:
                 self._push(clk.time(0), 0, self.order.index(name), ("tick", name))
         self.k = 0
         self.inputs: Mapping[str, int] = {}
-        self.last_outputs: dict[str, int] = {}
 
     def _push(self, t: float, prio: int, sub: int, ev: tuple) -> None:
         self.seq += 1
@@ -242,12 +246,16 @@ class HardwareController:
         return out
 
     def _receive(self, who: str, key: ir.Key, t: float) -> tuple:
-        t0 = self.heard.get((who, key), -math.inf)
-        got = self.packets(key, t0, t)
-        self.heard[(who, key)] = t
+        """The newest whole packet on `key` that `who` has not taken yet.  A packet that
+        ends at the very instant `who` last listened, sent after it listened (a board
+        later in the same instant: infinite baud), is taken now, not lost."""
+        t0, last = self.heard.get((who, key), (-math.inf, (-math.inf, -math.inf)))
+        got = [q for q in self.packets(key, math.nextafter(t0, -math.inf), t) if (q.end, q.start) > last]
         if not got:
+            self.heard[(who, key)] = (t, last)
             return ABSENT
         q = got[-1]
+        self.heard[(who, key)] = (t, (q.end, q.start))
         return (True, q.value, q.winner)
 
     def _send(self, tx: Transmitter, t: float) -> None:
@@ -272,7 +280,7 @@ class HardwareController:
     def _tick(self, name: str, t: float) -> None:
         ev = self.evals[name]
         b = self.p.boards[name]
-        ev.run(self.inputs, {ln.key: self._receive(name, ln.key, t) for ln in b.inputs}, self.last_outputs)
+        ev.run(self.inputs, {ln.key: self._receive(name, ln.key, t) for ln in b.inputs})
         for ln in b.outputs:
             val = ev.sent(ln.source)
             tx = self.tx[ln.key]
@@ -301,7 +309,6 @@ class HardwareController:
                    for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values())}
         m.inbox = {k: self._receive("motor", k, t) for k in drivers}
         out = m.step(self.inputs)
-        self.last_outputs = dict(out)
         self.k += 1
         return out
 
