@@ -1,6 +1,7 @@
-"""The documentation site: it builds with no warning (Sphinx, -W), and every Python
-example in README.md and docs/*.md runs (each page's blocks in order, one namespace, in a
-scratch directory that sees the repository's circuits/ and world/).
+"""The documentation site: it builds with no warning (Sphinx, -W), every ```hb block
+parses, and every Python example in README.md and docs/*.md runs (each page's blocks in
+order, one namespace, in a scratch directory that sees the repository's circuits/ and
+world/).  The shell examples: tests/test_docs_shell.py.
 
 Sphinx and its extensions are in the `test` extra; under CI a missing one fails."""
 from __future__ import annotations
@@ -77,3 +78,33 @@ def test_docs_build_with_no_warning(tmp_path):
     assert "herbertc.load" in ref and "Run.winner" in ref  # autodoc found the docstrings
     lang = (out / "language.html").read_text(encoding="utf-8")
     assert '<span class="k' in lang  # .hb blocks went through herbertc's Pygments lexer
+
+
+HB_FENCE = re.compile(r"^```hb\n(.*?)^```$", re.S | re.M)
+# (page, the block's first line) -> why it is not a sequence of declarations
+HB_FRAGMENTS = {
+    ("language.md", "bit   u8   s16   bits[16]"): "a list of type expressions",
+    ("language.md", "module approach[i in 0..W1, j in 0..H1]"): "`output ...` stands for any transfer function",
+}
+
+
+def test_hb_examples_parse():
+    """Every ```hb block in the docs is declarations the parser accepts (a renamed
+    keyword fails here), but for the fragments listed in HB_FRAGMENTS."""
+    from herbertc.diagnostics import Diagnostics
+    from herbertc.parser import parse
+    from herbertc.source import SourceFile
+    bad, used = [], set()
+    for page in PAGES:
+        text = page.read_text(encoding="utf-8")
+        for m in HB_FENCE.finditer(text):
+            key = next((k for k in HB_FRAGMENTS if k[0] == page.name and m.group(1).startswith(k[1])), None)
+            if key:
+                used.add(key)
+                continue
+            diags = Diagnostics()
+            parse(SourceFile(f"{page.name}:{text.count(chr(10), 0, m.start()) + 2}", m.group(1)), diags)
+            if diags.has_errors:
+                bad.append(diags.render().splitlines()[0])
+    assert not bad, "\n".join(bad)
+    assert used == set(HB_FRAGMENTS), f"HB_FRAGMENTS entries that match no block: {set(HB_FRAGMENTS) - used}"
