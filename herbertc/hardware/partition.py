@@ -283,11 +283,11 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
     for h in groups.values():
         head = c.nodes[h.node]
         lines[h.dominant] = Line(f"{h.node}.dominant", head, Sw(h.board), [h], h.dominant)
-    for b in boards.values():  # a tap: the board listens on the tapped actuator's cables too
-        for a in board_reads(c, b.modules)[1]:
-            for s in drivers(c.actuators[a]):
-                if loc[s.key] != Sw(b.name) and Sw(b.name) not in lines[s.key].dests:
-                    lines[s.key].dests.append(Sw(b.name))
+    for brd in boards.values():  # a tap: the board listens on the tapped actuator's cables too
+        for act in board_reads(c, brd.modules)[1]:
+            for drv in drivers(c.actuators[act]):
+                if loc[drv.key] != Sw(brd.name) and Sw(brd.name) not in lines[drv.key].dests:
+                    lines[drv.key].dests.append(Sw(brd.name))
     for line in lines.values():
         if isinstance(line.src, Sw):
             boards[line.src.board].outputs.append(line)

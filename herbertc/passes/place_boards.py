@@ -35,7 +35,7 @@ def run(ctx: PassContext) -> None:
                 spec.limits = limits[b.type_name]
             elif b.type_name != BoardType().name:
                 ctx.diags.error("E0901", f"board {b.name}: unknown board type '{b.type_name}'", b.type_span,
-                                help=did_you_mean(b.type_name, [*limits, BoardType().name], "board type")
+                                help=(did_you_mean(b.type_name, [*limits, BoardType().name], "board type") or "")
                                 + " (declare it: `board type NAME { ram = 128, ... }`)")
         for kind, written, pool, out in (("level", b.levels, list(c.levels), spec.levels),
                                          ("module", b.modules, list(c.modules), spec.modules)):
