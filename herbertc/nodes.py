@@ -16,6 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from .lir import C0, C1, Bin, Const, Expr, Sel, Un
+
 
 @dataclass(frozen=True)
 class PortView:
@@ -33,7 +35,7 @@ class NodeKind:
     timed: tuple[str, ...]  # roles whose hold timer matters
     doc: str
     evaluate: Callable[..., tuple[bool, int]]
-    lower: Callable[..., tuple[tuple, tuple]]  # LIR (present, value) from LIR port views
+    lower: Callable[..., tuple[Expr, Expr]]  # LIR (present, value) from LIR port views
     winner: str  # "first" | "all"
     passes: tuple[str, ...] = ()  # for "first": the roles whose packet can leave the node, in priority order
     # A lock-out register: a dominant packet arriving while it is 0 loads it with the node's
@@ -100,48 +102,47 @@ def valid_only(kind: str, two_wire: bool, role: str) -> bool:
 
 
 # Generated-code form of each kind: LIR views (present, value, active, last) -> LIR (present, value).
-_C0, _C1 = ("const", 0), ("const", 1)
 
 
 def _l_suppress(v, mask, wm, locked):
     (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "or", dp, ("bin", "and", ("un", "not", da), ip)), ("sel", dp, dv, iv)
+    return Bin("or", dp, Bin("and", Un("not", da), ip)), Sel(dp, dv, iv)
 
 
 def _l_inhibit(v, mask, wm, locked):
     (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "and", ip, ("un", "not", da)), iv
+    return Bin("and", ip, Un("not", da)), iv
 
 
 def _l_partial(v, mask, wm, locked):
     (dp, dv, da, dl), (ip, iv, ia, il) = v
-    base = ("sel", ip, iv, _C0)
-    replaced = ("bin", "|", ("bin", "&", base, ("const", mask[1] & ~wm[1])), ("sel", dl, wm, _C0))
-    return ("bin", "or", dp, ip), ("sel", da, replaced, base)
+    base = Sel(ip, iv, C0)
+    replaced = Bin("|", Bin("&", base, Const(mask.value & ~wm.value)), Sel(dl, wm, C0))
+    return Bin("or", dp, ip), Sel(da, replaced, base)
 
 
 def _l_augment(v, mask, wm, locked):
-    pres, val = _C0, _C0
+    pres, val = C0, C0
     for p, _, a, l in v:
-        pres = ("bin", "or", pres, p)
-        val = ("bin", "|", val, ("sel", a, l, _C0))
+        pres = Bin("or", pres, p)
+        val = Bin("|", val, Sel(a, l, C0))
     return pres, val
 
 
 def _l_andnot(v, mask, wm, locked):
     (ap, av, aa, al), (bp, bv, ba, bl) = v
-    block = ("sel", ba, bl, _C0)
-    return ap, ("bin", "&", av, ("un", "~", block))
+    block = Sel(ba, bl, C0)
+    return ap, Bin("&", av, Un("~", block))
 
 
 def _l_wire(v, mask, wm, locked):
     ((p, val, a, l),) = v
-    return p, ("sel", ("bin", "!=", ("bin", "&", val, wm), _C0), _C1, _C0)
+    return p, Sel(Bin("!=", Bin("&", val, wm), C0), C1, C0)
 
 
 def _l_lock(v, mask, wm, locked):
     (dp, dv, da, dl), (ip, iv, ia, il) = v
-    return ("bin", "or", dp, ("bin", "and", ip, ("un", "not", locked))), ("sel", dp, dv, iv)
+    return Bin("or", dp, Bin("and", ip, Un("not", locked))), Sel(dp, dv, iv)
 
 
 KINDS: dict[str, NodeKind] = {k.name: k for k in (

@@ -14,7 +14,9 @@ A value has a C kind: "i" (int64_t) or "u" (uint64_t, only the 64-bit tick count
 """
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Callable
+
+from ..lir import Bin, Call, Const, Expr, Sel, Un, Var, Wrap
 
 INT64_MIN, INT64_MAX = -(1 << 63), (1 << 63) - 1
 MODULAR_BIN = {"+", "-", "*", "&", "|", "^"}
@@ -139,106 +141,107 @@ def c_uint(v: int) -> str:
 
 
 class ExprPrinter:
-    """Prints one LIR expression; `name(var)` maps LIR variables (S.x, P.x, I.x, locals) to C."""
+    """Prints one LIR expression; `name(var)` maps LIR variables (state, params, inputs, locals) to C."""
 
-    def __init__(self, name: Callable[[Any], str], kind: Callable[[Any], str]):  # a ("var", Var) -> C name, C kind
+    def __init__(self, name: Callable[[Var], str], kind: Callable[[Var], str]):  # a Var -> C name, C kind
         self.name, self.kind = name, kind
 
     # -- exact mode: an int64_t (or uint64_t for kind "u") -------------------------
-    def exact(self, x) -> tuple[str, str]:
-        tag = x[0]
-        if tag == "const":
-            return c_int(x[1]), "i"
-        if tag == "var":
-            return self.name(x[1]), self.kind(x[1])
-        if tag == "wrap":
-            _, signed, w, inner = x
-            m = self.modular(inner)
-            if not signed and w >= 64:
-                return m, "u"
-            return f"hb_w{'s' if signed else 'u'}({m}, {w})", "i"
-        if tag == "bin":
-            _, op, a, b = x
-            if op in ("and", "or"):
+    def exact(self, x: Expr) -> tuple[str, str]:
+        match x:
+            case Const(v):
+                return c_int(v), "i"
+            case Var():
+                return self.name(x), self.kind(x)
+            case Wrap(signed, w, inner):
+                m = self.modular(inner)
+                if not signed and w >= 64:
+                    return m, "u"
+                return f"hb_w{'s' if signed else 'u'}({m}, {w})", "i"
+            case Bin("and" | "or" as op, a, b):
                 return f"({self.truth(a)} {'&&' if op == 'and' else '||'} {self.truth(b)})", "i"
-            (pa, ka), (pb, kb) = self.exact(a), self.exact(b)
-            if op in CMP:
-                if ka != kb:
-                    raise AssertionError(f"comparison of mixed kinds in {x}")
-                return f"({pa} {op} {pb})", "i"
-            self._int(ka, kb, x)
-            fn = {"+": "hb_add", "-": "hb_sub", "*": "hb_mul", "&": "hb_and", "|": "hb_or", "^": "hb_xor"}.get(op)
-            if fn is None:
-                raise AssertionError(f"operator {op} outside wrap: {x}")
-            return f"{fn}({pa}, {pb})", "i"
-        if tag == "un":
-            _, op, a = x
-            if op == "not":  # parenthesised: `(!a) != b`, never gcc's -Wlogical-not-parentheses `!a != b`
+            case Bin(op, a, b):
+                (pa, ka), (pb, kb) = self.exact(a), self.exact(b)
+                if op in CMP:
+                    if ka != kb:
+                        raise AssertionError(f"comparison of mixed kinds in {x}")
+                    return f"({pa} {op} {pb})", "i"
+                self._int(ka, kb, x)
+                fn = {"+": "hb_add", "-": "hb_sub", "*": "hb_mul", "&": "hb_and", "|": "hb_or", "^": "hb_xor"}.get(op)
+                if fn is None:
+                    raise AssertionError(f"operator {op} outside wrap: {x}")
+                return f"{fn}({pa}, {pb})", "i"
+            case Un("not", a):  # parenthesised: `(!a) != b`, never gcc's -Wlogical-not-parentheses `!a != b`
                 return f"(!{self.truth(a)})", "i"
-            pa, ka = self.exact(a)
-            self._int(ka, "i", x)
-            return f"{'hb_neg' if op == '-' else 'hb_inv'}({pa})", "i"
-        if tag == "sel":
-            (pa, ka), (pb, kb) = self.exact(x[2]), self.exact(x[3])
-            if ka != kb:
-                raise AssertionError(f"sel of mixed kinds in {x}")
-            return f"({self.truth(x[1])} ? {pa} : {pb})", ka
-        if tag == "call":
-            return self.call(x[1], x[2:]), "i"
+            case Un(op, a):
+                pa, ka = self.exact(a)
+                self._int(ka, "i", x)
+                return f"{'hb_neg' if op == '-' else 'hb_inv'}({pa})", "i"
+            case Sel(c, a, b):
+                (pa, ka), (pb, kb) = self.exact(a), self.exact(b)
+                if ka != kb:
+                    raise AssertionError(f"sel of mixed kinds in {x}")
+                return f"({self.truth(c)} ? {pa} : {pb})", ka
+            case Call(f, args):
+                return self.call(f, args), "i"
         raise AssertionError(x)
 
-    def truth(self, x) -> str:
+    def truth(self, x: Expr) -> str:
         """A C condition (0/1) for a LIR value used as a truth value."""
-        if x[0] == "const":
-            return "1" if x[1] else "0"
-        if x[0] == "bin" and x[1] in CMP | {"and", "or"} or x[0] == "un" and x[1] == "not":
-            return self.exact(x)[0]
+        match x:
+            case Const(v):
+                return "1" if v else "0"
+            case Bin(op) if op in CMP or op in ("and", "or"):
+                return self.exact(x)[0]
+            case Un("not"):
+                return self.exact(x)[0]
         p, _ = self.exact(x)
         return f"({p} != 0)"
 
     @staticmethod
-    def _int(ka: str, kb: str, x) -> None:
+    def _int(ka: str, kb: str, x: object) -> None:
         if ka != "i" or kb != "i":
             raise AssertionError(f"64-bit unsigned value outside wrap/umod: {x}")
 
     # -- modular mode: a uint64_t congruent to the true value mod 2**64 --------------
-    def modular(self, x) -> str:
-        tag = x[0]
-        if tag == "const":
-            return c_uint(x[1])
-        if tag == "bin" and x[1] in MODULAR_BIN:
-            return f"({self.modular(x[2])} {x[1]} {self.modular(x[3])})"
-        if tag == "un" and x[1] in ("-", "~"):
-            inner = self.modular(x[2])
-            return f"(UINT64_C(0) - {inner})" if x[1] == "-" else f"(~{inner})"
-        if tag == "call" and x[1] == "shl":
-            return f"hb_shl({self.modular(x[2])}, {self.exact(x[3])[0]})"
-        if tag == "call" and x[1] == "abs":
-            return f"hb_uabs({self.exact(x[2])[0]})"
-        if tag == "sel":
-            return f"({self.truth(x[1])} ? {self.modular(x[2])} : {self.modular(x[3])})"
-        if tag == "wrap" and not x[1] and x[2] < 64:  # an unsigned wrap is a mask, also mod 2**64
-            return f"({self.modular(x[3])} & {c_uint((1 << x[2]) - 1)})"
+    def modular(self, x: Expr) -> str:
+        match x:
+            case Const(v):
+                return c_uint(v)
+            case Bin(op, a, b) if op in MODULAR_BIN:
+                return f"({self.modular(a)} {op} {self.modular(b)})"
+            case Un("-", a):
+                return f"(UINT64_C(0) - {self.modular(a)})"
+            case Un("~", a):
+                return f"(~{self.modular(a)})"
+            case Call("shl", (a, n)):
+                return f"hb_shl({self.modular(a)}, {self.exact(n)[0]})"
+            case Call("abs", (a,)):
+                return f"hb_uabs({self.exact(a)[0]})"
+            case Sel(c, a, b):
+                return f"({self.truth(c)} ? {self.modular(a)} : {self.modular(b)})"
+            case Wrap(signed, w, inner) if not signed and w < 64:  # an unsigned wrap is a mask, also mod 2**64
+                return f"({self.modular(inner)} & {c_uint((1 << w) - 1)})"
         p, k = self.exact(x)
-        return p if k == "u" else f"(uint64_t){p}" if x[0] == "var" else f"(uint64_t)({p})"
+        return p if k == "u" else f"(uint64_t){p}" if isinstance(x, Var) else f"(uint64_t)({p})"
 
     # -- helper calls ------------------------------------------------------------------
-    def call(self, f: str, args) -> str:
+    def call(self, f: str, args: tuple[Expr, ...]) -> str:
         if f == "umod":
             (pa, ka), (pb, kb) = self.exact(args[0]), self.exact(args[1])
             if kb != "i":
                 raise AssertionError("umod by a 64-bit unsigned value")
             return f"hb_umod{'_u' if ka == 'u' else ''}({pa}, {pb})"
         if f in ("shl", "abs"):  # only meaningful under wrap; exact form via modular
-            return f"hb_s64({self.modular(('call', f, *args))})"
+            return f"hb_s64({self.modular(Call(f, args))})"
         ps = []
         for a in args:
             p, k = self.exact(a)
             self._int(k, "i", (f, args))
             ps.append(p)
-        if f == "bit" and args[1][0] == "const" and args[2][0] == "const":
-            i, w = args[1][1], args[2][1]
-            return f"(int64_t)(((uint64_t){ps[0]} >> {i}) & 1u)" if 0 <= i < w else "0"
+        match f, args:
+            case "bit", (_, Const(i), Const(w)):
+                return f"(int64_t)(((uint64_t){ps[0]} >> {i}) & 1u)" if 0 <= i < w else "0"
         name = {"div": "hb_div", "mod": "hb_mod", "sar": "hb_sar", "min": "hb_min", "max": "hb_max",
                 "bit": "hb_bit", "popcount": "hb_popcount", "first": "hb_first", "grow": "hb_grow",
                 "erode": "hb_erode", "vrotl": "hb_rotl", "vrotr": "hb_rotr", "vshl": "hb_vshl",

@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .. import __version__
-from ..lower import Comment, Let, Program, Var
+from ..lir import Comment, Expr, Let, Program, Var, variables
 from ..outputs import atomic_write
 from .cexpr import HELPERS, ExprPrinter, c_int
 from .layout import Layout, layout_of
@@ -22,33 +22,14 @@ def _live(prog: Program) -> set[str]:
     are not printed, so -Wunused-variable stays quiet."""
     live = {local for _, local in prog.commit} | {local for _, local, _ in prog.outputs}
     live |= {n for pair in prog.probes for n in pair if n is not None}
-
-    def walk(x) -> None:
-        if x[0] == "var":
-            live.add(x[1].name)
-        elif x[0] != "const":
-            for a in x[1:]:
-                if isinstance(a, tuple):
-                    walk(a)
     for st in reversed(prog.body):
         if isinstance(st, Let) and st.name in live:
-            walk(st.expr)
+            live |= {v.name for v in variables(st.expr)}
     return live
 
 
-def _locals_in(x) -> set[str]:
-    out: set[str] = set()
-
-    def walk(x) -> None:
-        if x[0] == "var":
-            if x[1].space == "local":
-                out.add(x[1].name)
-        elif x[0] != "const":
-            for a in x[1:]:
-                if isinstance(a, tuple):
-                    walk(a)
-    walk(x)
-    return out
+def _locals_in(x: Expr) -> set[str]:
+    return {v.name for v in variables(x) if v.space == "local"}
 
 
 CHUNK = 600  # statements per part of the tick (see CPrinter.tick); hand and navigation fit in one

@@ -10,7 +10,7 @@ Straight-line code in one function body, locals only: fast enough to co-simulate
 from __future__ import annotations
 
 from .. import __version__
-from ..lower import Comment, Program, Var
+from ..lir import Bin, Call, Comment, Const, Expr, Program, Sel, Un, Var, Wrap
 from ..types import EnumT, TwoWireT, Type, fmt_value
 
 
@@ -57,42 +57,41 @@ class PyPrinter:
     def __init__(self, prog: Program):
         self.p = prog
 
-    def e(self, x) -> str:
-        tag = x[0]
-        if tag == "const":
-            return str(x[1])
-        if tag == "var":
-            v: Var = x[1]
-            return {"state": "S.", "param": "P."}.get(v.space, "") + v.name  # inputs are locals of step()
-        if tag == "wrap":
-            _, signed, w, inner = x
-            mask = (1 << w) - 1
-            s = self.e(inner)
-            if signed:
-                half = 1 << (w - 1)
-                return f"(((({s}) + {half}) & {mask}) - {half})"
-            return f"(({s}) & {mask})"
-        if tag == "bin":
-            _, op, a, b = x
-            return f"({self.e(a)} {op} {self.e(b)})"
-        if tag == "un":
-            _, op, a = x
-            if op == "not":
+    def e(self, x: Expr) -> str:
+        match x:
+            case Const(v):
+                return str(v)
+            case Var(name, space):
+                return {"state": "S.", "param": "P."}.get(space, "") + name  # inputs are locals of step()
+            case Wrap(signed, w, inner):
+                mask = (1 << w) - 1
+                s = self.e(inner)
+                if signed:
+                    half = 1 << (w - 1)
+                    return f"(((({s}) + {half}) & {mask}) - {half})"
+                return f"(({s}) & {mask})"
+            case Bin(op, a, b):
+                return f"({self.e(a)} {op} {self.e(b)})"
+            case Un("not", a):
                 return f"(not {self.e(a)})"
-            return f"({op}{self.e(a)})"
-        if tag == "sel":
-            return f"({self.e(x[2])} if {self.e(x[1])} else {self.e(x[3])})"
-        if tag == "call":
-            return self.call(x[1], [self.e(a) for a in x[2:]], x[2:])
+            case Un(op, a):
+                return f"({op}{self.e(a)})"
+            case Sel(c, a, b):
+                return f"({self.e(a)} if {self.e(c)} else {self.e(b)})"
+            case Call(f, args):
+                return self.call(f, [self.e(a) for a in args], args)
         raise AssertionError(x)
 
-    def call(self, f: str, a: list[str], raw) -> str:
+    @staticmethod
+    def _shift(amount: Expr, text: str) -> str:
+        """A shift amount clamped to 0..63 (as C's hb_clamp63), unless it is a constant in range."""
+        return text if isinstance(amount, Const) and 0 <= amount.value <= 63 else f"min(max({text}, 0), 63)"
+
+    def call(self, f: str, a: list[str], raw: tuple[Expr, ...]) -> str:
         if f == "shl":
-            amt = a[1] if raw[1][0] == "const" and 0 <= raw[1][1] <= 63 else f"min(max({a[1]}, 0), 63)"
-            return f"({a[0]} << {amt})"
+            return f"({a[0]} << {self._shift(raw[1], a[1])})"
         if f == "sar":
-            amt = a[1] if raw[1][0] == "const" and 0 <= raw[1][1] <= 63 else f"min(max({a[1]}, 0), 63)"
-            return f"({a[0]} >> {amt})"
+            return f"({a[0]} >> {self._shift(raw[1], a[1])})"
         if f == "div":
             return f"_div({a[0]}, {a[1]})"
         if f == "mod":
@@ -102,9 +101,9 @@ class PyPrinter:
         if f in ("min", "max", "abs"):
             return f"{f}({', '.join(a)})"
         if f == "bit":
-            if raw[1][0] == "const":
-                i, w = raw[1][1], raw[2][1]
-                return f"(({a[0]} >> {i}) & 1)" if 0 <= i < w else "0"
+            match raw:
+                case (_, Const(i), Const(w)):
+                    return f"(({a[0]} >> {i}) & 1)" if 0 <= i < w else "0"
             return f"_bit({a[0]}, {a[1]}, {a[2]})"
         if f == "popcount":
             return f"({a[0]}).bit_count()"
