@@ -42,6 +42,15 @@ def _problems(diags: "Diagnostics", rename: tuple[str, str] | None = None) -> li
             for d in diags.sorted()]
 
 
+def board_warnings(c: "Circuit") -> list[Problem]:
+    """W0901 for each board of `c` over its type's limits (``check --hardware``)."""
+    from .diagnostics import Diagnostics
+    from .hardware.report import budget_warnings
+    d = Diagnostics()
+    budget_warnings(c.ir, d)
+    return _problems(d)
+
+
 def _is_text(source: str | os.PathLike) -> bool:
     """A str holding a circuit rather than naming a file: it has a newline or a brace."""
     return isinstance(source, str) and ("\n" in source or "{" in source)

@@ -25,9 +25,10 @@ def problem_dict(p: Problem) -> dict:
     return out
 
 
-def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
-    """Load every file (herbertc.load); (exit status, diagnostics)."""
-    from .api import load, parse_params
+def check_json(files: list[str], params: list[str], hardware: bool = False) -> tuple[int, list[dict]]:
+    """Load every file (herbertc.load); (exit status, diagnostics).  `hardware`: with the
+    boards' budget warnings (W0901), as `check --hardware` prints them."""
+    from .api import board_warnings, load, parse_params
     try:
         overrides = parse_params(params)
     except CircuitError as e:
@@ -36,7 +37,8 @@ def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
     out: list[dict] = []
     for f in files:
         try:
-            problems = load(f, params=overrides).warnings
+            c = load(f, params=overrides)
+            problems = c.warnings + (board_warnings(c) if hardware else [])
         except CircuitError as e:  # the status `check` gives
             problems, status = e.problems, max(status, e.status)
         out += [problem_dict(p) for p in problems]
@@ -44,6 +46,6 @@ def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
 
 
 def cmd_check_json(args) -> int:
-    status, items = check_json(args.files, args.params)
+    status, items = check_json(args.files, args.params, getattr(args, "hardware", False))
     sys.stdout.write(json.dumps(items, indent=1) + "\n")
     return status

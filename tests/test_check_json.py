@@ -55,3 +55,13 @@ def test_schema_rejects_a_wrong_shape():
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate([{"file": "x.hb", "line": 0, "column": 1, "end": None, "severity": "fatal",
                               "code": "E1", "message": "m", "notes": [], "help": None}], SCHEMA)
+
+
+def test_hardware_budget_warnings_in_json_match_the_text():
+    nav = str(ROOT / "circuits" / "navigation.hb")
+    rc_t, _, text = run_cli("check", "--hardware", nav)
+    rc_j, out, _ = run_cli("check", "--hardware", "--format", "json", nav)
+    items = json.loads(out)
+    jsonschema.validate(items, SCHEMA)
+    assert rc_t == rc_j == 0 and items and {d["code"] for d in items} == {"W0901"}
+    assert [(d["line"], d["message"]) for d in items] == [(int(l), m) for _, l, _, _, _, m in HEAD.findall(text)]
