@@ -32,6 +32,13 @@ class QuantityLit(Expr):
 
 
 @dataclass(eq=False)
+class FractionLit(Expr):
+    """A graded constant (`0.25`, §6.4): meaningful only where a graded value is expected."""
+    value: Fraction
+    text: str
+
+
+@dataclass(eq=False)
 class BoolLit(Expr):
     value: bool
 
@@ -120,6 +127,12 @@ class TEnum(TypeExpr):
 @dataclass(eq=False)
 class TTwoWire(TypeExpr):
     wires: list[tuple[str, Span]]
+
+
+@dataclass(eq=False)
+class TGraded(TypeExpr):
+    frac: int | None  # graded[N]; None: the default resolution
+    wires: list[tuple[str, Span]] | None  # graded {left, right}: a dual bundle
 
 
 @dataclass(eq=False)

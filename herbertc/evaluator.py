@@ -10,9 +10,10 @@ from dataclasses import dataclass
 from typing import Mapping
 
 from . import ast as A
+from . import graded as G
 from . import ir
 from .nodes import KINDS, PortView, valid_only
-from .types import BitsT, IntT, RecordT, TwoWireT, Type, wrap
+from .types import BitsT, GradedT, IntT, RecordT, TwoWireT, Type, wrap
 from .winners import Tables, join, passing
 from .wires import trace_columns
 
@@ -205,6 +206,14 @@ class Evaluator:
             locked = lnow > 0
             self.locks[n.id] = max(lnow - 1, 0)
         t = n.type
+        if kind.graded:  # §6.4: a mixing node (herbertc/graded.py)
+            assert isinstance(t, GradedT)
+            present, value = kind.evaluate(views, [p.source.type for p in n.ports], t)
+            if not present:
+                return False, 0, ()
+            if kind.winner == "first":
+                return True, value, next(winners[i][0] for i, _ in passing(n) if views[i].present)
+            return True, value, tuple(name for _, contributes in winners for name in contributes)
         mask = (1 << t.width) - 1
         bundle = n.bundle
         wmask = bundle.wire_mask(n.wire) if (bundle is not None and n.wire) else 0
@@ -294,6 +303,8 @@ class Evaluator:
         if isinstance(e, A.Binary):
             a = self.ev(e.left, env)
             b = self.ev(e.right, env)
+            if isinstance(e.left.ty, GradedT):  # strengths: saturating, docs/semantics.md "Graded values"
+                return int(G.binop(e.op, a, b, e.left.ty.frac))
             r = _binop(e.op, a, b)
             return wrap(r, e.ty) if isinstance(e.ty, (IntT, BitsT)) else r
         if isinstance(e, A.IfExpr):
@@ -310,6 +321,8 @@ class Evaluator:
             if isinstance(bt, RecordT) and isinstance(e.base, A.NameRef):  # a record sensor's field
                 return env[f"{e.base.ref.name}.{e.name}"]
             v = self.ev(e.base, env)
+            if isinstance(bt, GradedT):
+                return G.wire(v, bt, e.name)
             return (v >> (1 if e.name == bt.wires[0] else 0)) & 1
         if isinstance(e, A.Call):
             return self._call(e, env)
@@ -322,6 +335,14 @@ class Evaluator:
             self.deferred.append((e.state, e.args[0]))
             return self.regs.get(e.state, 0)
         args = [self.ev(a, env) for a in e.args if a.ty is not None]
+        t0 = e.ty
+        if isinstance(t0, GradedT):
+            if f == "frac":
+                return G.frac(args[0], args[1], t0.frac)
+            if f == "strength":
+                return G.strength(args[0], e.args[0].ty)
+            if t0.wires and f in t0.wires:
+                return G.make(t0, f, args[0])
         if f == "updated":
             return env[f"upd:{e.sensor}"]
         if f in ("held", "rise", "fall"):

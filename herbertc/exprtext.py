@@ -7,7 +7,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import ast as A
-from .types import EnumT, RecordT, TwoWireT, Type
+from .types import EnumT, GradedT, RecordT, TwoWireT, Type
 
 _BIN_PREC = {"or": 1, "and": 2, "==": 4, "!=": 4, "<": 4, "<=": 4, ">": 4, ">=": 4, "|": 5, "^": 6, "&": 7,
              "<<": 8, ">>": 8, "+": 9, "-": 9, "*": 10, "/": 10, "%": 10}
@@ -41,6 +41,8 @@ def _ex(e: A.Expr, canon: bool) -> tuple[str, int]:
         return _quantity(e, canon), 13
     if isinstance(e, A.BoolLit):
         return ("true" if e.value else "false"), 13
+    if isinstance(e, A.FractionLit):
+        return e.text, 13
     if isinstance(e, A.NameRef):
         return e.name, 13
     if isinstance(e, A.Call):
@@ -69,6 +71,8 @@ def type_text(t: Type) -> str:
         return f"enum {{ {', '.join(t.labels)} }}"
     if isinstance(t, TwoWireT):
         return f"twowire {{ {', '.join(t.wires)} }}"
+    if isinstance(t, GradedT) and t.wires:
+        return f"graded[{t.frac}] {{ {', '.join(t.wires)} }}"
     if isinstance(t, RecordT):
         return f"record {{ {', '.join(f'{n} : {type_text(ft)}' for n, ft in t.fields)} }}"
     return str(t)

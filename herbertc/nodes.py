@@ -16,6 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from . import graded as G
+
 
 @dataclass(frozen=True)
 class PortView:
@@ -41,6 +43,9 @@ class NodeKind:
     lockout: bool = False
     # Only a valid two-wire command on these roles dominates (§6.4, figure 6-2).
     valid_roles: tuple[str, ...] = ()
+    # A graded node (§6.4, figures 6-3 and 6-4): it mixes its ports' values instead of picking
+    # one; `evaluate(views, port_types, type)` and `lower(views, port_types, type)` instead.
+    graded: bool = False
 
 
 def _suppress(ports, mask, wire_mask, locked):
@@ -97,6 +102,25 @@ def valid_only(kind: str, two_wire: bool, role: str) -> bool:
     value) but neither suppresses, inhibits nor seizes; the port counts as present
     only with a valid packet and as active only while its last packet was valid."""
     return two_wire and role in KINDS[kind].valid_roles
+
+
+def _held(p: PortView) -> int:
+    """A graded port's value: its last packet while active, else 0 (a silent module is strength 0)."""
+    return p.last if p.active else 0
+
+
+def _valve(ports, types, t):
+    d, i = ports
+    return d.present or i.present, G.valve(_held(d), _held(i), t)
+
+
+def _vinhibit(ports, types, t):
+    d, i = ports
+    return i.present, G.inhibit(_held(d), types[0], _held(i), t)
+
+
+def _cluster(ports, types, t):
+    return any(p.present for p in ports), G.cluster([_held(p) for p in ports], t)
 
 
 # Generated-code form of each kind: LIR views (present, value, active, last) -> LIR (present, value).
@@ -165,4 +189,16 @@ KINDS: dict[str, NodeKind] = {k.name: k for k in (
              "Brooks' 1986 packet model: one dominant packet seizes the node for a fixed time (figure 2-6a)", _lock,
              _l_lock, "first", ("dominant", "inferior"), lockout=True, valid_roles=("dominant",)),
 )}
+for _k in (
+    NodeKind("valve", "V", ("dominant", "inferior"), ("dominant", "inferior"),
+             "valve suppressor: D = D2 + D1 (1 - S2), S = S2 + S1 (1 - S2) (figure 6-4)", _valve, None,  # type: ignore[arg-type]
+             "all", graded=True),
+    NodeKind("vinhibit", "VI", ("dominant", "inferior"), ("dominant", "inferior"),
+             "valve inhibitor: v = v1 (1 - v2), v2 the dominant's strength (figure 6-3)", _vinhibit, None,  # type: ignore[arg-type]
+             "first", ("inferior",), graded=True),
+    NodeKind("cluster", "A", ("input",), ("input",),
+             "augmentation cluster: v = v1 + v2 - v1 v2 (figure 6-3)", _cluster, None,  # type: ignore[arg-type]
+             "all", graded=True),
+):
+    KINDS[_k.name] = _k
 BY_SYMBOL = {k.symbol: k for k in KINDS.values()}

@@ -19,6 +19,7 @@ from .source import SourceFile, Span
 
 _FRIENDLY = {
     "NAME": "a name", "INT": "an integer", "QUANTITY": "a quantity with a unit (e.g. 100 ms)",
+    "DECIMAL": "a fraction (e.g. 0.25)",
     "STRING": 'a "string"', "$END": "end of file",
 }
 
@@ -118,6 +119,12 @@ class _Builder(Transformer):
     @v_args(meta=True)
     def type_twowire(self, meta, c):
         return A.TTwoWire(self._span(meta), [(str(t), self._tok(t)) for t in c])
+
+    @v_args(meta=True)
+    def type_graded(self, meta, c):
+        n, a, b = c
+        return A.TGraded(self._span(meta), None if n is None else _int(n),
+                         None if a is None else [(str(t), self._tok(t)) for t in (a, b)])
 
     @v_args(meta=True)
     def type_record(self, meta, c):
@@ -364,6 +371,9 @@ class _Builder(Transformer):
 
     def quantity(self, c):
         return self._quantity(c[0])
+
+    def fraction_lit(self, c):
+        return A.FractionLit(self._tok(c[0]), Fraction(str(c[0])), str(c[0]))
 
     def _quantity(self, tok: Token) -> A.QuantityLit:
         text = str(tok)

@@ -107,6 +107,34 @@ class TwoWireT(Type):
 
 
 @dataclass(frozen=True)
+class GradedT(Type):
+    """A graded command (TR 1151 §6.4): a fraction in [0, 1] in fixed point with `frac`
+    fraction bits (one = 2**frac, held in frac + 1 bits), or, with `wires`, a dual unary
+    bundle (L, R): L in the high frac + 1 bits, R in the low ones; direction D = L - R,
+    strength S = L + R.  Operations: herbertc/graded.py and docs/semantics.md, "Graded values"."""
+
+    frac: int = 15
+    name: str = ""
+    wires: tuple[str, str] | None = None
+
+    @property
+    def one(self) -> int:
+        return 1 << self.frac
+
+    @property
+    def width(self) -> int:  # type: ignore[override]
+        return (self.frac + 1) * (2 if self.wires else 1)
+
+    def strength(self) -> "GradedT":
+        return GradedT(self.frac)
+
+    def __str__(self) -> str:
+        if self.wires:
+            return self.name
+        return "graded" if self.frac == 15 else f"graded[{self.frac}]"
+
+
+@dataclass(frozen=True)
 class RecordT(Type):
     name: str
     fields: tuple[tuple[str, Type], ...]
@@ -170,4 +198,6 @@ def fmt_value(v: int, t: Type) -> str:
         return {0b00: "none", 0b01: lo, 0b10: hi, 0b11: "stay"}.get(v, str(v))
     if isinstance(t, BitsT):
         return format(v, f"0{t.width}b")
+    if isinstance(t, GradedT) and t.wires:  # the two unary bundles' counts, L:R
+        return f"{v >> (t.frac + 1)}:{v & ((1 << (t.frac + 1)) - 1)}"
     return str(v)

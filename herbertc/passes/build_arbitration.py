@@ -17,7 +17,7 @@ from ..nodes import KINDS
 from ..suggest import did_you_mean
 from ..source import Span
 from ..namespaces import Ambiguous
-from ..types import BIT, EnumT, IntT, TwoWireT
+from ..types import BIT, EnumT, GradedT, IntT, TwoWireT
 from .check_types import ERR
 from .durations import to_dur
 from .context import PassContext
@@ -134,6 +134,8 @@ class Builder:
         kind, wire = "suppress", None
         if lock is not None:
             kind = "lock"
+        if isinstance(d_t, GradedT) or isinstance(i_t, GradedT):
+            return self.valve(dom, inf, span, hold, lock)
         if d_t != i_t:
             if d_t == BIT and isinstance(i_t, TwoWireT) and isinstance(d_ent, ir.Output) and d_ent.wire in i_t.wires:
                 kind, wire = "partial", d_ent.wire
@@ -145,6 +147,40 @@ class Builder:
                                       "(-> ACT.WIRE) partially suppresses a two-wire bundle")
         return self.new_node(kind, span, i_t, [ir.Port("dominant", d_ent), ir.Port("inferior", i_ent)],
                              d_mods + i_mods, hold=hold, lock=lock, wire=wire, bundle=i_t, timed_mods=d_mods)
+
+    def valve(self, dom, inf, span, hold, lock):
+        """`a > b` on graded commands: a valve suppressor (figure 6-4), mixing instead of switching."""
+        (d_ent, d_t, d_mods), (i_ent, i_t, i_mods) = dom, inf
+        if lock is not None:
+            return self.fail("E0404", "a valve suppressor mixes graded commands; it has no lock", span)
+        if d_t != i_t:
+            return self.fail("E0201", f"a valve suppressor mixes two commands of one graded type, not {_name(dom)} "
+                             f"({d_t}) and {_name(inf)} ({i_t})", span,
+                             help="give both modules the actuator's graded type (docs/graded.md)")
+        return self.new_node("valve", span, i_t, [ir.Port("dominant", d_ent), ir.Port("inferior", i_ent)],
+                             d_mods + i_mods, hold=hold, timed_mods=d_mods + i_mods)
+
+    def graded_call(self, e: A.ArbCall, args, hold):
+        """inhibit() and augment() of graded commands: the valve inhibitor and the augmentation cluster."""
+        mods = [m for a in args for m in a[2]]
+        t = args[-1][1] if e.func == "inhibit" else args[0][1]
+        if e.func == "inhibit":
+            (d_ent, d_t, _), (i_ent, i_t, _) = args
+            if not isinstance(d_t, GradedT) or not isinstance(i_t, GradedT) or d_t.frac != i_t.frac:
+                return self.fail("E0201", f"a valve inhibitor's dominant sets how much {_name(args[1])} ({i_t}) "
+                                 f"passes, so it must be a strength of its resolution, not {_name(args[0])} ({d_t})",
+                                 e.span, help=f"send {i_t.strength() if isinstance(i_t, GradedT) else 'graded'} from "
+                                 f"{_name(args[0])}, or inhibit a switched command with a switched one")
+            return self.new_node("vinhibit", e.span, i_t, [ir.Port("dominant", d_ent), ir.Port("inferior", i_ent)],
+                                 mods, hold=hold, timed_mods=mods)
+        if e.func == "augment":
+            if any(a[1] != t for a in args):
+                return self.fail("E0201", "an augmentation cluster adds commands of one graded type, not "
+                                 + ", ".join(sorted({str(a[1]) for a in args})), e.span)
+            return self.new_node("cluster", e.span, t, [ir.Port("input", a[0]) for a in args], mods, hold=hold,
+                                 timed_mods=mods)
+        return self.fail("E0201", f"{e.func}() works on wires, not on the graded {t}", e.span,
+                         help="graded commands are mixed by `>` (valve), inhibit() and augment()")
 
     def call(self, e: A.ArbCall):
         if e.func not in CALLS:
@@ -172,6 +208,8 @@ class Builder:
             return self.fail("E0404", "augment() takes two or more inputs", e.span)
         if e.func == "suppress":
             return self.suppress(args[0], args[1], e.span, hold, lock)
+        if any(isinstance(a[1], GradedT) for a in args):
+            return self.graded_call(e, args, hold)
         types = {a[1] for a in args}
         if len(types) != 1:
             return self.fail("E0201", f"{e.func}() inputs must share one type, not {', '.join(sorted(map(str, types)))}", e.span)

@@ -14,7 +14,8 @@ from .. import ast as A
 from .. import ir
 from ..suggest import did_you_mean
 from ..evaluator import eval_pure
-from ..types import (BIT, BitT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
+from .. import graded as G
+from ..types import (BIT, BitT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
 from .context import PassContext
@@ -27,6 +28,7 @@ class _Err(Type):
 
 
 ERR = _Err()
+GRADED_CALLS = {"frac": 2, "strength": 1}  # plus a dual bundle's names as constructors: left(s)
 BUILTINS = {"held": 2, "rise": 1, "fall": 1, "prev": 1, "updated": 1, "count": 1, "any": 1, "all": 1, "rotl": 2, "rotr": 2,
             "shl": 2, "shr": 2, "grow": 1, "erode": 1, "first": 1, "min": 2, "max": 2, "abs": 1}
 STATEFUL = {"held", "rise", "fall", "prev"}
@@ -76,13 +78,21 @@ class Checker:
                 return self.err("E0203", f"constant {v} does not fit {t}", e.span)
             e.ty, e.folded = t, v
             return t
+        if isinstance(t, GradedT) and not t.wires:  # 0 and 1 are strengths: none and full
+            if v not in (0, 1):
+                return self.err("E0203", f"constant {v} is out of range for {t} (0..1)", e.span,
+                                help="a strength is a fraction from 0 to 1, e.g. 0.25; frac(a, b) makes one from counts")
+            e.ty, e.folded = t, v * t.one
+            return t
         return e.ty
 
     def _check(self, e: A.Expr, exp: Type | None) -> Type:
+        if isinstance(e, A.FractionLit):
+            return self._fraction(e, exp)
         if isinstance(e, A.IntLit):
             e.folded = e.value
             if exp is not None and not (isinstance(exp, IntT) and exp.literal):
-                if isinstance(exp, (IntT, BitT, BitsT)):
+                if isinstance(exp, (IntT, BitT, BitsT)) or isinstance(exp, GradedT) and not exp.wires:
                     e.ty = int_type_for(e.value)
                     return self._fit(e, e.value, exp)
             return int_type_for(e.value)
@@ -322,8 +332,53 @@ class Checker:
             return self.err("E0204", "`~` of an untyped constant has no width", e.span, help="write it with a type, e.g. ~u8(5)")
         return t
 
+    def _fraction(self, e: A.FractionLit, exp: Type | None) -> Type:
+        if exp is ERR:
+            return ERR
+        if not isinstance(exp, GradedT) or exp.wires:
+            return self.err("E0201", f"{e.text} is a graded strength, but this value is "
+                            f"{exp if exp is not None else 'not graded'}", e.span,
+                            help=f"make a {exp} command with {exp.wires[0]}({e.text}) or {exp.wires[1]}({e.text})"
+                            if isinstance(exp, GradedT) else "fractions exist only as graded values (docs/graded.md)")
+        if not 0 <= e.value <= 1:
+            return self.err("E0203", f"constant {e.text} is out of range for {exp} (0..1)", e.span)
+        e.folded = G.counts(e.value, exp.frac)
+        return exp
+
+    def _graded_binary(self, e: A.Binary, exp: Type | None) -> Type:
+        """A binary operator on strengths: + (saturating), - (saturating at 0), * (product), comparisons."""
+        want = exp if isinstance(exp, GradedT) and not exp.wires and e.op in ("+", "-", "*") else None
+        if want is None and isinstance(e.left, A.FractionLit):  # `0.5 < s`: s gives the resolution
+            b = self.check(e.right)
+            a = self.check(e.left, b if isinstance(b, GradedT) else None)
+        else:
+            a = self.check(e.left, want)
+            b = self.check(e.right, want or (a if isinstance(a, GradedT) else None))
+            if _lit(a) and isinstance(b, GradedT):
+                a = self.adapt(e.left, b)
+        return self._graded_tail(e, a, b)
+
+    def _graded_tail(self, e: A.Binary, a: Type, b: Type) -> Type:
+        if ERR in (a, b):
+            return ERR
+        if _lit(b) and isinstance(a, GradedT):
+            b = self.adapt(e.right, a)
+            if b is ERR:
+                return ERR
+        if a != b or not isinstance(a, GradedT) or a.wires:
+            return self.err("E0201", f"`{e.op}` combines two strengths of one resolution, not {a} and {b}", e.span,
+                            help="a dual bundle's strengths are x.WIRE and strength(x); frac(a, b) makes a strength")
+        if e.op not in ("+", "-", "*", "==", "!=", "<", "<=", ">", ">="):
+            return self.err("E0201", f"`{e.op}` is not defined on graded values", e.span,
+                            help="strengths have +, - (both saturating), * (the product), comparisons, min and max")
+        if e.left.folded is not None and e.right.folded is not None:
+            e.folded = int(G.binop(e.op, e.left.folded, e.right.folded, a.frac))
+        return a if e.op in ("+", "-", "*") else BIT
+
     def _binary(self, e: A.Binary, exp: Type | None) -> Type:
         op = e.op
+        if (isinstance(exp, GradedT) and op in ("+", "-", "*")) or isinstance(e.left, A.FractionLit):
+            return self._graded_binary(e, exp)
         if op in ("and", "or"):
             for side in (e.left, e.right):
                 t = self.check(side, BIT)
@@ -357,6 +412,8 @@ class Checker:
             b = self.check(e.right, right_exp if not isinstance(right_exp, RecordT) else None)
         if _lit(a) and not _lit(b) and b is not ERR:
             a = self.adapt(e.left, b)
+        if isinstance(a, GradedT) or isinstance(b, GradedT):
+            return self._graded_tail(e, a, b)
         if ERR in (a, b):
             return ERR
         if isinstance(a, RecordT) or isinstance(b, RecordT):
@@ -413,8 +470,45 @@ class Checker:
         if all(k.folded is not None for k in kids):
             e.folded = eval_pure(e, {k: k.folded for k in kids})
 
+    def _graded_call(self, e: A.Call, exp: Type | None) -> Type:
+        f = e.func
+        n = GRADED_CALLS.get(f, 1)
+        if len(e.args) != n:
+            return self.err("E0105", f"{f}() takes {n} argument{'s' if n > 1 else ''}, not {len(e.args)}", e.span)
+        if f == "frac":  # the ratio of two integers as a strength
+            res = exp if isinstance(exp, GradedT) and not exp.wires else GradedT()
+            ts = [self.check(a) for a in e.args]
+            if ERR in ts:
+                return ERR
+            if not all(isinstance(t, IntT) for t in ts):
+                return self.err("E0201", f"frac(a, b) divides two integers, not {ts[0]} and {ts[1]}", e.span)
+            for a, t in zip(e.args, ts):
+                if _lit(t):
+                    a.ty = IntT(t.signed, t.width)
+            if all(a.folded is not None for a in e.args):
+                e.folded = G.frac(e.args[0].folded, e.args[1].folded, res.frac)
+            return res
+        if f == "strength":
+            t = self.check(e.args[0])
+            if t is ERR:
+                return ERR
+            if not isinstance(t, GradedT):
+                return self.err("E0201", f"strength() is a graded command's S = L + R, not defined on {t}", e.args[0].span)
+            return t.strength()
+        assert isinstance(exp, GradedT) and exp.wires  # a bundle's name: left(s) makes (s, 0)
+        t = self.check(e.args[0], exp.strength())
+        if t is ERR:
+            return ERR
+        if t != exp.strength():
+            return self.err("E0201", f"{f}(s) takes a strength ({exp.strength()}), not {t}", e.args[0].span)
+        if e.args[0].folded is not None:
+            e.folded = G.make(exp, f, e.args[0].folded)
+        return exp
+
     def _call(self, e: A.Call, exp: Type | None) -> Type:
         f = e.func
+        if f in GRADED_CALLS or isinstance(exp, GradedT) and exp.wires and f in exp.wires:
+            return self._graded_call(e, exp)
         cast = parse_int_type(f)
         if cast is not None or (f.startswith("bits") and f[4:].isdigit()):
             if len(e.args) != 1:
@@ -475,12 +569,14 @@ class Checker:
                 return self.err("E0201", f"{f}() needs a bit, not {t}", e.args[0].span)
             return BIT
         if f in ("min", "max"):
-            ta = self.check(e.args[0], exp if isinstance(exp, IntT) else None)
+            ta = self.check(e.args[0], exp if isinstance(exp, IntT) or isinstance(exp, GradedT) and not exp.wires else None)
             tb = self.check(e.args[1], None if _lit(ta) else ta)
             if _lit(ta) and not _lit(tb):
                 ta = self.adapt(e.args[0], tb)
             if ERR in (ta, tb):
                 return ERR
+            if isinstance(ta, GradedT) and ta == tb and not ta.wires:
+                return ta  # of two strengths: exact
             if not isinstance(ta, IntT) or not isinstance(tb, IntT):
                 return self.err("E0201", f"{f}() needs integers, not {ta} and {tb}", e.span)
             return self._unify(ta, tb, e.span, f"the arguments of {f}()")
@@ -541,6 +637,10 @@ class Checker:
             if e.name not in bt.wires:
                 return self.err("E0107", f"{bt} has wires {bt.wires[0]} and {bt.wires[1]}, not '{e.name}'", e.span)
             return BIT
+        if isinstance(bt, GradedT) and bt.wires:
+            if e.name not in bt.wires:
+                return self.err("E0107", f"{bt} has bundles {bt.wires[0]} and {bt.wires[1]}, not '{e.name}'", e.span)
+            return bt.strength()
         return self.err("E0107", f"{bt} has no fields", e.span)
 
     # ------------------------------------------------------------- declarations
@@ -695,4 +795,7 @@ def _command_help(t: Type) -> str | None:
         return f"{t} commands are: {', '.join(t.labels)}"
     if isinstance(t, TwoWireT):
         return f"{t} commands are: {t.wires[0]}, {t.wires[1]}, stay, none (or drive one wire: -> ACTUATOR.{t.wires[0]})"
+    if isinstance(t, GradedT):
+        return (f"{t} commands are {t.wires[0]}(s) and {t.wires[1]}(s), s a strength" if t.wires else
+                "a strength is a fraction 0..1 (0.25, frac(a, b))")
     return None

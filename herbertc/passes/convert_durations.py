@@ -7,7 +7,7 @@ arbitration pass.)
 from __future__ import annotations
 
 from .. import ir
-from ..types import BitT, EnumT, IntT, TwoWireT
+from ..types import BitT, EnumT, GradedT, IntT, TwoWireT
 from .durations import to_dur
 from .context import PassContext
 
@@ -54,6 +54,10 @@ def run(ctx: PassContext) -> None:
             a.idle = t.labels.index(label)
         elif isinstance(t, TwoWireT) and t.code(label) is not None:
             a.idle = t.code(label)
+        elif isinstance(t, GradedT) and label in ("0", "1"):  # silent (strength 0), or a scalar's full strength
+            if label == "1" and t.wires:
+                ctx.diags.error("E0206", f"a graded bundle idles at 0 (no bundle active), not 1", span)
+            a.idle = t.one if label == "1" and not t.wires else 0
         elif isinstance(t, (IntT, BitT)) and label.lstrip("-").isdigit():
             v = int(label)
             if isinstance(t, IntT) and not t.fits(v) or isinstance(t, BitT) and v not in (0, 1):
@@ -69,4 +73,6 @@ def _idle_help(a: ir.Actuator) -> str:
         return f"add `idle LABEL` with one of {', '.join(t.labels)}, or `idle last` to keep the last command"
     if isinstance(t, TwoWireT):
         return f"add `idle stay`, `idle none` (no valid command), `idle {t.wires[0]}`, `idle {t.wires[1]}` or `idle last`"
+    if isinstance(t, GradedT):
+        return "add `idle 0` (strength 0: no command) or `idle last`"
     return "add `idle VALUE` or `idle last`"

@@ -13,7 +13,7 @@ from .. import ast as A
 from .. import ir
 from ..namespaces import SEP, short
 from ..source import Span
-from ..types import (BIT, BitsT, EnumT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, Unit,
+from ..types import (BIT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, Unit,
                      parse_int_type)
 from ..units import dimension, si
 from .context import PassContext
@@ -196,6 +196,18 @@ def resolve_type(ctx: PassContext, te: A.TypeExpr | None, owner: str) -> Type | 
         if a == b or {a, b} & {"stay", "none"}:
             ctx.diags.error("E0205", "a two-wire bundle needs two distinct wire names (not 'stay' or 'none')", te.span)
         return TwoWireT(owner, (a, b))
+    if isinstance(te, A.TGraded):
+        n = 15 if te.frac is None else te.frac
+        if not 1 <= n <= 15:
+            ctx.diags.error("E0202", f"graded[{n}] is out of range: 1..15 fraction bits", te.span,
+                            help="the product of two strengths must fit 31 bits (docs/semantics.md, 'Graded values')")
+            n = min(max(n, 1), 15)
+        if te.wires is None:
+            return GradedT(n)
+        (a, _), (b, _) = te.wires
+        if a == b:
+            ctx.diags.error("E0205", "a graded bundle needs two distinct bundle names", te.span)
+        return GradedT(n, owner, (a, b))
     if isinstance(te, A.TRecord):
         fields = []
         names = set()
@@ -261,9 +273,10 @@ def _text(e: A.Expr) -> str:
 
 def _sensor(ctx: PassContext, d: A.SensorDecl) -> None:
     t = resolve_type(ctx, d.type_expr, d.name)
-    if isinstance(t, (EnumT, TwoWireT)):
+    if isinstance(t, (EnumT, TwoWireT, GradedT)):
         ctx.diags.error("E0201", f"sensor '{d.name}' cannot have type {t}; sensors are bits, integers, bit vectors or records",
-                        d.type_expr.span)
+                        d.type_expr.span, help="a sensor reads counts: make a strength with frac(x, FULL_SCALE)"
+                        if isinstance(t, GradedT) else None)
     s = ir.Sensor(d.name, d.span, t)
     if d.rate is not None:
         if d.rate.unit != "Hz" or d.rate.value <= 0:
