@@ -341,6 +341,8 @@ class Evaluator:
                 return G.frac(args[0], args[1], t0.frac)
             if f == "strength":
                 return G.strength(args[0], e.args[0].ty)
+            if t0.wires and f == t0.name:
+                return G.pack(args[0], args[1], t0.frac)
             if t0.wires and f in t0.wires:
                 return G.make(t0, f, args[0])
         if f == "updated":

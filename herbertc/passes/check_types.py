@@ -472,7 +472,7 @@ class Checker:
 
     def _graded_call(self, e: A.Call, exp: Type | None) -> Type:
         f = e.func
-        n = GRADED_CALLS.get(f, 1)
+        n = GRADED_CALLS.get(f, 2 if isinstance(exp, GradedT) and f == exp.name else 1)
         if len(e.args) != n:
             return self.err("E0105", f"{f}() takes {n} argument{'s' if n > 1 else ''}, not {len(e.args)}", e.span)
         if f == "frac":  # the ratio of two integers as a strength
@@ -495,19 +495,24 @@ class Checker:
             if not isinstance(t, GradedT):
                 return self.err("E0201", f"strength() is a graded command's S = L + R, not defined on {t}", e.args[0].span)
             return t.strength()
-        assert isinstance(exp, GradedT) and exp.wires  # a bundle's name: left(s) makes (s, 0)
-        t = self.check(e.args[0], exp.strength())
-        if t is ERR:
-            return ERR
-        if t != exp.strength():
-            return self.err("E0201", f"{f}(s) takes a strength ({exp.strength()}), not {t}", e.args[0].span)
-        if e.args[0].folded is not None:
-            e.folded = G.make(exp, f, e.args[0].folded)
+        assert isinstance(exp, GradedT) and exp.wires  # a bundle's name: left(s) makes (s, 0); Steer(l, r) both
+        for a in e.args:
+            t = self.check(a, exp.strength())
+            if t is ERR:
+                return ERR
+            if t != exp.strength():
+                return self.err("E0201", f"{f}() takes strengths ({exp.strength()}), not {t}", a.span)
+        if all(a.folded is not None for a in e.args):
+            vals = [a.folded for a in e.args]
+            e.folded = G.pack(vals[0], vals[1], exp.frac) if f == exp.name else G.make(exp, f, vals[0])
         return exp
 
     def _call(self, e: A.Call, exp: Type | None) -> Type:
         f = e.func
-        if f in GRADED_CALLS or isinstance(exp, GradedT) and exp.wires and f in exp.wires:
+        named = self.c.types.get(f)
+        if isinstance(named, GradedT) and named.wires:  # Steer(l, r): the type names its commands
+            exp = named
+        if f in GRADED_CALLS or isinstance(exp, GradedT) and exp.wires and f in (*exp.wires, exp.name):
             return self._graded_call(e, exp)
         cast = parse_int_type(f)
         if cast is not None or (f.startswith("bits") and f[4:].isdigit()):

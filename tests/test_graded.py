@@ -1,0 +1,181 @@
+"""Graded arbitration (TR 1151 §6.4): the fixed-point operations bit for bit, the valve
+suppressor / inhibitor / augmentation cluster against the seed's unary-bundle model with
+random wire assignment (figure 6-3), and the figure-6-2 two-wire case as the graded
+node's limit, on every backend."""
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from helpers import compile_text, run
+from herbertc import graded as G
+from herbertc.types import GradedT
+
+ONE = 1 << 15
+DUAL = GradedT(15, "Steer", ("left", "right"))
+RNG_COMPONENT = 611  # this test's component id in default_rng([seed, COMPONENT, i])
+
+
+# ------------------------------------------------------------------ the fixed-point operations
+def test_operations_bit_for_bit():
+    assert G.mul(ONE, ONE, 15) == ONE
+    assert G.mul(ONE // 2, ONE // 2, 15) == ONE // 4
+    assert G.mul(3, 5, 15) == 0  # floor: 15 / 32768
+    assert G.mul(ONE - 1, ONE - 1, 15) == ONE - 2  # (2**15 - 1)**2 >> 15 = 32766
+    assert G.add(ONE - 1, 2, 15) == ONE  # saturates at one
+    assert G.sub(5, 9, 15) == 0  # saturates at zero
+    assert G.frac(1, 3, 15) == 10922  # floor(32768 / 3)
+    assert G.frac(7, 5, 15) == ONE and G.frac(-1, 5, 15) == 0 and G.frac(3, 0, 15) == 0
+    assert G.counts(__import__("fractions").Fraction(1, 3), 4) == 5  # 16 / 3 = 5.33 -> 5
+    assert G.cluster([ONE // 2, ONE // 2], GradedT(15)) == 3 * ONE // 4  # v1 + v2 - v1 v2
+    assert G.inhibit(ONE // 4, GradedT(15), ONE, GradedT(15)) == 3 * ONE // 4  # v1 (1 - v2)
+    # a dual valve: D = D2 + D1 (1 - S2), S = S2 + S1 (1 - S2)
+    d, i = G.pack(ONE // 4, 0, 15), G.pack(0, ONE, 15)
+    l, r = G.unpack(G.valve(d, i, DUAL), 15)
+    assert (l, r) == (ONE // 4, 3 * ONE // 4)
+    # an over-strong dominant (L2 + R2 > 1, from a cluster) blocks the inferior entirely
+    assert G.unpack(G.valve(G.pack(ONE, ONE, 15), G.pack(ONE, 0, 15), DUAL), 15) == (ONE, ONE)
+
+
+@pytest.mark.parametrize("n", [1, 4, 15])
+def test_results_stay_in_range(n):
+    t, one = GradedT(n, "S", ("a", "b")), 1 << n
+    vals = sorted({0, 1, one // 3, one // 2, one - 1, one})
+    for l2, r2, l1, r1 in itertools.product(vals, repeat=4):
+        for v in (G.valve(G.pack(l2, r2, n), G.pack(l1, r1, n), t),
+                  G.cluster([G.pack(l2, r2, n), G.pack(l1, r1, n)], t)):
+            assert all(0 <= x <= one for x in G.unpack(v, n))
+        assert 0 <= G.valve(l2, l1, GradedT(n)) <= one
+
+
+# ------------------------------------------------------------------ figure 6-3: the unary model
+M = 10_000  # wires per bundle
+
+
+def _slots(rng, left: float, right: float) -> np.ndarray:
+    """One dual unary bundle: M wire slots, a fraction `left` carrying L, `right` carrying R
+    (disjoint: L + R <= 1), 0 off, 1 left, 2 right, in random slots."""
+    s = np.zeros(M, dtype=np.int8)
+    nl, nr = round(left * M), round(right * M)
+    s[:nl], s[nl:nl + nr] = 1, 2
+    return rng.permutation(s)
+
+
+def _surface(rng, dom: np.ndarray, inf: np.ndarray) -> tuple[float, float]:
+    """Figure 6-3/6-4: both bundles mapped randomly and independently onto M nodes; on each
+    node the figure-6-2 gates: L = L2 or (L1 and not R2 and not L2), likewise R."""
+    d = dom[rng.permutation(M)]
+    i = inf[rng.permutation(M)]
+    left = (d == 1) | ((i == 1) & (d == 0))
+    right = (d == 2) | ((i == 2) & (d == 0))
+    return left.mean(), right.mean()
+
+
+def _tolerance(p: float) -> float:
+    return 4 * math.sqrt(max(p * (1 - p), 1 / M) / M) + 2 / ONE  # 4 sigma plus the fixed-point floor
+
+
+CASES = [(0.2, 0.1, 0.5, 0.0), (0.0, 0.7, 0.3, 0.3), (0.45, 0.45, 0.9, 0.05), (0.1, 0.0, 0.0, 1.0),
+         (0.0, 0.0, 0.6, 0.4), (1.0, 0.0, 0.0, 1.0), (0.33, 0.17, 0.25, 0.5)]
+
+
+@pytest.mark.parametrize("k, case", list(enumerate(CASES)))
+def test_valve_suppressor_matches_the_random_wire_model(k, case):
+    l2, r2, l1, r1 = case
+    rng = np.random.default_rng([2026, RNG_COMPONENT, k])
+    left, right = _surface(rng, _slots(rng, l2, r2), _slots(rng, l1, r1))
+    q = [G.counts(__import__("fractions").Fraction(x).limit_denominator(M), 15) for x in case]
+    gl, gr = (x / ONE for x in G.unpack(G.valve(G.pack(q[0], q[1], 15), G.pack(q[2], q[3], 15), DUAL), 15))
+    # the closed form, D = D2 + D1 (1 - S2) and S = S2 + S1 (1 - S2), and the graded node
+    D = (l2 - r2) + (l1 - r1) * (1 - (l2 + r2))
+    S = (l2 + r2) + (l1 + r1) * (1 - (l2 + r2))
+    assert abs((left - right) - D) <= _tolerance(abs(D)) * 2, (left, right, D)
+    assert abs((left + right) - S) <= _tolerance(S) * 2, (left, right, S)
+    assert abs(gl - left) <= _tolerance(left) and abs(gr - right) <= _tolerance(right), (gl, gr, left, right)
+
+
+@pytest.mark.parametrize("v1, v2", [(0.3, 0.6), (0.05, 0.05), (0.8, 0.5), (0.5, 1.0)])
+def test_inhibition_and_augmentation_clusters_match_the_random_wire_model(v1, v2):
+    rng = np.random.default_rng([2026, RNG_COMPONENT, 100 + int(v1 * 100) + int(v2 * 10)])
+    a = rng.permutation(np.arange(M) < round(v1 * M))
+    b = rng.permutation(np.arange(M) < round(v2 * M))
+    perm = rng.permutation(M)
+    inhibited = (a & ~b[perm]).mean()  # AND-NOT nodes: inferior a, dominant b
+    augmented = (a | b[perm]).mean()  # OR nodes
+    t = GradedT(15)
+    q1, q2 = round(v1 * ONE), round(v2 * ONE)
+    assert abs(G.inhibit(q2, t, q1, t) / ONE - inhibited) <= _tolerance(inhibited)
+    assert abs(G.cluster([q1, q2], t) / ONE - augmented) <= _tolerance(augmented)
+
+
+# ------------------------------------------------------------------ figure 6-2 as the limit
+SRC62 = """
+circuit graded62
+type Steer = graded[1] { left, right }
+sensor c1 : u8
+sensor c2 : u8
+actuator steer : Steer idle 0
+module l1 -> steer {
+  output Steer(if c1 >= 2 then 1 else 0, if c1 % 2 == 1 then 1 else 0)
+}
+module l2 -> steer {
+  output Steer(if c2 >= 2 then 1 else 0, if c2 % 2 == 1 then 1 else 0)
+}
+steer <- l2 > l1
+"""
+
+
+def test_two_wire_case_is_the_limit_of_the_valve(backend):
+    """With one wire per bundle (strengths 0 or 1) the valve is figure 6-2's gate network:
+    L = L2 or (L1 and not R2), R = R2 or (R1 and not L2), over all 16 pairs."""
+    c = compile_text(SRC62, "graded62")
+    pairs = list(itertools.product(range(4), range(4)))
+    r = run(c, [{"c1": a, "c2": b} for a, b in pairs], backend)
+    for t, (a, b) in enumerate(pairs):
+        l1, r1, l2, r2 = a >> 1, a & 1, b >> 1, b & 1
+        want = (int(l2 or (l1 and not r2)), int(r2 or (r1 and not l2)))
+        assert r.at("steer", t) == f"{want[0] * 2}:{want[1] * 2}", (t, a, b)
+
+
+SRC = """
+circuit valves
+clock 10 Hz
+sensor near : u8
+sensor far : u8
+type Steer = graded { left, right }
+actuator steer : Steer idle 0
+actuator urge : graded idle 0
+module hug -> steer {
+  output right(frac(far, 255))
+}
+module veer -> steer, urge {
+  when near > 10
+  output steer = left(0.5 * frac(near, 100))
+  output urge = 1 - frac(near, 255)
+}
+module calm -> urge {
+  output 0.25
+}
+module brake -> urge {
+  when far > 200
+  output strength(Steer(0.5, 0.25))
+}
+steer <- veer > hug
+urge <- inhibit(brake, augment(veer, calm))
+"""
+
+
+def test_valve_chain_in_a_circuit(backend):
+    c = compile_text(SRC, "valves")
+    seq = [{"near": 0, "far": 0}, {"near": 50, "far": 255}, {"near": 5, "far": 255}, {"near": 200, "far": 100}]
+    r = run(c, seq, backend)
+    # tick 1: veer left 0.25 over hug right 1: L = 0.25, R = 1 (1 - 0.25)
+    assert r.at("steer", 1) == f"{ONE // 4}:{3 * ONE // 4}"
+    assert r.at("steer", 2) == f"0:{ONE}"  # veer silent: hug alone
+    assert r.raw("urge", 0) == ONE // 4  # calm alone
+    veer = ONE - G.frac(50, 255, 15)
+    assert r.raw("urge", 1) == G.inhibit(3 * ONE // 4, GradedT(), G.cluster([veer, ONE // 4], GradedT()), GradedT())
+    assert r.at("steer.winner", 1) == "veer+hug"
