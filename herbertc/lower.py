@@ -20,8 +20,9 @@ from dataclasses import dataclass, field
 
 from . import ast as A
 from . import ir
+from . import lower_graded as LG
 from .nodes import KINDS, valid_only
-from .types import IntT, RecordT, TwoWireT, Type, wrap
+from .types import GradedT, IntT, RecordT, TwoWireT, Type, wrap
 from .winners import Labels, Tables, canonical, passing
 from .wires import Column, trace_columns
 
@@ -248,6 +249,8 @@ class Lowerer:
         if isinstance(e, A.Binary):
             a, b = self.expr(e.left), self.expr(e.right)
             op = e.op
+            if isinstance(e.left.ty, GradedT):  # strengths saturate (docs/semantics.md, "Graded values")
+                return LG.expr_binop(e, a, b)
             if op in ("+", "-", "*", "&", "|", "^", "<<"):
                 if op == "<<":
                     return W(e.ty, ("call", "shl", a, b))
@@ -268,6 +271,8 @@ class Lowerer:
             if isinstance(bt, RecordT) and isinstance(e.base, A.NameRef):  # a record sensor's field
                 return self.env[f"field:{e.base.ref.name}.{e.name}"]
             v = self.expr(e.base)
+            if isinstance(bt, GradedT):
+                return LG.wire(v, bt, e.name)
             return ("call", "bit", v, ("const", 1 if e.name == bt.wires[0] else 0), ("const", 2))
         if isinstance(e, A.Call):
             return self.call(e)
@@ -288,6 +293,12 @@ class Lowerer:
         args = [self.expr(a) for a in e.args if a.ty is not None]
         if f == "updated":
             return self.env[f"upd:{e.sensor}"]
+        if isinstance(e.ty, GradedT) and (f in ("frac", "strength") or e.ty.wires and f in (*e.ty.wires, e.ty.name)):
+            if f == "frac":
+                return LG.frac(args[0], args[1], e.ty.frac)
+            if f == "strength":
+                return LG.strength(args[0], e.args[0].ty)
+            return LG.make(e.ty, f, args)
         if f in ("held", "rise", "fall"):
             state, reg = self.register(e)
             x = self.let(self.fresh(f), args[0])
@@ -395,7 +406,12 @@ class Lowerer:
             lnow = self.let(self.fresh("lock"), ("sel", ("bin", "and", views[0][0], ("bin", "==", lreg, C0)), self.ticks(n.lock), lreg))
             locked = self.let(self.fresh("locked"), ("bin", ">", lnow, C0))
             self.nxt(f"{tag}_lock", ("call", "max", ("bin", "-", lnow, C1), C0))
-        pres, val = kind.lower(views, mask, wmask, locked)
+        if kind.graded:  # §6.4: a mixing node (lower_graded.py)
+            assert isinstance(n.type, GradedT)
+            pres, val = LG.LOWER[kind.name](views, [port.source.type for port in n.ports], n.type,
+                                            lambda base, e: self.let(self.fresh(base), e))
+        else:
+            pres, val = kind.lower(views, mask, wmask, locked)
         p = self.let(f"{tag}_present", pres, f"{n.id} sends a packet")
         v = self.let(f"{tag}_value", ("sel", p, W(n.type, val), C0), f"{n.id}'s packet")
         tables = [self.tables.source(port.source) for port in n.ports]

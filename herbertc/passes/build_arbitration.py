@@ -23,7 +23,7 @@ from .durations import to_dur
 from .context import PassContext
 from .lint import _modules_under
 
-CALLS = {"suppress", "inhibit", "augment", "andnot"}  # the packet model is suppress(a, b, lock T)
+CALLS = {"suppress", "inhibit", "augment", "andnot", "valve"}  # the packet model is suppress(a, b, lock T)
 
 
 class Builder:
@@ -206,7 +206,15 @@ class Builder:
             return self.fail("E0404", f"{e.func}() takes two inputs, {'dominant then inferior' if e.func != 'andnot' else 'the input then its blocker'}; got {len(args)}", e.span)
         if e.func == "augment" and len(args) < 2:
             return self.fail("E0404", "augment() takes two or more inputs", e.span)
-        if e.func == "suppress":
+        if e.func == "valve" and len(args) != 2:
+            return self.fail("E0404", f"valve() takes two inputs, dominant then inferior; got {len(args)}", e.span)
+        if e.func == "valve" and not all(isinstance(a[1], GradedT) for a in args):
+            bad = next(a for a in args if not isinstance(a[1], GradedT))
+            return self.fail("E0201", f"valve() mixes graded commands by their strength, but {_name(bad)} sends "
+                             f"{bad[1]}, which has none", e.span,
+                             help="give the actuator a graded type (graded, or graded { left, right }) "
+                                  "or switch with `>` (suppression)")
+        if e.func in ("suppress", "valve"):
             return self.suppress(args[0], args[1], e.span, hold, lock)
         if any(isinstance(a[1], GradedT) for a in args):
             return self.graded_call(e, args, hold)

@@ -341,7 +341,8 @@ class Checker:
                             help=f"make a {exp} command with {exp.wires[0]}({e.text}) or {exp.wires[1]}({e.text})"
                             if isinstance(exp, GradedT) else "fractions exist only as graded values (docs/graded.md)")
         if not 0 <= e.value <= 1:
-            return self.err("E0203", f"constant {e.text} is out of range for {exp} (0..1)", e.span)
+            return self.err("E0203", f"constant {e.text} is out of range for {exp} (0..1)", e.span,
+                            help="a strength is a fraction from 0 (none) to 1 (full); sums saturate at 1")
         e.folded = G.counts(e.value, exp.frac)
         return exp
 
