@@ -488,11 +488,62 @@ class Gen:
                 self.lines.append(f"signal {nm} = {e}")
                 self.atoms.append((nm, T(te.kind, te.w, te.unit)))
 
+    # -- graded values (§6.4) ------------------------------------------------------------
+    def strength_expr(self, scope, depth: int, n: int) -> str:
+        """A strength of graded[n]: fractions, frac(), saturating + -, products, min/max, if."""
+        if depth <= 0 or self.p(0.3):
+            form = self.i(0, 3)
+            if form == 0:
+                return self.pick(["0", "1", "0.5", f"0.{self.i(0, 9999):04d}", f"{self.i(0, 1)}.0"])
+            a, b = self.int_expr(scope, 0)[0], self.int_expr(scope, 0)[0]
+            return f"frac({a}, {b})"
+        form = self.i(0, 6)
+        if form <= 2:
+            a, b = self.strength_expr(scope, depth - 1, n), self.strength_expr(scope, depth - 1, n)
+            return f"({a} {self.pick(['+', '-', '*'])} {b})"
+        if form == 3:
+            a, b = self.strength_expr(scope, depth - 1, n), self.strength_expr(scope, depth - 1, n)
+            return f"{self.pick(['min', 'max'])}({a}, {b})"
+        if form == 4:
+            c = self.bit_expr(scope, depth - 1)[0]
+            return f"(if {c} then {self.strength_expr(scope, depth - 1, n)} else {self.strength_expr(scope, depth - 1, n)})"
+        if form == 5 and self.duals.get(n):
+            tn, wires = self.pick(self.duals[n])
+            d = self.dual_expr(scope, depth - 1, tn, wires, n)
+            return f"strength({d})" if self.p(0.5) else f"({d}).{self.pick(wires)}"
+        return f"prev({self.strength_expr(scope, depth - 1, n)})"
+
+    def dual_expr(self, scope, depth: int, tn: str, wires: list[str], n: int) -> str:
+        form = self.i(0, 4) if depth > 0 else self.i(0, 2)
+        s = lambda: self.strength_expr(scope, max(depth - 1, 0), n)  # noqa: E731
+        if form <= 1:
+            return f"{wires[form]}({s()})"
+        if form == 2:
+            return f"{tn}({s()}, {s()})"
+        if form == 3:
+            c = self.bit_expr(scope, depth - 1)[0]
+            return (f"(if {c} then {self.dual_expr(scope, depth - 1, tn, wires, n)} "
+                    f"else {self.dual_expr(scope, depth - 1, tn, wires, n)})")
+        return f"prev({self.dual_expr(scope, depth - 1, tn, wires, n)})"
+
+    duals: dict = {}  # resolution -> [(type name, bundles)] of the graded dual types declared so far
+
     def actuator(self) -> dict:
         nm = self.name("act")
-        kind = self.pick(["enum", "twowire", "bit", "int"])
+        kind = self.pick(["enum", "twowire", "bit", "int", "graded"])
         a = {"name": nm, "kind": kind, "full": [], "one": {}, "labels": []}
-        if kind == "enum":
+        if kind == "graded":
+            n = self.pick([1, 4, 8, 15])
+            a["n"] = n
+            if self.p(0.6):
+                tn, wires = self.name("Gd"), [self.name("b"), self.name("b")]
+                self.lines.append(f"type {tn} = graded[{n}] {{ {wires[0]}, {wires[1]} }}")
+                self.duals = {**self.duals, n: self.duals.get(n, []) + [(tn, wires)]}
+                a.update(type=tn, wires=wires, dual=True)
+            else:
+                a.update(type=self.pick([f"graded[{n}]"] + (["graded"] if n == 15 else [])), dual=False)
+            idle = self.pick(["0", "last"])
+        elif kind == "enum":
             tn = self.name("E")
             labels = [self.name("l") for _ in range(self.i(2, 5))]
             self.lines.append(f"type {tn} = enum {{ {', '.join(labels)} }}")
@@ -519,6 +570,10 @@ class Gen:
         return a
 
     def output_expr(self, a: dict, scope, wire: str | None) -> str:
+        if a["kind"] == "graded":
+            if a["dual"]:
+                return self.dual_expr(scope, self.i(0, 3), a["type"], a["wires"], a["n"])
+            return self.strength_expr(scope, self.i(0, 3), a["n"])
         if wire is not None or a["kind"] == "bit":
             return self.bit_expr(scope, self.i(0, 3))[0]
         if a["kind"] == "int":
@@ -610,6 +665,8 @@ class Gen:
         if len(items) == 1:
             return items[0][0]
         ops = ["chain", "chain", "suppress", "inhibit", "lock", "andnot"]
+        if getattr(self, "_graded", False):  # valves mix: no lock, no wires to clear
+            ops = ["chain", "chain", "valve", "suppress", "inhibit"]
         if getattr(self, "_or_ok", True):  # augment ORs wires: never enumerations (E0201)
             ops.append("augment")
         op = self.pick(ops)
@@ -629,7 +686,7 @@ class Gen:
         if op == "lock":  # Brooks' packet model
             return f"suppress({a}, {b}, lock {self.dur()})"
         extra = ""
-        if op == "suppress" and self.p(0.3):
+        if op == "suppress" and self.p(0.3) and not getattr(self, "_graded", False):
             extra = f", lock {self.dur()}"
         elif self.p(0.3):
             extra = f", hold {self.dur()}"
@@ -644,13 +701,14 @@ class Gen:
         if len(part) == 1 and part[0][1]:
             return "(" + " > ".join(part[0][1]) + ")"
         t = self.tree(part)
-        if len(part) == 1 or t.startswith(("suppress(", "inhibit(", "augment(", "andnot(")) and _balanced_call(t):
+        if len(part) == 1 or t.startswith(("suppress(", "inhibit(", "augment(", "andnot(", "valve(")) and _balanced_call(t):
             return t
         return f"({t})"
 
     def arbitration(self, a: dict, full: list[tuple[str, list[str]]]) -> str | None:
         """The arbitration statement(s) for actuator a; None when one module drives it implicitly."""
-        self._or_ok = a["kind"] in ("bit", "twowire")  # augment ORs wires: E0201 on enumerations and integers
+        self._or_ok = a["kind"] in ("bit", "twowire", "graded")  # augment ORs wires (on graded: a cluster)
+        self._graded = a["kind"] == "graded"
         ones = [(nm, w) for w, mods in a["one"].items() for nm in mods]
         if len(full) == 1 and not ones and len(full[0][1]) == 1 and self.p(0.5):
             return None
@@ -744,6 +802,8 @@ def _subsystem(g: Gen, header: list[str]) -> Part:
                 read = f"{a['name']}.{g.pick(a['wires'])}"
             elif a["kind"] == "bit":
                 read = f"rise({a['name']} == 1)"
+            elif a["kind"] == "graded":
+                read = f"strength({a['name']}) > 0.5" if a["dual"] else f"{a['name']} >= 0.25"
             else:
                 read = f"{a['name']} != {max(0, a['t'].lo)}"
             taps.append(f"monostable {nm} for {g.dur()} set when {read}")

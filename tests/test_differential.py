@@ -24,7 +24,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, find, given, settings
 from hypothesis.control import current_build_context
 
 from herbertc.backend_c.build import WARN_FLAGS, find_compiler
@@ -256,3 +256,14 @@ def test_composed_cases_are_generated(case: Case):
     circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
     if case.files:
         assert "dev.hb" in [Path(f).name for f in circuit.files]
+
+
+@pytest.mark.parametrize("kind", ["valve", "vinhibit", "cluster"])
+def test_graded_networks_are_generated(kind):
+    """The campaign covers graded arbitration (§6.4): each graded node kind appears in some
+    random circuit the strategy writes (and every such circuit compiles)."""
+    def has(case: Case) -> bool:
+        circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
+        return any(n.kind == kind for n in circuit.nodes.values())
+    find(cases(50), has, settings=settings(max_examples=1500, database=None, deadline=None,
+                                           suppress_health_check=list(HealthCheck)))

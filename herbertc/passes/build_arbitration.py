@@ -456,7 +456,7 @@ def add_to_chain(ctx: PassContext, stmt: A.Arbitration, wired: dict, named: dict
         if new[1] != old.type:
             ctx.diags.error("E0201", f"cannot inhibit {old.type} with {new[1]}", stmt.span)
             return
-        made = b.new_node("inhibit", stmt.span, old.type, [ir.Port("dominant", new[0]), ir.Port("inferior", old)],
+        made = b.new_node("vinhibit" if isinstance(old.type, GradedT) else "inhibit", stmt.span, old.type, [ir.Port("dominant", new[0]), ir.Port("inferior", old)],
                           new[2] + old_src[2], timed_mods=new[2])
     else:
         made = b.suppress(new, old_src, stmt.span, None, None)

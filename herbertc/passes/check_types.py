@@ -338,8 +338,8 @@ class Checker:
         if not isinstance(exp, GradedT) or exp.wires:
             return self.err("E0201", f"{e.text} is a graded strength, but this value is "
                             f"{exp if exp is not None else 'not graded'}", e.span,
-                            help=f"make a {exp} command with {exp.wires[0]}({e.text}) or {exp.wires[1]}({e.text})"
-                            if isinstance(exp, GradedT) else "fractions exist only as graded values (docs/graded.md)")
+                            help=_dual_help(exp, e.text) if isinstance(exp, GradedT) and exp.wires else
+                            "fractions exist only as graded values (docs/graded.md)")
         if not 0 <= e.value <= 1:
             return self.err("E0203", f"constant {e.text} is out of range for {exp} (0..1)", e.span,
                             help="a strength is a fraction from 0 (none) to 1 (full); sums saturate at 1")
@@ -486,8 +486,9 @@ class Checker:
             for a, t in zip(e.args, ts):
                 if _lit(t):
                     a.ty = IntT(t.signed, t.width)
-            if all(a.folded is not None for a in e.args):
-                e.folded = G.frac(e.args[0].folded, e.args[1].folded, res.frac)
+            fa, fb = e.args[0].folded, e.args[1].folded
+            if fa is not None and fb is not None:
+                e.folded = G.frac(fa, fb, res.frac)
             return res
         if f == "strength":
             t = self.check(e.args[0])
@@ -503,8 +504,8 @@ class Checker:
                 return ERR
             if t != exp.strength():
                 return self.err("E0201", f"{f}() takes strengths ({exp.strength()}), not {t}", a.span)
-        if all(a.folded is not None for a in e.args):
-            vals = [a.folded for a in e.args]
+        vals = [a.folded for a in e.args if a.folded is not None]
+        if len(vals) == len(e.args):
             e.folded = G.pack(vals[0], vals[1], exp.frac) if f == exp.name else G.make(exp, f, vals[0])
         return exp
 
@@ -794,6 +795,11 @@ def run(ctx: PassContext) -> None:
                        help=_command_help(want))
                 t = ERR
             o.type = want if t is not ERR else ERR
+
+
+def _dual_help(t: GradedT, text: str) -> str:
+    a, b = t.wires or ("left", "right")
+    return f"make a {t} command with {a}({text}) or {b}({text})"
 
 
 def _command_help(t: Type) -> str | None:
