@@ -8,71 +8,70 @@ Every strength is in 0..ONE (ONE = 2**N, N <= 15), so products (< 2**30) and sum
 """
 from __future__ import annotations
 
-from .types import GradedT, IntT
-
-C0 = ("const", 0)
-
-
-def _w(width: int, e: tuple, signed: bool = False) -> tuple:
-    return ("wrap", signed, width, e)
+from .lir import C0, Bin, Const, Expr, Sel, Wrap, call
+from .types import GradedT
 
 
-def clamp(e: tuple, n: int) -> tuple:
-    return ("call", "min", ("call", "max", e, C0), ("const", 1 << n))
+def _w(width: int, e: Expr, signed: bool = False) -> Expr:
+    return Wrap(signed, width, e)
 
 
-def mul(a: tuple, b: tuple, n: int) -> tuple:
-    return ("call", "sar", _w(2 * n + 2, ("bin", "*", a, b)), ("const", n))
+def clamp(e: Expr, n: int) -> Expr:
+    return call("min", call("max", e, C0), Const(1 << n))
 
 
-def add(a: tuple, b: tuple, n: int) -> tuple:
-    return ("call", "min", _w(n + 3, ("bin", "+", a, b)), ("const", 1 << n))
+def mul(a: Expr, b: Expr, n: int) -> Expr:
+    return call("sar", _w(2 * n + 2, Bin("*", a, b)), Const(n))
 
 
-def sub(a: tuple, b: tuple, n: int) -> tuple:
-    return ("call", "max", _w(n + 3, ("bin", "-", a, b), True), C0)
+def add(a: Expr, b: Expr, n: int) -> Expr:
+    return call("min", _w(n + 3, Bin("+", a, b)), Const(1 << n))
 
 
-def binop(op: str, a: tuple, b: tuple, n: int) -> tuple:
+def sub(a: Expr, b: Expr, n: int) -> Expr:
+    return call("max", _w(n + 3, Bin("-", a, b), True), C0)
+
+
+def binop(op: str, a: Expr, b: Expr, n: int) -> Expr:
     if op == "+":
         return add(a, b, n)
     if op == "-":
         return sub(a, b, n)
     if op == "*":
         return mul(a, b, n)
-    return ("bin", op, a, b)  # comparisons: exact on the counts
+    return Bin(op, a, b)  # comparisons: exact on the counts
 
 
-def frac(a: tuple, b: tuple, n: int) -> tuple:
-    q = ("call", "div", _w(48, ("call", "shl", a, ("const", n))), b)
-    ok = ("bin", "and", ("bin", ">", a, C0), ("bin", ">", b, C0))
-    return ("sel", ok, ("call", "min", q, ("const", 1 << n)), C0)
+def frac(a: Expr, b: Expr, n: int) -> Expr:
+    q = call("div", _w(48, call("shl", a, Const(n))), b)
+    ok = Bin("and", Bin(">", a, C0), Bin(">", b, C0))
+    return Sel(ok, call("min", q, Const(1 << n)), C0)
 
 
-def pack(l: tuple, r: tuple, n: int) -> tuple:
-    return _w(2 * n + 2, ("bin", "|", ("call", "shl", l, ("const", n + 1)), r))
+def pack(l: Expr, r: Expr, n: int) -> Expr:
+    return _w(2 * n + 2, Bin("|", call("shl", l, Const(n + 1)), r))
 
 
-def high(v: tuple, n: int) -> tuple:
-    return ("call", "sar", v, ("const", n + 1))
+def high(v: Expr, n: int) -> Expr:
+    return call("sar", v, Const(n + 1))
 
 
-def low(v: tuple, n: int) -> tuple:
+def low(v: Expr, n: int) -> Expr:
     return _w(n + 1, v)
 
 
-def strength(v: tuple, t: GradedT) -> tuple:
+def strength(v: Expr, t: GradedT) -> Expr:
     if not t.wires:
         return v
     return add(high(v, t.frac), low(v, t.frac), t.frac)
 
 
-def wire(v: tuple, t: GradedT, name: str) -> tuple:
+def wire(v: Expr, t: GradedT, name: str) -> Expr:
     assert t.wires is not None
     return high(v, t.frac) if name == t.wires[0] else low(v, t.frac)
 
 
-def make(t: GradedT, name: str, args: list[tuple]) -> tuple:
+def make(t: GradedT, name: str, args: list[Expr]) -> Expr:
     """left(s), right(s) or Steer(l, r)."""
     n = t.frac
     assert t.wires is not None
@@ -82,20 +81,20 @@ def make(t: GradedT, name: str, args: list[tuple]) -> tuple:
 
 
 # ------------------------------------------------------------------ nodes
-def _attenuate(v: tuple, t: GradedT, s2: tuple, let) -> tuple:
+def _attenuate(v: Expr, t: GradedT, s2: Expr, let) -> Expr:
     n = t.frac
-    k = let("k", _w(n + 3, ("bin", "-", ("const", t.one), ("call", "min", s2, ("const", t.one))), True))
+    k = let("k", _w(n + 3, Bin("-", Const(t.one), call("min", s2, Const(t.one))), True))
     if not t.wires:
         return mul(v, k, n)
     return pack(mul(high(v, n), k, n), mul(low(v, n), k, n), n)
 
 
-def _held(view) -> tuple:
+def _held(view: tuple[Expr, Expr, Expr, Expr]) -> Expr:
     present, value, active, last = view
-    return ("sel", active, last, C0)
+    return Sel(active, last, C0)
 
 
-def valve(views, types, t: GradedT, let) -> tuple[tuple, tuple]:
+def valve(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
     d, i = (let("held", _held(v)) for v in views)
     n = t.frac
     a = let("att", _attenuate(i, t, let("s2", strength(d, types[0])), let))
@@ -103,25 +102,25 @@ def valve(views, types, t: GradedT, let) -> tuple[tuple, tuple]:
         val = add(d, a, n)
     else:
         val = pack(add(high(d, n), high(a, n), n), add(low(d, n), low(a, n), n), n)
-    return ("bin", "or", views[0][0], views[1][0]), val
+    return Bin("or", views[0][0], views[1][0]), val
 
 
-def vinhibit(views, types, t: GradedT, let) -> tuple[tuple, tuple]:
+def vinhibit(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
     d, i = (let("held", _held(v)) for v in views)
     return views[1][0], _attenuate(i, t, let("s2", strength(d, types[0])), let)
 
 
-def cluster(views, types, t: GradedT, let) -> tuple[tuple, tuple]:
+def cluster(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
     n = t.frac
 
     def aug(a, b):
-        return clamp(_w(n + 3, ("bin", "-", ("bin", "+", a, b), mul(a, b, n)), True), n)
+        return clamp(_w(n + 3, Bin("-", _w(n + 3, Bin("+", a, b)), mul(a, b, n)), True), n)
 
-    acc: tuple = C0
-    pres: tuple = C0
+    acc: Expr = C0
+    pres: Expr = C0
     for v in views:
         x = let("held", _held(v))
-        pres = ("bin", "or", pres, v[0])
+        pres = Bin("or", pres, v[0])
         if not t.wires:
             acc = let("acc", aug(acc, x))
         else:
@@ -132,9 +131,5 @@ def cluster(views, types, t: GradedT, let) -> tuple[tuple, tuple]:
 LOWER = {"valve": valve, "vinhibit": vinhibit, "cluster": cluster}
 
 
-def expr_binop(e, a, b) -> tuple:
+def expr_binop(e, a: Expr, b: Expr) -> Expr:
     return binop(e.op, a, b, e.left.ty.frac)
-
-
-def graded_int(t: GradedT) -> IntT:
-    return IntT(False, t.width)
