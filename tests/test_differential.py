@@ -24,7 +24,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, find, given, settings
+from hypothesis import HealthCheck, Phase, find, given, settings
 from hypothesis.control import current_build_context
 
 from herbertc.backend_c.build import WARN_FLAGS, find_compiler
@@ -258,12 +258,14 @@ def test_composed_cases_are_generated(case: Case):
         assert "dev.hb" in [Path(f).name for f in circuit.files]
 
 
-@pytest.mark.parametrize("kind", ["valve", "vinhibit", "cluster"])
-def test_graded_networks_are_generated(kind):
+@pytest.mark.parametrize("kind, call", [("valve", " > "), ("vinhibit", "inhibit("), ("cluster", "augment(")])
+def test_graded_networks_are_generated(kind, call):
     """The campaign covers graded arbitration (§6.4): each graded node kind appears in some
-    random circuit the strategy writes (and every such circuit compiles)."""
+    random circuit the strategy writes (and that circuit compiles)."""
     def has(case: Case) -> bool:
+        if "graded" not in case.src or call not in case.src:  # cheap filter before compiling
+            return False
         circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
         return any(n.kind == kind for n in circuit.nodes.values())
-    find(cases(50), has, settings=settings(max_examples=1500, database=None, deadline=None,
+    find(cases(50), has, settings=settings(max_examples=2000, database=None, deadline=None, phases=[Phase.generate],
                                            suppress_health_check=list(HealthCheck)))
