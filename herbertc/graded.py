@@ -39,12 +39,9 @@ def sub(a: int, b: int, n: int) -> int:
 
 
 def binop(op: str, a: int, b: int, n: int) -> int:
-    if op == "+":
-        return add(a, b, n)
-    if op == "-":
-        return sub(a, b, n)
-    if op == "*":
-        return mul(a, b, n)
+    arith = {"+": add, "-": sub, "*": mul}.get(op)
+    if arith is not None:
+        return arith(a, b, n)
     return {"==": a == b, "!=": a != b, "<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[op]
 
 

@@ -33,13 +33,8 @@ def sub(a: Expr, b: Expr, n: int) -> Expr:
 
 
 def binop(op: str, a: Expr, b: Expr, n: int) -> Expr:
-    if op == "+":
-        return add(a, b, n)
-    if op == "-":
-        return sub(a, b, n)
-    if op == "*":
-        return mul(a, b, n)
-    return Bin(op, a, b)  # comparisons: exact on the counts
+    arith = {"+": add, "-": sub, "*": mul}.get(op)
+    return arith(a, b, n) if arith is not None else Bin(op, a, b)  # comparisons: exact on the counts
 
 
 def frac(a: Expr, b: Expr, n: int) -> Expr:
