@@ -13,9 +13,9 @@ DECLARATIONS = ("circuit", "clock", "import", "const", "param", "type", "sensor"
 CLAUSES = ("when", "output", "packets", "every", "phase", "once", "for", "set", "clear", "refractory",
            "retrig", "pulse", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else", "above", "below", "as")
 WORD_OPS = ("and", "or", "not")
-TYPES = ("bits", "enum", "twowire", "record", "bit")
+TYPES = ("bits", "enum", "twowire", "record", "bit", "graded")
 BUILTINS = ("held", "rise", "fall", "count", "any", "all", "rotl", "rotr", "shl", "shr", "grow", "erode",
-            "first", "min", "max", "abs", "prev", "updated")
+            "first", "min", "max", "abs", "prev", "updated", "frac", "strength")
 UNITS = r"(?:ms|min|s|Hz|in|ft|cm|mm|m|deg|rad)"
 
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*"
@@ -49,6 +49,7 @@ class HbLexer(RegexLexer):
             (words(BUILTINS, suffix=r"(?=\s*\()"), Name.Builtin),
             (rf"((?:\d+(?:\.\d+)?|\.\d+))([ \t]*)({UNITS})(?![A-Za-z0-9_])",
              bygroups(Number.Float, Text, Name.Constant)),
+            (r"\d+\.\d+", Number.Float),  # a graded strength (0.25)
             (r"0x[0-9A-Fa-f_]+", Number.Hex),
             (r"0b[01_]+", Number.Bin),
             (r"\d+", Number.Integer),
