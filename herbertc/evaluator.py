@@ -136,7 +136,8 @@ class Evaluator:
         for key in c.schedule:
             ent = c.entity(key)
             if isinstance(ent, ir.Monostable):
-                env[key] = int(self.mono[ent.name][0] > 0)
+                count = self.mono[ent.name][0]
+                env[key] = count if ent.kind == "peak" else int(count > 0)
             elif isinstance(ent, ir.Signal):
                 env[key] = wrap(self.ev(ent.expr, env), ent.type)
             elif isinstance(ent, ir.Module):
@@ -265,6 +266,10 @@ class Evaluator:
         s = self.ev(m.set_when, env)
         clr = self.ev(m.clear_when, env) if m.clear_when is not None else 0
         dur = self._ticks(m.duration)
+        if m.kind == "peak":  # §6.4: follow a rise at once, ramp down from a local maximum
+            assert isinstance(m.value_type, GradedT)  # check_types gives every peak memory its type
+            st[0] = 0 if clr else max(s, count - max(m.value_type.one // dur, 1), 0)
+            return
         if clr:
             c2 = 0
         elif refr > 0:

@@ -131,6 +131,7 @@ class Monostable:
     refractory: Dur | None
     module: str | None = None
     spec: A.ModeSpec | None = field(default=None, repr=False)  # as written (durations converted later)
+    value_type: Type | None = None  # `peak`: the strength it holds (check_types); otherwise its output is a bit
 
     @property
     def key(self) -> Key:

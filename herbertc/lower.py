@@ -130,7 +130,8 @@ class Lowerer:
         for key in c.schedule:
             ent = c.entity(key)
             if isinstance(ent, ir.Monostable):
-                self.env[key] = self.let(mangle("mono", ent.name), Bin(">", Var(mangle("cnt", ent.name), "state"), C0),
+                cnt: Expr = Var(mangle("cnt", ent.name), "state")
+                self.env[key] = self.let(mangle("mono", ent.name), cnt if ent.kind == "peak" else Bin(">", cnt, C0),
                                          f"monostable {ent.name}")
             elif isinstance(ent, ir.Signal):
                 self.env[key] = self.let(mangle("sig", ent.name), W(ent.type, self.expr(ent.expr)), f"signal {ent.name}")
@@ -439,6 +440,13 @@ class Lowerer:
         s = self.let(self.fresh("set"), self.expr(m.set_when))
         clr = self.let(self.fresh("clear"), self.expr(m.clear_when)) if m.clear_when is not None else C0
         dur = self.ticks(m.duration)
+        if m.kind == "peak":  # §6.4: max(set, m - max(ONE / D, 1), 0); cleared: 0
+            assert isinstance(m.value_type, GradedT)
+            one = Const(m.value_type.one)
+            step = Call("max", (Call("div", (one, dur)), C1))
+            ramp = Call("max", (Wrap(True, m.value_type.frac + 3, Bin("-", cnt, step)), C0))
+            self.nxt(cnt_s, self.let(self.fresh("peak"), Sel(clr, C0, Call("max", (s, ramp)))))
+            return
         dec = Call("max", (Bin("-", cnt, C1), C0))
         if m.kind == "retrig":
             armed = Sel(s, dur, dec)

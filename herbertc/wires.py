@@ -35,7 +35,7 @@ def trace_columns(c: ir.Circuit) -> list[Column]:
         else:
             cols.append(Column(s.name, "sensor", s.type, s.key))
     cols += [Column(s.name, "signal", s.type, s.key, s) for s in sorted(c.signals.values(), key=lambda s: s.name)]
-    cols += [Column(m.name, "mono", BIT, m.key, m) for m in sorted(c.monostables.values(), key=lambda m: m.name)]
+    cols += [Column(m.name, "mono", m.value_type or BIT, m.key, m) for m in sorted(c.monostables.values(), key=lambda m: m.name)]
     outs = sorted(c.outputs(), key=lambda o: o.label)
     cols += [Column(o.label, "module", o.type, o.key, o) for o in outs]
     cols += [Column(n.id, "node", n.type, n.key, n) for n in sorted(c.nodes.values(), key=lambda n: n.id)]

@@ -179,3 +179,37 @@ def test_valve_chain_in_a_circuit(backend):
     veer = ONE - G.frac(50, 255, 15)
     assert r.raw("urge", 1) == G.inhibit(3 * ONE // 4, GradedT(), G.cluster([veer, ONE // 4], GradedT()), GradedT())
     assert r.at("steer.winner", 1) == "veer+hug"
+
+
+# ------------------------------------------------------------------ the peak-follower mode memory
+SRC_PEAK = """
+circuit peak
+clock 10 Hz
+sensor light : u8
+sensor dark : bit
+actuator urge : graded idle 0
+module seek -> urge {
+  mode peak for 1 s set when frac(light, 200) clear when dark
+  when mode > 0
+  output mode
+}
+"""
+
+
+def test_peak_follower_rises_at_once_and_ramps_down(backend):
+    """§6.4: the mode memory follows a rise of the utility on the next tick (a register) and,
+    after a local maximum, ramps down by ONE / D per tick (D = 10 ticks: 3276 counts of 32768)."""
+    c = compile_text(SRC_PEAK, "peak")
+    lights = [0, 100, 200, 50, 50, 50, 50, 50, 150, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]
+    seq = [{"light": v, "dark": 0} for v in lights] + [{"light": 200, "dark": 1}, {"light": 0, "dark": 0}]
+    r = run(c, seq, backend)
+    mode = [r.raw("seek.mode", t) for t in range(len(seq))]
+    want, m = [], 0
+    for inp in seq:  # the specification, written out: max(u, m - ONE // 10), 0 when cleared
+        want.append(m)
+        u = G.frac(inp["light"], 200, 15)
+        m = 0 if inp["dark"] else max(u, m - ONE // 10, 0)
+    assert mode == want
+    assert mode[:5] == [0, 0, ONE // 2, ONE, ONE - 3276]  # rises at once to the peak, then ramps from it
+    assert r.raw("seek.mode", len(seq) - 1) == 0  # the satisfaction clause clears it
+    assert r.present("seek")[0] == 2  # applicable while its conviction is above 0

@@ -126,7 +126,7 @@ class Checker:
         if isinstance(e, A.Index) and isinstance(getattr(e, "ref", None), (ir.Signal, ir.Monostable)):
             e.base.ty = e.index.ty = None  # an element of an array of signals or monostables
             if isinstance(e.ref, ir.Monostable):
-                return BIT
+                return self.mono_type(e.ref)
             if e.ref.type is None:
                 self.signal(e.ref)
             return e.ref.type or ERR
@@ -273,7 +273,7 @@ class Checker:
                                 help="use it where a duration goes, e.g. `for hold`")
             return r.type
         if isinstance(r, ir.Monostable):
-            return BIT
+            return self.mono_type(r)
         if isinstance(r, ir.Sensor):
             if isinstance(r.type, RecordT):
                 return r.type  # only its fields are usable; checked where used
@@ -695,6 +695,26 @@ class Checker:
         k.type = declared or t
         k.value = v
 
+    def mono_type(self, m: ir.Monostable) -> Type:
+        """A monostable's output: a bit, or for `peak` the strength its utility is (§6.4)."""
+        if m.kind != "peak":
+            return BIT
+        if m.value_type is None:
+            m.value_type = ERR  # a peak memory whose utility reads its own output: the causality pass says so
+            saved = (self.module, self.owner)
+            self.module, self.owner = m.module, m.name
+            t = self.check(m.set_when)
+            self.module, self.owner = saved
+            if t is not ERR and (not isinstance(t, GradedT) or t.wires):
+                t = self.err("E0201", f"a peak mode memory follows a strength (graded), not {t}", m.set_when.span,
+                             help="write the utility as a strength, e.g. `set when frac(light, 255)`; "
+                                  "a bit predicate belongs to `retrig` or `pulse`")
+            if m.refractory is not None and t is not ERR:
+                t = self.err("E0201", "a peak mode memory has no refractory time", m.span,
+                             help="it ramps down at its own rate: `mode peak for RAMP set when UTILITY`")
+            m.value_type = t
+        return m.value_type
+
     def signal(self, s: ir.Signal) -> None:
         if s.checking:
             s.type = ERR  # cycle: reported by the causality pass with the whole loop
@@ -755,7 +775,9 @@ def run(ctx: PassContext) -> None:
             ch.signal(s)
     for m in c.monostables.values():
         ch.module, ch.owner = m.module, m.name
-        for e in (m.set_when, m.clear_when):
+        if m.kind == "peak":
+            ch.mono_type(m)
+        for e in ((m.clear_when,) if m.kind == "peak" else (m.set_when, m.clear_when)):
             if e is None:
                 continue
             t = ch.check(e, BIT)
