@@ -618,7 +618,13 @@ class Gen:
             t = self.value_type()
             body.append(f"let {ln} : {t.hb()} = {self.expr_of(t, scope, self.i(0, 3))}")
             scope.append((ln, t))
-        if self.p(0.4):
+        peak = len(targets) == 1 and wire is None and own["kind"] == "graded" and not own["dual"] \
+            and own["n"] == 15 and self.p(0.35)
+        if peak:  # a peak-follower mode memory (§6.4): its output is a strength, read in the output
+            u = f"max(frac({self.int_expr(scope, 0)[0]}, {self.int_expr(scope, 0)[0]}), {self.strength_expr(scope, 1, 15)})"
+            clear = f" clear when {self.bit_expr(scope, 1)[0]}" if self.p(0.3) else ""
+            body.append(f"mode peak for {self.dur(durs)} set when {u}{clear}")
+        elif self.p(0.4):
             body.append(f"mode {self.mode_spec(scope, durs)}")
             scope.append(("mode", BIT_T))
         self._scope_durs = durs
@@ -635,7 +641,9 @@ class Gen:
             body.append(f"packets every {every * self.tick_ms} ms{ph}")
         elif r == 2:
             body.append("packets once")
-        if len(targets) == 1:
+        if peak:
+            body.append(f"output min(mode, {self.output_expr(own, scope, wire)})")
+        elif len(targets) == 1:
             body.append(f"output {self.output_expr(targets[0][0], scope, wire)}")
         else:
             body += [f"output {a['name']} = {self.output_expr(a, scope, None)}" for a, _ in targets]

@@ -258,14 +258,16 @@ def test_composed_cases_are_generated(case: Case):
         assert "dev.hb" in [Path(f).name for f in circuit.files]
 
 
-@pytest.mark.parametrize("kind, call", [("valve", " > "), ("vinhibit", "inhibit("), ("cluster", "augment(")])
+@pytest.mark.parametrize("kind, call", [("valve", " > "), ("vinhibit", "inhibit("), ("cluster", "augment("),
+                                        ("peak", "mode peak")])
 def test_graded_networks_are_generated(kind, call):
-    """The campaign covers graded arbitration (§6.4): each graded node kind appears in some
-    random circuit the strategy writes (and that circuit compiles)."""
+    """The campaign covers graded arbitration (§6.4): each graded node kind and the peak
+    mode memory appear in some random circuit the strategy writes (and that circuit compiles)."""
     def has(case: Case) -> bool:
         if "graded" not in case.src or call not in case.src:  # cheap filter before compiling
             return False
         circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
-        return any(n.kind == kind for n in circuit.nodes.values())
+        return any(n.kind == kind for n in circuit.nodes.values()) or \
+            any(m.kind == kind for m in circuit.monostables.values())
     find(cases(50), has, settings=settings(max_examples=2000, database=None, deadline=None, phases=[Phase.generate],
                                            suppress_health_check=list(HealthCheck)))

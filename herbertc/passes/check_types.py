@@ -514,6 +514,10 @@ class Checker:
         named = self.c.types.get(f)
         if isinstance(named, GradedT) and named.wires:  # Steer(l, r): the type names its commands
             exp = named
+        elif not (isinstance(exp, GradedT) and exp.wires):  # left(s) with no context: the one bundle type with a `left`
+            owners = [t for t in self.c.types.values() if isinstance(t, GradedT) and t.wires and f in t.wires]
+            if len(owners) == 1:
+                exp = owners[0]
         if f in GRADED_CALLS or isinstance(exp, GradedT) and exp.wires and f in (*exp.wires, exp.name):
             return self._graded_call(e, exp)
         cast = parse_int_type(f)
