@@ -213,3 +213,16 @@ def test_peak_follower_rises_at_once_and_ramps_down(backend):
     assert mode[:5] == [0, 0, ONE // 2, ONE, ONE - 3276]  # rises at once to the peak, then ramps from it
     assert r.raw("seek.mode", len(seq) - 1) == 0  # the satisfaction clause clears it
     assert r.present("seek")[0] == 2  # applicable while its conviction is above 0
+
+
+def test_fmt_keeps_graded_syntax():
+    """`herbertc fmt` lays out graded types, fractions, peak memories and valve calls, and
+    its output is a fixed point (the formatter itself refuses to change any token)."""
+    from herbertc.fmt import format_text
+    src = SRC + "\n" + SRC_PEAK.replace("circuit peak\nclock 10 Hz\n", "").replace("urge", "urge2").replace(
+        "sensor light : u8\nsensor dark : bit\n", "sensor light : u8\nsensor dark : bit\n")
+    once = format_text(src)
+    assert format_text(once) == once
+    for piece in ("type Steer = graded { left, right }", "output 0.25", "mode peak for 1 s set when frac(light, 200)",
+                  "urge <- inhibit(brake, augment(veer, calm))"):
+        assert piece in once, piece
