@@ -533,7 +533,7 @@ class Gen:
         kind = self.pick(["enum", "twowire", "bit", "int", "graded"])
         a = {"name": nm, "kind": kind, "full": [], "one": {}, "labels": []}
         if kind == "graded":
-            n = self.pick([1, 4, 8, 15])
+            n = self.pick([1, 4, 8, 15, 15])
             a["n"] = n
             if self.p(0.6):
                 tn, wires = self.name("Gd"), [self.name("b"), self.name("b")]
@@ -619,7 +619,7 @@ class Gen:
             body.append(f"let {ln} : {t.hb()} = {self.expr_of(t, scope, self.i(0, 3))}")
             scope.append((ln, t))
         peak = len(targets) == 1 and wire is None and own["kind"] == "graded" and not own["dual"] \
-            and own["n"] == 15 and self.p(0.35)
+            and own["n"] == 15 and self.p(0.8)
         if peak:  # a peak-follower mode memory (§6.4): its output is a strength, read in the output
             u = f"max(frac({self.int_expr(scope, 0)[0]}, {self.int_expr(scope, 0)[0]}), {self.strength_expr(scope, 1, 15)})"
             clear = f" clear when {self.bit_expr(scope, 1)[0]}" if self.p(0.3) else ""
