@@ -18,9 +18,10 @@ import hashlib
 
 from . import ast as A
 from . import ir
+from . import lower_graded as LG
 from .lir import C0, C1, Bin, Call, Comment, Const, Expr, Let, Program, Sel, StateVar, Un, Var, Wrap
 from .nodes import KINDS, valid_only
-from .types import IntT, RecordT, TwoWireT, Type, wrap
+from .types import GradedT, IntT, RecordT, TwoWireT, Type, wrap
 from .winners import Labels, Tables, canonical, passing
 from .wires import trace_columns
 
@@ -129,7 +130,8 @@ class Lowerer:
         for key in c.schedule:
             ent = c.entity(key)
             if isinstance(ent, ir.Monostable):
-                self.env[key] = self.let(mangle("mono", ent.name), Bin(">", Var(mangle("cnt", ent.name), "state"), C0),
+                cnt: Expr = Var(mangle("cnt", ent.name), "state")
+                self.env[key] = self.let(mangle("mono", ent.name), cnt if ent.kind == "peak" else Bin(">", cnt, C0),
                                          f"monostable {ent.name}")
             elif isinstance(ent, ir.Signal):
                 self.env[key] = self.let(mangle("sig", ent.name), W(ent.type, self.expr(ent.expr)), f"signal {ent.name}")
@@ -212,6 +214,8 @@ class Lowerer:
         if isinstance(e, A.Binary):
             a, b = self.expr(e.left), self.expr(e.right)
             op = e.op
+            if isinstance(e.left.ty, GradedT):  # strengths saturate (docs/semantics.md, "Graded values")
+                return LG.expr_binop(e, a, b)
             if op in ("+", "-", "*", "&", "|", "^", "<<"):
                 if op == "<<":
                     return W(e.ty, Call("shl", (a, b)))
@@ -232,6 +236,8 @@ class Lowerer:
             if isinstance(bt, RecordT) and isinstance(e.base, A.NameRef):  # a record sensor's field
                 return self.env[f"field:{e.base.ref.name}.{e.name}"]
             v = self.expr(e.base)
+            if isinstance(bt, GradedT):
+                return LG.wire(v, bt, e.name)
             return Call("bit", (v, Const(1 if e.name == bt.wires[0] else 0), Const(2)))
         if isinstance(e, A.Call):
             return self.call(e)
@@ -252,6 +258,12 @@ class Lowerer:
         args = [self.expr(a) for a in e.args if a.ty is not None]
         if f == "updated":
             return self.env[f"upd:{e.sensor}"]
+        if isinstance(e.ty, GradedT) and (f in ("frac", "strength") or e.ty.wires and f in (*e.ty.wires, e.ty.name)):
+            if f == "frac":
+                return LG.frac(args[0], args[1], e.ty.frac)
+            if f == "strength":
+                return LG.strength(args[0], e.args[0].ty)
+            return LG.make(e.ty, f, args)
         if f in ("held", "rise", "fall"):
             state, reg = self.register(e)
             x = self.let(self.fresh(f), args[0])
@@ -359,7 +371,12 @@ class Lowerer:
             lnow = self.let(self.fresh("lock"), Sel(Bin("and", views[0][0], Bin("==", lreg, C0)), self.ticks(n.lock), lreg))
             locked = self.let(self.fresh("locked"), Bin(">", lnow, C0))
             self.nxt(f"{tag}_lock", Call("max", (Bin("-", lnow, C1), C0)))
-        out_pres, out_val = kind.lower(views, mask, wmask, locked)
+        if kind.graded:  # §6.4: a mixing node (lower_graded.py)
+            assert isinstance(n.type, GradedT)
+            out_pres, out_val = LG.LOWER[kind.name](views, [port.source.type for port in n.ports], n.type,
+                                                    lambda base, e: self.let(self.fresh(base), e))
+        else:
+            out_pres, out_val = kind.lower(views, mask, wmask, locked)
         p = self.let(f"{tag}_present", out_pres, f"{n.id} sends a packet")
         v = self.let(f"{tag}_value", Sel(p, W(n.type, out_val), C0), f"{n.id}'s packet")
         tables = [self.tables.source(port.source) for port in n.ports]
@@ -423,6 +440,13 @@ class Lowerer:
         s = self.let(self.fresh("set"), self.expr(m.set_when))
         clr = self.let(self.fresh("clear"), self.expr(m.clear_when)) if m.clear_when is not None else C0
         dur = self.ticks(m.duration)
+        if m.kind == "peak":  # §6.4: max(set, m - max(ONE / D, 1), 0); cleared: 0
+            assert isinstance(m.value_type, GradedT)
+            one = Const(m.value_type.one)
+            step = Call("max", (Call("div", (one, dur)), C1))
+            ramp = Call("max", (Wrap(True, m.value_type.frac + 3, Bin("-", cnt, step)), C0))
+            self.nxt(cnt_s, self.let(self.fresh("peak"), Sel(clr, C0, Call("max", (s, ramp)))))
+            return
         dec = Call("max", (Bin("-", cnt, C1), C0))
         if m.kind == "retrig":
             armed = Sel(s, dur, dec)
