@@ -90,6 +90,21 @@ class FieldAccess(Expr):
     name: str
 
 
+@dataclass(eq=False)
+class NodeTap(Expr):
+    """`rotate@flip`: the packet leaving the arbitration node where `flip` enters the chain
+    driving `rotate` (or `turn.left@l2`: one wire's chain); docs/language.md, "Reading
+    wires (taps)".  `point` is a module, an array element (`hug[3]`) or a level."""
+    actuator: str  # "" when the left of `@` is not an actuator (or ACTUATOR.wire): resolve reports it
+    wire: str | None
+    point: str
+    target_span: Span
+    point_span: Span
+    node: Any = field(default=None, init=False, repr=False)  # the ir.Node, set by bind_taps
+    reader: Any = field(default=None, init=False, repr=False)  # the reading entity's key, set by resolve
+    register: bool = field(default=False, init=False, repr=False)  # read through a register (prev, a monostable)
+
+
 # `[i in LO..HI]`: index variable, bounds (a number, or an expression over constants until
 # expand_arrays folds it), span; a 2-D array has a list of two
 ArrayDim = tuple[str, "int | Expr", "int | Expr", Span]

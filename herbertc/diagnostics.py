@@ -43,6 +43,8 @@ CODES: dict[str, str] = {
     "E0405": "module wired twice",
     "E0406": "arbitration target is not an actuator wire",
     "E0407": "invalid addition to an imported chain (`<+`)",
+    "E0408": "a node tap (`ACTUATOR@MODULE`) names no node",
+    "E0409": "an ambiguous node tap: the module has several nodes on the chain",
     "E0501": "combinational cycle",
     "E0601": "invalid parameter override",
     "W0001": "unused sensor",

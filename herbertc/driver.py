@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from .diagnostics import Diagnostics
 from .ir import Circuit
-from .passes import (build_arbitration, check_causality, check_nesting, check_types, convert_durations, declare,
+from .passes import (bind_taps, build_arbitration, check_causality, check_nesting, check_types, convert_durations, declare,
                      expand_arrays, lint, load_imports, prune_unused, resolve_names, schedule)
 from .params import apply_overrides
 from .passes.context import Options, PassContext
@@ -25,6 +25,7 @@ PASSES = [
     ("convert-durations", convert_durations, False),
     ("check-types", check_types, True),
     ("build-arbitration", build_arbitration, True),
+    ("bind-taps", bind_taps, True),
     ("check-causality", check_causality, True),
     ("prune-unused", prune_unused, False),
     ("schedule", schedule, True),

@@ -142,6 +142,8 @@ class Evaluator:
                 self._module(ent, env, out_vals)
             elif isinstance(ent, ir.Node):
                 node_vals[ent.id] = self._node(ent, out_vals, node_vals)
+                present, value, _ = node_vals[ent.id]
+                env[key] = value if present else 0  # what a node tap reads (rotate@flip)
             elif isinstance(ent, ir.Actuator):
                 env[key], winner = self._actuator(ent, out_vals, node_vals)
                 env[f"winner:{ent.name}"] = self.winner_labels[ent.name].index(join(winner))
@@ -313,6 +315,8 @@ class Evaluator:
             return (v >> (1 if e.name == bt.wires[0] else 0)) & 1
         if isinstance(e, A.Call):
             return self._call(e, env)
+        if isinstance(e, A.NodeTap):  # this tick's packet leaving the node, 0 when none leaves it
+            return env[e.node.key]
         raise AssertionError(type(e))
 
     def _call(self, e: A.Call, env) -> int:

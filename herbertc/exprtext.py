@@ -49,6 +49,8 @@ def _ex(e: A.Expr, canon: bool) -> tuple[str, int]:
         return f"{_wrap(_ex(e.base, canon), 12)}[{_ex(e.index, canon)[0]}]", 12
     if isinstance(e, A.FieldAccess):
         return f"{_wrap(_ex(e.base, canon), 12)}.{e.name}", 12
+    if isinstance(e, A.NodeTap):
+        return f"{e.actuator}{'.' + e.wire if e.wire else ''}@{e.point}", 12
     if isinstance(e, A.Unary):
         if e.op == "not":
             return f"not {_wrap(_ex(e.operand, canon), 3)}", 3

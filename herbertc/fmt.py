@@ -2,7 +2,7 @@
 
 Rules: one declaration or module clause per line, in the order written; 2 spaces of
 indentation per block (`level`, `module`); single spaces between tokens except around
-`.`/`..`, inside brackets, before `,` and after unary `-`/`~`; quantities as `1.5 s`;
+`.`/`..` and a node tap's `@`, inside brackets, before `,` and after unary `-`/`~`; quantities as `1.5 s`;
 at most one blank line between statements and none just inside a block; statements
 are joined onto one line unless a comment sits inside them (the statement then
 continues on the next line, indented 4 more).  An arbitration chain longer than
@@ -91,6 +91,8 @@ def _space(prev: tuple[str, str], nxt: tuple[str, str]) -> str:
     if b == "(" and pb in ("call", "arb_call"):
         return ""
     if "." in (a, b) or ".." in (a, b):
+        return ""
+    if a == "@" and pa == "node_tap" or b == "@" and pb == "node_tap":  # rotate@flip (a sensor's `@ 10 Hz` keeps its spaces)
         return ""
     if a in ("-", "~") and pa in ("neg", "inv"):
         return ""

@@ -235,6 +235,8 @@ class Lowerer:
             return Call("bit", (v, Const(1 if e.name == bt.wires[0] else 0), Const(2)))
         if isinstance(e, A.Call):
             return self.call(e)
+        if isinstance(e, A.NodeTap):  # this tick's packet leaving the node (its value local is 0 when none)
+            return self.node_vals[e.node.id][1]
         raise AssertionError(type(e))
 
     def register(self, e: A.Call) -> tuple[str, Var]:

@@ -359,6 +359,20 @@ class _Builder(Transformer):
     def field_access(self, meta, c):
         return A.FieldAccess(self._span(meta), c[0], str(c[1]))
 
+    @v_args(meta=True)
+    def node_tap(self, meta, c):
+        base, (point, point_span) = c
+        act, wire = "", None
+        if isinstance(base, A.NameRef):
+            act = base.name
+        elif isinstance(base, A.FieldAccess) and isinstance(base.base, A.NameRef):
+            act, wire = base.base.name, base.name
+        return A.NodeTap(self._span(meta), act, wire, point, base.span, point_span)
+
+    @v_args(meta=True)
+    def tap_point(self, meta, c):
+        return str(c[0]) + "".join(f"[{_int(i)}]" for i in c[1:]), self._span(meta)
+
     def int_lit(self, c):
         return A.IntLit(self._tok(c[0]), _int(c[0]))
 

@@ -194,7 +194,21 @@ def build(c: ir.Circuit) -> Model:
                     else:
                         m.connect(src, key, color="gray40")
     _arbitration(c, m, level_of)
+    _node_taps(c, m)
     return m
+
+
+def _node_taps(c: ir.Circuit, m: Model) -> None:
+    """A node tap (`rotate@flip`) reads a node's output back: a dashed edge labelled as written,
+    drawn but not ranked (as an actuator tap)."""
+    from ..passes.bind_taps import tap_reads
+    names = tap_reads(c)
+    for key in sorted(c.graph.nodes):
+        if key.startswith(("module:", "signal:", "mono:")) and key in m.vertices:
+            for src in sorted(_inputs(c, key)):
+                if src.startswith("node:") and src in m.vertices:
+                    m.connect(src, key, color="gray40", style="dashed", constraint="false",
+                              label=names.get((src.split(":", 1)[1], key), ""), fontsize="9")
 
 
 def _arbitration(c: ir.Circuit, m: Model, level_of: dict[str, str]) -> None:

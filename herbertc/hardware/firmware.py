@@ -62,6 +62,10 @@ def board_circuit(p: Partition, board: str) -> BoardCircuit:
                     raise UserError(None, f"board {board}: {k.name} reads actuator {ir.Key(pred).name}'s command "
                                           "(a tap); per-board firmware cannot receive actuator commands yet",
                                     hint="docs/multiprocessor.md, \"Missing\"")
+                if ir.Key(pred).kind == "node":
+                    raise UserError(None, f"board {board}: {k.name} reads node {ir.Key(pred).name}'s output "
+                                          "(a node tap); per-board firmware cannot receive node outputs yet",
+                                    hint="docs/multiprocessor.md, \"Missing\"")
     sub = ir.Circuit(f"{c.name}_{board}", c.clock_hz, files=list(c.files))
     sub.consts, sub.params, sub.param_values, sub.types, sub.names = c.consts, c.params, c.param_values, c.types, c.names
     sub.sensors = {s.name: s for s in c.sensors.values() if s.key in keep}

@@ -22,12 +22,15 @@ def run(ctx: PassContext) -> None:
         cycle = [u for u, _ in nx.find_cycle(sub, source=comp[0])]
         names = [k.name for k in cycle]
         first = ctx.circuit.entity(cycle[0])
-        acts = [k for k in cycle if k.startswith("actuator:")]
-        readers = [cycle[(cycle.index(k) + 1) % len(cycle)] for k in acts]
-        if acts:  # a wire read (a tap) on the cycle: say who reads what
-            reader = readers[0].split(":", 1)[1]
-            msg = (f"combinational cycle: '{reader}' reads the command on {acts[0].split(':', 1)[1]}, which it drives: "
-                   + " -> ".join(names + [names[0]]))
+        # a wire read (a tap) on the cycle: an actuator's command or a node's output read by a
+        # signal, monostable or module (arbitration edges go module -> node -> actuator)
+        taps = [(k, cycle[(i + 1) % len(cycle)]) for i, k in enumerate(cycle)
+                if k.kind in ("actuator", "node") and cycle[(i + 1) % len(cycle)].kind not in ("node", "actuator")]
+        if taps:  # say who reads what
+            src, reader = taps[0]
+            what = (f"the command on {src.name}, which it drives" if src.kind == "actuator"
+                    else f"the output of node {src.name} ({_tap_name(ctx, src.name)}), which its own packets reach")
+            msg = f"combinational cycle: '{reader.name}' reads {what}: " + " -> ".join(names + [names[0]])
             help_ = ("read it through a delay: last tick's command, prev(...), or a mode memory or monostable "
                      "set from it (`mode retrig for 100 ms set when ...`) is a register")
         else:
@@ -36,3 +39,9 @@ def run(ctx: PassContext) -> None:
         d = ctx.diags.error("E0501", msg, first.span, help=help_)
         for k in cycle[1:]:
             d.notes.append((f"'{k.name}' is on the cycle", ctx.circuit.entity(k).span))
+
+
+def _tap_name(ctx: PassContext, node_id: str) -> str:
+    """How the source spells the node a tap reads (`rotate@flip`)."""
+    from .bind_taps import tap_names
+    return tap_names(ctx.circuit).get(node_id, node_id)

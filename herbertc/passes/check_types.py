@@ -113,6 +113,8 @@ class Checker:
             return self._unify(a, b, e.span, "the two branches of `if`")
         if isinstance(e, A.Call):
             return self._call(e, exp)
+        if isinstance(e, A.NodeTap):
+            return self._node_tap(e)
         if isinstance(e, A.Index) and isinstance(getattr(e, "ref", None), (ir.Signal, ir.Monostable)):
             e.base.ty = e.index.ty = None  # an element of an array of signals or monostables
             if isinstance(e.ref, ir.Monostable):
@@ -512,6 +514,17 @@ class Checker:
 
     def _duration(self, e: A.Expr, what: str) -> ir.Dur:
         return to_dur(self.ctx, e, what, self.module)
+
+    def _node_tap(self, e: A.NodeTap) -> Type:
+        """`ACT@X` carries ACT's type; `ACT.WIRE@X` (a chain driving one wire) a bit."""
+        a = self.c.actuators.get(e.actuator)
+        if a is None or a.type is None or a.type is ERR:
+            return ERR  # reported by resolve_names
+        if e.wire is None:
+            return a.type
+        if not isinstance(a.type, TwoWireT) or e.wire not in a.type.wires:
+            return self.err("E0107", f"{a.type} has no wire '{e.wire}'", e.target_span)
+        return BIT
 
     def _field(self, e: A.FieldAccess, exp: Type | None) -> Type:
         if isinstance(e.base, A.NameRef) and isinstance(e.base.ref, tuple) and e.base.ref[0] == "type":

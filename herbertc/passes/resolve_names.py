@@ -84,6 +84,9 @@ def run(ctx: PassContext) -> None:
                     if elem is not ent:
                         _read(g, elem.key, ent.key, register)
                 continue
+            if isinstance(e, A.NodeTap):  # bound to its node once the chains exist (bind_taps)
+                _tap(ctx, e, ent.key, register)
+                continue
             if not isinstance(e, A.NameRef):
                 continue
             found = scope_lookup(c, module, e.name, e.span.file)
@@ -110,6 +113,26 @@ def run(ctx: PassContext) -> None:
             g.add_edge(s.key, mod.key, register=False)
         if mod.mode is not None:
             g.add_edge(mod.mode.key, mod.key, register=False)
+
+
+def _tap(ctx: PassContext, e: A.NodeTap, reader: str, register: bool) -> None:
+    """`ACT@X`: the left of `@` must be an actuator resource (or one of its wires)."""
+    c = ctx.circuit
+    e.reader, e.register = reader, register
+    if e.actuator in c.actuators:
+        return
+    what = "its left side" if not e.actuator else f"'{e.actuator}'"
+    help_ = ("write ACTUATOR@MODULE (rotate@flip), ACTUATOR.WIRE@MODULE for a chain driving one wire, "
+             "or ACTUATOR@LEVEL" + _near(c, e))
+    e.actuator = ""
+    ctx.diags.error("E0408", f"a node tap reads a node of an actuator's chain, and {what} is not an actuator",
+                    e.target_span, help=help_)
+
+
+def _near(c: ir.Circuit, e: A.NodeTap) -> str:
+    from ..suggest import did_you_mean
+    hint = did_you_mean(e.actuator, list(c.actuators), "actuator") if e.actuator else None
+    return f"; {hint}" if hint else ""
 
 
 def _under_prev(expr: A.Expr) -> set[int]:
