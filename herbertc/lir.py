@@ -17,17 +17,14 @@ Small frozen records, one per expression shape, so a backend dispatches on the c
                                 vrotl, vrotr, vshl, vshr)
 
 Statements: Let(name, expr, comment) binds a local; Comment(text) is printed as one.
+The program around them (`Program`, `StateVar`) is lower.py's.  This module imports
+nothing of herbertc: nodes.py builds these records for each node kind's lowering.
 """
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, TypeAlias
-
-if TYPE_CHECKING:  # annotations only: nodes.py imports this module, and wires.py imports nodes.py
-    from .types import Type
-    from .winners import Labels
-    from .wires import Column
+from dataclasses import dataclass
+from typing import TypeAlias
 
 
 @dataclass(frozen=True)
@@ -119,27 +116,3 @@ class Let:
 @dataclass(frozen=True)
 class Comment:
     text: str
-
-
-@dataclass
-class StateVar:
-    name: str
-    reset: int
-    comment: str
-    wide: bool = False  # needs 64 bits (tick counter)
-
-
-@dataclass
-class Program:
-    name: str
-    clock_hz: float
-    inputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (field, var, type)
-    state: list[StateVar] = field(default_factory=list)
-    params: list[tuple[str, str, int, str]] = field(default_factory=list)  # (hb name, var, default, comment)
-    enables: list[tuple[str, str, str | None]] = field(default_factory=list)  # (module, var, level)
-    body: list[Let | Comment] = field(default_factory=list)
-    commit: list[tuple[str, str]] = field(default_factory=list)  # state var <- local
-    outputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (actuator, local, type)
-    winners: list[tuple[str, str, Labels]] = field(default_factory=list)  # (actuator, local, label table)
-    columns: list[Column] = field(default_factory=list)
-    probes: list[tuple[str | None, str]] = field(default_factory=list)  # (present local or None, value local)

@@ -15,14 +15,15 @@ chains update correctly).
 from __future__ import annotations
 
 import hashlib
+from dataclasses import dataclass, field
 
 from . import ast as A
 from . import ir
-from .lir import C0, C1, Bin, Call, Comment, Const, Expr, Let, Program, Sel, StateVar, Un, Var, Wrap
+from .lir import C0, C1, Bin, Call, Comment, Const, Expr, Let, Sel, Un, Var, Wrap
 from .nodes import KINDS, valid_only
 from .types import IntT, RecordT, TwoWireT, Type, wrap
 from .winners import Labels, Tables, canonical, passing
-from .wires import trace_columns
+from .wires import Column, trace_columns
 
 __all__ = ["Comment", "Let", "Program", "StateVar", "Var", "lower", "mangle"]
 
@@ -41,6 +42,30 @@ def mangle(prefix: str, name: str) -> str:
         digest = hashlib.sha1(name.encode()).hexdigest()[:10]
         ident = f"{ident[:MAX_IDENT - 12]}_{digest}"
     return ident
+
+
+@dataclass
+class StateVar:
+    name: str
+    reset: int
+    comment: str
+    wide: bool = False  # needs 64 bits (tick counter)
+
+
+@dataclass
+class Program:
+    name: str
+    clock_hz: float
+    inputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (field, var, type)
+    state: list[StateVar] = field(default_factory=list)
+    params: list[tuple[str, str, int, str]] = field(default_factory=list)  # (hb name, var, default, comment)
+    enables: list[tuple[str, str, str | None]] = field(default_factory=list)  # (module, var, level)
+    body: list[Let | Comment] = field(default_factory=list)
+    commit: list[tuple[str, str]] = field(default_factory=list)  # state var <- local
+    outputs: list[tuple[str, str, Type]] = field(default_factory=list)  # (actuator, local, type)
+    winners: list[tuple[str, str, Labels]] = field(default_factory=list)  # (actuator, local, label table)
+    columns: list[Column] = field(default_factory=list)
+    probes: list[tuple[str | None, str]] = field(default_factory=list)  # (present local or None, value local)
 
 
 def W(t: Type, e: Expr) -> Expr:

@@ -9,7 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from .. import __version__
-from ..lir import Comment, Expr, Let, Program, Var, variables
+from ..lir import Comment, Expr, Let, Var, variables
+from ..lower import Program
 from ..outputs import atomic_write
 from .cexpr import HELPERS, ExprPrinter, c_int
 from .layout import Layout, layout_of

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..lir import Program
+from ..lower import Program
 from .names import c_ident, c_prefix, field_name
 
 

@@ -14,8 +14,7 @@ import struct
 from array import array
 from typing import Callable, Iterable, Mapping, Sequence
 
-from ..lir import Program
-from ..lower import lower
+from ..lower import Program, lower
 from ..wires import trace_columns
 from .build import SIM_FLAGS, build_shared
 from .emit import generate

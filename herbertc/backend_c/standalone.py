@@ -17,7 +17,7 @@ ticks).  Errors go to stderr with exit status 1 (bad input) or 2 (bad arguments)
 """
 from __future__ import annotations
 
-from ..lir import Program
+from ..lower import Program
 from ..types import BitsT, EnumT, IntT, TwoWireT, Type
 from .layout import Layout
 from .names import c_string

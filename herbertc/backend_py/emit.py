@@ -10,7 +10,8 @@ Straight-line code in one function body, locals only: fast enough to co-simulate
 from __future__ import annotations
 
 from .. import __version__
-from ..lir import Bin, Call, Comment, Const, Expr, Program, Sel, Un, Var, Wrap
+from ..lir import Bin, Call, Comment, Const, Expr, Sel, Un, Var, Wrap
+from ..lower import Program
 from ..types import EnumT, TwoWireT, Type, fmt_value
 
 
