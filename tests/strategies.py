@@ -6,6 +6,7 @@ Not a test module; tests/test_backend_c*.py and tests/test_differential*.py impo
 from __future__ import annotations
 
 import io
+import re
 import shutil
 import tempfile
 from pathlib import Path
@@ -193,6 +194,7 @@ class Gen:
         self.dur_params: list[str] = []
         self.consts: set[str] = set()  # folded at compile time: not a run-time index
         self.lines: list[str] = []
+        self.tap_points: dict[str, list[str]] = {}  # actuator -> modules with a node of their own (`ACT@M`)
 
     # -- basics ------------------------------------------------------------------
     def i(self, lo: int, hi: int) -> int:
@@ -693,6 +695,8 @@ class Gen:
         subtrees = [self.term(pt) if len(parts) > 1 or ones else self.tree(pt) for pt in parts]
         terms = subtrees[:-1] + [nm for nm, _ in ones]
         terms = list(self.d(st.permutations(terms))) + [subtrees[-1]]
+        # every term but the last dominates a node; a plain module (or element) can be tapped
+        self.tap_points[a["name"]] = [t for t in terms[:-1] if re.fullmatch(r"\w+(\[\d+\])?", t)]
         return f"{a['name']} <- {' > '.join(terms)}{hold}"
 
 
@@ -738,14 +742,7 @@ def _subsystem(g: Gen, header: list[str]) -> Part:
     for a in acts:  # a monostable set from a command on a wire (a tap): a register, so never a cycle
         if g.p(0.25):
             nm = g.name("tap")
-            if a["kind"] == "enum":
-                read = f"{a['name']} == {a['type']}.{g.pick(a['labels'])}"
-            elif a["kind"] == "twowire":
-                read = f"{a['name']}.{g.pick(a['wires'])}"
-            elif a["kind"] == "bit":
-                read = f"rise({a['name']} == 1)"
-            else:
-                read = f"{a['name']} != {max(0, a['t'].lo)}"
+            read = _tap_read(g, a, a["name"])
             taps.append(f"monostable {nm} for {g.dur()} set when {read}")
             g.atoms.append((nm, BIT_T))
     levels: dict[str | None, list[str]] = {None: []}
@@ -778,6 +775,20 @@ def _subsystem(g: Gen, header: list[str]) -> Part:
         if stmt is None or stmt.startswith(f"{a['name']} <- "):
             chains[a["name"]] = (a, [e for _, el in full[a["name"]] for e in el]
                                  + [nm for w in a["one"].values() for nm in w])
+    for a in acts:  # a node tap `ACT@M`, read directly by a module of its own actuator (nobody reads
+        pts = g.tap_points.get(a["name"], [])  # that one back: no cycle) or through a monostable
+        if pts and g.p(0.5):
+            pt = f"{a['name']}@{g.pick(pts)}"
+            read = _tap_read(g, a, pt)
+            if g.p(0.5):
+                nm = g.name("ntap")
+                g.lines.append(f"monostable {nm} for {g.dur()} set when {read}")
+                g.atoms.append((nm, BIT_T))
+            else:  # its own actuator, the tap's type: the value itself, tick by tick
+                act, nm = g.name("nta"), g.name("ntm")
+                g.lines.append(f"actuator {act} : {a['type']} idle last")
+                g.lines.append(f"module {nm} -> {act} {{ {f'when {read} ' if g.p(0.5) else ''}output {pt} }}")
+                modules.append(nm)
     for m in monos:
         g.lines.append(f"monostable {m} {g.mode_spec([], [])}")
     for nm, n in mono_arrays:
@@ -790,6 +801,17 @@ def _subsystem(g: Gen, header: list[str]) -> Part:
             g.lines.append(f"level {ln} {{\n" + "\n".join(mods) + "\n}")
     g.lines += arbs
     return Part(g.lines, fields, modules, [ln for ln in level_names if levels[ln]], chains, acts)
+
+
+def _tap_read(g: Gen, a: dict, read: str) -> str:
+    """A bit over the value on an actuator's wire or a node tap (`rotate@flip`)."""
+    if a["kind"] == "enum":
+        return f"{read} == {a['type']}.{g.pick(a['labels'])}"
+    if a["kind"] == "twowire":
+        return f"({read}).{g.pick(a['wires'])}" if "@" in read else f"{read}.{g.pick(a['wires'])}"
+    if a["kind"] == "bit":
+        return f"rise({read} == 1)"
+    return f"{read} != {max(0, a['t'].lo)}"
 
 
 def _add_level(g: Gen, chains: dict, part: Part) -> None:

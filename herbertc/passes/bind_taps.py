@@ -77,24 +77,22 @@ def _bind(ctx: PassContext, e: A.NodeTap) -> ir.Node | None:
         wanted = {m.name for m in c.modules.values() if m.name == name or m.array == name}
     else:
         from ..suggest import did_you_mean
-        pool = [m.name for root in roots for sl in _slots(root) if (m := _module_of(sl[0])) is not None]
+        pool = _chain_modules(roots)
         return _fail(ctx, e, f"unknown module or level '{e.point}'",
-                     did_you_mean(e.point, list(dict.fromkeys(pool)) + sorted(c.levels))
-                     or f"the chain is: {', '.join(dict.fromkeys(pool))}")
+                     did_you_mean(e.point, pool + sorted(c.levels)) or f"the chain is: {', '.join(pool)}")
     hits: list[tuple[ir.Node | None, str, ir.Node | None]] = []  # (its node, module, the node it enters otherwise)
     for root in roots:
-        leaves = [sl for sl in _slots(root) if _module_of(sl[0]) is not None
-                  and not (isinstance(sl[0], ir.Output) and sl[1] is not None and sl[1].kind == "wire")]
-        mine = [(src, parent, port) for src, parent, port in leaves if _module_of(src).name in wanted]
-        if whole:
-            mine = mine[:1]
-        for src, parent, port in mine:
+        # leaves in priority order (a wire tap W(m.w) stands for m), with their module
+        leaves = [(m.name, parent, port) for src, parent, port in _slots(root) if (m := _module_of(src)) is not None
+                  and not (isinstance(src, ir.Output) and parent is not None and parent.kind == "wire")]
+        mine = [leaf for leaf in leaves if leaf[0] in wanted]
+        for mod, parent, port in mine[:1] if whole else mine:
             dominant = parent is not None and parent.ports[port].role == "dominant" and parent.kind != "wire"
-            hits.append((parent if dominant else None, _module_of(src).name, parent))
+            hits.append((parent if dominant else None, mod, parent))
     if not hits:
-        chain_mods = [m.name for root in roots for sl in _slots(root) if (m := _module_of(sl[0])) is not None]
+        chain_mods = _chain_modules(roots)
         return _fail(ctx, e, f"'{e.point}' is not in {chain}'s chain",
-                     f"the chain is: {', '.join(dict.fromkeys(chain_mods))}" if chain_mods else None)
+                     f"the chain is: {', '.join(chain_mods)}" if chain_mods else None)
     nodes = list(dict.fromkeys(n for n, _, _ in hits if n is not None))
     if len(nodes) > 1:
         d = ctx.diags.error("E0409", f"'{e.point}' has {len(nodes)} nodes on {chain}'s chain: "
@@ -106,13 +104,14 @@ def _bind(ctx: PassContext, e: A.NodeTap) -> ir.Node | None:
         return None
     if not nodes:
         _, mod, parent = hits[0]
-        where = f"its packets enter {parent.id} as its {_role(parent, mod)}" if parent is not None \
-            else f"it drives {chain} directly"
-        above = _dominant_module(parent) if parent is not None else None
-        return _fail(ctx, e, f"'{mod}' has no node of its own on {chain}'s chain ({where})",
-                     "a module has a node where it suppresses or inhibits what is below it"
-                     + (f"; {chain}@{above} reads {parent.id}" if above is not None
-                        else f"; read the command itself: {chain}" if parent is None else ""))
+        help_ = "a module has a node where it suppresses or inhibits what is below it"
+        if parent is None:
+            return _fail(ctx, e, f"'{mod}' has no node of its own on {chain}'s chain (it drives {chain} directly)",
+                         f"{help_}; read the command itself: {chain}")
+        above = _dominant_module(parent)
+        return _fail(ctx, e, f"'{mod}' has no node of its own on {chain}'s chain "
+                     f"(its packets enter {parent.id} as its {_role(parent, mod)})",
+                     help_ + (f"; {chain}@{above} reads {parent.id}" if above is not None else ""))
     return nodes[0]
 
 
@@ -131,6 +130,11 @@ def _role(node: ir.Node, module: str) -> str:
     return "input"
 
 
-def _fail(ctx: PassContext, e: A.NodeTap, msg: str, help_: str | None) -> None:
+def _chain_modules(roots: list) -> list[str]:
+    return list(dict.fromkeys(m.name for root in roots for sl in _slots(root) if (m := _module_of(sl[0])) is not None))
+
+
+def _fail(ctx: PassContext, e: A.NodeTap, msg: str, help_: str | None) -> ir.Node | None:
+    """Report E0408; None (no node), for `return _fail(...)`."""
     ctx.diags.error("E0408", f"{tap_text(e)} names no node: {msg}", e.point_span, help=help_)
     return None
