@@ -86,3 +86,12 @@ def test_the_diagram_draws_a_tap_edge_labelled_as_written():
     assert taps[("node:rotate.S_flip", "module:mirror")]["label"] == "rotate@flip"
     assert taps[("node:rotate.S_flip", "module:quiet")]["label"] == "rotate@Low"
     assert taps[("node:rotate.S_top", "module:top")]["constraint"] == "false"
+
+
+def test_semdiff_reports_a_moved_tap(tmp_path, capsys):
+    from herbertc.cli import main
+    old, new = tmp_path / "old.hb", tmp_path / "new.hb"
+    old.write_text(SRC)
+    new.write_text(SRC.replace("output rotate@flip }", "output rotate@top }"))
+    assert main(["diff", str(old), str(new)]) == 1
+    assert "~ module mirror: output rotate@flip → rotate@top" in capsys.readouterr().out
