@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from . import ir
 from .runtime.interface import CircuitInterface, Port, PortType
-from .types import BitT, BitsT, EnumT, IntT, RecordT, TwoWireT, Type
+from .types import BitT, BitsT, EnumT, GradedT, IntT, RecordT, TwoWireT, Type
 
 
 def port_type(t: Type) -> PortType:
@@ -17,6 +17,8 @@ def port_type(t: Type) -> PortType:
         return PortType("enum", t.width, t.labels)
     if isinstance(t, TwoWireT):
         return PortType("twowire", 2, t.wires)
+    if isinstance(t, GradedT):  # the raw fixed-point counts (a dual bundle: L above R), docs/semantics.md
+        return PortType("uint", t.width)
     if isinstance(t, RecordT):
         return PortType("record", 0, (), tuple((n, port_type(ft)) for n, ft in t.fields))
     raise TypeError(t)
