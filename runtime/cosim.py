@@ -20,7 +20,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping
+from typing import Any, Callable, Mapping
 
 from ..world.body import COLUMNS as BODY_COLUMNS
 from ..world.body import Body, CanPlace, Scan
@@ -89,12 +89,14 @@ def _fmt(v: object) -> str:
 def run(scenario: Scenario | str | Path, controller: Controller, binding: Binding | str | Path | None = None,
         duration: float | None = None, robot: RobotSpec | str | Path | None = None, physics_hz: float = 200.0,
         on_tick: Callable[[Tick], None] | None = None, extra_devices: Mapping[str, Device] | None = None,
-        progress: bool | None = None, seed: int | None = None, keep_scans: bool = False) -> Result:
+        progress: bool | None = None, seed: int | None = None, keep_scans: bool = False,
+        hand_options: Mapping[str, Any] | None = None) -> Result:
     """Run `controller` in the scenario's world for `duration` s (default: the scenario's).
 
     binding/robot default to world/robots/herbert.toml.  extra_devices: devices other
     models provide (arm, striper), bound by name like the world's own.  keep_scans: keep
     every striper sweep's image on the result (for the HTML replay; 8 KB a sweep).
+    hand_options: fields of the arm's HandWorld (world/workspace.py), e.g. a model variant.
     """
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, seed)
     if isinstance(scenario, Scenario) and seed is not None:
@@ -102,7 +104,7 @@ def run(scenario: Scenario | str | Path, controller: Controller, binding: Bindin
     spec = robot if isinstance(robot, RobotSpec) else load_robot(robot or HERBERT)
     b = binding if isinstance(binding, Binding) else load_binding(binding or HERBERT)
     world = OfficeWorld(sc, spec, physics_hz)
-    body = Body(world, keep_scans)
+    body = Body(world, keep_scans, hand_options)
     devices = dict(world.devices())
     devices.update(body.devices())
     devices.update(extra_devices or {})

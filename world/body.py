@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable, Iterable
+from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping
 
 import numpy as np
 
@@ -95,8 +95,10 @@ class Body:
     """The arm, hand and striper of the robot in `world`; `activate` with the device
     names a circuit binds, then `step()` after every physics step of the world."""
 
-    def __init__(self, world: "OfficeWorld", keep_scans: bool = False) -> None:
+    def __init__(self, world: "OfficeWorld", keep_scans: bool = False,
+                 hand_options: Mapping[str, Any] | None = None) -> None:
         self.world = world
+        self.hand_options = dict(hand_options or {})  # HandWorld fields (e.g. palm_rocks_wrist=False)
         self.keep_scans = keep_scans  # every sweep's image in `scans` (memory: 8 KB a sweep)
         self.scans: list[Scan] = []
         self.hand: HandWorld | None = None
@@ -117,7 +119,7 @@ class Body:
         seed = self.world.scenario.seed
         if any(_uses_arm(n) for n in used) and self.hand is None:
             self.hand = HandWorld(self.world.scenario.static_solids(), self.world.pose,
-                                  seed=[seed, BODY_COMPONENT], physics_dt=self.world.dt)
+                                  seed=[seed, BODY_COMPONENT], physics_dt=self.world.dt, **self.hand_options)
             self.world.movable_cans(self.mover_solids)
         if any(_uses_striper(n) for n in used) and self.striper is None:
             self.striper = Striper(rng=np.random.default_rng([seed, STRIPER_COMPONENT]))

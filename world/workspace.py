@@ -150,6 +150,7 @@ class HandWorld:
     hand_mass: float = 0.5
     grip_friction: float = 0.8
     tips_before_wrist: bool = True  # False: the wrist feels every fingertip load (the earlier model)
+    palm_rocks_wrist: bool = True  # False: a load on the palm is felt by no sensor (the earlier model)
 
     def __post_init__(self) -> None:
         seeds = np.random.SeedSequence(self.seed).spawn(2)
@@ -431,7 +432,8 @@ class HandWorld:
             nonlocal torque
             a, b = arb.shapes
             mine = a if a.body is self.hand_body else b
-            if mine is not self.finger_shape:
+            palm = mine is self.palm_shape
+            if mine is not self.finger_shape and not (palm and self.palm_rocks_wrist):
                 return
             J = arb.total_impulse
             f = np.array([J.x, J.y]) / dt
@@ -444,7 +446,13 @@ class HandWorld:
             fingers = self._finger_contacts.get(id(c), (True, True)) if c is not None else (True, True)
             # Tip switches: one near the front and one near the back of each fingertip
             # (3/8" buttons); the contact patch spans the contact points' u-range.
-            low = [p for p in pts if p[1] < hz + 0.2 * INCH]
+            # Not in TR 1151 as a mechanism: the palm (the cross-piece the fingers hang
+            # from, the IRs on its leading edge) is part of the finger assembly "pivoted
+            # at its front edge", so a can top pushing up under it, behind the pivot,
+            # rocks the wrist back like a fingertip load.  TR 1151 counts "the whole
+            # area above and behind the soda can" as the pre-image; without this a hand
+            # that came down over a can rested on its top, felt by nothing (docs/arm.md).
+            low = [] if palm else [p for p in pts if p[1] < hz + 0.2 * INCH]
             carried = 0.0  # the part of a fingertip load the pressed tip switches take
             if low and f[1] > 0:
                 u0 = min(p[0] for p in low) - hg.tip_switch_radius

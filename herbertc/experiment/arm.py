@@ -61,6 +61,19 @@ def placed_scenario(env: str, seed: int, offset_in: float | None = None,
     return sc
 
 
+# ------------------------------------------------------------------------------ world variants
+# -P names that switch the hand model instead of the circuit: the seed's version of what
+# this project added to it (docs/arm.md "The world"), kept runnable
+# (name -> accepted values).  world.palm_rocks_wrist=1 (default): a can top pushing up
+# under the palm rocks the wrist; =0: the palm is felt by no sensor (the earlier model).
+WORLD_PARAMS = {"world.palm_rocks_wrist": ("0", "1")}
+
+
+def hand_options(params: tuple[tuple[str, str], ...]) -> dict[str, bool]:
+    """HandWorld fields from the variant's world -P values (checked by the runner)."""
+    return {k.removeprefix("world."): v == "1" for k, v in params if k in WORLD_PARAMS}
+
+
 # ------------------------------------------------------------------------------ a trial's run
 @dataclass
 class ArmRun:
@@ -89,12 +102,14 @@ def run_arm(exp: Experiment, seed: int, variant: Variant, backend: str, index: i
     else:
         env, offset = ENVIRONMENTS[k % len(ENVIRONMENTS)], None
     path = str(registry.circuit_path(exp))
-    c = trial.compile_circuit(path, variant.params)
+    params = exp.circuit_params(variant.params)
+    c = trial.compile_circuit(path, params)
     disabled = frozenset(trial.expand_kill(c, variant.kill) | set(variant.disable_level))
-    ctl = trial._controller(path, variant.params, disabled, backend)
+    ctl = trial._controller(path, params, disabled, backend)
     ranges = PLACED_RANGE_IN if exp.name == "grope-placed" else CAN_RANGE_IN
     r = run(placed_scenario(env, seed, offset, ranges), ctl,
-            duration=variant.seconds if variant.seconds is not None else exp.seconds, progress=False)
+            duration=variant.seconds if variant.seconds is not None else exp.seconds, progress=False,
+            hand_options=hand_options(variant.params))
     return arm_run_of(r, env, offset)
 
 
@@ -160,7 +175,8 @@ _UNITS = {"grasp_s": "s", "parked_s": "s", "offset_in": "in", "heading_deg": "de
 def _entry(name: str, title: str, paper: Paper, success, main_measure: str, worse: str, description: str) -> None:
     register(Experiment(name=name, title=title, circuit=CIRCUIT, scenario=None, measure=arm_measures,
                         success=success, main_measure=main_measure, worse=worse, seconds=SECONDS, trial=run_arm,
-                        indexed=True, paper=paper, description=description, units=_UNITS))
+                        indexed=True, paper=paper, description=description, units=_UNITS,
+                        world_params=WORLD_PARAMS))
 
 
 _GROPE_PAPER = Paper(trials=30, successes=27, claim="the can grasped and brought home", source="TR 1151 §3.7",

@@ -95,6 +95,13 @@ class Experiment:
     trial: Callable[..., Any] | None = None  # custom trial(exp, seed, variant, backend) -> run (default: a world run)
     indexed: bool = False  # the custom trial also takes the trial's index i (-1 for an explicit --seeds seed)
     units: Mapping[str, str] = field(default_factory=dict)  # measure -> unit, for tables
+    # -P names the custom trial takes for its world model rather than the circuit
+    # (name -> the values it accepts); the trial splits them off (`circuit_params`)
+    world_params: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+
+    def circuit_params(self, params: tuple[tuple[str, str], ...]) -> tuple[tuple[str, str], ...]:
+        """`params` without the world's (what the circuit is compiled with)."""
+        return tuple((k, v) for k, v in params if k not in self.world_params)
 
 
 _REGISTRY: dict[str, Experiment] = {}

@@ -54,14 +54,19 @@ def check_variant(exp: Experiment, variant: Variant) -> None:
     mistake is reported before any trial runs."""
     path = str(registry.circuit_path(exp))
     c = trial.compile_circuit(path, ())
-    for flag, names, pool, what in (("-P", [k for k, _ in variant.params], list(c.params), "parameter"),
+    for flag, names, pool, what in (("-P", [k for k, _ in variant.params], list(c.params) + list(exp.world_params),
+                                     "parameter"),
                                     ("--kill", variant.kill, trial.kill_names(c), "module"),
                                     ("--disable-level", variant.disable_level, list(c.levels), "level")):
         for n in names:
             if n not in pool and n not in c.modules:
                 raise UsageError(f"{flag} {n}: {exp.circuit} (experiment {exp.name}) has no {what} '{n}'\n"
                                  f"  help: {did_you_mean(n, pool, what)}")
-    trial.compile_circuit(path, variant.params)
+    for n, v in variant.params:
+        if n in exp.world_params and v not in exp.world_params[n]:
+            raise UsageError(f"-P {n}={v}: experiment {exp.name} takes {n} = "
+                             + " or ".join(exp.world_params[n]))
+    trial.compile_circuit(path, exp.circuit_params(variant.params))
 
 
 def check_names(names: Sequence[str]) -> None:
