@@ -25,7 +25,8 @@ from .registry import Experiment, Paper, Variant, register
 
 CIRCUIT = "circuits/swivel.hb"
 PLACEMENT = 310  # the can-placement stream: default_rng([seed, PLACEMENT])
-SECONDS = 90.0  # every retrieval measured so far was parked by 60 s (TR 1151: "approximately 2 minutes")
+SECONDS = 120.0  # grope: TR 1151's "a complete run takes approximately 2 minutes"
+SWIVEL_SECONDS = 90.0  # swivel: as measured in the first pass (docs/arm.md gives the grasp times)
 SWIVEL_OFFSETS_IN = (-1.5, -0.5, 0.5, 1.5)  # "left and right offsets of 0.5" and 1.5""
 ENVIRONMENTS = ("arm-nominal.toml", "arm-edge.toml", "arm-barrier.toml")  # figures 3-14, 3-15 (edge), 3-16
 # grope: the can centre's range beyond the body's front edge (in): on the table top, inside
@@ -172,9 +173,10 @@ def retrieved(m) -> bool:
 # ------------------------------------------------------------------------------ entries
 _UNITS = {"grasp_s": "s", "parked_s": "s", "offset_in": "in", "heading_deg": "deg"}
 
-def _entry(name: str, title: str, paper: Paper, success, main_measure: str, worse: str, description: str) -> None:
+def _entry(name: str, title: str, paper: Paper, success, main_measure: str, worse: str, description: str,
+           seconds: float = SECONDS) -> None:
     register(Experiment(name=name, title=title, circuit=CIRCUIT, scenario=None, measure=arm_measures,
-                        success=success, main_measure=main_measure, worse=worse, seconds=SECONDS, trial=run_arm,
+                        success=success, main_measure=main_measure, worse=worse, seconds=seconds, trial=run_arm,
                         indexed=True, paper=paper, description=description, units=_UNITS,
                         world_params=WORLD_PARAMS))
 
@@ -192,14 +194,14 @@ _entry("swivel", "Swivel centring of a can offset from the arm's plane (§3.7)",
        "arm-nominal.toml, the can at the workspace centre (+-0.5\" in depth) offset -1.5, -0.5, +0.5, "
        "+1.5 in from the arm's plane (trial i: offset i mod 4); success: the can held when the run "
        "ends (90 s).  Also: TWIST's turns per trial (TR 1151: a second turn on 25% of the successes), "
-       "knocked-over cans.")
+       "knocked-over cans.", seconds=SWIVEL_SECONDS)
 
 _entry("grope", "Groping for a can in the three environments (§3.7, figures 3-14..3-16)", _GROPE_PAPER,
        retrieved, "parked_s", "higher",
        "trial i in environment i mod 3: arm-nominal (figure 3-14), arm-edge (the hand just misses "
        "the table's edge), arm-barrier (figure 3-16, the can behind a book); the can anywhere on the "
        "table within the workspace, within the grab zone of the arm's plane.  Success: the hand "
-       "parked in the yard holding the can within 90 s; parked_s is the time that took "
+       "parked in the yard holding the can within 120 s; parked_s is the time that took "
        "(TR 1151: a complete run takes approximately 2 minutes).")
 
 _entry("grope-placed", "Groping, the can where each environment's scenario file stands it (+-0.5\")", _GROPE_PAPER,
