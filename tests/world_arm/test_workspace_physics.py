@@ -133,3 +133,26 @@ def test_the_hand_settles_after_a_change_of_direction():
         hw.step(0.05, "stop", 0b11)
         errs.append(float(np.hypot(*(hw.arm.target - np.array(hw.hand_body.position)))))
     assert max(errs) < 0.005 * INCH
+
+
+def _come_down_on_a_can_top(palm_rocks_wrist: bool) -> tuple[bool, bool, bool]:
+    """The hand descending with the can 1.9" ahead of the hand point: the open fingers
+    straddle it, the beam at their back misses it and the palm comes down on its top."""
+    hw = HandWorld([table(), can_at(22 * INCH, 0.0)], (0.0, 0.0, 0.0), seed=0, palm_rocks_wrist=palm_rocks_wrist)
+    hw.place_hand((20.1 * INCH, TABLE_H + 6.0 * INCH))
+    wrist = beam = tips = False
+    for _ in range(40):
+        hw.step(0.1, "down", 0b11)
+        s = hw.sensors()
+        wrist |= bool(s["hand.wrist"])
+        beam |= bool(s["hand.beam"])
+        tips |= bool(s["hand.tip"])
+    return wrist, beam, tips
+
+
+def test_a_can_top_under_the_palm_rocks_the_wrist():
+    """Not in TR 1151 as a mechanism (docs/arm.md): the palm is part of the finger assembly
+    pivoted at its front edge, so the can's top pushing up under it trips the wrist switch
+    (UNCRASH).  With the earlier model (palm_rocks_wrist=False) nothing feels it."""
+    assert _come_down_on_a_can_top(True) == (True, False, False)
+    assert _come_down_on_a_can_top(False) == (False, False, False)
