@@ -3,7 +3,7 @@
 with the module driving the arm marked along the path (figures 3-14..3-16), side views
 through the arm's plane; and the kill table of a store of `--kill` runs.
 
-    python -m herbertc.experiment.arm_figures STORE docs/figures [--kill-store STORE]
+    python -m herbertc.experiment.arm_figures STORE docs/figures [--tuned-store STORE] [--kill-store STORE]
 """
 from __future__ import annotations
 
@@ -71,13 +71,13 @@ def stored_trials(store: str, name: str, kill: str | None = None) -> list[dict]:
     seed, index, success, measures, trajectory file; the latest code version's, by index."""
     db = sqlite3.connect(store)
     out = []
-    for trial_i, seed, ok, measures, params, files, code in db.execute(
-            "SELECT trial, seed, success, measures, params, files, code_version FROM trials WHERE experiment = ?",
-            (name,)):
+    for trial_i, seed, base, ok, measures, params, files, code in db.execute(
+            "SELECT trial, seed, base_seed, success, measures, params, files, code_version FROM trials "
+            "WHERE experiment = ?", (name,)):
         v = json.loads(params)
         if v["kill"] != ([kill] if kill else []) or v["disable_level"] or v["P"]:
             continue
-        out.append({"name": name, "i": trial_i, "seed": seed, "success": bool(ok), "m": json.loads(measures),
+        out.append({"name": name, "i": trial_i, "seed": seed, "base": base, "success": bool(ok), "m": json.loads(measures),
                     "file": json.loads(files).get("trajectory"), "code": code, "seconds": v["seconds"]})
     return sorted(out, key=lambda r: r["i"])
 
@@ -169,19 +169,31 @@ def _cause(m: dict) -> str:
     return "not parked"
 
 
-def tables(store: str) -> str:
-    """Markdown: the paper beside the measured figures, per offset and per environment,
-    with the failure causes."""
+def _rate(rows: list[dict]) -> str:
     from .stats import wilson
-    out = []
+    if not rows:
+        return "–"
+    k, n = sum(r["success"] for r in rows), len(rows)
+    lo, hi = wilson(k, n)
+    return f"{k}/{n} ({k / n:.0%}; 95% {lo:.0%}–{hi:.0%})"
+
+
+def _measured(rows: list[dict]) -> str:
+    """The rate and the base seeds it was measured with."""
+    return f"{_rate(rows)} (seed {', '.join(str(b) for b in sorted({r['base'] for r in rows}))})" if rows else "–"
+
+
+def tables(store: str, tuned: str | None = None) -> str:
+    """Markdown: the paper beside the measured figures (the held-out `store`, and the
+    `tuned` store's seeds if given), per offset and per environment with the failure
+    causes (held out)."""
     sw, gr = stored_trials(store, "swivel"), stored_trials(store, "grope")
+    out = []
     for name, rows, paper in (("swivel", sw, "36/40 (90%)"), ("grope", gr, "27/30 (90%)")):
-        if not rows:
-            continue
-        k, n = sum(r["success"] for r in rows), len(rows)
-        lo, hi = wilson(k, n)
-        out.append(f"| {name} | {paper} | {k}/{n} ({k / n:.0%}; 95% {lo:.0%}–{hi:.0%}) |")
-    head = ["| experiment | TR 1151 | measured (seed 0) |", "|---|---:|---:|"]
+        t = stored_trials(tuned, name) if tuned else []
+        out.append(f"| {name} | {paper} | " + (f"{_measured(t)} | " if tuned else "") + f"{_measured(rows)} |")
+    head = ["| experiment | TR 1151 | " + ("tuned on | " if tuned else "") + "held out |",
+            "|---|---:|" + ("---:|" if tuned else "") + "---:|"]
     text = "\n".join(head + out) + "\n\n"
     if sw:
         text += "| swivel offset | successes | turns per trial (0/1/2+) | failures |\n|---:|---:|---|---|\n"
@@ -211,6 +223,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("store", help="the results store of `herbertc experiment run grope` (with trajectory files)")
     ap.add_argument("outdir")
     ap.add_argument("--kill-store", metavar="STORE", help="also print the kill table of this store (markdown)")
+    ap.add_argument("--tuned-store", metavar="STORE", help="a store of the seeds tuned on, for the summary table")
     ap.add_argument("--marked", default="grope", metavar="NAME",
                     help="the experiment whose first trial per environment is drawn marked (default grope)")
     a = ap.parse_args(argv)
@@ -227,7 +240,7 @@ def main(argv: list[str] | None = None) -> int:
     marked(out / "arm-environments.png", firsts)
     print(f"{out / 'arm-composite.png'}: {sum(r['success'] for r in nominal)}/{len(nominal)} retrieved; "
           f"{out / 'arm-environments.png'}: trials {[r['i'] for r in firsts]}")
-    print(tables(a.store))
+    print(tables(a.store, a.tuned_store))
     if a.kill_store:
         print(kill_table(a.kill_store))
     return 0

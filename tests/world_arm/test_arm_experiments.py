@@ -44,19 +44,21 @@ def test_swivel_offsets_and_grope_environments_follow_the_trial_index():
     assert 19.5 <= u <= 20.5  # the centre of the workspace
 
 
-def test_reduced_swivel_and_grope_runs(tmp_path):
-    """4 swivel trials (one per offset) and 3 grope-placed trials (one per environment) through the
-    experiment runner: each offset and each environment once, most of them successes, and a
-    retrieved can parked within the paper's ~2 minutes."""
+def test_reduced_swivel_and_grope_runs(tmp_path, capsys):
+    """4 swivel trials (one per offset) and 3 grope trials (one per environment, seed 0)
+    through the experiment runner: each offset and each environment once, most of them
+    successes, a retrieved can parked within the paper's ~2 minutes; docs/arm.md's tables
+    from the store."""
+    from herbertc.experiment import arm_figures
     store = str(tmp_path / "s.sqlite")
     assert main(["experiment", "run", "swivel", "--trials", "4", "--quiet", "--no-files", "--store", store,
                  "--workers", "1"]) == 0
-    assert main(["experiment", "run", "grope-placed", "--trials", "3", "--quiet", "--no-files", "--store", store,
+    assert main(["experiment", "run", "grope", "--trials", "3", "--quiet", "--no-files", "--store", store,
                  "--workers", "1"]) == 0
     db = sqlite3.connect(store)
     got = [(e, json.loads(m), bool(ok)) for e, m, ok in db.execute("select experiment, measures, success from trials")]
     sw = [(m, ok) for e, m, ok in got if e == "swivel"]
-    gr = [(m, ok) for e, m, ok in got if e == "grope-placed"]
+    gr = [(m, ok) for e, m, ok in got if e == "grope"]
     assert sorted(m["offset_in"] for m, _ in sw) == [-1.5, -0.5, 0.5, 1.5]
     assert sorted(m["env"] for m, _ in gr) == [0, 1, 2]
     assert sum(ok for _, ok in sw) >= 3 and sum(ok for _, ok in gr) >= 2
@@ -65,4 +67,24 @@ def test_reduced_swivel_and_grope_runs(tmp_path):
     assert all(ok == (m["parked_s"] is not None) for m, ok in gr)
     for m, ok in sw + gr:
         if m["parked_s"] is not None:
-            assert m["grasped"] and m["grasp_s"] < m["parked_s"] < 90
+            assert m["grasped"] and m["grasp_s"] < m["parked_s"] < arm.SECONDS
+    text = arm_figures.tables(store, store)
+    k = sum(ok for _, ok in gr)
+    assert f"| grope | 27/30 (90%) | {k}/3 (" in text and "(seed 0) |" in text
+    assert "| arm-barrier.toml |" in text and "| -1.5\" |" in text
+
+
+def test_a_world_parameter_is_checked_before_any_trial_runs(tmp_path, capsys):
+    """-P world.palm_rocks_wrist takes 0 or 1 (the hand model, not the circuit); anything
+    else, or a world name the experiment does not take, is a usage error."""
+    from herbertc.experiment import runner
+    from herbertc.experiment.registry import Variant
+    store = str(tmp_path / "s.sqlite")
+    assert main(["experiment", "run", "grope", "--trials", "1", "-P", "world.palm_rocks_wrist=2",
+                 "--store", store]) == 2
+    assert "world.palm_rocks_wrist = 0 or 1" in capsys.readouterr().err
+    assert main(["experiment", "run", "grope", "--trials", "1", "-P", "world.palm_wrist=0", "--store", store]) == 2
+    runner.check_variant(registry.get("grope"), Variant(params=(("world.palm_rocks_wrist", "0"),)))
+    assert arm.hand_options((("world.palm_rocks_wrist", "0"), ("extend.reach", "5 s"))) == {"palm_rocks_wrist": False}
+    assert registry.get("grope").circuit_params((("world.palm_rocks_wrist", "0"), ("extend.reach", "5 s"))) \
+        == (("extend.reach", "5 s"),)
