@@ -210,16 +210,17 @@ def _points_in_poly(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
 
 
 def crossed_ir(hand: HandGeometry, hand_uz: tuple[float, float], targets: list[Cylinder | Prism],
-               ) -> tuple[bool, bool]:
+               noise: tuple[float, float] = (0.0, 0.0)) -> tuple[bool, bool]:
     """(left, right) crossed-IR detections for the hand at `hand_uz` among `targets`.
 
     Returned intensity per ray ~ albedo * cos(incidence) / r^2, thresholded at the tuned
     4" range: a ray returns if r <= range * sqrt(albedo * cos / 0.45).  The sensor fires if
     enough of its cone returns.  The can's specular top gives nothing back, so a can that
     sits below the sensor is only seen where the descending cone reaches its side.
+    noise: this sample's (left, right) offsets of the returned-fraction threshold.
     """
     out = []
-    for side in (+1, -1):
+    for side, jitter in zip((+1, -1), noise):
         o = hand.ir_origin(side) + np.array([hand_uz[0], 0.0, hand_uz[1]])
         d = hand.ir_rays_dirs(side)
         t_best = np.full(len(d), np.inf)
@@ -231,7 +232,7 @@ def crossed_ir(hand: HandGeometry, hand_uz: tuple[float, float], targets: list[C
             r_best = np.where(closer, r, r_best)
         reach = hand.ir_range * np.sqrt(np.clip(r_best, 0, None) / 0.45)
         returns = np.isfinite(t_best) & (t_best <= reach)
-        out.append(bool(np.mean(returns) >= hand.ir_fraction))
+        out.append(bool(np.mean(returns) >= hand.ir_fraction + jitter))
     return out[0], out[1]
 
 

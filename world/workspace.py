@@ -151,11 +151,16 @@ class HandWorld:
     grip_friction: float = 0.8
     tips_before_wrist: bool = True  # False: the wrist feels every fingertip load (the earlier model)
     palm_rocks_wrist: bool = True  # False: a load on the palm is felt by no sensor (the earlier model)
+    # Not in TR 1151 as a number: the hand IRs' "high levels of electrical and motor noise"
+    # (§3.2), as a Gaussian offset (this standard deviation) of each sensor's threshold on
+    # the returned fraction of its cone, drawn per sample.  0: noiseless (the earlier model).
+    ir_noise: float = 0.0
 
     def __post_init__(self) -> None:
-        seeds = np.random.SeedSequence(self.seed).spawn(2)
+        seeds = np.random.SeedSequence(self.seed).spawn(3)  # the first two as before: arm, gripper
         self.arm = Arm(self.arm_geometry, rng=np.random.default_rng(seeds[0]))
         self.gripper = Gripper(rng=np.random.default_rng(seeds[1]))
+        self._ir_rng = np.random.default_rng(seeds[2])
         self.time = 0.0
         self.space = pymunk.Space()
         self.space.gravity = (0.0, -9.81)
@@ -550,7 +555,9 @@ class HandWorld:
         if force or self.time >= self._next_hand:
             self._next_hand += 1.0 / HAND_SENSOR_HZ
             tips = self._tips
-            left, right = crossed_ir(self.hand_geometry, tuple(hand_uz), self.ir_targets())
+            noise = (tuple(self.ir_noise * self._ir_rng.standard_normal(2)) if self.ir_noise > 0
+                     else (0.0, 0.0))
+            left, right = crossed_ir(self.hand_geometry, tuple(hand_uz), self.ir_targets(), noise)
             bits = sum(1 << k for k, on in enumerate(tips) if on)
             self._sampled.update({
                 "hand.beam": int(self._beam()), "hand.tips": bits, "hand.tip": int(bits != 0),

@@ -63,16 +63,31 @@ def placed_scenario(env: str, seed: int, offset_in: float | None = None,
 
 
 # ------------------------------------------------------------------------------ world variants
-# -P names that switch the hand model instead of the circuit: the seed's version of what
-# this project added to it (docs/arm.md "The world"), kept runnable
-# (name -> accepted values).  world.palm_rocks_wrist=1 (default): a can top pushing up
-# under the palm rocks the wrist; =0: the palm is felt by no sensor (the earlier model).
-WORLD_PARAMS = {"world.palm_rocks_wrist": ("0", "1")}
+# -P names that switch the hand model instead of the circuit (HandWorld's fields): what
+# this project added to the model, each switchable back to the earlier model (docs/arm.md)
+def _flag(text: str) -> bool:
+    if text not in ("0", "1"):
+        raise ValueError("takes 0 or 1")
+    return text == "1"
 
 
-def hand_options(params: tuple[tuple[str, str], ...]) -> dict[str, bool]:
+def _noise(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise ValueError("takes a number (the threshold's standard deviation, 0 for none)") from None
+    if not 0.0 <= v <= 0.2:
+        raise ValueError("takes 0 to 0.2 (a fraction of the IR cone)")
+    return v
+
+
+WORLD_PARAMS = {"world.palm_rocks_wrist": _flag,  # 0: a load on the palm is felt by no sensor
+                "world.ir_noise": _noise}         # 0: the hand IRs are noiseless
+
+
+def hand_options(params: tuple[tuple[str, str], ...]) -> dict[str, object]:
     """HandWorld fields from the variant's world -P values (checked by the runner)."""
-    return {k.removeprefix("world."): v == "1" for k, v in params if k in WORLD_PARAMS}
+    return {k.removeprefix("world."): WORLD_PARAMS[k](v) for k, v in params if k in WORLD_PARAMS}
 
 
 # ------------------------------------------------------------------------------ a trial's run

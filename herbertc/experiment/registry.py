@@ -96,8 +96,9 @@ class Experiment:
     indexed: bool = False  # the custom trial also takes the trial's index i (-1 for an explicit --seeds seed)
     units: Mapping[str, str] = field(default_factory=dict)  # measure -> unit, for tables
     # -P names the custom trial takes for its world model rather than the circuit
-    # (name -> the values it accepts); the trial splits them off (`circuit_params`)
-    world_params: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    # (name -> its parser: text -> value, ValueError with a hint for a bad one); the trial
+    # splits them off (`circuit_params`)
+    world_params: Mapping[str, Callable[[str], Any]] = field(default_factory=dict)
 
     def circuit_params(self, params: tuple[tuple[str, str], ...]) -> tuple[tuple[str, str], ...]:
         """`params` without the world's (what the circuit is compiled with)."""

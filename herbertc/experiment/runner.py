@@ -63,9 +63,11 @@ def check_variant(exp: Experiment, variant: Variant) -> None:
                 raise UsageError(f"{flag} {n}: {exp.circuit} (experiment {exp.name}) has no {what} '{n}'\n"
                                  f"  help: {did_you_mean(n, pool, what)}")
     for n, v in variant.params:
-        if n in exp.world_params and v not in exp.world_params[n]:
-            raise UsageError(f"-P {n}={v}: experiment {exp.name} takes {n} = "
-                             + " or ".join(exp.world_params[n]))
+        if n in exp.world_params:
+            try:
+                exp.world_params[n](v)
+            except ValueError as e:
+                raise UsageError(f"-P {n}={v}: {e}") from None
     trial.compile_circuit(path, exp.circuit_params(variant.params))
 
 

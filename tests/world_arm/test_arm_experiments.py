@@ -75,16 +75,20 @@ def test_reduced_swivel_and_grope_runs(tmp_path, capsys):
 
 
 def test_a_world_parameter_is_checked_before_any_trial_runs(tmp_path, capsys):
-    """-P world.palm_rocks_wrist takes 0 or 1 (the hand model, not the circuit); anything
-    else, or a world name the experiment does not take, is a usage error."""
+    """-P world.palm_rocks_wrist takes 0 or 1 and world.ir_noise a small number (the hand
+    model, not the circuit); anything else, or a world name the experiment does not take,
+    is a usage error."""
     from herbertc.experiment import runner
     from herbertc.experiment.registry import Variant
     store = str(tmp_path / "s.sqlite")
     assert main(["experiment", "run", "grope", "--trials", "1", "-P", "world.palm_rocks_wrist=2",
                  "--store", store]) == 2
-    assert "world.palm_rocks_wrist = 0 or 1" in capsys.readouterr().err
+    assert "world.palm_rocks_wrist=2: takes 0 or 1" in capsys.readouterr().err
+    assert main(["experiment", "run", "grope", "--trials", "1", "-P", "world.ir_noise=lots", "--store", store]) == 2
+    assert "takes a number" in capsys.readouterr().err
     assert main(["experiment", "run", "grope", "--trials", "1", "-P", "world.palm_wrist=0", "--store", store]) == 2
     runner.check_variant(registry.get("grope"), Variant(params=(("world.palm_rocks_wrist", "0"),)))
-    assert arm.hand_options((("world.palm_rocks_wrist", "0"), ("extend.reach", "5 s"))) == {"palm_rocks_wrist": False}
+    assert arm.hand_options((("world.palm_rocks_wrist", "0"), ("world.ir_noise", "0.03"), ("extend.reach", "5 s"))) \
+        == {"palm_rocks_wrist": False, "ir_noise": 0.03}
     assert registry.get("grope").circuit_params((("world.palm_rocks_wrist", "0"), ("extend.reach", "5 s"))) \
         == (("extend.reach", "5 s"),)
