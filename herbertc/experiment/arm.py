@@ -83,11 +83,21 @@ def _noise(text: str) -> float:
 
 WORLD_PARAMS = {"world.palm_rocks_wrist": _flag,  # 0: a load on the palm is felt by no sensor
                 "world.ir_noise": _noise}         # 0: the hand IRs are noiseless
+# The experiments' hand model.  HandWorld's own ir_noise default stays 0 (the tick-by-tick
+# tests follow a noiseless world); the experiments run with the noise tuned on --seed 100.
+WORLD_DEFAULTS = {"world.palm_rocks_wrist": "1", "world.ir_noise": "0.03"}
 
 
 def hand_options(params: tuple[tuple[str, str], ...]) -> dict[str, object]:
-    """HandWorld fields from the variant's world -P values (checked by the runner)."""
-    return {k.removeprefix("world."): WORLD_PARAMS[k](v) for k, v in params if k in WORLD_PARAMS}
+    """HandWorld fields: the experiments' defaults, overridden by the variant's world -P
+    values (checked by the runner)."""
+    given = dict(WORLD_DEFAULTS) | {k: v for k, v in params if k in WORLD_PARAMS}
+    return {k.removeprefix("world."): WORLD_PARAMS[k](v) for k, v in given.items()}
+
+
+def default_world(p: dict[str, str]) -> dict[str, str]:
+    """A variant's -P without the world values that equal the defaults (the same runs)."""
+    return {k: v for k, v in p.items() if WORLD_DEFAULTS.get(k) != v}
 
 
 # ------------------------------------------------------------------------------ a trial's run

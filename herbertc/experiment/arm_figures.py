@@ -75,7 +75,7 @@ def stored_trials(store: str, name: str, kill: str | None = None) -> list[dict]:
             "SELECT trial, seed, base_seed, success, measures, params, files, code_version FROM trials "
             "WHERE experiment = ?", (name,)):
         v = json.loads(params)
-        if v["kill"] != ([kill] if kill else []) or v["disable_level"] or v["P"]:
+        if v["kill"] != ([kill] if kill else []) or v["disable_level"] or arm.default_world(v["P"]):
             continue
         out.append({"name": name, "i": trial_i, "seed": seed, "base": base, "success": bool(ok), "m": json.loads(measures),
                     "file": json.loads(files).get("trajectory"), "code": code, "seconds": v["seconds"]})
