@@ -83,9 +83,9 @@ def _noise(text: str) -> float:
 
 WORLD_PARAMS = {"world.palm_rocks_wrist": _flag,  # 0: a load on the palm is felt by no sensor
                 "world.ir_noise": _noise}         # 0: the hand IRs are noiseless
-# The experiments' hand model.  HandWorld's own ir_noise default stays 0 (the tick-by-tick
-# tests follow a noiseless world); the experiments run with the noise tuned on --seed 100.
-WORLD_DEFAULTS = {"world.palm_rocks_wrist": "1", "world.ir_noise": "0.03"}
+# The experiments' hand model.  The IR noise stays off: on --seed 100 (the tuning seeds)
+# the noiseless model retrieved more cans than ir_noise 0.03 (docs/arm.md).
+WORLD_DEFAULTS = {"world.palm_rocks_wrist": "1", "world.ir_noise": "0"}
 
 
 def hand_options(params: tuple[tuple[str, str], ...]) -> dict[str, object]:

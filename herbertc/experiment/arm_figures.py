@@ -144,14 +144,16 @@ KILLABLE = ("egypt", "over", "extend", "back", "stop", "descend", "diagonal", "b
 
 
 def kill_table(store: str) -> str:
-    """Markdown: per killed module, each experiment's successes / trials in the store."""
+    """Markdown: per killed module, each experiment's successes / trials in the store; the
+    intact row over the same trial indices as the killed ones."""
     lines = ["| module killed | swivel | grope | grope by environment (nominal, edge, barrier) |",
              "|---|---:|---:|---|"]
+    killed = {name: {r["i"] for m in KILLABLE for r in stored_trials(store, name, m)} for name in ("swivel", "grope")}
     for m in (None, *KILLABLE):
         cells = []
         envs = ""
         for name in ("swivel", "grope"):
-            rows = stored_trials(store, name, m)
+            rows = [r for r in stored_trials(store, name, m) if m or r["i"] in killed[name]]
             cells.append(f"{sum(r['success'] for r in rows)}/{len(rows)}" if rows else "–")
             if name == "grope" and rows:
                 envs = ", ".join("ok" if r["success"] else "fail" for r in rows)

@@ -90,7 +90,7 @@ def test_a_world_parameter_is_checked_before_any_trial_runs(tmp_path, capsys):
     runner.check_variant(registry.get("grope"), Variant(params=(("world.palm_rocks_wrist", "0"),)))
     assert arm.hand_options((("world.palm_rocks_wrist", "0"), ("world.ir_noise", "0"), ("extend.reach", "5 s"))) \
         == {"palm_rocks_wrist": False, "ir_noise": 0.0}
-    assert arm.hand_options(()) == {"palm_rocks_wrist": True, "ir_noise": 0.03}  # the experiments' model
-    assert arm.default_world({"world.ir_noise": "0.03", "world.palm_rocks_wrist": "0"}) == {"world.palm_rocks_wrist": "0"}
+    assert arm.hand_options(()) == {"palm_rocks_wrist": True, "ir_noise": 0.0}  # the experiments' model
+    assert arm.default_world({"world.ir_noise": "0", "world.palm_rocks_wrist": "0"}) == {"world.palm_rocks_wrist": "0"}
     assert registry.get("grope").circuit_params((("world.palm_rocks_wrist", "0"), ("extend.reach", "5 s"))) \
         == (("extend.reach", "5 s"),)
