@@ -150,11 +150,17 @@ class HandWorld:
     hand_mass: float = 0.5
     grip_friction: float = 0.8
     tips_before_wrist: bool = True  # False: the wrist feels every fingertip load (the earlier model)
+    palm_rocks_wrist: bool = True  # False: a load on the palm is felt by no sensor (the earlier model)
+    # Not in TR 1151 as a number: the hand IRs' "high levels of electrical and motor noise"
+    # (§3.2), as a Gaussian offset (this standard deviation) of each sensor's threshold on
+    # the returned fraction of its cone, drawn per sample.  0: noiseless (the earlier model).
+    ir_noise: float = 0.0
 
     def __post_init__(self) -> None:
-        seeds = np.random.SeedSequence(self.seed).spawn(2)
+        seeds = np.random.SeedSequence(self.seed).spawn(3)  # the first two as before: arm, gripper
         self.arm = Arm(self.arm_geometry, rng=np.random.default_rng(seeds[0]))
         self.gripper = Gripper(rng=np.random.default_rng(seeds[1]))
+        self._ir_rng = np.random.default_rng(seeds[2])
         self.time = 0.0
         self.space = pymunk.Space()
         self.space.gravity = (0.0, -9.81)
@@ -431,7 +437,8 @@ class HandWorld:
             nonlocal torque
             a, b = arb.shapes
             mine = a if a.body is self.hand_body else b
-            if mine is not self.finger_shape:
+            palm = mine is self.palm_shape
+            if mine is not self.finger_shape and not (palm and self.palm_rocks_wrist):
                 return
             J = arb.total_impulse
             f = np.array([J.x, J.y]) / dt
@@ -444,7 +451,13 @@ class HandWorld:
             fingers = self._finger_contacts.get(id(c), (True, True)) if c is not None else (True, True)
             # Tip switches: one near the front and one near the back of each fingertip
             # (3/8" buttons); the contact patch spans the contact points' u-range.
-            low = [p for p in pts if p[1] < hz + 0.2 * INCH]
+            # Not in TR 1151 as a mechanism: the palm (the cross-piece the fingers hang
+            # from, the IRs on its leading edge) is part of the finger assembly "pivoted
+            # at its front edge", so a can top pushing up under it, behind the pivot,
+            # rocks the wrist back like a fingertip load.  TR 1151 counts "the whole
+            # area above and behind the soda can" as the pre-image; without this a hand
+            # that came down over a can rested on its top, felt by nothing (docs/arm.md).
+            low = [] if palm else [p for p in pts if p[1] < hz + 0.2 * INCH]
             carried = 0.0  # the part of a fingertip load the pressed tip switches take
             if low and f[1] > 0:
                 u0 = min(p[0] for p in low) - hg.tip_switch_radius
@@ -542,7 +555,9 @@ class HandWorld:
         if force or self.time >= self._next_hand:
             self._next_hand += 1.0 / HAND_SENSOR_HZ
             tips = self._tips
-            left, right = crossed_ir(self.hand_geometry, tuple(hand_uz), self.ir_targets())
+            noise = (tuple(self.ir_noise * self._ir_rng.standard_normal(2)) if self.ir_noise > 0
+                     else (0.0, 0.0))
+            left, right = crossed_ir(self.hand_geometry, tuple(hand_uz), self.ir_targets(), noise)
             bits = sum(1 << k for k, on in enumerate(tips) if on)
             self._sampled.update({
                 "hand.beam": int(self._beam()), "hand.tips": bits, "hand.tip": int(bits != 0),

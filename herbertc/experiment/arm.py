@@ -25,7 +25,8 @@ from .registry import Experiment, Paper, Variant, register
 
 CIRCUIT = "circuits/swivel.hb"
 PLACEMENT = 310  # the can-placement stream: default_rng([seed, PLACEMENT])
-SECONDS = 90.0  # every retrieval measured so far was parked by 60 s (TR 1151: "approximately 2 minutes")
+SECONDS = 120.0  # grope: TR 1151's "a complete run takes approximately 2 minutes"
+SWIVEL_SECONDS = 90.0  # swivel: as measured in the first pass (docs/arm.md gives the grasp times)
 SWIVEL_OFFSETS_IN = (-1.5, -0.5, 0.5, 1.5)  # "left and right offsets of 0.5" and 1.5""
 ENVIRONMENTS = ("arm-nominal.toml", "arm-edge.toml", "arm-barrier.toml")  # figures 3-14, 3-15 (edge), 3-16
 # grope: the can centre's range beyond the body's front edge (in): on the table top, inside
@@ -61,6 +62,44 @@ def placed_scenario(env: str, seed: int, offset_in: float | None = None,
     return sc
 
 
+# ------------------------------------------------------------------------------ world variants
+# -P names that switch the hand model instead of the circuit (HandWorld's fields): what
+# this project added to the model, each switchable back to the earlier model (docs/arm.md)
+def _flag(text: str) -> bool:
+    if text not in ("0", "1"):
+        raise ValueError("takes 0 or 1")
+    return text == "1"
+
+
+def _noise(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise ValueError("takes a number (the threshold's standard deviation, 0 for none)") from None
+    if not 0.0 <= v <= 0.2:
+        raise ValueError("takes 0 to 0.2 (a fraction of the IR cone)")
+    return v
+
+
+WORLD_PARAMS = {"world.palm_rocks_wrist": _flag,  # 0: a load on the palm is felt by no sensor
+                "world.ir_noise": _noise}         # 0: the hand IRs are noiseless
+# The experiments' hand model.  The IR noise stays off: on --seed 100 (the tuning seeds)
+# the noiseless model retrieved more cans than ir_noise 0.03 (docs/arm.md).
+WORLD_DEFAULTS = {"world.palm_rocks_wrist": "1", "world.ir_noise": "0"}
+
+
+def hand_options(params: tuple[tuple[str, str], ...]) -> dict[str, object]:
+    """HandWorld fields: the experiments' defaults, overridden by the variant's world -P
+    values (checked by the runner)."""
+    given = dict(WORLD_DEFAULTS) | {k: v for k, v in params if k in WORLD_PARAMS}
+    return {k.removeprefix("world."): WORLD_PARAMS[k](v) for k, v in given.items()}
+
+
+def default_world(p: dict[str, str]) -> dict[str, str]:
+    """A variant's -P without the world values that equal the defaults (the same runs)."""
+    return {k: v for k, v in p.items() if WORLD_DEFAULTS.get(k) != v}
+
+
 # ------------------------------------------------------------------------------ a trial's run
 @dataclass
 class ArmRun:
@@ -89,12 +128,14 @@ def run_arm(exp: Experiment, seed: int, variant: Variant, backend: str, index: i
     else:
         env, offset = ENVIRONMENTS[k % len(ENVIRONMENTS)], None
     path = str(registry.circuit_path(exp))
-    c = trial.compile_circuit(path, variant.params)
+    params = exp.circuit_params(variant.params)
+    c = trial.compile_circuit(path, params)
     disabled = frozenset(trial.expand_kill(c, variant.kill) | set(variant.disable_level))
-    ctl = trial._controller(path, variant.params, disabled, backend)
+    ctl = trial._controller(path, params, disabled, backend)
     ranges = PLACED_RANGE_IN if exp.name == "grope-placed" else CAN_RANGE_IN
     r = run(placed_scenario(env, seed, offset, ranges), ctl,
-            duration=variant.seconds if variant.seconds is not None else exp.seconds, progress=False)
+            duration=variant.seconds if variant.seconds is not None else exp.seconds, progress=False,
+            hand_options=hand_options(variant.params))
     return arm_run_of(r, env, offset)
 
 
@@ -157,10 +198,12 @@ def retrieved(m) -> bool:
 # ------------------------------------------------------------------------------ entries
 _UNITS = {"grasp_s": "s", "parked_s": "s", "offset_in": "in", "heading_deg": "deg"}
 
-def _entry(name: str, title: str, paper: Paper, success, main_measure: str, worse: str, description: str) -> None:
+def _entry(name: str, title: str, paper: Paper, success, main_measure: str, worse: str, description: str,
+           seconds: float = SECONDS) -> None:
     register(Experiment(name=name, title=title, circuit=CIRCUIT, scenario=None, measure=arm_measures,
-                        success=success, main_measure=main_measure, worse=worse, seconds=SECONDS, trial=run_arm,
-                        indexed=True, paper=paper, description=description, units=_UNITS))
+                        success=success, main_measure=main_measure, worse=worse, seconds=seconds, trial=run_arm,
+                        indexed=True, paper=paper, description=description, units=_UNITS,
+                        world_params=WORLD_PARAMS))
 
 
 _GROPE_PAPER = Paper(trials=30, successes=27, claim="the can grasped and brought home", source="TR 1151 §3.7",
@@ -176,14 +219,14 @@ _entry("swivel", "Swivel centring of a can offset from the arm's plane (§3.7)",
        "arm-nominal.toml, the can at the workspace centre (+-0.5\" in depth) offset -1.5, -0.5, +0.5, "
        "+1.5 in from the arm's plane (trial i: offset i mod 4); success: the can held when the run "
        "ends (90 s).  Also: TWIST's turns per trial (TR 1151: a second turn on 25% of the successes), "
-       "knocked-over cans.")
+       "knocked-over cans.", seconds=SWIVEL_SECONDS)
 
 _entry("grope", "Groping for a can in the three environments (§3.7, figures 3-14..3-16)", _GROPE_PAPER,
        retrieved, "parked_s", "higher",
        "trial i in environment i mod 3: arm-nominal (figure 3-14), arm-edge (the hand just misses "
        "the table's edge), arm-barrier (figure 3-16, the can behind a book); the can anywhere on the "
        "table within the workspace, within the grab zone of the arm's plane.  Success: the hand "
-       "parked in the yard holding the can within 90 s; parked_s is the time that took "
+       "parked in the yard holding the can within 120 s; parked_s is the time that took "
        "(TR 1151: a complete run takes approximately 2 minutes).")
 
 _entry("grope-placed", "Groping, the can where each environment's scenario file stands it (+-0.5\")", _GROPE_PAPER,
