@@ -48,7 +48,7 @@ def parse_params(items: Iterable[str]) -> dict[str, str]:
 
 
 def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, kill: Iterable[str] = (),
-         disable_levels: Iterable[str] = ()) -> "Circuit":
+         disable_levels: Iterable[str] = (), max_errors: int | None = None) -> "Circuit":
     """Check and compile a circuit.
 
     Args:
@@ -59,6 +59,9 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
             (a duration with its unit; an integer as an int or a str).
         kill: modules to switch off (``--kill``).
         disable_levels: levels of competence to switch off (``--disable-level``).
+        max_errors: how many errors the rendered text shows (``--max-errors``; 0: all;
+            default ``diagnostics.DEFAULT_MAX_ERRORS``); checking stops at the pass that
+            reaches it, so ``problems`` then holds that pass's errors, not every error.
 
     Returns:
         The compiled :class:`Circuit`; its warnings are in ``Circuit.warnings``.
@@ -68,17 +71,19 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
             ``problems`` list every diagnostic (file, line, column, code, message).
     """
     from .driver import compile_file
+    from .diagnostics import DEFAULT_MAX_ERRORS
     from .passes.context import Options
     overrides = {str(k): str(v) for k, v in (params or {}).items()}
+    opts = Options(params=overrides, max_errors=DEFAULT_MAX_ERRORS if max_errors is None else max_errors)
     if _is_text(source):
         text = str(source)
         with tempfile.TemporaryDirectory(prefix="herbertc-load-") as tmp:
             path = Path(tmp) / "circuit.hb"
             path.write_text(text, encoding="utf-8")
-            res = compile_file(str(path), Options(params=overrides))
+            res = compile_file(str(path), opts)
             shown = (str(path), TEXT_NAME)
     else:
-        res = compile_file(os.fspath(source), Options(params=overrides))
+        res = compile_file(os.fspath(source), opts)
         shown = None
     problems = _problems(res.diags)
     rendered = res.diags.render()

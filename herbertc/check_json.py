@@ -39,7 +39,7 @@ def check_json(files: list[str], params: list[str]) -> tuple[int, list[dict]]:
     status: int = Exit.OK
     out: list[dict] = []
     for f in files:
-        res = compile_file(f, Options(params=overrides))
+        res = compile_file(f, Options(params=overrides, max_errors=0))  # every error
         out += [diagnostic_dict(d) for d in res.diags.sorted()]
         if not res.ok:  # the status `check` gives
             status = max(status, failure_status(res.diags))

@@ -16,7 +16,8 @@ from pathlib import Path
 from typing import Sequence
 
 from . import __version__
-from .cli_args import output_path, positive_int, positive_seconds, seed
+from .cli_args import error_limit, output_path, positive_int, positive_seconds, seed
+from .diagnostics import DEFAULT_MAX_ERRORS
 from .errors import CircuitError, Exit, UsageError, entry_point, run_too_long
 from .outputs import atomic_write, check_output_dir, check_output_path
 from .runlimit import TIME_LIMIT, RunLimit, default_limit
@@ -75,6 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="json: one JSON array of diagnostics on stdout (docs/schema/diagnostics.schema.json)")
     p.add_argument("--hardware", action="store_true",
                    help="also check each board's budget (RAM, operations per packet, serial links; docs/multiprocessor.md)")
+    p.add_argument("--max-errors", type=error_limit, default=DEFAULT_MAX_ERRORS, metavar="N",
+                   help=f"show the first N errors and stop checking once there are N (default {DEFAULT_MAX_ERRORS}; "
+                        "0: no limit; --format json lists every error)")
     p = sub.add_parser("compile", help="emit a step function")
     p.set_defaults(func=cmd_compile)
     p.add_argument("file", metavar="FILE")
@@ -135,10 +139,11 @@ def main(argv: list[str] | None = None) -> int:
     return args.func(args)
 
 
-def _load(path: str, params: list[str], kill: Sequence[str] = (), disable_level: Sequence[str] = ()):
+def _load(path: str, params: list[str], kill: Sequence[str] = (), disable_level: Sequence[str] = (),
+          max_errors: int | None = None):
     """The circuit (herbertc.load) with its warnings printed; CircuitError when it has errors."""
     from .api import load, parse_params
-    c = load(path, params=parse_params(params), kill=kill, disable_levels=disable_level)
+    c = load(path, params=parse_params(params), kill=kill, disable_levels=disable_level, max_errors=max_errors)
     if c.warnings_text:
         print(c.warnings_text, end="", file=sys.stderr)
     return c
@@ -162,7 +167,7 @@ def cmd_check(args) -> int:
     status = 0
     for f in args.files:
         try:
-            c = _load(f, args.params)
+            c = _load(f, args.params, max_errors=args.max_errors)
             if getattr(args, "hardware", False):
                 _budget_warnings(c)
         except CircuitError as e:

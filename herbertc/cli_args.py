@@ -7,7 +7,7 @@ import math
 
 from .outputs import output_path
 
-__all__ = ["finite_float", "output_path", "positive_int", "positive_seconds", "seed"]
+__all__ = ["error_limit", "finite_float", "output_path", "positive_int", "positive_seconds", "seed"]
 
 
 def _int(text: str) -> int:
@@ -21,6 +21,14 @@ def positive_int(text: str) -> int:
     v = _int(text)
     if v < 1:
         raise argparse.ArgumentTypeError(f"{v} is not positive (give 1 or more)")
+    return v
+
+
+def error_limit(text: str) -> int:
+    """--max-errors: 0 (no limit) or more."""
+    v = _int(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"{v} is negative; give the number of errors to show (0: no limit)")
     return v
 
 

@@ -80,12 +80,19 @@ def failure_status(diags: "Diagnostics") -> int:
     return Exit.USAGE if errors and all(map(is_flag_error, errors)) else Exit.INPUT
 
 
+# How many errors `render` shows before it stops (`herbertc check --max-errors N`; 0: all),
+# like gcc's -fmax-errors and clang's -ferror-limit (20).  The driver also stops at the next
+# pass boundary once this many errors are in, so a huge broken file answers quickly.
+DEFAULT_MAX_ERRORS = 20
+
+
 class Diagnostics:
     """Collects diagnostics across passes; passes never raise on user mistakes."""
 
-    def __init__(self) -> None:
+    def __init__(self, max_errors: int = DEFAULT_MAX_ERRORS) -> None:
         self.items: list[Diagnostic] = []
         self.sources: dict[str, SourceFile] = {}
+        self.max_errors = max_errors  # 0: no limit
 
     def add_source(self, src: SourceFile) -> None:
         self.sources[src.path] = src
@@ -104,6 +111,14 @@ class Diagnostics:
     def has_errors(self) -> bool:
         return any(d.is_error for d in self.items)
 
+    @property
+    def error_count(self) -> int:
+        return sum(d.is_error for d in self.items)
+
+    @property
+    def limit_reached(self) -> bool:
+        return 0 < self.max_errors <= self.error_count
+
     def sorted(self) -> list[Diagnostic]:
         seen: set[tuple] = set()
         out = []
@@ -114,8 +129,26 @@ class Diagnostics:
                 out.append(d)
         return out
 
+    def shown(self) -> tuple[list[Diagnostic], int]:
+        """The diagnostics `render` prints, in order (every warning, the first `max_errors`
+        errors by position), and how many errors it leaves out."""
+        out, errors, left_out = [], 0, 0
+        for d in self.sorted():
+            if d.is_error:
+                errors += 1
+                if 0 < self.max_errors < errors:
+                    left_out += 1
+                    continue
+            out.append(d)
+        return out, left_out
+
     def render(self) -> str:
-        return "".join(render(d, self.sources) for d in self.sorted())
+        shown, left_out = self.shown()
+        text = "".join(render(d, self.sources) for d in shown)
+        if left_out:
+            text += (f"herbertc: {left_out} more error{'s' if left_out > 1 else ''} not shown: checking stopped "
+                     f"at the pass that reached the limit of {self.max_errors} (--max-errors N; 0 for no limit)\n")
+        return text
 
 
 def render(d: Diagnostic, sources: dict[str, SourceFile]) -> str:

@@ -1,6 +1,7 @@
 """The compiler driver: the passes, in order.  `herbertc check` runs them all and
 stops there; `compile`/`simulate` hand the circuit to a backend.  The pipeline stops
-at a pass boundary once errors have been reported (later passes would only repeat them).
+at a pass boundary once errors have been reported (later passes would only repeat them),
+and at any pass boundary once --max-errors errors are in (diagnostics.DEFAULT_MAX_ERRORS).
 """
 from __future__ import annotations
 
@@ -43,8 +44,9 @@ class Result:
 
 
 def compile_file(path: str, options: Options | None = None, stop_after: str | None = None) -> Result:
-    diags = Diagnostics()
-    ctx = PassContext(diags, path, options or Options())
+    options = options or Options()
+    diags = Diagnostics(options.max_errors)
+    ctx = PassContext(diags, path, options)
     old = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old, 20000))
     try:
@@ -52,7 +54,7 @@ def compile_file(path: str, options: Options | None = None, stop_after: str | No
             mod.run(ctx)
             if name == "load-imports" and not ctx.programs:
                 return Result(None, diags)
-            if stop and diags.has_errors:
+            if (stop and diags.has_errors) or diags.limit_reached:
                 return Result(None, diags)
             if name == stop_after:
                 break

@@ -5,13 +5,14 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from .. import ast as A
-from ..diagnostics import Diagnostics
+from ..diagnostics import DEFAULT_MAX_ERRORS, Diagnostics
 from ..ir import Circuit
 
 
 @dataclass
 class Options:
     params: dict[str, str] = field(default_factory=dict)  # -P overrides, as written
+    max_errors: int = DEFAULT_MAX_ERRORS  # errors shown; the pipeline stops once it has this many (0: no limit)
 
 
 @dataclass
