@@ -5,6 +5,7 @@ and at any pass boundary once --max-errors errors are in (diagnostics.DEFAULT_MA
 """
 from __future__ import annotations
 
+import gc
 import sys
 from dataclasses import dataclass
 
@@ -49,6 +50,11 @@ def compile_file(path: str, options: Options | None = None, stop_after: str | No
     ctx = PassContext(diags, path, options)
     old = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old, 20000))
+    # The passes allocate millions of small objects and free few cycles: the cyclic
+    # collector's full scans of the growing AST and IR were ~30% of a 5000-module check
+    # (bench/frontend.py), so it is off while they run and back on after.
+    collecting = gc.isenabled()
+    gc.disable()
     try:
         for name, mod, stop in PASSES:
             mod.run(ctx)
@@ -64,6 +70,8 @@ def compile_file(path: str, options: Options | None = None, stop_after: str | No
         return Result(None, diags)
     finally:
         sys.setrecursionlimit(old)
+        if collecting:
+            gc.enable()
     if diags.has_errors:
         return Result(None, diags)
     apply_overrides(ctx.circuit, ctx.options.params, diags)

@@ -282,8 +282,11 @@ def run(ctx: PassContext) -> None:
     for stmt in adds:
         add_to_chain(ctx, stmt, wired, named, adds)
     # implicit wiring and driver checks
+    outputs_of: dict[str, list[ir.Output]] = {}  # by actuator, once: a scan per actuator is quadratic
+    for o in c.outputs():
+        outputs_of.setdefault(o.actuator, []).append(o)
     for a in c.actuators.values():
-        outs = [o for o in c.outputs() if o.actuator == a.name and o.type not in (ERR, None)]
+        outs = [o for o in outputs_of.get(a.name, ()) if o.type not in (ERR, None)]
         unwired = [o for o in outs if o not in wired]
         if a.driver is None and not a.wire_drivers:
             if any(k == a.name or k.startswith(a.name + ".") for k in seen):
@@ -291,7 +294,7 @@ def run(ctx: PassContext) -> None:
             if not outs:
                 if a.span.file != c.names.root or not c.modules:
                     continue  # an imported device this circuit does not use (dropped by prune_unused), or a device file
-                if not any(o.actuator == a.name for o in c.outputs()):
+                if a.name not in outputs_of:
                     ctx.diags.error("E0401", f"actuator '{a.name}' is driven by no module", a.decl.name_span,
                                     help=f"add a module with `-> {a.name}`, or remove the actuator")
                 continue

@@ -10,7 +10,12 @@ from .context import PassContext
 
 
 def combinational(g: nx.DiGraph) -> nx.DiGraph:
-    return nx.subgraph_view(g, filter_edge=lambda u, v: not g.edges[u, v].get("register", False))
+    """The graph without its register edges: a copy (nodes and edges in g's order), since
+    networkx's algorithms run several times slower on a filtered view of a big circuit."""
+    out = nx.DiGraph()
+    out.add_nodes_from(g)
+    out.add_edges_from((u, v) for u, v, register in g.edges(data="register", default=False) if not register)
+    return out
 
 
 def run(ctx: PassContext) -> None:
