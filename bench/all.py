@@ -36,6 +36,7 @@ BENCHMARKS = [
     ("striper", "Striper, LOVP chain and arm", ["--repeat", "5"], ["--repeat", "1"]),
     ("experiment", "Experiments", [], ["--trials", "4", "--seconds", "20"]),
     ("viewer", "The HTML replay", [], ["--ticks", "20000"]),
+    ("memory", "Memory of a long world run", ["--outputs"], ["--seconds", "10,60"]),
 ]
 
 

@@ -261,7 +261,8 @@ class Circuit:
     def run_world(self, scenario: Any, *, seconds: float | None = None, seed: int | None = None,
                   robot: str | os.PathLike | None = None, backend: str = "py",
                   max_ticks: int | None = None, keep_scans: bool = False, trace: bool = True,
-                  start: tuple[float, float, float] | None = None, hardware: Any = None) -> "WorldRun":
+                  start: tuple[float, float, float] | None = None, hardware: Any = None,
+                  trajectory: bool = True) -> "WorldRun":
         """Let the circuit drive the simulated robot (``herbertc simulate --world``).
 
         Args:
@@ -278,6 +279,9 @@ class Circuit:
             trace: keep every wire of every tick (False: the trajectory only, in
                 constant memory for the controller).
             hardware: as in :meth:`simulate` (the boards drive the robot).
+            trajectory: keep the trajectory, one row per tick (False: no ``x``/``y``/
+                ``trajectory(...)``, no map, animation or page; with ``trace=False`` too,
+                the run needs constant memory however long it is).
             start: (x m, y m, heading rad CCW from east) replacing the scenario's start
                 pose, checked as the scenario's own is (inside the walls, clear of every
                 solid; ``UsageError`` otherwise).
@@ -309,8 +313,8 @@ class Circuit:
         impl = self.controller(backend, hardware) if hardware is not None else None
         ctl = WorldController(self.ir, backend, set(self.disabled), keep_rows=trace, impl=impl)
         rob = os.fspath(robot) if robot is not None else None
-        res = run(sc, ctl, binding=rob, robot=rob, duration=seconds, keep_scans=keep_scans)
-        return WorldRun(self, backend, ctl.columns, ctl.rows if trace else None, len(res.rows), None, sc, res, where)
+        res = run(sc, ctl, binding=rob, robot=rob, duration=seconds, keep_scans=keep_scans, keep_rows=trajectory)
+        return WorldRun(self, backend, ctl.columns, ctl.rows if trace else None, res.ticks, None, sc, res, where)
 
     def __repr__(self) -> str:
         return f"<Circuit {self.name}: {len(self.ir.modules)} modules, {self.clock_hz:g} Hz>"

@@ -270,7 +270,7 @@ def _simulate_world(c, args, limit: RunLimit, keep: bool, hw=None) -> int:
     start = _pose(args.start, "--start") if args.start else None
     run = c.run_world(args.world, seconds=args.seconds, seed=args.seed, robot=args.robot, backend=args.backend,
                       max_ticks=limit.ticks, keep_scans=args.html is not None, trace=keep, start=start,
-                      hardware=hw)
+                      hardware=hw, trajectory=bool(args.trajectory or args.plot or args.animate or args.html))
     _write_outputs(run, args, plot="plot_map")
     print(f"{c.name} in {Path(args.world).name}: {run.sim_time:.1f} s simulated on {_where(args, hw)}; "
           f"contacts {run.contacts}")

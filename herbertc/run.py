@@ -284,6 +284,7 @@ class WorldRun(Run):
         """One trajectory column as an array: ``time_s``, ``x_m``, ``y_m``,
         ``heading_deg``, ``stalled``, ``contacts``, ``v_mps``, ``turn_dps``, ``cmd_*``,
         ``driver_*`` (docs/world.md)."""
+        self._need_trajectory()
         if name not in self.result.columns:
             from .suggest import did_you_mean
             raise KeyError(f"the trajectory has no column '{name}'; {did_you_mean(name, self.result.columns, 'column')}")
@@ -305,8 +306,13 @@ class WorldRun(Run):
     def title(self) -> str:
         return f"{self.circuit.name} in {Path(self.where).name}"
 
+    def _need_trajectory(self) -> None:
+        if self.result.ticks and not self.result.rows:
+            raise ValueError("this run kept no trajectory: run_world(..., trajectory=True) keeps it")
+
     def to_trajectory_csv(self, path: str | os.PathLike) -> None:
         """The pose per tick (``--trajectory``)."""
+        self._need_trajectory()
         from .outputs import atomic_output
         with atomic_output(os.fspath(path)) as tmp:
             self.result.write_trajectory(tmp)

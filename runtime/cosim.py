@@ -61,6 +61,7 @@ class Result:
     sim_time: float = 0.0
     cans: list[CanPlace] = field(default_factory=list)  # where every can ended up (with the body)
     scans: list[Scan] = field(default_factory=list)  # every striper sweep, when run(keep_scans=True)
+    ticks: int = 0  # controller ticks run (len(rows) when the rows were kept)
 
     def column(self, name: str) -> list:
         i = self.columns.index(name)
@@ -89,12 +90,15 @@ def _fmt(v: object) -> str:
 def run(scenario: Scenario | str | Path, controller: Controller, binding: Binding | str | Path | None = None,
         duration: float | None = None, robot: RobotSpec | str | Path | None = None, physics_hz: float = 200.0,
         on_tick: Callable[[Tick], None] | None = None, extra_devices: Mapping[str, Device] | None = None,
-        progress: bool | None = None, seed: int | None = None, keep_scans: bool = False) -> Result:
+        progress: bool | None = None, seed: int | None = None, keep_scans: bool = False,
+        keep_rows: bool = True) -> Result:
     """Run `controller` in the scenario's world for `duration` s (default: the scenario's).
 
     binding/robot default to world/robots/herbert.toml.  extra_devices: devices other
     models provide (arm, striper), bound by name like the world's own.  keep_scans: keep
     every striper sweep's image on the result (for the HTML replay; 8 KB a sweep).
+    keep_rows: keep the trajectory (one row per tick) on the result; off, `rows` stays
+    empty and a run needs constant memory however long it is (bench/memory.py).
     """
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, seed)
     if isinstance(scenario, Scenario) and seed is not None:
@@ -111,11 +115,12 @@ def run(scenario: Scenario | str | Path, controller: Controller, binding: Bindin
     used = {s.device.name for s in bound.sensors} | {a.device.name for a in bound.actuators}
     controller.reset()
     return _loop(world, controller, bound, duration if duration is not None else sc.duration,
-                 physics_hz, on_tick, progress, body if body.activate(used) else None)
+                 physics_hz, on_tick, progress, body if body.activate(used) else None, keep_rows)
 
 
 def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duration: float, physics_hz: float,
-          on_tick: Callable[[Tick], None] | None, progress: bool | None, body: Body | None = None) -> Result:
+          on_tick: Callable[[Tick], None] | None, progress: bool | None, body: Body | None = None,
+          keep_rows: bool = True) -> Result:
     iface = controller.interface
     n_steps = int(round(duration * physics_hz))
     clock = iface.clock_hz
@@ -166,10 +171,10 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
             t_ctrl += t2 - t1
             x, y, h = world.pose
             dt_tick = 1.0 / clock
-            v = math.hypot(x - last_pose[0], y - last_pose[1]) / dt_tick if rows else 0.0
-            if rows and ((x - last_pose[0]) * math.cos(h) + (y - last_pose[1]) * math.sin(h)) < 0:
+            v = math.hypot(x - last_pose[0], y - last_pose[1]) / dt_tick if tick_k else 0.0
+            if tick_k and ((x - last_pose[0]) * math.cos(h) + (y - last_pose[1]) * math.sin(h)) < 0:
                 v = -v
-            w = math.degrees(h - last_pose[2]) / dt_tick if rows else 0.0
+            w = math.degrees(h - last_pose[2]) / dt_tick if tick_k else 0.0
             last_pose = (x, y, h)
             row = [world.t, x, y, math.degrees(h) % 360.0, int(world.stalled), world.contacts, v, w]
             row += [commands[a.name] for a in acts]
@@ -178,7 +183,8 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
                 row += [drivers.get(a.name, "") for a in acts]
             if body is not None:
                 row += body.row()
-            rows.append(tuple(row))
+            if keep_rows:
+                rows.append(tuple(row))
             if on_tick is not None:
                 on_tick(Tick(world.t, (x, y, h), inputs, dict(outputs), commands, drivers))
             tick_k += 1
@@ -198,7 +204,7 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
         sys.stderr.write(f"\r[{'#' * 40}] {world.t:6.1f}/{duration:.1f} s\n")
     return Result(world.scenario, world.robot, columns, rows, world.contacts, list(world.touched),
                   {"physics": t_phys, "sensors": t_sens, "controller": t_ctrl}, n_steps / physics_hz,
-                  body.cans() if body is not None else [], body.scans if body is not None else [])
+                  body.cans() if body is not None else [], body.scans if body is not None else [], tick_k)
 
 
 def _last_bits(world: OfficeWorld, ring: str) -> int:
