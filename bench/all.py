@@ -37,6 +37,7 @@ BENCHMARKS = [
     ("experiment", "Experiments", [], ["--trials", "4", "--seconds", "20"]),
     ("viewer", "The HTML replay", [], ["--ticks", "20000"]),
     ("memory", "Memory of a long world run", ["--outputs"], ["--seconds", "10,60"]),
+    ("pytrees", "Python backend vs py_trees", [], ["--ticks", "5000", "--repeat", "1"]),
 ]
 
 

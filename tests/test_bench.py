@@ -27,3 +27,18 @@ def test_all_rejects_an_unknown_benchmark(capsys):
     with pytest.raises(SystemExit) as e:
         _all().main(["--only", "nosuch"])
     assert e.value.code == 2 and "unknown benchmarks" in capsys.readouterr().err
+
+
+def test_the_py_trees_hand_is_the_same_controller_but_for_latches_and_holds(capsys):
+    """bench/pytrees.py's tree agrees with the compiled hand.hb on most ticks (it models
+    neither the sensors' sampling rates nor the nodes' packet holds); py_trees is a
+    benchmark dependency (pip install -e '.[bench]'), so this skips without it."""
+    import re
+    import pytest
+    pytest.importorskip("py_trees")
+    spec = importlib.util.spec_from_file_location("bench_pytrees", ROOT / "bench" / "pytrees.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.main(["--ticks", "3000", "--repeat", "1"]) == 0
+    agree, total = map(int, re.search(r"agree on (\d+) of (\d+) ticks", capsys.readouterr().out).groups())
+    assert agree >= 0.9 * total
