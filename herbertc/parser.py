@@ -421,6 +421,7 @@ class _Fast:
         values: list = []
         spans: list = []  # (line, col, end_line, end_col) of each value, None for an empty rule
         pos, line, col, n = 0, 1, 1, len(text)
+        new_token = Token._future_new  # Token() without its check for a deprecated keyword
         while True:
             if pos < n:
                 try:
@@ -447,16 +448,17 @@ class _Fast:
                 if retype is not None:
                     if isinstance(retype, dict):
                         kind = retype.get(value, kind)  # a keyword matched as a NAME gets its own type
-                        tok = Token(kind, value, pos, line, col, end_line, end_col, pos + len(value))
+                        tok = new_token(kind, value, pos, line, col, end_line, end_col, pos + len(value))
                     else:
-                        tok = retype(Token(kind, value, pos, line, col, end_line, end_col, pos + len(value)))
+                        tok = retype(new_token(kind, value, pos, line, col, end_line, end_col, pos + len(value)))
                         kind = tok.type
                 else:
-                    tok = Token(kind, value, pos, line, col, end_line, end_col, pos + len(value))
+                    tok = new_token(kind, value, pos, line, col, end_line, end_col, pos + len(value))
+                tok_span = (line, col, end_line, end_col)
                 pos += len(value)
                 line, col = end_line, end_col
             else:
-                kind, tok = "$END", None
+                kind, tok, tok_span = "$END", None, None
             while True:
                 try:
                     shift, arg = actions[states[-1]][kind]
@@ -465,7 +467,7 @@ class _Fast:
                 if shift:
                     states.append(arg)
                     values.append(tok)
-                    spans.append((tok.line, tok.column, tok.end_line, tok.end_column))
+                    spans.append(tok_span)
                     break
                 size, origin, rule = arg
                 if size is None:  # passes its one child on: same value, same span
