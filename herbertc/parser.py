@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from fractions import Fraction
 from functools import lru_cache
+from typing import Any
+import weakref
 from importlib import resources
 
 import lark
@@ -377,7 +379,7 @@ class _Fast:
         # state -> terminal or rule name -> (True, next state) | (False, (size, origin, rule index));
         # size 0 for `?a: b` (a rule of one symbol that passes it on): half of all reductions
         # in an expression-heavy file, done by replacing the state alone.
-        self.actions = {
+        self.actions: dict[int, dict[str, tuple[bool, Any]]] = {
             state: {sym: (True, arg) if act is Shift else (False, (_size(arg), arg.origin.name, index[arg]))
                     for sym, (act, arg) in row.items()}
             for state, row in table.states.items()}
@@ -515,10 +517,13 @@ def _size(rule) -> int | None:
 def _fast() -> _Fast:
     """The fast driver of `grammar()`'s tables (made once per loaded grammar)."""
     g = grammar()
-    made = getattr(g, "_herbertc_fast", None)
+    made = _FAST.get(g)
     if made is None:
-        made = g._herbertc_fast = _Fast(g)
+        made = _FAST[g] = _Fast(g)
     return made
+
+
+_FAST: "weakref.WeakKeyDictionary[Lark, _Fast]" = weakref.WeakKeyDictionary()
 
 
 def _int(tok) -> int:
