@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
@@ -110,15 +109,6 @@ def _version() -> str:
     return version("py_trees")
 
 
-def _best(fn, repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--ticks", type=int, default=20000)
@@ -128,7 +118,7 @@ def main(argv: list[str] | None = None) -> int:
         import py_trees
     except ImportError:
         raise SystemExit("py_trees is not installed: pip install -e '.[bench]'") from None
-    from step import bench_inputs
+    from step import _best, bench_inputs
 
     from herbertc.driver import compile_file
     from herbertc.runtime.backends import make_controller
