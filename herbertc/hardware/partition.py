@@ -17,11 +17,14 @@ the modules' placement everything else follows:
 * any other node kind fed from several boards runs in the software of the board of its
   first input, reading the others over serial links (a board has no hardware for it);
 * every wire whose source and consumer are in different places (a board's software, a
-  hardware node, an actuator's driver) is a serial *line*: 24-bit packets with a strobe.
+  hardware node, an actuator's driver) is a serial *line*: 24-bit packets with a strobe;
+* a board whose modules read an actuator's command (a tap) listens on the cables into
+  that actuator's motor controller (one more destination of those lines) and applies the
+  actuator's own rules (expiry, idle, two-wire) to what it hears.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Mapping, Union
 
 from .. import ir
@@ -42,6 +45,11 @@ class BoardType:
     packet_hz: float = 10.0  # "there are 10 packets a second"
     suppressors: int = 1  # one hardware suppressor node on a standard board
     packet_bits: int = 24  # "24 bit packets"
+
+
+# a board type's limits as `board type` declares them -> BoardType fields
+LIMITS = {"ram": "ram_bytes", "serial_in": "serial_in", "serial_out": "serial_out", "ops": "ops_per_packet",
+          "packet_hz": "packet_hz", "suppressors": "suppressors"}
 
 
 @dataclass(frozen=True)
@@ -106,6 +114,35 @@ class Board:
     type: BoardType = BoardType()
 
 
+READ_KINDS = ("sensor", "const", "param", "signal", "mono", "module")
+
+
+def board_reads(c: ir.Circuit, modules: list[str]) -> tuple[set[ir.Key], list[str]]:
+    """What a board's modules read: the sensors, constants, parameters, signals and
+    monostables it must compute itself (and the modules), and the actuators whose
+    commands they read (taps: those come over the actuator's cables, as packets)."""
+    keep: set[ir.Key] = set()
+    taps: set[str] = set()
+    todo = [c.modules[m].key for m in modules]
+    while todo:
+        k = todo.pop()
+        if k in keep:
+            continue
+        keep.add(k)
+        for pred in c.graph.predecessors(k):
+            pk = ir.Key(pred)
+            if pk.kind == "actuator":
+                taps.add(pk.name)
+            elif pk.kind in READ_KINDS:
+                todo.append(pk)
+    return keep, sorted(taps)
+
+
+def drivers(a: ir.Actuator) -> list[ir.Source]:
+    """What drives an actuator: its driver, or each wire's (a two-wire bundle split)."""
+    return ([a.driver] if a.driver is not None else []) + [a.wire_drivers[w] for w in sorted(a.wire_drivers)]
+
+
 @dataclass
 class Partition:
     circuit: ir.Circuit
@@ -146,20 +183,35 @@ class Partition:
 
 
 def level_boards(c: ir.Circuit) -> dict[str, str]:
-    """The seed's rule: module -> board, one board per level."""
+    """module -> board: the circuit's `board` declarations, and for every level they do
+    not name the seed's rule, one board per level.  A module a board names runs there,
+    whichever board its level is on."""
     out = {m: lv for lv, mods in c.levels.items() for m in mods}
     for m in c.modules.values():
         out.setdefault(m.name, m.level or UNLEVELLED)
+    for spec in c.boards.values():
+        for lv in spec.levels:
+            out.update({m: spec.name for m in c.levels[lv]})
+    for spec in c.boards.values():
+        out.update({m: spec.name for m in spec.modules})
     return out
+
+
+def board_types(c: ir.Circuit, default: BoardType = BoardType()) -> dict[str, BoardType]:
+    """The declared boards' types (a board no declaration names has `default`)."""
+    return {name: replace(default, name=spec.type_name or default.name, **spec.limits)
+            for name, spec in c.boards.items()}
 
 
 def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
               board_type: BoardType = BoardType()) -> Partition:
-    """Place circuit `c` on boards; `assign` maps module names to boards (default: one
-    board per level)."""
+    """Place circuit `c` on boards: its `board` declarations, one board per level they do
+    not name; `assign` maps module names to boards over both (a board with no module is
+    left out)."""
     where = dict(level_boards(c))
     where.update(assign or {})
-    boards = {b: Board(b, type=board_type) for b in sorted(set(where.values()))}
+    declared = board_types(c, board_type)
+    boards = {b: Board(b, type=declared.get(b, board_type)) for b in sorted(set(where.values()))}
     loc: dict[ir.Key, Loc] = {}
     for m in c.modules.values():
         boards[where[m.name]].modules.append(m.name)
@@ -220,7 +272,7 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
     sources: dict[ir.Key, ir.Source] = {o.key: o for o in c.outputs()}
     sources.update({n.key: n for n in c.nodes.values()})
     for a in c.actuators.values():
-        for s in ([a.driver] if a.driver is not None else []) + [a.wire_drivers[w] for w in sorted(a.wire_drivers)]:
+        for s in drivers(a):
             consumers.setdefault(s.key, []).append(Act(a.name))
     lines: dict[ir.Key, Line] = {}
     for key, src in sources.items():
@@ -231,6 +283,11 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
     for h in groups.values():
         head = c.nodes[h.node]
         lines[h.dominant] = Line(f"{h.node}.dominant", head, Sw(h.board), [h], h.dominant)
+    for brd in boards.values():  # a tap: the board listens on the tapped actuator's cables too
+        for act in board_reads(c, brd.modules)[1]:
+            for drv in drivers(c.actuators[act]):
+                if loc[drv.key] != Sw(brd.name) and Sw(brd.name) not in lines[drv.key].dests:
+                    lines[drv.key].dests.append(Sw(brd.name))
     for line in lines.values():
         if isinstance(line.src, Sw):
             boards[line.src.board].outputs.append(line)
