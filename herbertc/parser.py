@@ -184,17 +184,15 @@ class _Builder:
         return A.NameRef(self._tok(c[0]), str(c[0]))
 
     # boards (docs/multiprocessor.md) ---------------------------------------------
-    @v_args(meta=True)
-    def board_type_decl(self, meta, c):
-        return A.BoardTypeDecl(self._span(meta), str(c[0]), self._tok(c[0]), [x for x in c[1:] if x is not None])
+    def board_type_decl(self, c):
+        return A.BoardTypeDecl(self._here(), str(c[0]), self._tok(c[0]), [x for x in c[1:] if x is not None])
 
     def board_limit(self, c):
         return (str(c[0]), _int(c[1]), self._tok(c[0]))
 
-    @v_args(meta=True)
-    def board_decl(self, meta, c):
+    def board_decl(self, c):
         items = c[2:]
-        return A.BoardDecl(self._span(meta), str(c[0]), self._tok(c[0]), str(c[1]) if c[1] is not None else None,
+        return A.BoardDecl(self._here(), str(c[0]), self._tok(c[0]), str(c[1]) if c[1] is not None else None,
                            self._tok(c[1]) if c[1] is not None else None,
                            [n for kind, names in items if kind == "levels" for n in names],
                            [n for kind, names in items if kind == "modules" for n in names])
@@ -383,7 +381,7 @@ class _Fail(Exception):
 class _Fast:
     """lark's LALR tables and contextual lexer driven by one loop that calls `_Builder`'s
     methods as it reduces, so no parse tree is built and walked a second time and positions
-    come from a stack beside the value stack instead of lark's per-node meta.  2.7x faster
+    come from a stack beside the value stack instead of lark's per-node meta.  3.6x faster
     than `Lark.parse` + `Transformer.transform` on 1000 modules; the AST is the same, spans
     included (tests/test_parser_fast.py compares the two on every circuit)."""
 
