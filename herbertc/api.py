@@ -68,7 +68,7 @@ def parse_params(items: Iterable[str]) -> dict[str, str]:
 
 
 def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, kill: Iterable[str] = (),
-         disable_levels: Iterable[str] = ()) -> "Circuit":
+         disable_levels: Iterable[str] = (), max_errors: int | None = None) -> "Circuit":
     """Check and compile a circuit.
 
     Args:
@@ -79,6 +79,9 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
             (a duration with its unit; an integer as an int or a str).
         kill: modules to switch off (``--kill``).
         disable_levels: levels of competence to switch off (``--disable-level``).
+        max_errors: how many errors the rendered text shows (``--max-errors``; 0: all;
+            default ``diagnostics.DEFAULT_MAX_ERRORS``); checking stops at the pass that
+            reaches it, so ``problems`` then holds that pass's errors, not every error.
 
     Returns:
         The compiled :class:`Circuit`; its warnings are in ``Circuit.warnings``.
@@ -88,17 +91,19 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
             ``problems`` list every diagnostic (file, line, column, code, message).
     """
     from .driver import compile_file
+    from .diagnostics import DEFAULT_MAX_ERRORS
     from .passes.context import Options
     overrides = {str(k): str(v) for k, v in (params or {}).items()}
+    opts = Options(params=overrides, max_errors=DEFAULT_MAX_ERRORS if max_errors is None else max_errors)
     if _is_text(source):
         text = str(source)
         with tempfile.TemporaryDirectory(prefix="herbertc-load-") as tmp:
             path = Path(tmp) / "circuit.hb"
             path.write_text(text, encoding="utf-8")
-            res = compile_file(str(path), Options(params=overrides))
+            res = compile_file(str(path), opts)
             shown: tuple[str, str] | None = (str(path), TEXT_NAME)
     else:
-        res = compile_file(os.fspath(source), Options(params=overrides))
+        res = compile_file(os.fspath(source), opts)
         shown = None
     problems = _problems(res.diags, shown)
     rendered = res.diags.render()
@@ -274,7 +279,8 @@ class Circuit:
     def run_world(self, scenario: Any, *, seconds: float | None = None, seed: int | None = None,
                   robot: str | os.PathLike | None = None, backend: str = "py",
                   max_ticks: int | None = None, keep_scans: bool = False, trace: bool = True,
-                  start: tuple[float, float, float] | None = None, hardware: Any = None) -> "WorldRun":
+                  start: tuple[float, float, float] | None = None, hardware: Any = None,
+                  trajectory: bool = True) -> "WorldRun":
         """Let the circuit drive the simulated robot (``herbertc simulate --world``).
 
         Args:
@@ -291,6 +297,9 @@ class Circuit:
             trace: keep every wire of every tick (False: the trajectory only, in
                 constant memory for the controller).
             hardware: as in :meth:`simulate` (the boards drive the robot).
+            trajectory: keep the trajectory, one row per tick (False: no ``x``/``y``/
+                ``trajectory(...)``, no map, animation or page; with ``trace=False`` too,
+                the run needs constant memory however long it is).
             start: (x m, y m, heading rad CCW from east) replacing the scenario's start
                 pose, checked as the scenario's own is (inside the walls, clear of every
                 solid; ``UsageError`` otherwise).
@@ -322,8 +331,8 @@ class Circuit:
         impl = self.controller(backend, hardware) if hardware is not None else None
         ctl = WorldController(self.ir, backend, set(self.disabled), keep_rows=trace, impl=impl)
         rob = os.fspath(robot) if robot is not None else None
-        res = run(sc, ctl, binding=rob, robot=rob, duration=seconds, keep_scans=keep_scans)
-        return WorldRun(self, backend, ctl.columns, ctl.rows if trace else None, len(res.rows), None, sc, res, where)
+        res = run(sc, ctl, binding=rob, robot=rob, duration=seconds, keep_scans=keep_scans, keep_rows=trajectory)
+        return WorldRun(self, backend, ctl.columns, ctl.rows if trace else None, res.ticks, None, sc, res, where)
 
     def __repr__(self) -> str:
         return f"<Circuit {self.name}: {len(self.ir.modules)} modules, {self.clock_hz:g} Hz>"

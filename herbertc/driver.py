@@ -1,9 +1,11 @@
 """The compiler driver: the passes, in order.  `herbertc check` runs them all and
 stops there; `compile`/`simulate` hand the circuit to a backend.  The pipeline stops
-at a pass boundary once errors have been reported (later passes would only repeat them).
+at a pass boundary once errors have been reported (later passes would only repeat them),
+and at any pass boundary once --max-errors errors are in (diagnostics.DEFAULT_MAX_ERRORS).
 """
 from __future__ import annotations
 
+import gc
 import sys
 from dataclasses import dataclass
 
@@ -45,16 +47,22 @@ class Result:
 
 
 def compile_file(path: str, options: Options | None = None, stop_after: str | None = None) -> Result:
-    diags = Diagnostics()
-    ctx = PassContext(diags, path, options or Options())
+    options = options or Options()
+    diags = Diagnostics(options.max_errors)
+    ctx = PassContext(diags, path, options)
     old = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old, 20000))
+    # The passes allocate millions of small objects and free few cycles: the cyclic
+    # collector's full scans of the growing AST and IR were ~30% of a 5000-module check
+    # (bench/frontend.py), so it is off while they run and back on after.
+    collecting = gc.isenabled()
+    gc.disable()
     try:
         for name, mod, stop in PASSES:
             mod.run(ctx)
             if name == "load-imports" and not ctx.programs:
                 return Result(None, diags)
-            if stop and diags.has_errors:
+            if (stop and diags.has_errors) or diags.limit_reached:
                 return Result(None, diags)
             if name == stop_after:
                 break
@@ -64,6 +72,8 @@ def compile_file(path: str, options: Options | None = None, stop_after: str | No
         return Result(None, diags)
     finally:
         sys.setrecursionlimit(old)
+        if collecting:
+            gc.enable()
     if diags.has_errors:
         return Result(None, diags)
     apply_overrides(ctx.circuit, ctx.options.params, diags)
