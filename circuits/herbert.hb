@@ -13,6 +13,7 @@ clock 100 Hz  # the hand's; navigation.hb's durations are re-derived at this clo
 import "hand.hb"
 import "navigation.hb"
 import "vision.hb"  # Seek (ALIGN, APPROACH, STARE, TAIL), Lock (TUCK, POINT)
+import "swivel.hb"  # the arm (arm.hb: Local, Skim, Park, Path) and Swivel (FREEZE, LIMP, TWIST, QUENCH)
 
 param home : u8 = 0  # the home vector, in compass counts (0: north)
 
@@ -49,3 +50,16 @@ level Strategic {
 rotate <+ orient above Thigmo  # overrides Thigmo, defers to Avoid (§5.3)
 translate <+ balk below Avoid
 hand <+ lost below deposit  # between DEPOSIT and GRAB
+
+# The arm: TUCK on top of arm.hb's whole chain (§4.3: it "freezes the arm if the base has
+# advanced or retreated recently").
+arm <+ tuck
+# Swivel on the base.  swivel.hb's own `rotate <- quench > twist > limp` and navigation's
+# rotate chain are both imported; naming Swivel's modules here settles it (the imported
+# chain is not built, its modules go where these lines put them).  TWIST and QUENCH on top
+# of everything, POINT included: they are the arm's own use of the base -- small turns in
+# place while the hand is out, which POINT would otherwise forbid.  FREEZE and LIMP,
+# the "don't change" defaults, at the bottom of their chains.
+rotate <+ swivel::quench > swivel::twist
+rotate <+ limp below seek_left
+translate <+ freeze below trek

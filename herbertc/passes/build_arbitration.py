@@ -231,7 +231,8 @@ def run(ctx: PassContext) -> None:
     wired: dict[ir.Output, A.Arbitration] = {}
     rejected: set = set()  # modules of a statement already reported as a second driver
     named: dict[tuple[ir.Output, str | None], Span] = {}  # where each output (or wire tap) is first named
-    for stmt in [s for s in ctx.arbitrations if not s.add]:
+    settled = _settled(ctx)
+    for stmt in [s for s in ctx.arbitrations if not s.add and s not in settled]:
         tgt = stmt.target
         a = c.actuators.get(tgt.actuator)
         if a is None:
@@ -319,6 +320,40 @@ def run(ctx: PassContext) -> None:
         if not a.expire_explicit:
             mods = [o.module for o in outs]
             a.expire = ir.Dur(max((m.period for m in mods), default=1), None, "")
+
+
+def _settled(ctx: PassContext) -> list[A.Arbitration]:
+    """Imported chains the root file re-places: when two imported files each write `ACT <- ...`
+    (Swivel's `rotate <- quench > twist > limp` beside navigation's), the importer settles it
+    by naming the one's modules in its own `ACT <+ ...` statements; that chain is not built
+    and its modules go where those statements put them (an unplaced one is E0403)."""
+    c = ctx.circuit
+    root = c.names.root
+    chains = [s for s in ctx.arbitrations if not s.add]
+    placed: dict[str, set[str]] = {}
+    for s in ctx.arbitrations:
+        if s.add and s.span.file == root:
+            placed.setdefault(_key(s), set()).update(_resolved(c, s))
+    out: list[A.Arbitration] = []
+    for s in chains:
+        key = _key(s)
+        others = [o for o in chains if o is not s and _key(o) == key and all(o is not x for x in out)]
+        if s.span.file != root and others and all(o.span.file != root for o in others) \
+                and placed.get(key, set()) & set(_resolved(c, s)):
+            out.append(s)
+    return out
+
+
+def _key(s: A.Arbitration) -> str:
+    return s.target.actuator + (f".{s.target.wire}" if s.target.wire else "")
+
+
+def _resolved(c: ir.Circuit, s: A.Arbitration) -> list[str]:
+    out = []
+    for n in _arb_names(s.arb):
+        r = c.names.resolve(n, s.span.file)
+        out.append(r if isinstance(r, str) else n)
+    return out
 
 
 def _edge(c: ir.Circuit, ent, a: ir.Actuator) -> None:
