@@ -7,11 +7,11 @@
 circuit herbert
 clock 100 Hz  # the hand's and the arm's; navigation's and vision's durations are re-derived at this clock
 
-import "hand.hb"       # Grip, Cradle
-import "navigation.hb" # Stall, Avoid, Thigmo
-import "vision.hb"     # Seek (ALIGN, APPROACH, STARE, TAIL), Lock (TUCK, POINT)
-import "swivel.hb"     # the arm (arm.hb: Local, Skim, Park, Path) and Swivel (FREEZE, LIMP, TWIST, QUENCH)
-import "strategic.hb"  # Strategic (ORIENT, BALK, LOST)
+import "hand.hb"        # Grip, Cradle
+import "navigation.hb"  # Stall, Avoid, Thigmo
+import "vision.hb"      # Seek (ALIGN, APPROACH, STARE, TAIL), Lock (TUCK, POINT)
+import "swivel.hb"      # the arm (arm.hb: Local, Skim, Park, Path) and Swivel (FREEZE, LIMP, TWIST, QUENCH)
+import "strategic.hb"   # Strategic (ORIENT, BALK, LOST)
 
 # The arm: TUCK on top of arm.hb's whole chain (§4.3: it "freezes the arm if the base has
 # advanced or retreated recently"; in vision.hb alone it is the arm's only driver).

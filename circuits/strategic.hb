@@ -18,16 +18,16 @@ signal off = s8(compass - home_vector)
 # ---- the door detector.  "If there is both a narrow aperture (3-5 readings) and a wide
 # aperture (> 8 readings), the robot has discovered a door.  The second clause in this
 # definition was added to prevent the robot from responding inappropriately in close
-# quarters, such as when traversing a corridor."  An aperture is a run of free readings
+# quarters, such as when traversing a corridor."  An aperture is a run of free (vacant) readings
 # round the ring of the local IR scan (raw: figure 5-7 left).  rotl(x, 1)[i] is x[i-1],
 # rotr(x, k)[i] is x[i+k]: bit i of `narrow3` is a run of exactly 3 free readings i..i+2
 # with something seen at i-1 and at i+3.
-signal free = ~raw
-signal run3 = free & rotr(free, 1) & rotr(free, 2)
-signal run5 = run3 & rotr(free, 3) & rotr(free, 4)
-signal run9 = run5 & rotr(free, 5) & rotr(free, 6) & rotr(free, 7) & rotr(free, 8)
+signal vacant = ~raw
+signal run3 = vacant & rotr(vacant, 1) & rotr(vacant, 2)
+signal run5 = run3 & rotr(vacant, 3) & rotr(vacant, 4)
+signal run9 = run5 & rotr(vacant, 5) & rotr(vacant, 6) & rotr(vacant, 7) & rotr(vacant, 8)
 signal narrow3 = rotl(raw, 1) & run3 & rotr(raw, 3)
-signal narrow4 = rotl(raw, 1) & run3 & rotr(free, 3) & rotr(raw, 4)
+signal narrow4 = rotl(raw, 1) & run3 & rotr(vacant, 3) & rotr(raw, 4)
 signal narrow5 = rotl(raw, 1) & run5 & rotr(raw, 5)
 signal narrow = (narrow3 | narrow4 | narrow5) != 0
 signal wide = run9 != 0

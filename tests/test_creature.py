@@ -1,0 +1,195 @@
+"""The whole creature (TR 1151): circuits/herbert.hb's behaviours counted against the
+seed's list, and the Strategic level (circuits/strategic.hb, §5.3) tick by tick on every
+backend: the door detector, inbound mode, ORIENT, BALK, LOST and where they sit."""
+from __future__ import annotations
+
+import json
+from functools import lru_cache
+
+import pytest
+
+from helpers import CIRCUITS, compile_path, piecewise, run
+
+# The seed's 41 behaviours by level: chapter 3 (hand figure 3-6, arm figure 3-8, Swivel
+# figure 3-13), chapter 4 (figure 4-15), chapter 5 (figure 5-5).
+SEED = {
+    "Grip": ["claw", "grab", "deposit"],
+    "Cradle": ["excess", "crush", "spread"],
+    "Local": ["egypt", "over", "extend", "back", "stop"],
+    "Skim": ["descend", "diagonal", "bounce", "surface", "uncrash"],
+    "Park": ["engarde", "home"],
+    "Path": ["hoist", "edge"],
+    "Swivel": ["freeze", "limp", "twist", "quench"],
+    "Seek": ["align", "approach", "stare", "tail"],
+    "Lock": ["tuck", "point"],
+    "Stall": ["trek", "stuck", "twist"],
+    "Avoid": ["block", "veer"],
+    "Thigmo": ["limbo", "retrace", "hug"],
+    "Strategic": ["orient", "balk", "lost"],
+}
+# navigation.hb's additions, each marked "not in TR 1151" there (docs/navigation.md)
+NOT_IN_SEED = {"Stall": ["unstick"], "Avoid": ["persist_left", "persist_right", "unwedge", "brake", "shy"],
+               "Thigmo": ["seek_stop", "seek_left", "seek_right"]}
+
+
+def test_the_seed_has_41_behaviours():
+    assert sum(len(v) for v in SEED.values()) == 41
+
+
+def test_herbert_lists_exactly_the_seeds_behaviours_by_level(capsys):
+    from herbertc.cli import main
+    assert main(["info", str(CIRCUITS / "herbert.hb"), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    got = {}
+    for lv in info["levels"]:
+        names = []
+        for m in lv["modules"]:
+            n = m["name"].split("::")[-1].split("[")[0]  # a space table is one behaviour
+            if n not in names:
+                names.append(n)
+        got[lv["name"]] = sorted(names)
+    want = {k: sorted(SEED[k] + NOT_IN_SEED.get(k, [])) for k in SEED}
+    assert got == want
+    assert not info["modules_outside_levels"]
+
+
+# ------------------------------------------------------------------ Strategic
+HZ = 100
+SOUTH = 128  # the home vector (compass counts)
+OPEN = 68    # fingers open, 4.25"
+CLOSED = 42  # closed on a 2.6" can
+
+
+@lru_cache(maxsize=None)
+def strategic():
+    return compile_path(CIRCUITS / "strategic.hb")
+
+
+def ring(*on: int) -> int:
+    return sum(1 << i for i in on)
+
+
+# A door on the left: jambs at sensors 2 and 6 with the gap (3, 4, 5) between them, and
+# the room on the other side open (7..15, 0, 1: eleven readings).  The jambs are lone
+# readings, so the cleaned map (Avoid's) is empty: only Thigmo's HUG answers (sensor 6).
+DOOR = ring(2, 6)
+
+
+def scan(bits: int, heading: int, sep: int) -> dict:
+    return {"ir_bottom": bits, "ir_top": 0, "compass": heading, "sep": sep}
+
+
+def go(bits, heading, sep, n=HZ // 2):
+    return lambda backend: run(strategic(), piecewise(n, {0: scan(bits, heading, sep)}), backend)
+
+
+@pytest.mark.parametrize("bits,door", [
+    (DOOR, 1),                       # 3-reading aperture and an 11-reading one
+    (ring(2, 7), 1),                 # a 4-reading aperture (3..6)
+    (ring(2, 8), 1),                 # 5 readings (3..7), the other 9
+    (ring(2, 9), 0),                 # 6 readings: not narrow; 8 the other way: not wide
+    (ring(1, 5, 9, 13), 0),          # close quarters: 3-reading apertures, none wide
+    (ring(3, 4, 11, 12), 0),         # a corridor: two 6-reading apertures
+    (ring(2, 3, 4, 5, 6), 0),        # one wall: no narrow aperture
+    (0, 0),                          # open space: wide only
+])
+def test_door_detector_needs_a_narrow_and_a_wide_aperture(backend, bits, door):
+    """"If there is both a narrow aperture (3-5 readings) and a wide aperture (> 8
+    readings), the robot has discovered a door."""
+    r = go(bits, SOUTH, OPEN, n=3)(backend)
+    assert r.at("door", 2) == str(door)
+
+
+def test_orient_turns_toward_home_at_a_door_when_inbound(backend):
+    """Inbound (fingers closed on a can) at a door, heading 45 deg east of south (compass
+    96): ORIENT turns clockwise (right), toward south -- over Thigmo's HUG, which wants
+    left (sensor 6)."""
+    r = go(DOOR, 96, CLOSED)(backend)
+    assert r.at("rotate", 10) == "right" and r.present("orient")
+    r = go(DOOR, 160, CLOSED)(backend)  # 45 deg west of south: anticlockwise
+    assert r.at("rotate", 10) == "left"
+
+
+def test_orient_and_balk_are_quiet_outbound(backend):
+    """"Both the ORIENT and BALK modules are only active on the inbound leg": the hand
+    open, HUG drives rotation and nothing holds translation."""
+    r = go(DOOR, 96, OPEN)(backend)
+    assert r.raw("orient", 10) is None and r.raw("balk", 10) is None
+    assert r.at("rotate", 10) == "left"  # HUG
+
+
+@pytest.mark.parametrize("heading,held", [(96, True), (106, True), (107, False), (128, False), (149, False),
+                                          (150, True)])
+def test_balk_holds_the_base_unless_within_30_degrees_of_home(backend, heading, held):
+    """BALK's "fairly loose (e.g. +/- 30 degrees)" threshold: 21 counts of 1.4 deg."""
+    r = go(DOOR, heading, CLOSED)(backend)
+    assert (r.raw("balk", 10) is not None) == held
+    assert r.at("translate", 10) == ("hold" if held else "forward")
+
+
+def test_orient_defers_to_avoid(backend):
+    """Something ahead-left (sensors 0..2 corroborate each other) with the door (3..5
+    narrow, 7..15 wide) still detected: ORIENT wants left (heading 45 deg west of south),
+    VEER's free pixel 14 says right, and VEER wins."""
+    r = go(ring(0, 1, 2, 6), 160, CLOSED)(backend)
+    assert r.at("door", 10) == "1" and r.present("orient") and r.present("veer[14]")
+    assert r.at("rotate", 10) == "right"
+
+
+def test_orient_and_balk_sit_under_avoid_and_over_thigmo():
+    """The chains as composed: ORIENT under every Avoid module on rotate and over every
+    Thigmo one; BALK under Avoid's BLOCK and BRAKE and over SEEK's stop (navigation.hb
+    puts RETRACE and LIMBO above Avoid on translation; BALK is not placed over them)."""
+    c = strategic()
+    order = {a: [m.name for m in _chain(c, a)] for a in ("rotate", "translate")}
+    rot, tr = order["rotate"], order["translate"]
+    avoid = [m for m in c.levels["Avoid"] if m in rot]
+    thigmo = [m for m in c.levels["Thigmo"] if m in rot]
+    assert max(rot.index(m) for m in avoid) < rot.index("orient") < min(rot.index(m) for m in thigmo)
+    assert tr.index("block") < tr.index("brake") < tr.index("balk") < tr.index("seek_stop") < tr.index("trek")
+
+
+def _chain(c, actuator):
+    """The modules feeding an actuator, dominant first."""
+    from herbertc.passes.lint import _modules_under
+    return _modules_under(c.actuators[actuator].driver)
+
+
+def test_orient_holds_a_door_sighting_for_a_moment(backend):
+    """The door seen once (the beams sparkle): ORIENT keeps turning for `nearby` (1 s)."""
+    n = 2 * HZ
+    r = run(strategic(), piecewise(n, {0: scan(DOOR, 96, CLOSED), 5: scan(0, 96, CLOSED)}), backend)
+    on = [r.raw("orient", k) is not None for k in range(n)]
+    assert on[50] and on[HZ] and not on[HZ + 10]
+
+
+@pytest.mark.parametrize("heading,lost", [(0, False), (38, False), (218, False), (128, True), (41, True), (215, True),
+                                          (196, True)])
+def test_lost_closes_the_hand_at_a_door_not_approached_from_home(backend, heading, lost):
+    """"every time the robot approaches a door the LOST behavior checks whether the robot
+    has come from the direction of home" -- heading within 55 deg (39 counts) of north,
+    directly away from home -- and if not "forces the hand to close for a length of
+    time" (over GRAB, which would open the empty hand)."""
+    n = 3 * HZ
+    r = run(strategic(), piecewise(n, {0: scan(0, heading, OPEN), 10: scan(DOOR, heading, OPEN),
+                                       20: scan(0, heading, OPEN)}), backend)
+    closing = [r.at("hand", k) == "close" for k in range(n)]
+    assert closing[-1] == lost and closing[50] == lost
+    if lost:
+        assert r.present("lost")[0] <= 12  # from the door on
+
+
+def test_lost_is_renewed_at_each_door_and_yields_to_deposit(backend):
+    """"At each door on the way home, the monostable inside LOST is reset and the hand
+    remains closed"; at home "DEPOSIT opens the fingers to release the can"."""
+    c = compile_path(CIRCUITS / "strategic.hb", {"lost.hold": "1 s"})
+    n = 3 * HZ
+    seq = {0: scan(DOOR, 128, CLOSED), 10: scan(0, 128, CLOSED), 80: scan(DOOR, 128, CLOSED),
+           90: scan(0, 128, CLOSED)}
+    r = run(c, piecewise(n, seq), backend)
+    hand = [r.at("hand", k) for k in range(n)]
+    assert hand[150] == "close"            # 1 s after the second door, not the first
+    assert hand[200] == "open"             # expired: GRAB opens the (empty) hand
+    seq[100] = {"wrist": 1}
+    r = run(c, piecewise(n, seq), backend)
+    assert r.at("hand", 105) == "open" and 105 in r.present("deposit") and 105 in r.present("lost")
