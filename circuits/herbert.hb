@@ -24,6 +24,19 @@ arm <+ tuck
 # base, small turns in place while the hand is out, which POINT would otherwise forbid
 # (§3.6 and §4.3 do not say how the two meet; this is the reading that lets both work).
 # FREEZE and LIMP, the "don't change" defaults, at the bottom of their chains.
-rotate <+ swivel::quench > swivel::twist
+rotate <+ inhibit(yard, swivel::quench > swivel::twist)
 rotate <+ limp below seek_left
 translate <+ freeze below trek
+
+level Interlock {
+  # YARD (not in TR 1151): with the arm parked, Swivel's hand IRs see whatever the parked
+  # hand faces -- a dark wall the body IRs let the robot come within inches of -- and
+  # QUENCH, retriggered while either IR is on, locked the base's rotation for good: BLOCK
+  # held translation, VEER could not turn, and the robot stood at the wall for the rest
+  # of the run (office seed 7: 4.3 of 5 minutes).  YARD inhibits TWIST and QUENCH while
+  # the arm is in its yard; centring a can with the base is for a deployed arm.
+  module yard -> rotate {
+    when in_yard
+    output hold
+  }
+}

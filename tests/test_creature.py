@@ -27,9 +27,10 @@ SEED = {
     "Thigmo": ["limbo", "retrace", "hug"],
     "Strategic": ["orient", "balk", "lost"],
 }
-# navigation.hb's additions, each marked "not in TR 1151" there (docs/navigation.md)
+# navigation.hb's additions, each marked "not in TR 1151" there (docs/navigation.md), and
+# herbert.hb's YARD (docs/creature.md)
 NOT_IN_SEED = {"Stall": ["unstick"], "Avoid": ["persist_left", "persist_right", "unwedge", "brake", "shy"],
-               "Thigmo": ["seek_stop", "seek_left", "seek_right"]}
+               "Thigmo": ["seek_stop", "seek_left", "seek_right"], "Interlock": ["yard"]}
 
 
 def test_the_seed_has_41_behaviours():
@@ -48,9 +49,26 @@ def test_herbert_lists_exactly_the_seeds_behaviours_by_level(capsys):
             if n not in names:
                 names.append(n)
         got[lv["name"]] = sorted(names)
-    want = {k: sorted(SEED[k] + NOT_IN_SEED.get(k, [])) for k in SEED}
+    want = {k: sorted(SEED.get(k, []) + NOT_IN_SEED.get(k, [])) for k in {**SEED, **NOT_IN_SEED}}
     assert got == want
     assert not info["modules_outside_levels"]
+
+
+@lru_cache(maxsize=None)
+def herbert():
+    return compile_path(CIRCUITS / "herbert.hb")
+
+
+@pytest.mark.parametrize("in_yard,turn", [(0, "left"), (1, "hold")])
+def test_swivel_turns_the_base_only_with_the_arm_out(backend, in_yard, turn):
+    """The hand out of its yard, the left IR alone sees the can: after TWIST's 600 ms of
+    certainty it turns the base for 200 ms (left: the right IR alone, "looks left"), over POINT,
+    which holds the base while the hand is away from home.  With the arm in its yard
+    YARD inhibits TWIST and QUENCH, and POINT's hold gets through."""
+    n = 120
+    r = run(herbert(), piecewise(n, {0: {"at_home": 0, "in_yard": in_yard, "ir_right": 1, "sep": OPEN}}), backend)
+    assert r.at("rotate", 70) == turn and r.at("rotate", 90) == "hold"  # a 200 ms pulse
+    assert 70 in r.present("swivel::twist") and (70 in r.present("yard")) == bool(in_yard)
 
 
 # ------------------------------------------------------------------ Strategic

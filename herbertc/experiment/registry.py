@@ -20,7 +20,7 @@ from herbertc.errors import UserError
 
 # Topic modules that register experiments (importing one registers its entries).
 ENTRY_MODULES = ("herbertc.experiment.navigation", "herbertc.experiment.generated", "herbertc.experiment.arm",
-                 "herbertc.experiment.vision", "herbertc.experiment.hardware")
+                 "herbertc.experiment.vision", "herbertc.experiment.hardware", "herbertc.experiment.creature")
 
 Measures = Mapping[str, float | int | None]
 
