@@ -193,9 +193,11 @@ def test_robot_file_composes_hand_and_navigation(backend):
     inputs = [dict(i) for i in stim.ticks(stim.length)]
     r = run(c, inputs, backend)
     assert r.rows == run(c, inputs, "ref").rows
-    for m in ("orient", "balk", "lost"):
+    for m in ("orient", "balk", "lost", "tail"):
         assert r.present(m), m
-    assert r.at("rotate", 250) == "left" and r.at("translate", 250) == "hold" and r.at("hand", 450) == "close"
+    assert r.at("rotate", 400) == "left" and 400 in r.present("tail")  # TAIL's half turn
+    assert r.at("rotate", 850) == "right" and r.at("translate", 850) == "hold" and r.at("hand", 850) == "close"
+    assert r.at("translate", 950) == "forward" and 950 not in r.present("orient") and 950 in r.present("lost")
     # with Strategic off the hand does what hand.hb alone does (same clock, same inputs)
     hand = compile_path(CIRCUITS / "hand.hb")
     hin = [{k: v for k, v in i.items() if k in hand.sensors} for i in inputs]
