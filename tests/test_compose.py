@@ -233,3 +233,33 @@ def test_the_documented_example(backend, monkeypatch):
     base, off = run(low, inputs, backend), run(up, inputs, backend, disabled={"Homing"})
     assert all(off.series(c) == base.series(c) for c in base.cols)
     assert run(up, inputs, backend).present("lost")
+
+
+# ---------------------------------------------------------------- two imported chains
+TWO_CHAINS = {
+    "low_a.hb": "circuit low_a\nsensor s : bit\nactuator m : Turn idle hold\ntype Turn = enum { left, right, hold }\n"
+                "module a1 -> m { when s  output left }\nmodule a2 -> m { output hold }\nm <- a1 > a2\n",
+    "low_b.hb": 'circuit low_b\nimport "low_a.hb"\nsensor t : bit\n'
+                "module b1 -> m { when t  output right }\nmodule b2 -> m { output hold }\nm <- b1 > b2\n",
+}
+
+
+def _two_chains(tmp_path, top: str) -> Path:
+    for name, text in TWO_CHAINS.items():
+        (tmp_path / name).write_text(text)
+    p = tmp_path / "top.hb"
+    p.write_text('circuit top\nimport "low_a.hb"\nimport "low_b.hb"\n' + top)
+    return p
+
+
+def test_two_imported_chains_for_one_actuator_are_e0402_until_the_importer_settles_them(tmp_path):
+    """low_b.hb imports low_a.hb and writes its own `m <- ...`: E0402 there.  A file
+    importing both and placing one chain's modules with `<+` settles it: that chain is
+    not built and its modules go where the importer puts them (an unplaced one: E0403)."""
+    res = compile_file(str(_two_chains(tmp_path, "")), Options())
+    assert not res.ok and "E0402" in res.diags.render()
+    res = compile_file(str(_two_chains(tmp_path, "m <+ b1\n")), Options())
+    assert not res.ok and "E0403" in res.diags.render() and "'b2'" in res.diags.render()
+    c = compile_path(_two_chains(tmp_path, "m <+ b1\nm <+ b2 below a2\n"))
+    from herbertc.passes.lint import _modules_under
+    assert [m.name for m in _modules_under(c.actuators["m"].driver)] == ["b1", "a1", "a2", "b2"]
