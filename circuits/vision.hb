@@ -20,8 +20,14 @@ import "navigation.hb"                   # the base's chains: Stall, Avoid, Thig
 import "devices/striper-calibration.hb"  # WS_LEFT/WS_RIGHT, APPROACH_X0/BIN, NEAR/FAR (herbertc striper --calibrate)
 
 signal scan = updated(can)  # the tick a new sweep's report arrives
-signal sighted = can.seen   # the LOVPs' best candidate, held until the next sweep
 signal closed = sep < 3 in  # fingers closed (on a 2.6" can or on nothing)
+# the LOVPs' best candidate, held until the next sweep -- disregarded while the fingers
+# are closed (not in TR 1151): on the way home "the robot becomes interested in
+# collecting more cans" only once it has set its can down (§5.3).  Without this, in the
+# office a can seen on the way home had STARE stop the base, TUCK let the arm out with
+# the hand still closed, and each return of the hand to its park set TAIL turning the
+# robot round again: it shuttled along the corridor (seed 7: 43 s of TAIL in 300 s).
+signal sighted = can.seen and not closed
 
 # STARE's two monostables.  "If a can has been spotted recently (within the last two
 # scans) ..." (2 x 32/30 s); "If the robot has continually observed something for long

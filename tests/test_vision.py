@@ -249,3 +249,13 @@ def test_phantom_window_matches_the_calibration():
     assert not in_window(1, mid, 20, far - 5)
     assert not in_window(1, t["WS_LEFT"] - 5, 20, (near + far) // 2)
     assert not in_window(0, mid, 20, (near + far) // 2)
+
+
+def test_seek_disregards_sightings_while_the_fingers_are_closed(backend):
+    """Not in TR 1151 (docs/creature.md): on the way home, fingers closed on a can (or
+    closed by LOST), a can seen moves neither ALIGN nor STARE."""
+    n = 3 * HZ
+    r = go(vision(), piecewise(n, {0: {"at_home": 1, "sep": 42, **report(40, 15, 150)}}), backend)
+    assert not r.present("stare") and not any(r.present(f"align[{k}]") for k in (0, 1))
+    r = go(vision(), piecewise(n, {0: {**PARKED, **report(40, 15, 150)}}), backend)
+    assert r.present("stare") and r.present("align[0]")
