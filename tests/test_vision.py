@@ -256,6 +256,6 @@ def test_seek_disregards_sightings_while_the_fingers_are_closed(backend):
     closed by LOST), a can seen moves neither ALIGN nor STARE."""
     n = 3 * HZ
     r = go(vision(), piecewise(n, {0: {"at_home": 1, "sep": 42, **report(40, 15, 150)}}), backend)
-    assert not r.present("stare") and not any(r.present(f"align[{k}]") for k in (0, 1))
+    assert not r.present("stare>translate") and not any(r.present(f"align[{k}]") for k in (0, 1))
     r = go(vision(), piecewise(n, {0: {**PARKED, **report(40, 15, 150)}}), backend)
-    assert r.present("stare") and r.present("align[0]")
+    assert r.present("stare>translate") and r.present("align[0]")
