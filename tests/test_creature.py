@@ -211,3 +211,41 @@ def test_lost_is_renewed_at_each_door_and_yields_to_deposit(backend):
     seq[100] = {"wrist": 1}
     r = run(c, piecewise(n, seq), backend)
     assert r.at("hand", 105) == "open" and 105 in r.present("deposit") and 105 in r.present("lost")
+
+
+# ------------------------------------------------------------------ collect, homing
+def _creature_run(rows: list[tuple], home=(0.0, 0.0)):
+    """A CreatureRun from (time, holding, driver_arm, driver_rotate, tip_x, tip_y, can_seen) rows."""
+    import numpy as np
+    from herbertc.experiment.creature import _COLS, CreatureRun, _columns
+    from herbertc.experiment.trial import WorldRun
+    head = "time_s,x_m,y_m,heading_deg," + ",".join(_COLS)
+    lines = [head] + [f"{t},{x},{y},0,{h},{a},{r},trek,{x},{y},{s}" for t, h, a, r, x, y, s in rows]
+    text = "\n".join(lines) + "\n"
+    t = np.array([row[0] for row in rows], dtype=float)
+    xs = np.array([row[4] for row in rows], dtype=float)
+    ys = np.array([row[5] for row in rows], dtype=float)
+    w = WorldRun(0, t, xs, ys, np.zeros(len(t)), 0, [], [], [], text)
+    return CreatureRun(w, home, _columns(text, _COLS))
+
+
+def test_collect_counts_a_can_carried_home_and_not_one_dropped_on_the_way():
+    from herbertc.experiment.creature import FAILURES, collect_measures
+    far, home = (5.0, 5.0), (0.2, 0.1)
+    rows = [(0.0, "-", "tuck", "hug", *far, 0), (1.0, "-", "tuck", "align", *far, 1), (2.0, "-", "engarde", "point", *far, 1),
+            (3.0, "can1", "home", "point", *far, 1), (4.0, "can1", "tuck", "orient", *home, 0),
+            (5.0, "can1", "engarde", "point", *home, 0), (6.0, "-", "home", "point", *home, 0),
+            (7.0, "-", "tuck", "hug", *far, 0), (8.0, "can2", "home", "point", *far, 0), (9.0, "-", "tuck", "hug", *far, 0)]
+    m = collect_measures(_creature_run(rows))
+    assert m["delivered"] == 1 and m["grasps"] == 2 and m["released_away"] == 1
+    assert FAILURES[m["failure"]] == "delivered"
+    assert m["per_hour"] == pytest.approx(1 / (10 / 3600))
+    assert (m["search_s"], m["align_s"], m["grope_s"], m["travel_s"], m["deposit_s"]) == (3.0, 1.0, 2.0, 1.0, 3.0)
+    m = collect_measures(_creature_run(rows[:4]))  # still carrying at the end
+    assert m["delivered"] == 0 and FAILURES[m["failure"]] == "carried_not_home"
+
+
+def test_collect_and_homing_are_registered():
+    from herbertc.experiment import registry
+    assert {"collect", "homing"} <= set(registry.names())
+    assert registry.get("collect").circuit == "circuits/herbert.hb" and registry.get("homing").indexed
