@@ -26,7 +26,7 @@ signal closed = sep < 3 in  # fingers closed (on a 2.6" can or on nothing)
 # collecting more cans" only once it has set its can down (§5.3).  Without this, in the
 # office a can seen on the way home had STARE stop the base, TUCK let the arm out with
 # the hand still closed, and each return of the hand to its park set TAIL turning the
-# robot round again: it shuttled along the corridor (seed 7: 43 s of TAIL in 300 s).
+# robot round again: it shuttled along the corridor (seed 7: 42.5 s of TAIL in 300 s).
 signal sighted = can.seen and not closed
 
 # STARE's two monostables.  "If a can has been spotted recently (within the last two

@@ -249,3 +249,15 @@ def test_collect_and_homing_are_registered():
     from herbertc.experiment import registry
     assert {"collect", "homing"} <= set(registry.names())
     assert registry.get("collect").circuit == "circuits/herbert.hb" and registry.get("homing").indexed
+
+
+def test_a_diagram_dot_cannot_lay_out_is_a_clear_error_not_a_traceback(tmp_path, capsys):
+    """graphviz 2.43 fails on the whole of herbert.hb; the command says so and exits 2."""
+    import shutil
+    from herbertc.cli import main
+    if shutil.which("dot") is None:
+        pytest.skip("graphviz's dot is not installed")
+    rc = main(["diagram", str(CIRCUITS / "herbert.hb"), "-o", str(tmp_path / "h.svg")])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "internal error" not in err
+    assert rc == 0 or (rc == 2 and "-o FILE.dot works" in err)

@@ -78,8 +78,15 @@ def test_dot_byte_identical_across_runs(src: Path) -> None:
     assert _cli_dot(src, "1") == _cli_dot(src, "2")
 
 
+# graphviz 2.43's dot fails on the whole of herbert.hb ("trouble in init_rank"; the
+# diagram command reports it as an error, tests/test_creature.py): docs/creature.md, "Not done"
+DOT_FAILS = "graphviz 2.43 cannot lay out the whole of herbert.hb (trouble in init_rank)"
+DRAWN = [pytest.param(p, marks=pytest.mark.xfail(strict=False, reason=DOT_FAILS)) if p.stem == "herbert" else p
+         for p in CIRCUITS]
+
+
 @needs_dot
-@pytest.mark.parametrize("src", CIRCUITS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("src", DRAWN, ids=lambda p: p.stem)
 def test_svg_byte_identical_across_runs(src: Path, tmp_path: Path) -> None:
     a, b = tmp_path / "a.svg", tmp_path / "b.svg"
     _cli_dot(src, "1", "-o", str(a))
@@ -261,7 +268,7 @@ def _dot_version() -> str:
 
 
 @needs_dot
-@pytest.mark.parametrize("src", CIRCUITS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("src", DRAWN, ids=lambda p: p.stem)
 def test_docs_diagrams_are_current(src: Path) -> None:
     svg = ROOT / "docs" / "diagrams" / f"{src.stem}.svg"
     data = render(circuit_dot(_compile(src)), "svg")

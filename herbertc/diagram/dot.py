@@ -66,6 +66,11 @@ class GraphvizMissing(Exception):
     pass
 
 
+class GraphvizFailed(GraphvizMissing):
+    """dot ran and could not lay the graph out (graphviz 2.43's "trouble in init_rank" on
+    the whole of herbert.hb): reported like a missing dot -- the .dot output still works."""
+
+
 INSTALL_HINT = ("graphviz's `dot` program is not installed; -o FILE.dot works without it.\n"
                 "  help: install graphviz: `apt-get install graphviz` (Debian/Ubuntu), `brew install graphviz` (macOS), "
                 "`conda install graphviz`; see https://graphviz.org/download/")
@@ -80,4 +85,9 @@ def render(dot_text: str, fmt: str) -> bytes:
     if not have_dot():
         raise GraphvizMissing(INSTALL_HINT)
     import graphviz
-    return graphviz.Source(dot_text).pipe(format=fmt)
+    try:
+        return graphviz.Source(dot_text).pipe(format=fmt)
+    except graphviz.CalledProcessError as e:
+        err = (e.stderr or b"").decode(errors="replace").strip().splitlines()
+        raise GraphvizFailed(f"graphviz's dot could not lay this diagram out ({err[0] if err else e}); "
+                             "-o FILE.dot works, and --actuator NAME draws one resource's network") from None
