@@ -44,13 +44,13 @@ def test_robot_info_shows_where_each_module_sits(monkeypatch):
     rc, out, _ = info("circuits/herbert.hb", "--json")
     d = json.loads(out)
     strat = next(lv for lv in d["levels"] if lv["name"] == "Strategic")
-    assert strat["file"] == "circuits/herbert.hb"
+    assert strat["file"] == "circuits/strategic.hb"
     lost = next(m for m in strat["modules"] if m["name"] == "lost")
     assert lost["chains"] == {"hand": 5}  # excess crush spread deposit LOST grab claw
     grip = next(lv for lv in d["levels"] if lv["name"] == "Grip")
     assert grip["file"] == "circuits/hand.hb"
     rc, text, _ = info("circuits/herbert.hb")
-    assert rc == 0 and "level Strategic (circuits/herbert.hb)" in text
+    assert rc == 0 and "level Strategic (circuits/strategic.hb)" in text
     assert "hand <- excess > crush > spread > deposit > lost > grab > claw" in text
 
 
