@@ -142,7 +142,7 @@ _COLLECT_QUOTE = ("The task of our robot is to simply collect cans and bring the
 register(Experiment(
     name="collect", title="The full loop: cans collected in the office and delivered home",
     circuit=CIRCUIT, scenario=SCENARIO, seconds=600.0,
-    measure=collect_measures, success=lambda m: int(m["delivered"]) >= 1, main_measure="delivered", worse="lower",
+    measure=collect_measures, success=lambda m: (m["delivered"] or 0) >= 1, main_measure="delivered", worse="lower",
     paper=Paper(trials=None, successes=None, claim="the robot collects cans and brings them home",
                 source="TR 1151 §5.3", quote=_COLLECT_QUOTE),
     description="herbert.hb (41 behaviours and navigation's additions) in office.toml for 10 simulated minutes; "
