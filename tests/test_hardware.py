@@ -20,7 +20,12 @@ from herbertc.interface_of import interface
 from herbertc.runtime.backends import make_controller
 from herbertc.runtime.stimulus import load_stimulus
 
-from helpers import ROOT, c_backend_available, compile_path
+from helpers import ROOT, c_backend_available, compile_path, compile_text
+
+
+def load_stimulus_columns(c, columns):
+    from herbertc.runtime.stimulus import from_columns
+    return from_columns(columns, interface(c))
 
 
 def cli(*args: str) -> tuple[int, str, str]:
@@ -30,9 +35,11 @@ def cli(*args: str) -> tuple[int, str, str]:
     return rc, out.getvalue(), err.getvalue()
 
 
-# The hardware figures are pinned on a frozen copy of navigation.hb (tests/hardware/): the
-# shipped one now has taps (modules reading an actuator's command), which the board model
-# does not carry yet (test_per_board_c_refuses_taps; docs/multiprocessor.md).
+# The partition's figures and the synchronous limit are pinned on a frozen copy of
+# navigation.hb (tests/hardware/): the shipped one has taps that close a loop between boards
+# (Avoid reads translate, which Avoid helps drive), heard one tick late on boards, so its
+# limit run is not the synchronous run (docs/multiprocessor.md, "Taps across boards").  The
+# firmware tests run on the shipped one too.
 NAV = "tests/hardware/navigation.hb"
 
 
@@ -62,6 +69,48 @@ def test_one_board_has_no_links_but_the_actuators(nav):
     p = partition(nav, assign={m: "all" for m in nav.modules})
     assert list(p.boards) == ["all"] and p.hardware() == []
     assert sorted(ln.name for ln in p.lines.values()) == ["rotate.S_twist", "translate.S_stuck"]
+
+
+# ------------------------------------------------------------------ boards in the language
+DECLARED = """
+board type big6301 { ram = 512, serial_in = 4, serial_out = 4, suppressors = 3 }
+board reflexes : big6301 { levels Stall, Avoid }
+board wall { levels Thigmo modules trek }
+"""
+
+
+def declared_nav(tmp_path):
+    f = tmp_path / "navigation.hb"
+    text = (ROOT / NAV).read_text().replace('import "../../circuits/', f'import "{ROOT / "circuits"}/')
+    f.write_text(text + DECLARED)
+    return f
+
+
+def test_board_declarations_place_levels_and_modules_with_their_types_limits(tmp_path):
+    c = compile_path(declared_nav(tmp_path))
+    p = partition(c)
+    assert sorted(p.boards) == ["reflexes", "wall"]
+    assert "trek" in p.boards["wall"].modules and "stuck" in p.boards["reflexes"].modules  # trek left Stall
+    assert set(p.boards["reflexes"].modules) >= set(c.levels["Avoid"])
+    t = p.boards["reflexes"].type
+    assert (t.name, t.ram_bytes, t.serial_in, t.suppressors, t.ops_per_packet) == ("big6301", 512, 4, 3, 6000)
+    assert p.boards["wall"].type == BoardType()
+    b = {x.board: x for x in budgets(p)}
+    assert b["reflexes"].over(p.boards["reflexes"]) == []  # its type's limits, not 6301's
+
+
+def test_declared_boards_in_info_diagram_and_fmt(tmp_path, monkeypatch):
+    f = declared_nav(tmp_path)
+    rc, out, _ = cli("info", "--json", str(f))
+    boards = {b["name"]: b for b in json.loads(out)["boards"]["boards"]}
+    assert rc == 0 and boards["reflexes"]["declared"] and boards["reflexes"]["type"] == "big6301"
+    rc, out, _ = cli("info", str(f))
+    assert "boards (as declared; one per other level)" in out and "board reflexes     big6301:" in out
+    rc, _, _ = cli("diagram", "--boards", str(f), "-o", str(tmp_path / "b.dot"))
+    dot = (tmp_path / "b.dot").read_text()
+    assert rc == 0 and 'label="board reflexes (big6301)"' in dot and "cluster_level:wall" in dot
+    from herbertc.fmt import format_text
+    assert "board reflexes : big6301 {\n  levels Stall, Avoid\n}\n" in format_text(f.read_text())
 
 
 def test_budgets_report_numbers_and_warn_over_a_board_types_limits(nav):
@@ -227,12 +276,13 @@ def test_docs_board_diagrams_are_current(name):
 # ------------------------------------------------------------------ per-board firmware
 needs_cc = pytest.mark.skipif(c_backend_available() is not None, reason=str(c_backend_available()))
 HARNESS_RUNS = [(c, s, None) for c, s, _ in LIMIT_RUNS if "herbert.hb" not in c] + [
+    ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None),  # the shipped one: taps
     ("circuits/hand.hb", "circuits/stimuli/hand-crush.csv", None),
     ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None)]
 
 
 @needs_cc
-@pytest.mark.parametrize("circuit", [NAV, "circuits/snail.hb", "circuits/hand.hb"])
+@pytest.mark.parametrize("circuit", [NAV, "circuits/navigation.hb", "circuits/snail.hb", "circuits/hand.hb"])
 def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, monkeypatch):
     import subprocess
     from herbertc.backend_c.build import find_compiler
@@ -310,10 +360,48 @@ def test_hardware_experiments_run_through_the_runner_and_fill_the_table(tmp_path
     assert door.split(" | ")[1:5] == ["–", "–", "–", door.split(" | ")[4]] and "/2 (" in door.split(" | ")[4]
 
 
+# ------------------------------------------------------------------ taps across boards
+TAPPED = """circuit tapped
+clock 10 Hz
+sensor go : bit
+type Drive = enum { stop, fwd }
+actuator drive : Drive idle stop expire 200 ms
+actuator lamp : bit idle 0
+level Motion { module forward -> drive { when go output fwd } }
+level Watch { module shine -> lamp { when held(drive == fwd, 300 ms) output 1 } }
+"""
+TAPPED_GO = [0] * 3 + [1] * 8 + [0] * 4 + [1] * 2 + [0] * 3
+
+
+def test_a_tap_across_boards_is_a_serial_line_into_the_reading_board():
+    """Watch reads drive's command: it listens on the cable into drive's motor controller."""
+    c = compile_text(TAPPED)
+    p = partition(c)
+    [line] = p.boards["Watch"].inputs
+    assert line.name == "forward" and Sw("Watch") in line.dests and p.order() == ["Motion", "Watch"]
+    nav = partition(compile_path(ROOT / "circuits/navigation.hb"))  # PERSIST and UNWEDGE (Avoid) read translate
+    assert {"translate.S_stuck", "rotate.S_twist"} <= {ln.name for ln in nav.boards["Avoid"].inputs}
+
+
+@pytest.mark.parametrize("engine", ["ref", pytest.param("c", marks=needs_cc)])
+def test_a_tap_from_an_earlier_board_is_heard_the_same_tick_in_the_limit(engine):
+    """No skew, infinite baud: Watch ticks after Motion, so it hears this tick's command
+    (reading the motor controller's last command instead would light the lamp a tick late)."""
+    c = compile_text(TAPPED)
+    s = load_stimulus_columns(c, {"go": TAPPED_GO})
+    ref = make_controller(c, "ref", c.param_values)
+    hw = HardwareController(c, HardwareConfig(skew=0, phase=False, baud=math.inf, suppressor_s=0.05),
+                            c.param_values, engine=engine)
+    got = [(ref.step(inp), hw.step(inp)) for inp in s.ticks(len(TAPPED_GO))]
+    assert [a for a, _ in got] == [b for _, b in got]
+    assert [a["lamp"] for a, _ in got].index(1) == 5  # fwd from tick 3, held 300 ms
+
+
 @pytest.mark.parametrize("circuit", ["circuits/navigation.hb", "circuits/herbert.hb"])
-def test_per_board_c_refuses_taps_with_a_clear_message(circuit, tmp_path, monkeypatch):
-    """Not done yet: a module reading an actuator's command across boards (a tap)."""
+def test_per_board_c_carries_the_shipped_circuits_taps(circuit, tmp_path, monkeypatch):
     monkeypatch.chdir(ROOT)
     rc, _, err = cli("compile", circuit, "--backend", "c", "--per-board", "-o", str(tmp_path))
-    assert rc == 1 and "(a tap); per-board firmware cannot receive actuator commands yet" in err
-    assert "Traceback" not in err and "internal error" not in err
+    assert rc == 0, err
+    avoid = json.loads((tmp_path / "boards.json").read_text())["boards"]["Avoid"]
+    head = compile_path(ROOT / circuit).actuators["translate"].driver.id  # the cable into translate's motor
+    assert head in [r["line"] for r in avoid["receivers"]]
