@@ -193,9 +193,11 @@ def test_robot_file_composes_hand_and_navigation(backend):
     inputs = [dict(i) for i in stim.ticks(stim.length)]
     r = run(c, inputs, backend)
     assert r.rows == run(c, inputs, "ref").rows
-    for m in ("orient", "balk", "lost"):
+    for m in ("orient", "balk", "lost", "tail"):
         assert r.present(m), m
-    assert r.at("rotate", 250) == "left" and r.at("translate", 250) == "hold" and r.at("hand", 450) == "close"
+    assert r.at("rotate", 400) == "left" and 400 in r.present("tail")  # TAIL's half turn
+    assert r.at("rotate", 850) == "right" and r.at("translate", 850) == "hold" and r.at("hand", 850) == "close"
+    assert r.at("translate", 950) == "forward" and 950 not in r.present("orient") and 950 in r.present("lost")
     # with Strategic off the hand does what hand.hb alone does (same clock, same inputs)
     hand = compile_path(CIRCUITS / "hand.hb")
     hin = [{k: v for k, v in i.items() if k in hand.sensors} for i in inputs]
@@ -231,3 +233,33 @@ def test_the_documented_example(backend, monkeypatch):
     base, off = run(low, inputs, backend), run(up, inputs, backend, disabled={"Homing"})
     assert all(off.series(c) == base.series(c) for c in base.cols)
     assert run(up, inputs, backend).present("lost")
+
+
+# ---------------------------------------------------------------- two imported chains
+TWO_CHAINS = {
+    "low_a.hb": "circuit low_a\nsensor s : bit\nactuator m : Turn idle hold\ntype Turn = enum { left, right, hold }\n"
+                "module a1 -> m { when s  output left }\nmodule a2 -> m { output hold }\nm <- a1 > a2\n",
+    "low_b.hb": 'circuit low_b\nimport "low_a.hb"\nsensor t : bit\n'
+                "module b1 -> m { when t  output right }\nmodule b2 -> m { output hold }\nm <- b1 > b2\n",
+}
+
+
+def _two_chains(tmp_path, top: str) -> Path:
+    for name, text in TWO_CHAINS.items():
+        (tmp_path / name).write_text(text)
+    p = tmp_path / "top.hb"
+    p.write_text('circuit top\nimport "low_a.hb"\nimport "low_b.hb"\n' + top)
+    return p
+
+
+def test_two_imported_chains_for_one_actuator_are_e0402_until_the_importer_settles_them(tmp_path):
+    """low_b.hb imports low_a.hb and writes its own `m <- ...`: E0402 there.  A file
+    importing both and placing one chain's modules with `<+` settles it: that chain is
+    not built and its modules go where the importer puts them (an unplaced one: E0403)."""
+    res = compile_file(str(_two_chains(tmp_path, "")), Options())
+    assert not res.ok and "E0402" in res.diags.render()
+    res = compile_file(str(_two_chains(tmp_path, "m <+ b1\n")), Options())
+    assert not res.ok and "E0403" in res.diags.render() and "'b2'" in res.diags.render()
+    c = compile_path(_two_chains(tmp_path, "m <+ b1\nm <+ b2 below a2\n"))
+    from herbertc.passes.lint import _modules_under
+    assert [m.name for m in _modules_under(c.actuators["m"].driver)] == ["b1", "a1", "a2", "b2"]
