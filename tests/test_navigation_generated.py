@@ -71,7 +71,8 @@ def main() -> None:
             doors = {k[5:-8]: (m[k[:-8] + "_passed"], v) for k, v in m.items() if k.endswith("_reached") and v}
             print(f"{i:3d} {r['seed']:>10} contacts {m['contacts']:3d} contact_s {m['contact_s']:5.1f} "
                   f"locked {int(m['locked'])} wall {m['wall_median_in'] or 0:4.1f} "
-                  f"convex {m['convex_median_in'] or 0:4.1f} doors {doors}")
+                  f"convex {m['convex_median_in'] or 0:4.1f} doors {doors} "
+                  + " ".join(f"{k[9:]}:{v}" for k, v in m.items() if k.startswith("contacts_") and v))
     print(f"{a.name} {variant.label()}, base seed {a.seed}, trials {a.first}..{a.first + a.trials - 1} "
           f"({time.perf_counter() - t0:.0f} s wall)")
     print(format_summary(summary(rows)))

@@ -27,6 +27,11 @@ GENERATE_COMPONENT = 300  # Generator stream id: [seed, GENERATE_COMPONENT]
 WALL = 4 * INCH
 DOOR_WIDTHS = (26, 26, 26, 28, 30, 32, 34, 36)  # in; 26" (figure 5-16's, 4" clearance) is the common one
 PASSAGE = 26 * INCH  # free floor kept between furniture: the robot (18") fits with 4" a side
+# A leaf ajar at `swing` leaves width * sin(swing) between its tip and the far jamb: at
+# 30 deg a 26" door leaves 13", which the 18" robot cannot pass.  The leaf swings at least
+# far enough to leave the robot 2" a side there (26": 58 deg; figure 5-16's door: 60 deg).
+LEAF_GAP = 2 * ROBOT_RADIUS + 4 * INCH
+SWING_MAX = 80.0  # deg
 START_CLEAR = 6 * INCH  # free floor round the robot's rim at the start
 
 
@@ -155,7 +160,10 @@ class _Builder:
             side = "left" if self.left_of(p, q, b if a in self.corr else a) else "right"
         else:
             side = "left" if rng.random() < 0.5 else "right"
-        swing = float(rng.integers(30, 76))
+        # one integers() draw as before the LEAF_GAP rule (the rest of the layout keeps its
+        # draws), mapped onto the passable range of this width
+        lo = math.degrees(math.asin(min(1.0, LEAF_GAP / width)))
+        swing = math.ceil(10 * (lo + (float(rng.integers(30, 76)) - 30) / 45 * (SWING_MAX - lo))) / 10
         self.doors.append({"name": self.name("door"), "wall": wall, "at": at, "width": width,
                            "hinge": "start" if rng.random() < 0.5 else "end", "side": side,
                            "swing": swing, "material": "light" if rng.random() >= self.dark else "dark"})

@@ -39,6 +39,13 @@ FOLLOW = 24 * INCH
 SIDES = ("left", "right", "head")
 CLASSES = ("26", "wide")
 KINDS = ("wall", "corner", "post", "furniture", "door")
+# What each contact was with (contact_classes): the IR cannot see `hidden` solids at all
+# (desk tops and chair seats lie between or above the rings' planes, figure 5-2) and sees
+# `legs` (1-2 in) in one beam at most; `leaf` is a door leaf, `corner` an exposed convex
+# vertex of any footprint (jambs, box and desk corners), `post` a round or square post or
+# a bin; `furniture` the faces of boxes, bookcases, piers and chair backs.
+CONTACT_CLASSES = ("wall", "corner", "post", "furniture", "leaf", "legs", "hidden")
+BACKING = ("stuck", "unwedge", "retrace")  # translate drivers that drive the robot backwards
 DURATION = 150.0
 DARK = {"generated": 0.0, "generated-dark": 0.5}
 
@@ -130,6 +137,74 @@ def nearest(seed: int, dark: float, x: np.ndarray, y: np.ndarray) -> tuple[np.nd
     return best - RADIUS, what
 
 
+def contact_class(sc, name: str, x: float, y: float) -> str:
+    """The CONTACT_CLASSES entry of a contact with solid `name` while the robot's centre
+    was at (x, y)."""
+    from herbertc.world.solids import nearest_on_polygon
+    s = _solids_by_name(sc).get(name)
+    if s is None:
+        return "furniture"
+    if s.kind in ("table-top", "chair-seat"):
+        return "hidden"
+    if s.kind.endswith("-leg"):
+        return "legs"
+    if s.kind == "door":
+        return "leaf"
+    if s.kind == "post":
+        return "post"
+    _, q = nearest_on_polygon((x, y), s.footprint)
+    for v, vis in zip(s.footprint, _exposed(sc, name)):
+        if vis and math.dist(q, v) < 1.5 * INCH:
+            return "corner"
+    return "wall" if s.kind == "wall" else "furniture"
+
+
+_BY_NAME: dict[int, dict] = {}
+
+
+def _solids_by_name(sc) -> dict:
+    key = id(sc)
+    if key not in _BY_NAME:
+        _BY_NAME[key] = {s.name: s for s in sc.static_solids()}
+    return _BY_NAME[key]
+
+
+_EXPOSED: dict[tuple[int, str], list[bool]] = {}
+
+
+def _exposed(sc, name: str) -> list[bool]:
+    """Per vertex of solid `name`'s footprint: not covered by another solid (a convex
+    corner the robot can meet)."""
+    from herbertc.world.solids import inside_polygon
+    key = (id(sc), name)
+    if key not in _EXPOSED:
+        solids = [o for o in _solids_by_name(sc).values() if o.z_bottom < 4 * FT]
+        s = _solids_by_name(sc)[name]
+        poly = s.footprint
+        cx, cy = sum(p[0] for p in poly) / len(poly), sum(p[1] for p in poly) / len(poly)
+        out = []
+        for p in poly:
+            dx, dy = p[0] - cx, p[1] - cy
+            d = math.hypot(dx, dy) or 1.0
+            q = (p[0] + 0.01 * dx / d, p[1] + 0.01 * dy / d)
+            out.append(not any(o is not s and (math.dist(q, o.center) < o.radius if o.is_circle
+                                               else inside_polygon(q, o.footprint)) for o in solids))
+        _EXPOSED[key] = out
+    return _EXPOSED[key]
+
+
+def contact_classes(sc, r: WorldRun) -> dict:
+    """Contact events by class (contacts_<class>) and how many began while the robot was
+    being driven backwards (contacts_backing)."""
+    out = {f"contacts_{k}": 0 for k in CONTACT_CLASSES}
+    out["contacts_backing"] = 0
+    for tc, name in r.touched:
+        i = min(int(np.searchsorted(r.t, tc)), len(r.t) - 1)
+        out[f"contacts_{contact_class(sc, name, float(r.x[i]), float(r.y[i]))}"] += 1
+        out["contacts_backing"] += int(r.drivers_t[max(i - 1, 0)] in BACKING)
+    return out
+
+
 # ------------------------------------------------------------------------------ measures
 def locked(t: np.ndarray, x: np.ndarray, y: np.ndarray, span: float = LOCK_S, radius: float = LOCK_RADIUS) -> bool:
     """Some `span` seconds in which the centre never got `radius` from where it was."""
@@ -206,6 +281,7 @@ def measures_of(r: WorldRun, dark: float) -> dict:
     conv = c[follow & ((what == KINDS.index("corner")) | (what == KINDS.index("post")))]
     m["convex_n"] = int(len(conv))
     m["convex_median_in"] = float(np.median(conv) / INCH) if len(conv) else None
+    m.update(contact_classes(sc, r))
     for cls in CLASSES:
         for side in SIDES:
             m[f"door_{cls}_{side}_reached"] = 0
@@ -253,6 +329,11 @@ def summary(rows: list[dict]) -> dict:
                  "contact_s_mean": float(np.mean([m["contact_s"] for m in ms])) if n else None,
                  "contact_s_max": float(max((m["contact_s"] for m in ms), default=0.0)),
                  "stalled_s_mean": float(np.mean([m["stalled_s"] or 0 for m in ms])) if n else None}
+    for k in CONTACT_CLASSES + ("backing",):
+        out[f"contacts_{k}"] = sum(m.get(f"contacts_{k}", 0) for m in ms)
+    # runs whose every contact is with something the rings cannot see (hidden) or barely (legs)
+    out["contact_free_but_unseen"] = sum(
+        m["contacts"] == 0 or m.get("contacts_hidden", 0) + m.get("contacts_legs", 0) == m["contacts"] for m in ms)
     for kind in KINDS + ("convex",):
         vals = [m[f"{kind}_median_in"] for m in ms if m.get(f"{kind}_median_in") is not None]
         out[f"{kind}_median_in"] = float(np.median(vals)) if vals else None
@@ -273,6 +354,9 @@ def format_summary(s: dict) -> str:
              "clearance while following, median of run medians (runs): " + ", ".join(
                  f"{k} {s[f'{k}_median_in']:.1f} in ({s[f'{k}_runs']})" if s[f"{k}_median_in"] is not None
                  else f"{k} -" for k in KINDS + ("convex",))]
+    lines.append("contacts by class: " + ", ".join(f"{k} {s[f'contacts_{k}']}" for k in CONTACT_CLASSES)
+                 + f"; while backing {s['contacts_backing']}; runs contact-free but for unseen solids "
+                 f"{pct(s['contact_free_but_unseen'], n)}")
     for cls in CLASSES:
         lines.append(f"doors {cls}: " + ", ".join(f"{side} {pct(*s[f'door_{cls}_{side}'])}" for side in SIDES))
     return "\n".join(lines)

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from herbertc.world.errors import ScenarioError
-from herbertc.world.generate import generate_layout
+from herbertc.world.generate import LEAF_GAP, generate_layout
 from herbertc.world.scenario import Pose, parse_scenario, start_problem
 from herbertc.world.solids import FOOT as FT, INCH, signed_distance
 from tests.helpers import scenario_error
@@ -134,7 +134,7 @@ def test_start_problem_for_a_pose():
 
 
 def test_generated_layouts_are_valid_and_varied():
-    kinds, doors, posts, dark, sides = set(), set(), set(), False, set()
+    kinds, doors, posts, dark, sides, gaps = set(), set(), set(), False, set(), []
     for seed in range(120):
         lay = generate_layout(seed)
         sc = lay.scenario()  # parse_scenario validates (start included)
@@ -142,12 +142,15 @@ def test_generated_layouts_are_valid_and_varied():
         for d in sc.doors:
             w = sc.walls[d.wall]
             doors.add(round(d.width / INCH))
+            gaps.append(d.width * math.sin(d.swing))  # leaf tip to the far jamb
             sides.add((d.hinge, d.side, "ns" if abs(w.start[0] - w.end[0]) < 1e-9 else "ew"))
         posts |= {p.shape for p in sc.posts}
         dark |= any(b.material.albedo < 0.5 for b in sc.boxes + sc.bookcases + sc.posts)
     assert {"", "row", "column", "L", "T"} <= kinds
     assert 26 in doors and 36 in doors and min(doors) >= 26 and max(doors) <= 36
     assert len(sides) == 8  # both hinges, both swing sides, both wall orientations
+    assert min(gaps) >= LEAF_GAP - 1e-6  # every leaf leaves the robot room to pass its tip
+    assert max(gaps) - min(gaps) > 6 * INCH  # ... at a range of swings
     assert posts == {"round", "square"} and dark
 
 
