@@ -45,6 +45,10 @@ signal grown = grow(seen)
 signal gaps = ~grown
 signal free = gaps & (rotl(gaps, 1) | rotr(gaps, 1))
 
+# A stall that began within 10 s of the end of the previous one (TWIST_MORE).
+monostable unstalled for 10 s set when fall(stalled)
+monostable restalled for 12 s set when rise(stalled) and unstalled
+
 level Stall {
   # TREK: the primary source of motion; constantly urges the robot forward.
   module trek -> translate {
@@ -78,6 +82,16 @@ level Stall {
   module twist -> rotate {
     param jog = 800 ms
     mode pulse for jog set when fall(stalled)
+    when mode
+    output right
+  }
+
+  # TWIST_MORE (not in TR 1151): the same jog, three times as long, when this stall
+  # began less than 10 s after the last one ended: the short jog did not miss the
+  # barricade (a desk top above both rings, met again and again, figure 5-2).
+  module twist_more -> rotate {
+    param jog = 2400 ms
+    mode pulse for jog set when fall(stalled) and restalled
     when mode
     output right
   }
@@ -169,6 +183,9 @@ level Avoid {
   }
 }
 
+# The robot backed up a moment ago (RETRACE, STUCK or UNWEDGE: any `back` on translate).
+monostable backed for 4 s set when translate == back
+
 level Thigmo {
   # LIMBO: something in sight but nothing in the front half: the robot is driving away
   # from the only thing in sight.  Stop before it is lost.  (With nothing in sight at
@@ -186,7 +203,7 @@ level Thigmo {
   # not contact, and backing up after each one left the robot rocking on the spot.
   module retrace -> translate {
     param backup = 1 s
-    mode pulse for backup set when fall(held(not open_zone, 500 ms))
+    mode pulse for backup set when fall(held(not open_zone, 500 ms)) and not backed
     when mode
     output back
   }
@@ -248,6 +265,6 @@ level Thigmo {
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
 translate <- stuck > unstick > unwedge > retrace > limbo > block > brake > seek_stop > trek
-rotate <- twist > persist_right > persist_left
+rotate <- twist_more > twist > persist_right > persist_left
     > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
     > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

@@ -18,7 +18,7 @@ import time
 
 import pytest
 
-from herbertc.experiment.generated import DARK, format_summary, summary
+from herbertc.experiment.generated import CONTACT_CLASSES, DARK, format_summary, summary
 from herbertc.experiment.registry import Variant
 from herbertc.experiment.runner import default_backend, run_seeds
 from herbertc.experiment.seeding import trial_seed
@@ -45,6 +45,8 @@ def test_generated_runs_are_measured(batch):
     for r in batch:
         m = r["measures"]
         assert m["contact_s"] >= 0 and m["stalled_s"] is not None
+        # every contact is classified once (by what was touched), and at most all while backing
+        assert sum(m[f"contacts_{k}"] for k in CONTACT_CLASSES) == m["contacts"] >= m["contacts_backing"]
         assert m["wall_n"] + m["corner_n"] + m["post_n"] + m["furniture_n"] + m["door_n"] > 0
     assert s["wall_median_in"] is not None
 

@@ -1,6 +1,7 @@
 """navigation.hb tick by tick on scripted IR patterns (circuits/stimuli/navigation-space.toml),
 on every backend: the IR clean-up, VEER's and HUG's space tables (figure 5-6), BLOCK, LIMBO,
-RETRACE, SEEK, BRAKE, SHY, STUCK and TWIST.
+RETRACE (and its 4 s without a second backing), SEEK, BRAKE, SHY, STUCK, TWIST and
+TWIST_MORE.
 
 Ring numbering: bit i is the sensor at (i + 0.5) * 22.5 deg counter-clockwise from ahead
 (0..7 left, 8..15 right).  Figure 5-6 numbers its ring differently; its agents 2 and 14
@@ -149,3 +150,23 @@ def test_stuck_backs_up_and_twist_jogs_right_once_the_backing_starts(bench):
     assert r.at("translate", back + 5) == "back"
     assert r.at("rotate", back + 20) == "hold"          # 0.8 s jog only
     assert r.at("translate", back + 40) == "forward"    # 1.5 s after the stall, TREK again
+
+
+def test_twist_more_jogs_three_times_as_long_after_a_quick_second_stall(bench):
+    r, ph = bench
+    back = ph["backing-again"].start
+    assert r.at("translate", back + 5) == "back"        # STUCK
+    assert r.raw("twist_more", back + 5) is not None    # a stall 3 s after the last one ended
+    assert r.at("rotate", back + 30) == "right"         # past TWIST's 0.8 s, within 2.4 s
+    assert r.at("rotate", back + 55) == "hold"          # 2.4 s
+    first = ph["backing"].start
+    assert r.raw("twist_more", first + 5) is None       # the first stall: TWIST only
+
+
+def test_retrace_does_not_back_up_again_within_4_s(bench):
+    r, ph = bench
+    a, b = ph["lost-a"].start, ph["lost-b"].start
+    assert r.at("translate", a + 5) == "back" and r.raw("retrace", a + 5) is not None
+    assert r.at("translate", b + 5) == "hold"           # not RETRACE again: SEEK stands still ...
+    assert r.raw("retrace", b + 5) is None
+    assert r.at("rotate", b + 5) == "left"              # ... and turns toward the left, where it was
