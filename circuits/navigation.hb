@@ -30,7 +30,14 @@ const LEFT_SIDE = 0b0000000011111111   # sensors 0..7
 const RIGHT_SIDE = 0b1111111100000000  # sensors 8..15
 param hug_front : u16 = 0xe007         # HUG's "front portion": the front 6 sensors (see HUG)
 signal in_quadrant = (seen & FRONT4) != 0
-signal in_front_half = (raw & FRONT_HALF) != 0
+# A reading no neighbour corroborates: something small (a corner, a post, a leaf's edge).
+signal lone = raw & ~(rotl(raw, 1) | rotr(raw, 1))
+# ... and a lone reading just abeam (4, 11): a small thing being circled (SHY_POINT), so
+# that HUG turns toward it while TREK drives, not in place (not in TR 1151).  Off by
+# default: -P circle_points=1 turns SHY_POINT and this on (docs/navigation.md: convex
+# corners passed at 6 in instead of 3, but door.toml passed 8/20 instead of 13/20).
+param circle_points : bit = 0
+signal in_front_half = (raw & FRONT_HALF) != 0 or (circle_points == 1 and (lone[4] or lone[11]))
 signal open_zone = raw == 0
 # A face close on one flank and ahead of abeam: sensor 1 or 2 at the nearest bin, or 3
 # when 2 sees the same thing (a face running forward, not a jamb or a corner abeam).
@@ -181,10 +188,21 @@ level Avoid {
 
     output if near[i] then right else left
   }
+
+  # SHY_POINT (not in TR 1151; only with -P circle_points=1): a lone reading on a front flank (sensors 1..3, 12..14)
+  # turns the robot away, as SHY does at the nearest bin.  Behind it (sensor 4, 11)
+  # HUG turns it back: the robot keeps a small thing abeam (90 deg) instead of at the
+  # gray sensors, and circles it at the distance it had instead of spiralling in.
+  module shy_point[i in 1..3] -> rotate {
+    when circle_points == 1 and (lone[i] or lone[15 - i])
+
+    output if lone[i] then right else left
+  }
 }
 
 # The robot backed up a moment ago (RETRACE, STUCK or UNWEDGE: any `back` on translate).
-monostable backed for 4 s set when translate == back
+param retrace_wait = 4 s  # -P retrace_wait=50ms (one tick): the seed's RETRACE, after every loss
+monostable backed for retrace_wait set when translate == back
 
 level Thigmo {
   # LIMBO: something in sight but nothing in the front half: the robot is driving away
@@ -266,5 +284,5 @@ level Thigmo {
 # seed (tests/test_navigation_tables.py).
 translate <- stuck > unstick > unwedge > retrace > limbo > block > brake > seek_stop > trek
 rotate <- twist_more > twist > persist_right > persist_left
-    > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
+    > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3] > shy_point[1, 2, 3]
     > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

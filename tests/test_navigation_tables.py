@@ -170,3 +170,29 @@ def test_retrace_does_not_back_up_again_within_4_s(bench):
     assert r.at("translate", b + 5) == "hold"           # not RETRACE again: SEEK stands still ...
     assert r.raw("retrace", b + 5) is None
     assert r.at("rotate", b + 5) == "left"              # ... and turns toward the left, where it was
+
+
+def test_a_lone_reading_is_hugs_by_default(bench):
+    r, ph = bench
+    t = mid(ph, "lone-front")                                # figure 5-9: HUG turns toward it
+    assert r.at("rotate", t) == "left" and r.raw("shy_point[3]", t) is None
+    t = mid(ph, "lone-abeam")
+    assert r.at("rotate", t) == "left" and r.at("translate", t) == "hold"     # LIMBO
+
+
+@pytest.fixture
+def circling(backend):
+    nav = compile_path(CIRCUITS / "navigation.hb", {"circle_points": "1"})
+    r, stim = run_stimulus(nav, STIM, backend)
+    return r, {p.name: p for p in stim.phases}
+
+
+def test_shy_point_keeps_a_small_thing_abeam(circling):
+    r, ph = circling
+    t = mid(ph, "lone-front")
+    assert r.raw("shy_point[3]", t) is not None
+    assert r.at("rotate", t) == "right" and r.at("translate", t) == "forward"
+    t = mid(ph, "lone-abeam")
+    assert r.at("rotate", t) == "left" and r.at("translate", t) == "forward"  # circling it
+    t = mid(ph, "wall-abeam")
+    assert r.at("rotate", t) == "left" and r.at("translate", t) == "hold"     # LIMBO, as the seed
