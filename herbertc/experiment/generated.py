@@ -65,7 +65,6 @@ def _trial(exp: Experiment, seed: int, variant, backend: str) -> WorldRun:
 def geometry(seed: int, dark: float):
     """Edges (x0, y0, x1, y1), their kind index and whether each end is an exposed convex
     vertex; circles (x, y, r) and their kind index."""
-    from herbertc.world.solids import inside_polygon
     sc = layout(seed, dark)
     solids = [s for s in sc.static_solids() if s.z_bottom < 4 * FT]
 
@@ -78,17 +77,6 @@ def geometry(seed: int, dark: float):
             return KINDS.index("door")
         return KINDS.index("furniture")
 
-    def covered(p, own) -> bool:
-        for o in solids:
-            if o is own:
-                continue
-            if o.is_circle:
-                if math.dist(p, o.center) < o.radius:
-                    return True
-            elif inside_polygon(p, o.footprint):
-                return True
-        return False
-
     edges, ekind, exposed = [], [], []
     circles, ckind = [], []
     for s in solids:
@@ -97,12 +85,7 @@ def geometry(seed: int, dark: float):
             ckind.append(kind(s))
             continue
         poly = s.footprint
-        cx, cy = sum(p[0] for p in poly) / len(poly), sum(p[1] for p in poly) / len(poly)
-        vis = []
-        for p in poly:
-            dx, dy = p[0] - cx, p[1] - cy
-            d = math.hypot(dx, dy) or 1.0
-            vis.append(not covered((p[0] + 0.01 * dx / d, p[1] + 0.01 * dy / d), s))
+        vis = exposed_vertices(s, solids)
         for k in range(len(poly)):
             edges.append((*poly[k], *poly[(k + 1) % len(poly)]))
             ekind.append(kind(s))
@@ -175,22 +158,27 @@ _EXPOSED: dict[tuple[int, str], list[bool]] = {}
 def _exposed(sc, name: str) -> list[bool]:
     """Per vertex of solid `name`'s footprint: not covered by another solid (a convex
     corner the robot can meet)."""
-    from herbertc.world.solids import inside_polygon
     key = (id(sc), name)
     if key not in _EXPOSED:
         solids = [o for o in _solids_by_name(sc).values() if o.z_bottom < 4 * FT]
-        s = _solids_by_name(sc)[name]
-        poly = s.footprint
-        cx, cy = sum(p[0] for p in poly) / len(poly), sum(p[1] for p in poly) / len(poly)
-        out = []
-        for p in poly:
-            dx, dy = p[0] - cx, p[1] - cy
-            d = math.hypot(dx, dy) or 1.0
-            q = (p[0] + 0.01 * dx / d, p[1] + 0.01 * dy / d)
-            out.append(not any(o is not s and (math.dist(q, o.center) < o.radius if o.is_circle
-                                               else inside_polygon(q, o.footprint)) for o in solids))
-        _EXPOSED[key] = out
+        _EXPOSED[key] = exposed_vertices(_solids_by_name(sc)[name], solids)
     return _EXPOSED[key]
+
+
+def exposed_vertices(s, solids) -> list[bool]:
+    """Per vertex of polygon solid `s`: a point 1 cm outward from it lies in none of the
+    other `solids` (an exposed convex vertex, not a joint buried in a wall)."""
+    from herbertc.world.solids import inside_polygon
+    poly = s.footprint
+    cx, cy = sum(p[0] for p in poly) / len(poly), sum(p[1] for p in poly) / len(poly)
+    out = []
+    for p in poly:
+        dx, dy = p[0] - cx, p[1] - cy
+        d = math.hypot(dx, dy) or 1.0
+        q = (p[0] + 0.01 * dx / d, p[1] + 0.01 * dy / d)
+        out.append(not any(o is not s and (math.dist(q, o.center) < o.radius if o.is_circle
+                                           else inside_polygon(q, o.footprint)) for o in solids))
+    return out
 
 
 def contact_classes(sc, r: WorldRun) -> dict:
