@@ -30,7 +30,14 @@ const LEFT_SIDE = 0b0000000011111111   # sensors 0..7
 const RIGHT_SIDE = 0b1111111100000000  # sensors 8..15
 param hug_front : u16 = 0xe007         # HUG's "front portion": the front 6 sensors (see HUG)
 signal in_quadrant = (seen & FRONT4) != 0
-signal in_front_half = (raw & FRONT_HALF) != 0
+# A reading no neighbour corroborates: something small (a corner, a post, a leaf's edge).
+signal lone = raw & ~(rotl(raw, 1) | rotr(raw, 1))
+# ... and a lone reading just abeam (4, 11): a small thing being circled (SHY_POINT), so
+# that HUG turns toward it while TREK drives, not in place (not in TR 1151).  Off by
+# default: -P circle_points=1 turns SHY_POINT and this on (docs/navigation.md: convex
+# corners passed at 6 in instead of 3, but door.toml passed 8/20 instead of 13/20).
+param circle_points : bit = 0
+signal in_front_half = (raw & FRONT_HALF) != 0 or (circle_points == 1 and (lone[4] or lone[11]))
 signal open_zone = raw == 0
 # A face close on one flank and ahead of abeam: sensor 1 or 2 at the nearest bin, or 3
 # when 2 sees the same thing (a face running forward, not a jamb or a corner abeam).
@@ -44,6 +51,10 @@ signal behind = near[6] or near[7] or near[8] or near[9]  # something close behi
 signal grown = grow(seen)
 signal gaps = ~grown
 signal free = gaps & (rotl(gaps, 1) | rotr(gaps, 1))
+
+# A stall that began within 10 s of the end of the previous one (TWIST_MORE).
+monostable unstalled for 10 s set when fall(stalled)
+monostable restalled for 12 s set when rise(stalled) and unstalled
 
 level Stall {
   # TREK: the primary source of motion; constantly urges the robot forward.
@@ -78,6 +89,16 @@ level Stall {
   module twist -> rotate {
     param jog = 800 ms
     mode pulse for jog set when fall(stalled)
+    when mode
+    output right
+  }
+
+  # TWIST_MORE (not in TR 1151): the same jog, three times as long, when this stall
+  # began less than 10 s after the last one ended: the short jog did not miss the
+  # barricade (a desk top above both rings, met again and again, figure 5-2).
+  module twist_more -> rotate {
+    param jog = 2400 ms
+    mode pulse for jog set when fall(stalled) and restalled
     when mode
     output right
   }
@@ -167,7 +188,21 @@ level Avoid {
 
     output if near[i] then right else left
   }
+
+  # SHY_POINT (not in TR 1151; only with -P circle_points=1): a lone reading on a front flank (sensors 1..3, 12..14)
+  # turns the robot away, as SHY does at the nearest bin.  Behind it (sensor 4, 11)
+  # HUG turns it back: the robot keeps a small thing abeam (90 deg) instead of at the
+  # gray sensors, and circles it at the distance it had instead of spiralling in.
+  module shy_point[i in 1..3] -> rotate {
+    when circle_points == 1 and (lone[i] or lone[15 - i])
+
+    output if lone[i] then right else left
+  }
 }
+
+# The robot backed up a moment ago (RETRACE, STUCK or UNWEDGE: any `back` on translate).
+param retrace_wait = 4 s  # -P retrace_wait=50ms (one tick): the seed's RETRACE, after every loss
+monostable backed for retrace_wait set when translate == back
 
 level Thigmo {
   # LIMBO: something in sight but nothing in the front half: the robot is driving away
@@ -186,7 +221,7 @@ level Thigmo {
   # not contact, and backing up after each one left the robot rocking on the spot.
   module retrace -> translate {
     param backup = 1 s
-    mode pulse for backup set when fall(held(not open_zone, 500 ms))
+    mode pulse for backup set when fall(held(not open_zone, 500 ms)) and not backed
     when mode
     output back
   }
@@ -248,6 +283,6 @@ level Thigmo {
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
 translate <- stuck > unstick > unwedge > retrace > limbo > block > brake > seek_stop > trek
-rotate <- twist > persist_right > persist_left
-    > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3]
+rotate <- twist_more > twist > persist_right > persist_left
+    > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3] > shy_point[1, 2, 3]
     > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

@@ -18,7 +18,7 @@ import time
 
 import pytest
 
-from herbertc.experiment.generated import DARK, format_summary, summary
+from herbertc.experiment.generated import CONTACT_CLASSES, DARK, format_summary, summary
 from herbertc.experiment.registry import Variant
 from herbertc.experiment.runner import default_backend, run_seeds
 from herbertc.experiment.seeding import trial_seed
@@ -45,6 +45,8 @@ def test_generated_runs_are_measured(batch):
     for r in batch:
         m = r["measures"]
         assert m["contact_s"] >= 0 and m["stalled_s"] is not None
+        # every contact is classified once (by what was touched), and at most all while backing
+        assert sum(m[f"contacts_{k}"] for k in CONTACT_CLASSES) == m["contacts"] >= m["contacts_backing"]
         assert m["wall_n"] + m["corner_n"] + m["post_n"] + m["furniture_n"] + m["door_n"] > 0
     assert s["wall_median_in"] is not None
 
@@ -71,7 +73,8 @@ def main() -> None:
             doors = {k[5:-8]: (m[k[:-8] + "_passed"], v) for k, v in m.items() if k.endswith("_reached") and v}
             print(f"{i:3d} {r['seed']:>10} contacts {m['contacts']:3d} contact_s {m['contact_s']:5.1f} "
                   f"locked {int(m['locked'])} wall {m['wall_median_in'] or 0:4.1f} "
-                  f"convex {m['convex_median_in'] or 0:4.1f} doors {doors}")
+                  f"convex {m['convex_median_in'] or 0:4.1f} doors {doors} "
+                  + " ".join(f"{k[9:]}:{v}" for k, v in m.items() if k.startswith("contacts_") and v))
     print(f"{a.name} {variant.label()}, base seed {a.seed}, trials {a.first}..{a.first + a.trials - 1} "
           f"({time.perf_counter() - t0:.0f} s wall)")
     print(format_summary(summary(rows)))
