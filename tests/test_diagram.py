@@ -182,9 +182,10 @@ def test_a_space_table_is_one_box_with_one_node_per_actuator() -> None:
     assert "space table: 16 agents" in m.vertices["table:veer"].attrs["label"]
     edges = {(e.src, e.dst) for e in m.edges.values()}
     assert ("table:veer", "tablenode:rotate.veer") in edges and ("signal:free", "table:veer") in edges
-    # the chain stays one wire: VEER's node feeds SHY's, whose inferior is HUG's
+    # the chain stays one wire: VEER's node feeds SHY's, whose inferior is SHY_POINT's, then HUG's
     assert ("tablenode:rotate.shy", "tablenode:rotate.veer") in edges
-    assert ("tablenode:rotate.hug", "tablenode:rotate.shy") in edges
+    assert ("tablenode:rotate.shy_point", "tablenode:rotate.shy") in edges
+    assert ("tablenode:rotate.hug", "tablenode:rotate.shy_point") in edges
     assert m.aliases["module:veer[3]"] == "table:veer"
     full = build(c, agents=True)
     assert "module:veer[3]" in full.vertices and not any(k.startswith("table:") for k in full.vertices)
