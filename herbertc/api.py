@@ -198,16 +198,44 @@ class Circuit:
 
     def python_source(self) -> str:
         """The standalone Python module ``herbertc compile --backend py`` writes."""
+        self._require_modules()
         from .backend_py.emit import emit_python
         from .lower import lower
         return emit_python(lower(self.ir), [Path(f).name for f in self.ir.files[-1:]])
 
     def write_c(self, directory: str | os.PathLike, standalone: bool = False) -> list[str]:
         """Write NAME.h and NAME.c (and main.c if ``standalone``) into ``directory``."""
+        self._require_modules()
         from .backend_c.emit import write_c
         from .lower import lower
         return [str(p) for p in write_c(lower(self.ir), os.fspath(directory), standalone=standalone,
                                         sources=[Path(f).name for f in self.ir.files[-1:]])]
+
+    # ------------------------------------------------------------ running it
+    def _require_modules(self) -> None:
+        """A device file (sensors, actuators and types only, for circuits to import:
+        docs/language.md, "Composing a robot") checks alone but has nothing to run."""
+        if self.ir.modules:
+            return
+        import re
+        from .diagnostics import Diagnostics
+        from .source import SourceFile, Span
+        root = self.ir.names.root or (self.ir.files[-1] if self.ir.files else "<circuit>")
+        try:
+            text = Path(root).read_text(encoding="utf-8")
+        except OSError:
+            text = ""
+        m = re.search(r"^[ \t]*circuit[ \t]+(\w+)", text, re.M)
+        line = text.count("\n", 0, m.start(1)) + 1 if m else 1
+        col = m.start(1) - (text.rfind("\n", 0, m.start(1)) + 1) + 1 if m else 1
+        diags = Diagnostics()
+        diags.add_source(SourceFile(root, text))
+        diags.error("E0410", f"circuit '{self.name}' has no modules: nothing drives its actuators, so there is "
+                    "nothing to compile or simulate",
+                    Span(root, line, col, line, col + len(m.group(1)) if m else col + 1),
+                    help="a device file is imported by the circuits that use it (`import \"devices/herbert.hb\"`); "
+                         "`herbertc check` and `herbertc info` take it alone")
+        raise CircuitError(_problems(diags), diags.render(), 1)
 
     # ------------------------------------------------------------ running it
     def controller(self, backend: str = "py", hardware: Any = None):
@@ -217,6 +245,7 @@ class Circuit:
         on the boards' C firmware with backend ``"c"``, else on the reference semantics)."""
         if backend not in BACKENDS:
             raise ValueError(f"backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+        self._require_modules()
         if hardware is not None:
             from .hardware.sim import HardwareController
             return HardwareController(self.ir, hardware, self.ir.param_values, set(self.disabled),

@@ -45,6 +45,7 @@ CODES: dict[str, str] = {
     "E0407": "invalid addition to an imported chain (`<+`)",
     "E0408": "a node tap (`ACTUATOR@MODULE`) names no node",
     "E0409": "an ambiguous node tap: the module has several nodes on the chain",
+    "E0410": "a circuit with no modules (a device file) compiled or simulated",
     "E0501": "combinational cycle",
     "E0601": "invalid parameter override",
     "E0901": "invalid board declaration (unknown level, module, board type or limit)",

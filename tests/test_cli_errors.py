@@ -368,3 +368,26 @@ def test_ctrl_c_that_surfaces_as_another_error_is_still_ctrl_c(tmp_path: Path, m
     assert rc == Exit.INTERRUPTED and "interrupted" in err, err
     assert list(tmp_path.iterdir()) == []
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # put back
+
+
+# ---------------------------------------------------------------- a device file has nothing to run
+DEVICES = str(ROOT / "circuits" / "devices" / "herbert.hb")
+
+
+@pytest.mark.parametrize("backend", ["ref", "py", "c"])
+def test_a_device_file_checks_but_is_not_simulated(backend, tmp_path: Path):
+    stim = tmp_path / "s.toml"
+    stim.write_text("[[phase]]\nticks = 3\n")
+    assert run_cli("check", DEVICES)[0] == 0
+    rc, _, err = run_cli("simulate", DEVICES, "--backend", backend, "--stimulus", str(stim))
+    assert rc == Exit.INPUT and "error[E0410]: circuit 'devices' has no modules" in err, err
+    assert err.startswith(f"{DEVICES}:6:9:") and "^^^^^^^" in err, err
+    assert_clean(err)
+
+
+def test_a_device_file_is_not_compiled(tmp_path: Path):
+    for argv in (["--backend", "py", "-o", str(tmp_path / "d.py")], ["--backend", "c", "-o", str(tmp_path / "c")]):
+        rc, _, err = run_cli("compile", DEVICES, *argv)
+        assert rc == Exit.INPUT and "E0410" in err, err
+        assert_clean(err)
+    assert not (tmp_path / "d.py").exists()
