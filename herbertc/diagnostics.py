@@ -46,6 +46,7 @@ CODES: dict[str, str] = {
     "E0408": "a node tap (`ACTUATOR@MODULE`) names no node",
     "E0409": "an ambiguous node tap: the module has several nodes on the chain",
     "E0410": "a circuit with no modules (a device file) compiled or simulated",
+    "E0411": "an actuator's winner table too large (too many mixed modules)",
     "E0501": "combinational cycle",
     "E0601": "invalid parameter override",
     "E0901": "invalid board declaration (unknown level, module, board type or limit)",

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 from .diagnostics import Diagnostics
 from .ir import Circuit
-from .passes import (bind_taps, build_arbitration, check_causality, check_nesting, check_types, convert_durations,
-                     declare, expand_arrays, lint, load_imports, place_boards, prune_unused, resolve_names, schedule)
+from .passes import (bind_taps, build_arbitration, check_causality, check_nesting, check_types, check_winners,
+                     convert_durations, declare, expand_arrays, lint, load_imports, place_boards, prune_unused, resolve_names, schedule)
 from .params import apply_overrides
 from .passes.context import Options, PassContext
 from .source import Span
@@ -30,6 +30,7 @@ PASSES = [
     ("bind-taps", bind_taps, True),
     ("check-causality", check_causality, True),
     ("prune-unused", prune_unused, False),
+    ("check-winners", check_winners, True),  # winner tables the backends can build (E0411)
     ("schedule", schedule, True),
     ("place-boards", place_boards, True),  # `board` declarations -> circuit.boards (docs/multiprocessor.md)
     ("lint", lint, False),

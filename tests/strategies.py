@@ -35,6 +35,10 @@ def compile_text(src: str, name: str = "t.hb", files: Mapping[str, str] | None =
         path = d / name
         path.write_text(src, encoding="utf-8")
         res = compile_file(str(path))
+        errors = {d.code for d in res.diags.items if d.is_error}
+        if errors == {"E0411"}:  # long valve/augment chains over arrays: 2**n winner labels, which
+            from hypothesis import reject  # check refuses (tests/bad/winners-1); not a case to compare
+            reject()
         if not res.ok:
             raise AssertionError(f"circuit does not compile:\n{res.diags.render()}\n--- source ---\n{src}")
         return res.circuit

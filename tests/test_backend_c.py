@@ -12,6 +12,7 @@ import pytest
 
 from herbertc.backend_c.build import WARN_FLAGS, build_shared, cache_dir, find_compiler
 from herbertc.backend_c.emit import generate, write_c
+from herbertc.backend_c.names import c_prefix
 from herbertc.backend_c.loader import CController
 from herbertc.driver import compile_file
 from herbertc.interface_of import interface
@@ -123,8 +124,9 @@ def _compilers() -> list[str]:
 def test_generated_c_is_warning_clean(circuit_path, tmp_path):
     c = _circuit(circuit_path)
     paths = write_c(lower(c), str(tmp_path), standalone=True, sources=[circuit_path.name])
-    assert [Path(p).name for p in paths] == [f"{c.name}.h", f"{c.name}.c", "main.c"]
-    step_c = tmp_path / f"{c.name}.c"
+    x = c_prefix(c.name)  # the files' prefix (`strategic` is reserved by C: str[a-z]...)
+    assert [Path(p).name for p in paths] == [f"{x}.h", f"{x}.c", "main.c"]
+    step_c = tmp_path / f"{x}.c"
     for cc in _compilers():
         r = subprocess.run([cc, *WARN_FLAGS, "-c", "-o", "step.o", str(step_c)], cwd=tmp_path, capture_output=True, text=True)
         assert r.returncode == 0 and not r.stderr, (cc, r.stderr)
@@ -152,7 +154,7 @@ def test_step_code_is_freestanding(circuit_path):
     files = generate(lower(c), [circuit_path.name])
     for name, text in files.items():
         includes = {ln.split()[1] for ln in text.splitlines() if ln.startswith("#include")}
-        assert includes <= {"<stdint.h>", "<stdbool.h>", "<string.h>", f'"{c.name}.h"'}, (name, includes)
+        assert includes <= {"<stdint.h>", "<stdbool.h>", "<string.h>", f'"{c_prefix(c.name)}.h"'}, (name, includes)
         for banned in ("malloc", "printf", "FILE", "stdio"):
             assert banned not in text, (name, banned)
 

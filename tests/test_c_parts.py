@@ -12,6 +12,7 @@ import pytest
 from herbertc.backend_c import emit
 from herbertc.backend_c.build import WARN_FLAGS, find_compiler
 from herbertc.backend_c.loader import CController
+from herbertc.backend_c.names import c_prefix
 from herbertc.lower import lower
 from herbertc.runtime.stimulus import Stimulus
 from helpers import compile_path
@@ -25,7 +26,7 @@ def test_parts_give_the_same_traces(circuit_path, monkeypatch, tmp_path):
     c = compile_path(circuit_path)
     monkeypatch.setattr(emit, "CHUNK", 17)
     files = emit.generate(lower(c), [circuit_path.name])
-    src = files[f"{c.name}.c"]
+    src = files[f"{c_prefix(c.name)}.c"]  # `strategic` is reserved by C (str[a-z]): hb_...
     assert src.count("HB_NOINLINE static void") >= 3 and "_frame *f" in src
     for name, text in files.items():
         (tmp_path / name).write_text(text)

@@ -29,7 +29,7 @@ SEED = {
 }
 # navigation.hb's additions, each marked "not in TR 1151" there (docs/navigation.md), and
 # herbert.hb's YARD (docs/creature.md)
-NOT_IN_SEED = {"Stall": ["unstick"], "Avoid": ["persist_left", "persist_right", "unwedge", "brake", "shy"],
+NOT_IN_SEED = {"Stall": ["unstick", "twist_more"], "Avoid": ["persist_left", "persist_right", "unwedge", "brake", "shy", "shy_point"],
                "Thigmo": ["seek_stop", "seek_left", "seek_right"], "Interlock": ["yard"]}
 
 

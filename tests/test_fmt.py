@@ -21,7 +21,7 @@ CIRCUITS = sorted((ROOT / "circuits").glob("*.hb"))
 SAMPLES = sorted((ROOT / "tests" / "golden" / "samples").glob("*.hb"))
 ALL = CIRCUITS + SAMPLES
 HYP = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
-                                                                    HealthCheck.large_base_example])
+                                                                    HealthCheck.large_base_example, HealthCheck.data_too_large])
 
 
 def _comments(text: str) -> list[str]:
@@ -137,17 +137,23 @@ def _ws(draw, newlines: str) -> str:
     return "\n".join(parts)
 
 
+WINDOW = 800  # pieces re-spaced per example (a file bigger than that: one window of it, drawn)
+
+
 @st.composite
 def relayout(draw, text: str, comments: bool) -> tuple[str, list[str]]:
     """`text` with every gap re-spaced (keeping whether a gap has a blank line, and
     whether a comment starts its own line) and, optionally, comments inserted."""
     pieces = _pieces(text)
+    # hypothesis' buffer holds a few thousand draws: a big file is re-spaced in one window
+    # of WINDOW pieces (where the window starts is drawn too), the rest kept as written
+    lo = draw(st.integers(0, max(0, len(pieces) - WINDOW)))
     out, added, pos = [], [], 0
     for i, (s, e, kind) in enumerate(pieces + [(len(text), len(text), "end")]):
         gap = text[pos:s]
         nl = gap.count("\n")
         near_comment = kind == "com" or (i > 0 and pieces[i - 1][2] == "com")
-        if i == 0 or kind == "end":
+        if i == 0 or kind == "end" or not lo <= i < lo + WINDOW:
             new_gap = gap
         elif near_comment:  # keep: trailing vs own-line comment, blank line or not
             pad = draw(st.sampled_from([" ", "\t", "  "]))
@@ -160,7 +166,7 @@ def relayout(draw, text: str, comments: bool) -> tuple[str, list[str]]:
                 new_gap = new_gap + " " + note + "\n" + (" " if nl < 2 else "\n")
         out.append(new_gap)
         piece = text[s:e]
-        if kind == "qty":
+        if kind == "qty" and lo <= i < lo + WINDOW:
             num, unit = re.fullmatch(r"([\d.]+)[ \t]*(\w+)", piece).groups()  # type: ignore[union-attr]
             piece = num + draw(st.sampled_from(["", " ", "\t", "  "])) + unit
         out.append(piece)

@@ -380,7 +380,7 @@ def test_a_tap_across_boards_is_a_serial_line_into_the_reading_board():
     [line] = p.boards["Watch"].inputs
     assert line.name == "forward" and Sw("Watch") in line.dests and p.order() == ["Motion", "Watch"]
     nav = partition(compile_path(ROOT / "circuits/navigation.hb"))  # PERSIST and UNWEDGE (Avoid) read translate
-    assert {"translate.S_stuck", "rotate.S_twist"} <= {ln.name for ln in nav.boards["Avoid"].inputs}
+    assert {"translate.S_stuck", "rotate.S_twist_more"} <= {ln.name for ln in nav.boards["Avoid"].inputs}
 
 
 @pytest.mark.parametrize("engine", ["ref", pytest.param("c", marks=needs_cc)])

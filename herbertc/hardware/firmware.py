@@ -22,6 +22,7 @@ import networkx as nx
 
 from .. import ast as A
 from .. import ir
+from ..errors import UserError
 from ..types import BIT
 from .partition import Partition, Sw, board_reads, drivers
 
