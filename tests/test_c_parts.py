@@ -30,7 +30,7 @@ def test_parts_give_the_same_traces(circuit_path, monkeypatch, tmp_path):
     assert src.count("HB_NOINLINE static void") >= 3 and "_frame *f" in src
     for name, text in files.items():
         (tmp_path / name).write_text(text)
-    r = subprocess.run([find_compiler(), *WARN_FLAGS, "-c", "-o", "step.o", f"{c.name}.c"], cwd=tmp_path,
+    r = subprocess.run([find_compiler(), *WARN_FLAGS, "-c", "-o", "step.o", f"{c_prefix(c.name)}.c"], cwd=tmp_path,
                        capture_output=True, text=True)
     assert r.returncode == 0 and not r.stderr, r.stderr
     ticks = [dict(d) for d in Stimulus("synthetic", synthetic_changes(c, 400)).ticks(400)]

@@ -44,7 +44,7 @@ def run(ctx: PassContext) -> None:
         n = 1
         for s in sources:
             n *= table_size(s, memo)
-        if n > MAX_WINNER_LABELS:
+        if n > MAX_WINNER_LABELS and a.decl is not None:  # an actuator has its declaration once declared
             shown = f"{n:,}" if n < MAX_WINNER_LABELS ** 2 else f"more than {MAX_WINNER_LABELS ** 2:,}"
             ctx.diags.error(
                 "E0411", f"actuator '{a.name}': its arbitration mixes so many modules that the winner wire would "
