@@ -653,6 +653,7 @@ class Gen:
             body.append(f"output {self.output_expr(targets[0][0], scope, wire)}")
         else:
             body += [f"output {a['name']} = {self.output_expr(a, scope, None)}" for a, _ in targets]
+        self._scope_durs = []  # the module's duration params end with it: held() outside reads none of them
         head = f"module {nm}" + (f"[ix in 0..{array}]" if array is not None else "")
         names = [f"{nm}[{k}]" for k in range(array + 1)] if array is not None else [nm]
         if array is not None and self.p(0.4):  # a 2-D array (figure 4-13), arbitrated as a whole
