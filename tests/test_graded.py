@@ -226,3 +226,31 @@ def test_fmt_keeps_graded_syntax():
     for piece in ("type Steer = graded { left, right }", "output 0.25", "mode peak for 1 s set when frac(light, 200)",
                   "urge <- inhibit(brake, augment(veer, calm))"):
         assert piece in once, piece
+
+
+def test_standalone_trace_prints_dual_bundles_as_python_does(tmp_path):
+    """The standalone C program's `--trace` writes a dual bundle as L:R, byte for byte the
+    Python backend's CSV (a random circuit found it printing the raw word)."""
+    import subprocess
+    from herbertc.backend_c.build import find_compiler
+    from herbertc.backend_c.emit import write_c
+    from herbertc.backend_c.loader import CController
+    from herbertc.interface_of import interface
+    from herbertc.lower import lower
+    from herbertc.runtime.stimulus import fields_of
+    from strategies import HAVE_CC, csv_text, run_backend, stimulus_csv
+    if not HAVE_CC:
+        pytest.skip("no C compiler")
+    c = compile_text(SRC, "valves")
+    write_c(lower(c), str(tmp_path), standalone=True, sources=["valves.hb"])
+    r = subprocess.run([find_compiler(), "-std=c99", "-o", "prog", *sorted(p.name for p in tmp_path.glob("*.c"))],
+                       cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    seq = [{"near": 0, "far": 0}, {"near": 50, "far": 255}, {"near": 5, "far": 255}, {"near": 200, "far": 100}]
+    stdin = stimulus_csv(list(enumerate(seq)), fields_of(interface(c)))
+    out = subprocess.run([str(tmp_path / "prog"), "--trace"], input=stdin, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    _, rows = run_backend(c, "py", seq)
+    want = csv_text(CController(c).columns, rows)
+    assert ":" in want.splitlines()[2]  # the case under test: a dual bundle column in the trace
+    assert out.stdout == want
