@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from . import ir
     from .diagnostics import Diagnostics
     from .diagram.figure import Diagram
-    from .source import Span
+    from .source import SourceFile, Span
     from .info import CircuitInfo
     from .run import Run, WorldRun
     from .runtime.stimulus import Stimulus
@@ -42,13 +42,17 @@ def _problems(diags: "Diagnostics", rename: tuple[str, str] | None = None) -> li
             for d in diags.sorted()]
 
 
-def board_warnings(c: "Circuit") -> list[Problem]:
-    """W0901 for each board of `c` over its type's limits (``check --hardware``)."""
+def board_warnings(c: "Circuit") -> tuple[list[Problem], str]:
+    """W0901 for each board of `c` over its type's limits (``check --hardware``): the
+    problems and their text (with the source line and caret, as every diagnostic)."""
     from .diagnostics import Diagnostics
     from .hardware.report import budget_warnings
     d = Diagnostics()
+    for src in c._sources.values():
+        d.add_source(src)
     budget_warnings(c.ir, d)
-    return _problems(d)
+    text = d.render()
+    return _problems(d, c._shown), text.replace(*c._shown) if c._shown else text
 
 
 def _is_text(source: str | os.PathLike) -> bool:
@@ -114,6 +118,7 @@ def load(source: str | os.PathLike, *, params: Mapping[str, Any] | None = None, 
         raise CircuitError(problems, rendered, failure_status(res.diags))
     assert res.circuit is not None
     c = Circuit(res.circuit, problems, rendered)
+    c._sources, c._shown = dict(res.diags.sources), shown
     try:
         c.disabled = frozenset(_resolve(res.circuit, list(disable_levels), "level")) \
             | frozenset(_resolve(res.circuit, list(kill), "module"))
@@ -152,6 +157,8 @@ class Circuit:
         self.warnings: list[Problem] = list(warnings)  #: the warnings the compiler gave
         self.warnings_text = warnings_text  #: the warnings as ``herbertc check`` prints them
         self.disabled: frozenset[str] = frozenset()  #: killed modules and disabled levels
+        self._sources: dict[str, "SourceFile"] = {}  # the checked files' text, for later diagnostics
+        self._shown: tuple[str, str] | None = None  # (scratch file, shown name) of a circuit given as text
 
     # ------------------------------------------------------------ what it is
     @property

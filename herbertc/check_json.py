@@ -38,7 +38,7 @@ def check_json(files: list[str], params: list[str], hardware: bool = False) -> t
     for f in files:
         try:
             c = load(f, params=overrides, max_errors=0)  # every error
-            problems = c.warnings + (board_warnings(c) if hardware else [])
+            problems = c.warnings + (board_warnings(c)[0] if hardware else [])
         except CircuitError as e:  # the status `check` gives
             problems, status = e.problems, max(status, e.status)
         out += [problem_dict(p) for p in problems]

@@ -151,11 +151,8 @@ def _load(path: str, params: list[str], kill: Sequence[str] = (), disable_level:
 
 def _budget_warnings(c) -> None:
     """`check --hardware`: W0901 for each board over its limits (herbertc/hardware)."""
-    from .diagnostics import Diagnostics
-    from .hardware.report import budget_warnings
-    d = Diagnostics()
-    budget_warnings(c.ir, d)
-    text = d.render()
+    from .api import board_warnings
+    text = board_warnings(c)[1]
     if text:
         print(text, end="", file=sys.stderr)
 

@@ -56,6 +56,8 @@ CODES: dict[str, str] = {
     "W0003": "module can never win arbitration",
     "W0004": "node hold shorter than the dominant's packet period",
     "W0005": "constant rounded to its unit",
+    "W0901": "a board over its budget (check --hardware)",
+    "W0902": "a board that names no level and no module",
 }
 
 

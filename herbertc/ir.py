@@ -277,6 +277,8 @@ class Circuit:
     param_values: dict[str, int] = field(default_factory=dict)  # defaults with -P overrides applied
     names: Namespaces = field(default_factory=Namespaces)  # which file declared what (namespaces.py)
     boards: dict[str, BoardSpec] = field(default_factory=dict)  # declared boards (docs/multiprocessor.md)
+    board_types: dict[str, dict[str, int]] = field(default_factory=dict)  # declared `board type`s' limits
+    board_limits: dict[str, dict[str, int]] = field(default_factory=dict)  # -P board.TYPE.LIMIT: type -> limits
 
     def outputs(self) -> Iterator[Output]:
         for m in self.modules.values():

@@ -130,8 +130,24 @@ def test_check_hardware_warns_with_the_numbers(monkeypatch):
     rc, _, err = cli("check", "--hardware", NAV)
     assert rc == 0
     assert "warning[W0901]: board Avoid (6301) is over budget: 2 hardware suppressor nodes > 1" in err
+    # like every diagnostic: the source line and a caret under the board's first module
+    first = err.splitlines()[:3]
+    line_no = int(first[0].split(":")[1])
+    assert first[1].strip().startswith(f"{line_no} | ") and first[1].split("| ", 1)[1] == \
+        (ROOT / NAV).read_text().splitlines()[line_no - 1]
+    assert first[2].strip().startswith("| ") and "^" in first[2]
     rc, _, err = cli("check", NAV)
     assert "W0901" not in err
+
+
+def test_budget_warnings_of_a_circuit_given_as_text_show_its_line_and_caret():
+    import herbertc
+    text = (ROOT / "tests/bad/board-01-unknown-level.hb").read_text().replace("Wandr", "Wander")
+    text += "board type tiny { ram = 1 }\nboard back : tiny { modules back }\n"
+    problems, rendered = herbertc.api.board_warnings(herbertc.load(text))
+    assert [p.code for p in problems] == ["W0901"] and problems[0].file == "<string>"
+    assert rendered.startswith("<string>:10:1: warning[W0901]: board back (tiny) is over budget: ")
+    assert "    10 | board back : tiny { modules back }\n       | ^" in rendered
 
 
 def test_info_shows_the_partition_and_diagram_draws_boards(monkeypatch):

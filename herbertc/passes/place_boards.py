@@ -3,7 +3,8 @@
 circuit by.  A level or module no board names keeps the default: one board per level.
 
 Errors: E0901 an unknown level, module, board type or limit (with a suggestion), E0902
-a level or module on two boards, or a board or board type declared twice."""
+a level or module on two boards, or a board or board type declared twice; W0902 a
+board that names no level and no module (it is left out of the partition)."""
 from __future__ import annotations
 
 from dataclasses import fields
@@ -27,8 +28,13 @@ def run(ctx: PassContext) -> None:
         elif isinstance(d, A.BoardDecl):
             _once(ctx, boards, d, "board")
     limits = {name: _limits(ctx, d) for name, d in types.items()}
+    c.board_types = dict(limits)
     placed: dict[str, tuple[str, Span]] = {}  # level or module -> (board, where)
     for b in boards.values():
+        if not b.levels and not b.modules:
+            ctx.diags.warning("W0902", f"board {b.name} names no level and no module: it runs nothing and is "
+                              "left out of the partition", b.name_span,
+                              help=f"give it what it runs (`board {b.name} {{ levels A  modules m }}`) or delete it")
         spec = ir.BoardSpec(b.name, b.span, b.type_name)
         if b.type_name is not None and b.type_span is not None:
             if b.type_name in limits:
