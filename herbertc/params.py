@@ -1,7 +1,9 @@
 """Run-time parameters: `-P deposit.hold=1.5s` overrides, validated against the circuit.
 
 Parameters live in the generated code's params struct, so overriding one does not
-recompile anything; durations are converted to ticks here, once.
+recompile anything; durations are converted to ticks here, once.  `-P board.TYPE.LIMIT=N`
+sets a board type's limit (docs/multiprocessor.md, "Budgets"; `board` is a keyword, so no
+parameter has such a name): it changes the budgets, never the generated code.
 """
 from __future__ import annotations
 
@@ -28,6 +30,9 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
     c.param_values = {name: p.default for name, p in c.params.items()}
     from .namespaces import Ambiguous, resolve_in
     for written, text in overrides.items():
+        if written.startswith(BOARD_PREFIX):
+            _board_limit(c, written, text, diags)
+            continue
         name = resolve_in(c.names, written, c.params)
         if isinstance(name, Ambiguous):
             diags.error("E0601", f"-P {written}: {name.message()}", None, help="write the qualified name of the one you mean")
@@ -71,3 +76,31 @@ def apply_overrides(c: Circuit, overrides: dict[str, str], diags: Diagnostics) -
                 diags.error("E0203", f"-P {name}={text}: {v} does not fit {p.type}", None)
                 continue
             c.param_values[name] = v
+
+
+BOARD_PREFIX = "board."
+
+
+def _board_limit(c: Circuit, written: str, text: str, diags: Diagnostics) -> None:
+    """`-P board.TYPE.LIMIT=N` -> c.board_limits[TYPE][field] (a declared board type's,
+    or the built-in 6301's: the type of every board no declaration gives a type)."""
+    from .hardware.partition import LIMITS, BoardType
+    type_name, _, limit = written[len(BOARD_PREFIX):].rpartition(".")
+    known = [*c.board_types, BoardType().name]
+    if type_name not in known:
+        diags.error("E0601", f"-P {written}: the circuit has no board type '{type_name}'", None,
+                    help=(did_you_mean(type_name, known, "board type") or "") +
+                    f" (write -P board.TYPE.LIMIT=N, e.g. -P board.{BoardType().name}.ram=256)")
+        return
+    if limit not in LIMITS:
+        diags.error("E0601", f"-P {written}: a board type has no limit '{limit}'", None,
+                    help=did_you_mean(limit, list(LIMITS), "limit") or f"limits: {', '.join(LIMITS)}")
+        return
+    try:
+        v = int(text, 0)
+    except ValueError:
+        v = 0
+    if v <= 0:
+        diags.error("E0601", f"-P {written}={text}: a board's limit is a positive integer", None)
+        return
+    c.board_limits.setdefault(type_name, {})[LIMITS[limit]] = v

@@ -140,6 +140,40 @@ def test_check_hardware_warns_with_the_numbers(monkeypatch):
     assert "W0901" not in err
 
 
+def test_minus_p_sets_a_board_types_limits(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    # the built-in 6301 (every board no declaration types): three suppressors clear every board ...
+    rc, _, err = cli("check", "--hardware", "-P", "board.6301.suppressors=3", NAV)
+    assert rc == 0 and cli("check", "--hardware", NAV)[2].count("W0901") == 3 and "W0901" not in err
+    # ... and 60 bytes of RAM puts Avoid and Thigmo over (Stall needs fewer)
+    rc, _, err = cli("check", "--hardware", "-P", "board.6301.suppressors=3", "-P", "board.6301.ram=60", NAV)
+    over = [ln.split("warning[W0901]: ")[1] for ln in err.splitlines() if "W0901" in ln]
+    assert [o.split(" is over")[0] for o in over] == ["board Avoid (6301)", "board Thigmo (6301)"]
+    assert all(o.endswith("bytes of state > 60 bytes of RAM") for o in over)
+    # a declared type's limit, over its declaration's: reflexes (big6301) now over 1 byte of RAM
+    f = declared_nav(tmp_path)
+    rc, _, err = cli("check", "--hardware", "-P", "board.big6301.ram=1", str(f))
+    assert "board reflexes (big6301) is over budget: " in err and "bytes of state > 1 bytes of RAM" in err
+    import herbertc
+    c = herbertc.load(f, params={"board.big6301.ram": 1, "board.6301.ops": 7})
+    t = partition(c.ir).boards["reflexes"].type
+    assert (t.ram_bytes, t.serial_in) == (1, 4)  # -P over the declaration, the declaration over §2.3
+    assert partition(c.ir).boards["wall"].type.ops_per_packet == 7
+    assert herbertc.load(f).params == c.params  # no run-time parameter changed
+
+
+@pytest.mark.parametrize("flag, message", [
+    ("board.big6031.ram=1", "-P board.big6031.ram: the circuit has no board type 'big6031'\n"
+                            "  help: did you mean 'big6301'?"),
+    ("board.big6301.rma=1", "-P board.big6301.rma: a board type has no limit 'rma'\n  help: did you mean 'ram'?"),
+    ("board.big6301.ram=0", "-P board.big6301.ram=0: a board's limit is a positive integer"),
+    ("board.big6301.ram=lots", "-P board.big6301.ram=lots: a board's limit is a positive integer"),
+])
+def test_minus_p_on_a_board_limit_rejects_mistakes_clearly(tmp_path, flag, message):
+    rc, _, err = cli("check", "--hardware", "-P", flag, str(declared_nav(tmp_path)))
+    assert rc == 2 and err.startswith("error[E0601]: " + message) and "Traceback" not in err
+
+
 def test_budget_warnings_of_a_circuit_given_as_text_show_its_line_and_caret():
     import herbertc
     text = (ROOT / "tests/bad/board-01-unknown-level.hb").read_text().replace("Wandr", "Wander")

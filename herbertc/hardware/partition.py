@@ -197,9 +197,15 @@ def level_boards(c: ir.Circuit) -> dict[str, str]:
     return out
 
 
+def board_type_of(c: ir.Circuit, name: str, declared: Mapping[str, int], default: BoardType = BoardType()) -> BoardType:
+    """Board type `name`: `default` with the `declared` limits, then the circuit's
+    `-P board.NAME.LIMIT=N` overrides (params.py) on top."""
+    return replace(default, name=name, **{**declared, **c.board_limits.get(name, {})})
+
+
 def board_types(c: ir.Circuit, default: BoardType = BoardType()) -> dict[str, BoardType]:
     """The declared boards' types (a board no declaration names has `default`)."""
-    return {name: replace(default, name=spec.type_name or default.name, **spec.limits)
+    return {name: board_type_of(c, spec.type_name or default.name, spec.limits, default)
             for name, spec in c.boards.items()}
 
 
@@ -211,7 +217,8 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
     where = dict(level_boards(c))
     where.update(assign or {})
     declared = board_types(c, board_type)
-    boards = {b: Board(b, type=declared.get(b, board_type)) for b in sorted(set(where.values()))}
+    standard = board_type_of(c, board_type.name, {}, board_type)  # the boards no declaration types
+    boards = {b: Board(b, type=declared.get(b, standard)) for b in sorted(set(where.values()))}
     loc: dict[ir.Key, Loc] = {}
     for m in c.modules.values():
         boards[where[m.name]].modules.append(m.name)

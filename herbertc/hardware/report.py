@@ -63,8 +63,8 @@ def budget_warnings(c: ir.Circuit, diags) -> None:
             spec = c.boards.get(b.name)  # a declared board: at its declaration, else at its first module
             span = spec.span if spec is not None else c.modules[b.modules[0]].span if b.modules else None
             diags.warning("W0901", f"board {b.name} ({b.type.name}) is over budget: " + "; ".join(over), span,
-                          help="move modules to another board, or raise the board type's limits "
-                               "(docs/multiprocessor.md, \"Budgets\")")
+                          help=f"move modules to another board, or raise the limits of board type {b.type.name} "
+                               f"(its `board type`, or -P board.{b.type.name}.LIMIT=N; docs/multiprocessor.md)")
 
 
 CABLE = {"color": "gray30", "penwidth": "3", "style": "bold", "arrowhead": "dot"}
