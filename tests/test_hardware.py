@@ -328,11 +328,24 @@ needs_cc = pytest.mark.skipif(c_backend_available() is not None, reason=str(c_ba
 HARNESS_RUNS = [(c, s, None) for c, s, _ in LIMIT_RUNS if "herbert.hb" not in c] + [
     ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None),  # the shipped one: taps
     ("circuits/hand.hb", "circuits/stimuli/hand-crush.csv", None),
-    ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None)]
+    ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None),
+    # 1.2 s of TAIL turning the robot round (100 Hz, 8 boards): the reference boards take
+    # about a second of wall time per 2 ticks here; 200 ticks measured identical too
+    ("circuits/herbert.hb", "circuits/stimuli/herbert-door.toml", 120)]
+SHIPPED = sorted(f"circuits/{p.name}" for p in (ROOT / "circuits").glob("*.hb"))
+
+
+def test_the_harness_runs_cover_every_shipped_stimulus():
+    """Done-when of #21: the boards' C matches `simulate --hardware` on every shipped
+    circuit and stimulus; a new stimulus under circuits/stimuli/ must join HARNESS_RUNS."""
+    stimuli = sorted(f"circuits/stimuli/{p.name}" for p in (ROOT / "circuits" / "stimuli").iterdir()
+                     if p.suffix in (".toml", ".csv"))
+    assert sorted(s for c, s, _ in HARNESS_RUNS if c != NAV) == stimuli
+    assert {c for c, _, _ in HARNESS_RUNS} - {NAV} <= set(SHIPPED)
 
 
 @needs_cc
-@pytest.mark.parametrize("circuit", [NAV, "circuits/navigation.hb", "circuits/snail.hb", "circuits/hand.hb"])
+@pytest.mark.parametrize("circuit", [NAV, *SHIPPED])
 def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, monkeypatch):
     import subprocess
     from herbertc.backend_c.build import find_compiler
