@@ -144,7 +144,7 @@ class Evaluator:
                 self._module(ent, env, out_vals)
             elif isinstance(ent, ir.Node):
                 node_vals[ent.id] = self._node(ent, out_vals, node_vals)
-                present, value, _ = node_vals[ent.id]
+                present, value, _ = self._tapped(ent, node_vals)
                 env[key] = value if present else 0  # what a node tap reads (rotate@flip)
             elif isinstance(ent, ir.Actuator):
                 env[key], winner = self._actuator(ent, out_vals, node_vals)
@@ -176,6 +176,10 @@ class Evaluator:
         fires = bool(fires and enabled)
         for o, v in zip(m.outputs, values):
             out_vals[o] = (fires, v, (m.name,) if fires else ())
+
+    def _tapped(self, n: ir.Node, node_vals) -> tuple[bool, int, tuple[str, ...]]:
+        """The packet a node tap of `n` reads: the node's (a board hears it on a cable)."""
+        return node_vals[n.id]
 
     def _source(self, src, out_vals, node_vals) -> tuple[bool, int, tuple[str, ...]]:
         return out_vals[src] if isinstance(src, ir.Output) else node_vals[src.id]

@@ -468,3 +468,66 @@ def test_per_board_c_carries_the_shipped_circuits_taps(circuit, tmp_path, monkey
     avoid = json.loads((tmp_path / "boards.json").read_text())["boards"]["Avoid"]
     head = compile_path(ROOT / circuit).actuators["translate"].driver.id  # the cable into translate's motor
     assert head in [r["line"] for r in avoid["receivers"]]
+
+
+# ------------------------------------------------------------------ node taps across boards
+NODE_TAPPED = """circuit ntap
+clock 10 Hz
+sensor a : bit
+sensor b : bit
+type Dir = enum { stay, left, right }
+actuator rotate : Dir idle stay
+actuator seen : Dir idle stay
+level Low {
+  module low -> rotate { when b output left }
+  module flip -> rotate { when a  output right }
+}
+rotate <- flip > low hold 300 ms
+level Watch { module mirror -> seen { output rotate@flip } }
+"""
+NODE_TAP_A = [0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0]
+NODE_TAP_B = [1, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0, 1, 0]
+
+
+def test_a_node_tap_across_boards_is_the_nodes_cable_and_the_limit_is_the_synchronous_run():
+    """Watch's mirror reads rotate@flip, computed in Low's software: Watch listens on that
+    node's cable, so on boards with no skew and infinite baud it reads what it reads on one tick."""
+    c = compile_text(NODE_TAPPED)
+    p = partition(c)
+    line = p.lines[c.nodes["rotate.S_flip"].key]
+    assert line.src == Sw("Low") and Sw("Watch") in line.dests and p.order() == ["Low", "Watch"]
+    s = load_stimulus_columns(c, {"a": NODE_TAP_A, "b": NODE_TAP_B})
+    ref = make_controller(c, "ref", c.param_values)
+    hw = HardwareController(c, HardwareConfig(skew=0, phase=False, baud=math.inf, suppressor_s=0.05), c.param_values)
+    got = [(ref.step(inp), hw.step(inp)) for inp in s.ticks(len(NODE_TAP_A))]
+    assert [a for a, _ in got] == [b for _, b in got]
+    seen = [a["seen"] for a, _ in got]
+    assert {1, 2} <= set(seen)  # it saw both winners (left, right)
+    # on slow links it hears the node's packets later, not never
+    slow = HardwareController(c, HardwareConfig(seed=1, baud=300.0), c.param_values)
+    late = [slow.step(inp)["seen"] for inp in s.ticks(len(NODE_TAP_A))]
+    assert late != seen and set(late) - {0}
+
+
+def test_a_node_tap_the_boards_cannot_carry_is_an_error_at_the_tap(tmp_path, monkeypatch):
+    # t1's node is inside Top's hardware suppressor (t2 > t1 over Low's low): it has no cable
+    src = NODE_TAPPED.replace("rotate <- flip > low hold 300 ms", "rotate <- t2 > t1 > flip > low") \
+        .replace("level Watch", "level Top {\n  module t1 -> rotate { when a output right }\n"
+                 "  module t2 -> rotate { when b output stay }\n}\nlevel Watch") \
+        .replace("rotate@flip", "rotate@t1")
+    f = tmp_path / "ntap.hb"
+    f.write_text(src)
+    stim = tmp_path / "s.csv"
+    stim.write_text("tick,a,b\n0,1,0\n1,0,1\n")
+    rc, _, err = cli("simulate", str(f), "--stimulus", str(stim), "--hardware")
+    line_no = src.splitlines().index("level Watch { module mirror -> seen { output rotate@t1 } }") + 1
+    assert rc != 0 and "Traceback" not in err
+    assert err.startswith(f"{f}:{line_no}:46: error: board Watch: mirror reads rotate@t1 (node rotate.S_t1): "
+                          "rotate.S_t1 is inside the hardware suppressor of board Top"), err
+    assert f"{line_no:>6} | level Watch {{ module mirror -> seen {{ output rotate@t1 }} }}" in err and "^" in err
+    assert "  help: tap the hardware node's output (rotate@t2)" in err
+    # per-board firmware refuses every node tap, at the tap, with what to do instead
+    f.write_text(NODE_TAPPED)
+    rc, _, err = cli("compile", str(f), "--backend", "c", "--per-board", "-o", str(tmp_path / "fw"))
+    assert rc != 0 and err.startswith(f"{f}:13:46: error: board Watch: mirror reads rotate@flip ") and "per-board firmware" in err
+    assert "help: compile the whole circuit" in err

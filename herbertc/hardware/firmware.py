@@ -22,9 +22,8 @@ import networkx as nx
 
 from .. import ast as A
 from .. import ir
-from ..errors import UserError
 from ..types import BIT
-from .partition import Partition, Sw, board_reads, drivers
+from .partition import Partition, Sw, board_reads, drivers, refuse_node_taps
 
 
 @dataclass
@@ -53,12 +52,7 @@ def board_circuit(p: Partition, board: str) -> BoardCircuit:
     c = p.circuit
     b = p.boards[board]
     keep, taps = board_reads(c, b.modules)
-    for k in keep:
-        for pred in c.graph.predecessors(k):
-            if k.kind in ("signal", "mono", "module") and ir.Key(pred).kind == "node":
-                raise UserError(None, f"board {board}: {k.name} reads node {ir.Key(pred).name}'s output "
-                                      "(a node tap); per-board firmware cannot receive node outputs yet",
-                                hint="docs/multiprocessor.md, \"Missing\"")
+    refuse_node_taps(p, firmware=True)
     sub = ir.Circuit(f"{c.name}_{board}", c.clock_hz, files=list(c.files))
     sub.consts, sub.params, sub.param_values, sub.types, sub.names = c.consts, c.params, c.param_values, c.types, c.names
     sub.sensors = {s.name: s for s in c.sensors.values() if s.key in keep}

@@ -20,7 +20,12 @@ the modules' placement everything else follows:
   hardware node, an actuator's driver) is a serial *line*: 24-bit packets with a strobe;
 * a board whose modules read an actuator's command (a tap) listens on the cables into
   that actuator's motor controller (one more destination of those lines) and applies the
-  actuator's own rules (expiry, idle, two-wire) to what it hears.
+  actuator's own rules (expiry, idle, two-wire) to what it hears;
+* a board whose modules read an arbitration node's packets (a node tap, `rotate@flip`)
+  computed elsewhere -- another board's software, or a hardware node's output -- listens
+  on that node's cable (a line from it, made if nothing else needed one).  A node inside
+  a hardware node's chain has no cable of its own (the chain is one hardware node):
+  `node_tap_errors` says so, at the tap.
 """
 from __future__ import annotations
 
@@ -136,6 +141,13 @@ def board_reads(c: ir.Circuit, modules: list[str]) -> tuple[set[ir.Key], list[st
             elif pk.kind in READ_KINDS:
                 todo.append(pk)
     return keep, sorted(taps)
+
+
+def node_taps(c: ir.Circuit, keep: set[ir.Key]) -> list[ir.Node]:
+    """The arbitration nodes whose packets the entities `keep` read (node taps)."""
+    ids = {ir.Key(pred).name for k in keep if k.kind in ("signal", "mono", "module")
+           for pred in c.graph.predecessors(k) if ir.Key(pred).kind == "node"}
+    return [c.nodes[i] for i in sorted(ids)]
 
 
 def drivers(a: ir.Actuator) -> list[ir.Source]:
@@ -295,6 +307,14 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
             for drv in drivers(c.actuators[act]):
                 if loc[drv.key] != Sw(brd.name) and Sw(brd.name) not in lines[drv.key].dests:
                     lines[drv.key].dests.append(Sw(brd.name))
+    for brd in boards.values():  # a node tap: the board listens on the node's cable
+        for nd in node_taps(c, board_reads(c, brd.modules)[0]):
+            lc, here = loc[nd.key], Sw(brd.name)
+            if lc == here or isinstance(lc, Hw) and lc.node != nd.id:
+                continue  # its own software's node; or inside a hardware chain (node_tap_errors)
+            line = lines.setdefault(nd.key, Line(nd.id, nd, lc, []))
+            if here not in line.dests:
+                line.dests.append(here)
     for line in lines.values():
         if isinstance(line.src, Sw):
             boards[line.src.board].outputs.append(line)
@@ -302,3 +322,72 @@ def partition(c: ir.Circuit, assign: Mapping[str, str] | None = None,
             if isinstance(d, Sw):
                 boards[d.board].inputs.append(line)
     return Partition(c, boards, loc, lines)
+
+
+def node_tap_errors(p: Partition, firmware: bool = False) -> list[tuple[str, ir.Key, ir.Node, str]]:
+    """(board, reading entity, node, why) for each node tap the boards cannot carry: a
+    node inside a hardware node's chain (only the chain's head has a cable); with
+    `firmware`, every node tap (the per-board C cannot read a node's packets yet)."""
+    c = p.circuit
+    out = []
+    for brd in p.boards.values():
+        keep = board_reads(c, brd.modules)[0]
+        for nd in node_taps(c, keep):
+            lc = p.loc[nd.key]
+            if firmware:
+                why = "per-board firmware cannot read a node's packets yet (simulate --hardware can)"
+            elif isinstance(lc, Hw) and lc.node != nd.id:
+                why = (f"{nd.id} is inside the hardware suppressor of board {lc.board}, whose chain is one "
+                       f"hardware node: only its output ({lc.node}) is on a cable")
+            else:
+                continue
+            for k in sorted(keep):
+                if k.kind in ("signal", "mono", "module") and c.graph.has_edge(nd.key, k):
+                    out.append((brd.name, k, nd, why))
+    return out
+
+
+def refuse_node_taps(p: Partition, firmware: bool = False) -> None:
+    """UserError at the first tap node_tap_errors finds: file:line:col of the `ACT@X`,
+    the line, a caret, a hint."""
+    from pathlib import Path
+    from ..errors import UserError
+    from ..passes.bind_taps import tap_text
+    from ..passes.walk import entity_exprs, subexprs
+    from .. import ast as A
+    errors = node_tap_errors(p, firmware)
+    if not errors:
+        return
+    board, reader, nd, why = errors[0]
+    c = p.circuit
+    span, written = None, nd.id
+    for ent, module, expr, _ in entity_exprs(c):
+        owner = c.modules[module].key if module is not None and module in c.modules else ent.key
+        if owner != reader and ent.key != reader:
+            continue
+        for e in subexprs(expr):
+            if isinstance(e, A.NodeTap) and e.node is nd:
+                span, written = e.span, tap_text(e)
+                break
+        if span is not None:
+            break
+    try:
+        text = Path(span.file).read_text(encoding="utf-8") if span is not None else None
+    except OSError:
+        text = None
+    hint = ("compile the whole circuit (`--backend c` without --per-board), or simulate it on the "
+            "reference boards (`simulate --hardware --backend ref`)" if firmware else
+            f"tap the hardware node's output ({_head_tap(c, p.loc[nd.key])}), or declare boards that keep "
+            "this part of the chain in one board's software (`board NAME { levels ... modules ... }`)")
+    raise UserError(span.file if span else None,
+                    f"board {board}: {ir.Key(reader).name} reads {written} (node {nd.id}): {why}",
+                    span.line if span else None, span.col if span else None, hint=hint, text=text)
+
+
+def _head_tap(c: ir.Circuit, lc: Loc) -> str:
+    """How to tap a hardware node's output: `ACT@M`, M the module of its dominant input."""
+    if not isinstance(lc, Hw):
+        return "its head"
+    head = c.nodes[lc.node]
+    dom = head.port("dominant").source
+    return f"{head.target}@{dom.module.name}" if isinstance(dom, ir.Output) else head.id

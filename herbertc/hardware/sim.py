@@ -32,7 +32,7 @@ from ..evaluator import Evaluator
 from ..types import Type
 from ..wires import Column, trace_columns
 from .link import LinkTiming
-from .partition import Act, Hw, Line, Partition, Sw, board_reads, partition
+from .partition import Act, Hw, Line, Partition, Sw, board_reads, partition, refuse_node_taps
 
 COMPONENT = 0x2E3  # §2.3: this component's word in default_rng([seed, COMPONENT, i])
 ABSENT = (False, 0, ())
@@ -95,6 +95,10 @@ class BoardEvaluator(Evaluator):
         if k in self.cut:
             return ABSENT
         return super()._source(src, out_vals, node_vals)
+
+    def _tapped(self, n, node_vals):
+        """A node tap of a node whose cable this board listens on: the packet heard."""
+        return self.inbox[n.key] if n.key in self.inbox else node_vals[n.id]
 
     def _actuator(self, a, out_vals, node_vals):
         """A tapped actuator: its rules applied to the packets the board hears on its
@@ -163,6 +167,7 @@ class HardwareController:
         self.engine = engine  # "ref": each board on the reference evaluator; "c": on its firmware (firmware.py)
         self.cfg = config
         self.p = part or partition(circuit)
+        refuse_node_taps(self.p, firmware=engine == "c")
         self.timing = config.timing()
         self.period = 1.0 / float(circuit.clock_hz)
         self.disabled = set(disabled)
