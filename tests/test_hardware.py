@@ -244,6 +244,31 @@ def test_no_skew_infinite_baud_is_the_synchronous_run(circuit, stim, ticks):
         assert hw.step(inp) == ref.step(inp), f"tick {i}"
 
 
+def test_the_shipped_navigations_limit_run_departs_first_where_a_board_hears_its_own_chain():
+    """The shipped navigation.hb's PERSIST reads `rotate`, whose chain its own board Avoid
+    feeds: Avoid hears this tick's command only after it has sent its part of it, so in the
+    limit the first wire to differ from the synchronous run is a tap reader's, at tick 61
+    (docs/multiprocessor.md, "Taps that close a loop"); every module and monostable agrees before."""
+    c = compile_path(ROOT / "circuits/navigation.hb")
+    s = load_stimulus(str(ROOT / "circuits/stimuli/navigation-space.toml"), interface(c))
+    ref = make_controller(c, "ref", c.param_values)
+    hw = HardwareController(c, HardwareConfig(skew=0, phase=False, baud=math.inf, suppressor_s=0.025), c.param_values)
+    at = {col.name: i for i, col in enumerate(hw.columns)}
+    wires = [(i, col.name) for i, col in enumerate(ref.columns) if col.group in ("module", "mono")]
+    first = None
+    for t, inp in enumerate(s.ticks(70)):
+        ref.step(inp), hw.step(inp)
+        a, b = ref.probe(), hw.probe()
+        differ = [name for i, name in wires if (a[i] or 0) != (b[at[name]] or 0)]
+        if differ:
+            first = (t, differ)
+            break
+    assert first == (61, ["persist_right.mode"])
+    assert c.graph.has_edge(c.actuators["rotate"].key, c.monostables["persist_right.mode"].key)  # a tap
+    assert partition(c).board_of_module("persist_right") == "Avoid"
+    assert any(h.board == "Avoid" and c.nodes[h.node].target == "rotate" for h in partition(c).hardware())
+
+
 def test_skew_and_slow_links_change_the_run(nav):
     s = load_stimulus(str(ROOT / "circuits/stimuli/navigation-space.toml"), interface(nav))
     ref = make_controller(nav, "ref", nav.param_values)
