@@ -92,6 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dump-ir", action="store_true", help="print the IR (entities, schedule) instead of code")
     p.add_argument("-P", dest="params", action="append", default=[], metavar="NAME=VALUE",
                    help="compile with a parameter's default overridden")
+    from .hardware.cli import add_harness_flags
+    add_harness_flags(p)
     p = sub.add_parser("simulate", help="run a circuit against a stimulus or a world",
                        epilog=f"--ticks and --seconds are limited to {MAX_TICKS:,} controller ticks, fewer when "
                               "the trace would not fit in half the available memory (--max-ticks sets the limit)")
@@ -180,6 +182,8 @@ def cmd_compile(args) -> int:
     if args.dump_ir and (args.output or args.standalone):
         raise UsageError("--dump-ir prints the IR on stdout and writes no code: drop -o/--standalone "
                          "(or redirect: > ir.txt)")
+    from .hardware.cli import harness_config
+    harness = harness_config(args)  # --seed/--skew/--baud/--no-phase: only with --per-board
     if args.output:
         if args.backend == "c":
             check_output_dir(args.output)
@@ -194,7 +198,7 @@ def cmd_compile(args) -> int:
         if args.backend != "c" or not args.output or args.standalone:
             raise UsageError("--per-board writes C into a directory: give --backend c -o DIR (without --standalone)")
         from .hardware.firmware import write_per_board
-        for written in write_per_board(c.ir, args.output):
+        for written in write_per_board(c.ir, args.output, harness):
             print(written)
         return Exit.OK
     if args.backend == "py":

@@ -378,8 +378,8 @@ def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, m
     rc, out, err = cli("compile", circuit, "--backend", "c", "--per-board", "-o", str(tmp_path))
     assert rc == 0, err
     manifest = json.loads((tmp_path / "boards.json").read_text())
-    units = sorted(tmp_path.glob("*.c"))
-    assert len(units) == len(manifest["boards"]) + 1  # one per board, and hb_serial.c
+    units = sorted(u for u in tmp_path.glob("*.c") if u.name != "hb_host.c")
+    assert len(units) == len(manifest["boards"]) + 2  # one per board, the motor controllers', hb_serial.c
     for unit in units:
         text = unit.read_text()
         for banned in ("malloc", "printf", "<stdio.h>", "<stdlib.h>"):
@@ -388,6 +388,10 @@ def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, m
                             "-ffreestanding", "-c", str(unit), "-o", str(tmp_path / (unit.stem + ".o"))],
                            capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
+    # the host harness is a host program (stdio, libm), built and linked with the boards
+    r = subprocess.run([find_compiler(), "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic",
+                        "-o", str(tmp_path / "host"), *map(str, tmp_path.glob("*.c")), "-lm"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
 
 
 @needs_cc
@@ -401,6 +405,62 @@ def test_the_firmware_harness_is_bit_identical_to_simulate_hardware(circuit, sti
     for i, inp in enumerate(s.ticks(ticks or s.length)):
         assert fw.step(inp) == ref.step(inp), f"tick {i}"
         assert fw.probe() == ref.probe(), f"tick {i}"
+
+
+def run_c_host(c, cfg: HardwareConfig, ticks: list, tmp_path) -> list[str]:
+    """Write the boards' C and hb_host.c for `cfg`, build them, feed `ticks` (sensor dicts)."""
+    import subprocess
+    from herbertc.backend_c.build import find_compiler
+    from herbertc.hardware.firmware import write_per_board
+    from herbertc.runtime.stimulus import fields_of
+    write_per_board(c, tmp_path, cfg)
+    host = tmp_path / "host"
+    subprocess.run([find_compiler(), "-std=c99", "-O2", "-Wall", "-Werror", "-o", str(host),
+                    *map(str, sorted(tmp_path.glob("*.c"))), "-lm"], check=True)
+    fields = list(fields_of(interface(c)))
+    rows = "".join(" ".join(str(int(t.get(f, 0))) for f in fields) + "\n" for t in ticks)
+    return subprocess.run([str(host)], input=rows, capture_output=True, text=True, check=True).stdout.splitlines()
+
+
+HOST_RUNS = [(c, s, n, HardwareConfig(seed=11)) for c, s, n in HARNESS_RUNS if "herbert.hb" not in c] + [
+    ("circuits/hand.hb", "circuits/stimuli/hand-deposit.toml", None,
+     HardwareConfig(seed=3, skew=0.0, phase=False, baud=math.inf)),  # the limit
+    ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None, HardwareConfig(seed=5, skew=0.1, baud=1200.0))]
+
+
+@needs_cc
+@pytest.mark.parametrize("circuit,stim,ticks,cfg", HOST_RUNS)
+def test_the_c_host_harness_is_bit_identical_to_simulate_hardware(circuit, stim, ticks, cfg, tmp_path):
+    """hb_host.c (the boards' C linked with a C event loop) prints, per tick, the actuators'
+    commands and every line's arrival: the same as simulate --hardware for the same config."""
+    c = compile_path(ROOT / circuit)
+    s = load_stimulus(str(ROOT / stim), interface(c))
+    inputs = list(s.ticks(ticks or s.length))
+    got = run_c_host(c, cfg, inputs, tmp_path)
+    hw = HardwareController(c, cfg, c.param_values)
+    lines = sorted(hw.p.lines.values(), key=lambda ln: ln.name)
+    acts = [a.name for a in c.actuators.values() if a.driver is not None or a.wire_drivers]
+    assert len(got) == len(inputs)
+    arrived = 0
+    for i, inp in enumerate(inputs):
+        cmd, arr = hw.step(inp), hw.arrivals()
+        arrived += sum(v is not None for v in arr.values())
+        want = " ".join(str(cmd[a]) for a in acts) + " |" + "".join(
+            " -" if arr[ln.key] is None else f" {arr[ln.key]}" for ln in lines)
+        assert got[i] == want, f"tick {i}"
+    assert arrived > 0  # packets did cross
+
+
+@needs_cc
+def test_the_c_host_harness_rejects_a_short_row(tmp_path):
+    import subprocess
+    c = compile_text(TAPPED)
+    run_c_host(c, HardwareConfig(), [], tmp_path)
+    r = subprocess.run([str(tmp_path / "host")], input="1\n\n", capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr == ("<stdin>:2: error: expected 1 integers (the sensor fields, "
+                                              "`--fields`), found 0\n")
+    r = subprocess.run([str(tmp_path / "host"), "--fields"], capture_output=True, text=True)
+    assert r.stdout == "go | drive lamp | forward shine\n"
 
 
 @needs_cc

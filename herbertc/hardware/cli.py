@@ -55,3 +55,25 @@ def config(args, stimulus_seed: int = 0):
         return None
     seed = args.seed if args.seed is not None else stimulus_seed
     return HardwareConfig(seed=seed, skew=args.skew / 100, phase=not args.no_phase, baud=args.baud)
+
+
+def add_harness_flags(p: argparse.ArgumentParser) -> None:
+    """`compile --per-board`: the hardware the host harness (hb_host.c) simulates."""
+    g = p.add_argument_group("per-board host harness (hb_host.c; docs/multiprocessor.md)")
+    g.add_argument("--seed", type=int, default=None, metavar="N",
+                   help="(--per-board) the boards' clocks as `simulate --hardware --seed N` draws them (default 0)")
+    g.add_argument("--skew", type=_percent, default=None, metavar="PCT", help="(--per-board) as simulate's (default 20)")
+    g.add_argument("--baud", type=_baud, default=None, metavar="RATE", help="(--per-board) as simulate's (default 300)")
+    g.add_argument("--no-phase", action="store_true", help="(--per-board) every board's clock starts at 0")
+
+
+def harness_config(args):
+    """compile's HardwareConfig for hb_host.c; UsageError for the flags without --per-board."""
+    from .sim import HardwareConfig
+    given = args.seed is not None or args.skew is not None or args.baud is not None or args.no_phase
+    if not args.per_board:
+        if given:
+            raise UsageError("--seed, --skew, --baud and --no-phase (compile) need --per-board")
+        return None
+    return HardwareConfig(seed=args.seed or 0, skew=(20.0 if args.skew is None else args.skew) / 100,
+                          phase=not args.no_phase, baud=300.0 if args.baud is None else args.baud)

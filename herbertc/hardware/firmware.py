@@ -22,8 +22,9 @@ import networkx as nx
 
 from .. import ast as A
 from .. import ir
+from ..source import Span
 from ..types import BIT
-from .partition import Partition, Sw, board_reads, drivers, refuse_node_taps
+from .partition import Board, Partition, Sw, board_reads, drivers, refuse_node_taps
 
 
 @dataclass
@@ -48,10 +49,18 @@ def _ref(ent, span) -> A.NameRef:
     return r
 
 
+MOTORS = "motor_controllers"  # the host harness's unit for the actuators' end of the cables (host.py)
+
+
 def board_circuit(p: Partition, board: str) -> BoardCircuit:
+    """Board `board`'s circuit; MOTORS: the motor controllers (every driven actuator's
+    rules over the packets on its cables, as sim.py's MotorEvaluator)."""
     c = p.circuit
-    b = p.boards[board]
-    keep, taps = board_reads(c, b.modules)
+    if board == MOTORS:
+        b, keep, taps = Board(MOTORS), set(), [a for a in sorted(c.actuators) if drivers(c.actuators[a])]
+    else:
+        b = p.boards[board]
+        keep, taps = board_reads(c, b.modules)
     refuse_node_taps(p, firmware=True)
     sub = ir.Circuit(f"{c.name}_{board}", c.clock_hz, files=list(c.files))
     sub.consts, sub.params, sub.param_values, sub.types, sub.names = c.consts, c.params, c.param_values, c.types, c.names
@@ -68,7 +77,7 @@ def board_circuit(p: Partition, board: str) -> BoardCircuit:
     rxs: list[Rx] = []
     rx_out: dict[ir.Key, ir.Output] = {}
     nodes: dict[str, ir.Node] = {}
-    span = c.modules[b.modules[0]].span if b.modules else ir.Span(c.files[-1], 1, 1, 1, 1)  # type: ignore[attr-defined]
+    span = c.modules[b.modules[0]].span if b.modules else Span(c.files[-1] if c.files else "<circuit>", 1, 1, 1, 2)
 
     def receiver(key: ir.Key, ty, actuator: str) -> ir.Output:
         """The packet stream `key` heard from elsewhere, as a module gated by two sensors."""
@@ -236,9 +245,11 @@ int hb_serial_decode(const uint8_t *pulses, uint8_t n, uint32_t *value) {
     return h, c
 
 
-def write_per_board(c: ir.Circuit, out_dir: str | Path) -> list[Path]:
-    """`compile --backend c --per-board -o DIR`: one C unit per board, hb_serial.[ch] and
-    boards.json (which sensor of a board is which receiver; which wire each line carries)."""
+def write_per_board(c: ir.Circuit, out_dir: str | Path, config=None) -> list[Path]:
+    """`compile --backend c --per-board -o DIR`: one C unit per board, hb_serial.[ch],
+    boards.json (which sensor of a board is which receiver; which wire each line carries),
+    and the host harness hb_host.c with the motor controllers' unit (host.py) for the
+    hardware `config` (sim.HardwareConfig; default: simulate --hardware's)."""
     import json
 
     from ..backend_c.emit import write_c
@@ -249,10 +260,13 @@ def write_per_board(c: ir.Circuit, out_dir: str | Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     paths: list[Path] = []
     manifest: dict = {"circuit": c.name, "clock_hz": float(c.clock_hz), "boards": {}}
-    for name in sorted(p.boards):
-        bc = board_circuit(p, name)
+    units: dict[str, BoardCircuit] = {}
+    for name in sorted(p.boards) + [MOTORS]:
+        bc = units[name] = board_circuit(p, name)
         paths += [Path(x) for x in write_c(lower(bc.circuit), str(out), standalone=False,
                                            sources=[Path(f).name for f in c.files[-1:]])]
+        if name == MOTORS:
+            continue
         manifest["boards"][name] = {
             "unit": bc.circuit.name,
             "receivers": [{"line": r.source.name, "present": r.present, "value": r.value} for r in bc.rx],
@@ -263,4 +277,9 @@ def write_per_board(c: ir.Circuit, out_dir: str | Path) -> list[Path]:
         paths.append(out / fname)
     (out / "boards.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
     paths.append(out / "boards.json")
+    from .host import host_source
+    from .sim import HardwareConfig
+    motor = units.pop(MOTORS)
+    (out / "hb_host.c").write_text(host_source(p, units, motor, config or HardwareConfig()), encoding="utf-8")
+    paths.append(out / "hb_host.c")
     return paths
