@@ -57,7 +57,8 @@ def board_circuit(p: Partition, board: str) -> BoardCircuit:
     rules over the packets on its cables, as sim.py's MotorEvaluator)."""
     c = p.circuit
     if board == MOTORS:
-        b, keep, taps = Board(MOTORS), set(), [a for a in sorted(c.actuators) if drivers(c.actuators[a])]
+        keep: set[ir.Key] = set()
+        b, taps = Board(MOTORS), [a for a in sorted(c.actuators) if drivers(c.actuators[a])]
     else:
         b = p.boards[board]
         keep, taps = board_reads(c, b.modules)
