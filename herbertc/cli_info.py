@@ -5,6 +5,7 @@ their units.  The JSON form is stable (docs/reviewing.md)."""
 from __future__ import annotations
 
 import json
+import re
 import sys
 
 
@@ -37,7 +38,9 @@ def render(d: dict) -> str:
     for a in d["actuators"]:
         out.append(f"    {a['name']:<16} {a['type']}  idle {a['idle']}")
         for k, v in a["chains"].items():
-            out.append(f"        {k} <- {' > '.join(v)}")
+            tree = a["arbitration"].get(k, "")
+            plain = set(re.findall(r"([A-Z]+)(?:\.\w+)?\(", tree)) <= {"S", "W"}  # a suppressor chain: the order says it all
+            out.append(f"        {k} <- {' > '.join(v)}" + ("" if plain else f"    nodes: {tree}"))
     if d["params"]:
         out.append("params")
         for p in d["params"]:

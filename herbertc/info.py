@@ -42,7 +42,9 @@ class SensorInfo:
 @dataclass(frozen=True)
 class ActuatorInfo:
     """An actuator: its type, idle behaviour, command expiry, and its priority chains
-    (one per wire of a split two-wire bundle), the dominant first."""
+    (one per wire of a split two-wire bundle), the dominant first; `arbitration` is each
+    chain's node tree (S(a, I(b, c); hold 1)): the order alone does not say which node
+    joins two modules."""
 
     name: str
     type: str
@@ -50,6 +52,7 @@ class ActuatorInfo:
     idle: str
     expire_ticks: int
     chains: dict[str, list[str]]
+    arbitration: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -97,11 +100,13 @@ def _rel(path: str) -> str:
 
 def describe(c) -> CircuitInfo:
     """The info of a compiled circuit (herbertc.ir.Circuit)."""
-    from .semdiff import actuator_roots, priority
+    from .semdiff import actuator_roots, priority, tree_text
     chains: dict[str, list[str]] = {}
+    trees: dict[str, str] = {}
     for a in sorted(c.actuators.values(), key=lambda a: a.name):
         for w, root in actuator_roots(a).items():
             chains[a.name + (f".{w}" if w else "")] = priority(root)
+            trees[a.name + (f".{w}" if w else "")] = tree_text(root)
 
     def module(m) -> ModuleInfo:
         return ModuleInfo(m.name, _rel(m.span.file), m.level, [o.target for o in m.outputs],
@@ -117,7 +122,8 @@ def describe(c) -> CircuitInfo:
     sensors = [SensorInfo(s.name, str(s.type), _rel(s.span.file), float(s.rate_hz) if s.rate_hz else None,
                           str(s.unit) if s.unit else None) for s in sorted(c.sensors.values(), key=lambda s: s.name)]
     actuators = [ActuatorInfo(a.name, str(a.type), _rel(a.span.file), a.idle_text, a.expire.ticks,
-                              {k: v for k, v in chains.items() if k == a.name or k.startswith(a.name + ".")})
+                              {k: v for k, v in chains.items() if k == a.name or k.startswith(a.name + ".")},
+                              {k: v for k, v in trees.items() if k == a.name or k.startswith(a.name + ".")})
                  for a in sorted(c.actuators.values(), key=lambda a: a.name)]
     params = [ParamInfo(p.name, _rel(p.span.file), p.kind, p.source_text,
                         "ticks" if p.kind == "duration" else str(p.type), c.param_values.get(p.name, p.default))

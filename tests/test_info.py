@@ -59,3 +59,19 @@ def test_info_on_a_broken_file_is_a_diagnostic(tmp_path):
     bad.write_text("sensor a : bit\nmodule m -> nowhere { output 1 }\n")
     rc, out, err = info(str(bad))
     assert rc == 1 and out == "" and "error[" in err and "Traceback" not in err
+
+
+def test_info_shows_the_nodes_when_the_order_does_not_say_it(tmp_path):
+    """`a > b > c` is the priority; an inhibitor over a suppressor is not a suppressor
+    chain, so the text form prints the node tree too (and the JSON has it per chain)."""
+    f = tmp_path / "t.hb"
+    f.write_text("circuit t\nclock 10 Hz\nsensor x : bit\nactuator m : bit idle 0\n"
+                 "module a -> m { when x output 1 }\nmodule b -> m { when x output 1 }\n"
+                 "module c -> m { when x output 0 }\nm <- inhibit(a, suppress(b, c))\n")
+    rc, text, _ = info(str(f))
+    assert rc == 0 and "m <- a > b > c    nodes: I(a, S(b, c; hold 1); hold 1)" in text
+    rc, out, _ = info(str(f), "--json")
+    assert json.loads(out)["actuators"][0]["arbitration"] == {"m": "I(a, S(b, c; hold 1); hold 1)"}
+    f.write_text(f.read_text().replace("inhibit(a, suppress(b, c))", "a > b > c"))
+    rc, text, _ = info(str(f))
+    assert "m <- a > b > c\n" in text  # a plain suppressor chain: the order says it all
