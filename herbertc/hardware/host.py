@@ -114,9 +114,9 @@ def host_source(p: Partition, units: dict[str, BoardCircuit], motor: BoardCircui
         rx = {r.present: r for r in bc.rx} | {r.value: r for r in bc.rx}
         w(f"static void tick_{bi}(const int64_t *row, double t)\n{{\n    {X}_inputs in;\n    {X}_outputs o;\n"
           f"    int64_t v;\n    int present;\n    memset(&in, 0, sizeof in);\n    (void)row; (void)v; (void)present;")
+        pm = dict(L.inputs)
         for r in bc.rx:
             s = slot_of.get((name, idx[r.source])) if r.source in idx else None
-            pm = dict(L.inputs)
             if s is None:
                 continue  # the input a hardware suppressor takes instead: never heard by software
             w(f"    present = receive(&SLOT[{s}], {idx[r.source]}, t, &v);")
