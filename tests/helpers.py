@@ -1,6 +1,7 @@
 """Test helpers: compile .hb text, run it tick by tick on a backend, read wires by name."""
 from __future__ import annotations
 
+import os
 import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -20,6 +21,14 @@ def c_backend_available() -> str | None:
 
 
 CIRCUITS = ROOT / "circuits"
+
+
+def campaign(default: int, long: int, env: str | None = None) -> int:
+    """A campaign's size: `default` in the regular run, `long` under `pytest --long`
+    (HERBERTC_LONG=1), or the value of the environment variable `env` when it is set."""
+    if env and os.environ.get(env):
+        return int(os.environ[env])
+    return long if os.environ.get("HERBERTC_LONG", "") not in ("", "0") else default
 
 
 def compile_text(src: str, name: str = "t", params: dict[str, str] | None = None):

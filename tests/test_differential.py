@@ -6,7 +6,8 @@ both declare is `dev::NAME`), adds devices and modules and inserts levels into d
 chains with `<+`.  Without a C compiler, ref and py are still compared; the C side
 skips (test_the_c_backend_is_compared says so), as do the C-only tests.
 
-Regular run: 500 circuits x 1000 ticks.  A longer campaign (any size):
+Regular run: 120 circuits x 1000 ticks, in four shards that pytest-xdist runs in
+parallel (~0.7 CPU s a circuit); `pytest --long` runs 2,000; any size:
 
     HERBERTC_DIFF_EXAMPLES=10000 python -m pytest tests/test_differential.py -k agree -x
 
@@ -35,12 +36,14 @@ from herbertc.interface_of import interface
 from herbertc.lower import lower
 from herbertc.runtime.backends import make_controller
 from herbertc.runtime.stimulus import fields_of, load_stimulus
+from helpers import campaign
 from strategies import HAVE_CC, REPO, Case, cases, compile_text, csv_text, first_difference
 
 NO_CC = "no C compiler on this machine (install gcc): C not compared"
 needs_cc = pytest.mark.skipif(not HAVE_CC, reason=NO_CC)
 
-EXAMPLES = int(os.environ.get("HERBERTC_DIFF_EXAMPLES", "500"))
+EXAMPLES = campaign(120, 2000, "HERBERTC_DIFF_EXAMPLES")  # circuits in all, over SHARDS tests
+SHARDS = 4
 TICKS = int(os.environ.get("HERBERTC_DIFF_TICKS", "1000"))
 REGRESSIONS = REPO / "tests" / "regressions"
 TEST_FLAGS = ("-std=c99", "-O1", "-fPIC", "-shared")  # -O1: half the build time of -O2, same code paths
@@ -126,9 +129,10 @@ def _stimulus_for(case: Case, circuit) -> str:
     return text
 
 
-@settings(max_examples=EXAMPLES, **SETTINGS)
+@pytest.mark.parametrize("shard", range(SHARDS))
+@settings(max_examples=-(-EXAMPLES // SHARDS), **SETTINGS)
 @given(case=cases(TICKS))
-def test_random_circuits_agree_on_every_wire(case: Case):
+def test_random_circuits_agree_on_every_wire(shard: int, case: Case):
     circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)  # the strategy only writes valid circuits
     diff = compare(circuit, case.inputs(), case.disabled)
     if diff is not None:

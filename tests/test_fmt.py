@@ -15,19 +15,27 @@ from herbertc.cli import main
 from herbertc.driver import compile_file
 from herbertc.dump import dump_ir
 from herbertc.fmt import FormatError, format_text, parse_with_comments
+from helpers import campaign
 
 ROOT = Path(__file__).resolve().parent.parent
 CIRCUITS = sorted((ROOT / "circuits").glob("*.hb"))
 SAMPLES = sorted((ROOT / "tests" / "golden" / "samples").glob("*.hb"))
 ALL = CIRCUITS + SAMPLES
-HYP = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
-                                                                    HealthCheck.large_base_example, HealthCheck.data_too_large])
+_HEALTH = [HealthCheck.too_slow, HealthCheck.function_scoped_fixture, HealthCheck.large_base_example,
+           HealthCheck.data_too_large]
+HYP = settings(max_examples=25, deadline=None, suppress_health_check=_HEALTH)
+# the shipped circuits are big (herbert.hb compiles every subsystem: ~1 s a layout): fewer
+# layouts each in the regular run, more under --long
+HYP_BIG = settings(max_examples=campaign(6, 40), deadline=None, suppress_health_check=_HEALTH)
 
 
 def _comments(text: str) -> list[str]:
     """Comments, found without the formatter's lexer (strings masked first)."""
     text = re.sub(r'"[^"\n]*"', '""', text)
     return [m.group(0).rstrip() for m in re.finditer(r"#[^\n]*", text)]
+
+
+_IR_OF: dict[str, str] = {}  # a shipped circuit's IR, compiled once (not per layout)
 
 
 def _ir(text: str, tmp: Path, name: str = "c.hb") -> str:
@@ -174,19 +182,13 @@ def relayout(draw, text: str, comments: bool) -> tuple[str, list[str]]:
     return "".join(out), added
 
 
-@pytest.mark.parametrize("src", ALL, ids=lambda p: p.stem)
-@HYP
-@given(data=st.data())
-def test_relayout_formats_back_to_the_same_text(src: Path, data) -> None:
+def _relayout_formats_back(src: Path, data) -> None:
     text = src.read_text()
     messy, _ = data.draw(relayout(text, comments=False))
     assert format_text(messy) == format_text(text)  # test_tree_is_formatted: == text
 
 
-@pytest.mark.parametrize("src", ALL, ids=lambda p: p.stem)
-@HYP
-@given(data=st.data())
-def test_inserted_comments_survive_and_ir_is_unchanged(src: Path, data, tmp_path: Path) -> None:
+def _comments_survive(src: Path, data, tmp_path: Path) -> None:
     text = src.read_text()
     messy, added = data.draw(relayout(text, comments=True))
     out = format_text(messy)
@@ -194,7 +196,37 @@ def test_inserted_comments_survive_and_ir_is_unchanged(src: Path, data, tmp_path
     got = _comments(out)
     assert got == _comments(messy)
     assert [c for c in got if c.startswith("# note ")] == added
-    assert _ir(out, tmp_path) == _ir(text, tmp_path, "orig.hb")
+    if text not in _IR_OF:
+        _IR_OF[text] = _ir(text, tmp_path, "orig.hb")
+    assert _ir(out, tmp_path) == _IR_OF[text]
+
+
+@pytest.mark.parametrize("src", SAMPLES, ids=lambda p: p.stem)
+@HYP
+@given(data=st.data())
+def test_relayout_formats_back_to_the_same_text(src: Path, data) -> None:
+    _relayout_formats_back(src, data)
+
+
+@pytest.mark.parametrize("src", CIRCUITS, ids=lambda p: p.stem)
+@HYP_BIG
+@given(data=st.data())
+def test_relayout_of_a_shipped_circuit_formats_back(src: Path, data) -> None:
+    _relayout_formats_back(src, data)
+
+
+@pytest.mark.parametrize("src", SAMPLES, ids=lambda p: p.stem)
+@HYP
+@given(data=st.data())
+def test_inserted_comments_survive_and_ir_is_unchanged(src: Path, data, tmp_path: Path) -> None:
+    _comments_survive(src, data, tmp_path)
+
+
+@pytest.mark.parametrize("src", CIRCUITS, ids=lambda p: p.stem)
+@HYP_BIG
+@given(data=st.data())
+def test_comments_in_a_shipped_circuit_survive_and_ir_is_unchanged(src: Path, data, tmp_path: Path) -> None:
+    _comments_survive(src, data, tmp_path)
 
 
 # ------------------------------------------------------------------ hypothesis: random small circuits
