@@ -29,6 +29,26 @@ SYNTHETIC = Path("synthetic")  # a seeded random stimulus (strategies.synthetic_
 SYNTHETIC_TICKS = 600
 CASES = [(c, s) for c in CIRCUITS for s in [*stimuli_of(c), SYNTHETIC]]
 CASE_IDS = [f"{c.stem}-synthetic" if s == SYNTHETIC else s.name for c, s in CASES]
+# vision.hb's pixel agents make C ~10x the others' and herbert.hb contains vision: the
+# costly C checks (sanitizers, warnings) build vision's code once, inside herbert, in the
+# regular run; `pytest --long` builds every case
+COVERED_BY_HERBERT = {"vision"}
+LONG = pytest.mark.long
+
+
+def _once(cases: list, ids: list[str]) -> list:
+    """`cases` with the big circuits' extra cases marked long: vision (inside herbert) and
+    every herbert stimulus but the synthetic one."""
+    out = []
+    for case, cid in zip(cases, ids):
+        stem = case[0].stem
+        extra = stem in COVERED_BY_HERBERT or (stem == "herbert" and len(case) > 1 and case[1] != SYNTHETIC)
+        out.append(pytest.param(*case, id=cid, marks=LONG) if extra else pytest.param(*case, id=cid))
+    return out
+
+
+C_CASES = _once(CASES, CASE_IDS)
+C_CIRCUITS = _once([(c,) for c in CIRCUITS], [c.name for c in CIRCUITS])
 
 
 def _circuit(path: Path):
@@ -82,20 +102,33 @@ def test_run_many_matches_single_steps(circuit_path, stim_path):
     assert outs2 == outs and rows2 == []
 
 
+REF_TICKS = 200  # the reference evaluator is ~50x slower than py: it checks each variant's first ticks
+
+
 @pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
-def test_params_and_disabled_modules_match_python(circuit_path):
+def test_params_and_disabled_modules_match_python(circuit_path, request):
+    """C and py agree on every tick with modules killed, levels disabled and every
+    parameter changed, and the reference evaluator with them on the first REF_TICKS ticks
+    (on all of them under --long).  The regular run disables at most four levels, spread
+    over the circuit (herbert.hb has 20); --long disables each."""
+    from conftest import long_run
+    long = long_run(request.config)
     c = _circuit(circuit_path)
     ticks = _ticks(c, ([*stimuli_of(circuit_path), SYNTHETIC])[0])
     mods = sorted(c.modules)
     levels = sorted(c.levels)
+    if not long and len(levels) > 4:
+        levels = [levels[round(i * (len(levels) - 1) / 3)] for i in range(4)]
     variants = [((), None), ((mods[0],), None), ((mods[-1],), None)] + [((lv,), None) for lv in levels]
     params = {n: max(1, v // 2) for n, v in c.param_values.items()}
     variants.append(((), params))
     for disabled, prm in variants:
         want = run_backend(c, "py", ticks, prm, disabled)
         got = run_backend(c, "c", ticks, prm, disabled)
-        ref = run_backend(c, "ref", ticks, prm, disabled)
-        assert got == want == ref, (disabled, prm)
+        assert got == want, (disabled, prm)
+        n = len(ticks) if long else REF_TICKS
+        ref = run_backend(c, "ref", ticks[:n], prm, disabled)
+        assert ref == (want[0][:n], want[1][:n]), (disabled, prm)
 
 
 def test_unknown_param_and_module_are_rejected():
@@ -120,7 +153,7 @@ def _compilers() -> list[str]:
     return found
 
 
-@pytest.mark.parametrize("circuit_path", CIRCUITS, ids=[c.name for c in CIRCUITS])
+@pytest.mark.parametrize("circuit_path", C_CIRCUITS)
 def test_generated_c_is_warning_clean(circuit_path, tmp_path):
     c = _circuit(circuit_path)
     paths = write_c(lower(c), str(tmp_path), standalone=True, sources=[circuit_path.name])
@@ -195,7 +228,7 @@ def _stdin_of(c, stim_path: Path) -> str:
     return text
 
 
-@pytest.mark.parametrize("circuit_path,stim_path", CASES, ids=CASE_IDS)
+@pytest.mark.parametrize("circuit_path,stim_path", C_CASES)
 def test_sanitizers_and_standalone_trace(circuit_path, stim_path, tmp_path):
     """main.c + the step code under ASan/UBSan (any report aborts): the full trace it
     prints equals the Python backend's `simulate --trace` CSV byte for byte."""
