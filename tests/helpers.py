@@ -23,6 +23,14 @@ def c_backend_available() -> str | None:
 CIRCUITS = ROOT / "circuits"
 
 
+def sigint_default() -> None:
+    """preexec_fn for a child the test interrupts: Ctrl-C's default action even when the
+    test run itself was started with SIGINT ignored (`nohup`, `cmd &` in a script), which
+    a child would inherit and so never see the test's SIGINT."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def campaign(default: int, long: int, env: str | None = None) -> int:
     """A campaign's size: `default` in the regular run, `long` under `pytest --long`
     (HERBERTC_LONG=1), or the value of the environment variable `env` when it is set."""

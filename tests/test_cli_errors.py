@@ -17,6 +17,7 @@ import pytest
 
 from herbertc.cli import MAX_TICKS, main
 from herbertc.errors import Exit
+from helpers import sigint_default
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAIL = str(ROOT / "circuits" / "snail.hb")
@@ -203,7 +204,8 @@ def test_ctrl_c_during_animate(tmp_path: Path):
     gif = tmp_path / "run.gif"
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     proc = subprocess.Popen([sys.executable, "-m", "herbertc", "simulate", NAV, "--world", DOOR, "--seconds", "20",
-                             "--animate", str(gif)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+                             "--animate", str(gif)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            preexec_fn=sigint_default)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None and not any(tmp_path.iterdir()):
         time.sleep(0.05)  # until the GIF's temporary file appears: the writer is busy
@@ -355,6 +357,8 @@ def test_ctrl_c_that_surfaces_as_another_error_is_still_ctrl_c(tmp_path: Path, m
     """A SIGINT during a C extension's import comes out as ImportError('initialization
     failed'); it is still an interruption (130), not a bug."""
     import herbertc.world.plot as P
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:  # the run was started with Ctrl-C ignored (nohup)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
     def animate(sc, run, out, *a, **k):
         Path(out).write_bytes(b"GIF89a partial")

@@ -191,8 +191,7 @@ def test_robot_file_composes_hand_and_navigation(backend):
     from herbertc.runtime.stimulus import load_stimulus
     stim = load_stimulus(str(CIRCUITS / "stimuli" / "herbert-door.toml"), interface(c))
     inputs = [dict(i) for i in stim.ticks(stim.length)]
-    r = run(c, inputs, backend)
-    assert r.rows == run(c, inputs, "ref").rows
+    r = run(c, inputs, backend)  # ref == py == c on this stimulus: test_backend_c.test_traces_identical_on_every_backend
     for m in ("orient", "balk", "lost", "tail"):
         assert r.present(m), m
     assert r.at("rotate", 400) == "left" and 400 in r.present("tail")  # TAIL's half turn

@@ -24,6 +24,7 @@ from herbertc.experiment.seeding import trial_seed
 from herbertc.experiment.stats import compatible, fisher_exact, wilson
 from herbertc.experiment.store import Store
 from herbertc.experiment.sweep import expand
+from helpers import sigint_default
 
 ROOT = Path(__file__).resolve().parents[1]
 SHORT = ["--seconds", "2", "--quiet"]
@@ -35,7 +36,7 @@ def run_cli(*args: str) -> int:
 
 def cli_proc(*args: str, **kw) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "herbertc.cli", "experiment", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True, **kw)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True, preexec_fn=sigint_default, **kw)
 
 
 def rows_of(path) -> list[tuple]:
