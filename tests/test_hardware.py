@@ -370,7 +370,8 @@ def test_the_harness_runs_cover_every_shipped_stimulus():
 
 
 @needs_cc
-@pytest.mark.parametrize("circuit", [NAV, *SHIPPED])
+@pytest.mark.parametrize("circuit", [NAV, *[pytest.param(c, marks=pytest.mark.long) if c == "circuits/vision.hb" else c
+                                             for c in SHIPPED]])
 def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, monkeypatch):
     import subprocess
     from herbertc.backend_c.build import find_compiler
