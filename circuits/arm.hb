@@ -160,7 +160,15 @@ level Path {
 #   over > extend   "to assure the hand's safety we give the OVER module a higher priority"
 #   extend > back   "the BACK module is inferior to the EXTEND module"
 #   Local > Skim    skimming "hopefully brings a can within range of the IR sensors thus
-#                   allowing the local grasping routine to run".
+#                   allowing the local grasping routine to run" -- except UNCRASH:
+#   uncrash > extend  "if the robot continues to advance after UNCRASH terminates, the
+#                   hand will prod the obstruction once again, but at a higher level":
+#                   UNCRASH overrides whatever advances the hand, EXTEND included; with
+#                   the hand beside a table's edge "the crossed IRs notice the table and
+#                   then, with the aid of the wrist switch, the hand navigates back onto
+#                   the top surface" (figure 3-15).  Under EXTEND, EXTEND held the hand
+#                   against the table's side for its 5 s (docs/arm.md).  OVER stays
+#                   above it (both raise the hand; the text orders neither).
 #   uncrash > bounce > surface > diagonal > descend: BOUNCE "prevents the robot from
 #                   jamming its fingers through table tops"; SURFACE leads until "DESCEND
 #                   will take over once SURFACE times out"; "DIAGONAL ... overrides the
@@ -168,5 +176,5 @@ level Path {
 #                   the finger beam sensor to clear the back edge of the can" after a
 #                   deposit, when DIAGONAL would still press down.
 #   egypt last      "The new command produced overrides this zero velocity default."
-arm <- hoist > home > edge > engarde > stop > over > extend > back > uncrash > bounce > surface
+arm <- hoist > home > edge > engarde > stop > over > uncrash > extend > back > bounce > surface
     > diagonal > descend > egypt

@@ -6,6 +6,8 @@ narrative of TR 1151 §3.4-3.7, followed tick by tick on every backend.
   * behind a barrier SURFACE times out and DESCEND takes over; the IRs then pick up the
     can (figure 3-16);
   * after a deposit UNCRASH clears the finger beam (§3.4);
+  * a hand that missed the table's edge is backed off its side by UNCRASH (over EXTEND)
+    and hops back onto the top (§3.7, figure 3-15);
   * TWIST turns the base once and QUENCH prevents the back-swing (§3.6); without QUENCH
     the base swings back.
 """
@@ -132,6 +134,34 @@ def test_surface_times_out_behind_the_barrier_and_descend_takes_over(backend):
     assert k.rows[i_ir]["tip_z_m"] < book_top                             # picked up while descending
     i_beam = k.first(lambda i: k.inputs[i]["beam"], after=k.t[i_ir])
     assert k.rows[-1]["holding"] == "can" and k.t[i_beam] < 36.0
+
+
+@lru_cache(maxsize=None)
+def edge(backend: str) -> Ticks:
+    """arm-edge with the can of held-out grope trial 25 (21.7" out, 0.3" right of the plane)."""
+    from herbertc.experiment import arm
+    from herbertc.experiment.seeding import trial_seed
+    return _run(arm.placed_scenario("arm-edge.toml", trial_seed(0, "grope", 25)), backend, 44.0)
+
+
+def test_uncrash_backs_the_hand_off_the_tables_side_and_it_hops_onto_the_top(backend):
+    """"The crossed IRs notice the table and then, with the aid of the wrist switch, the
+    hand navigates back onto the top surface" (§3.7).  UNCRASH is above EXTEND: while
+    EXTEND still pursues the table's side it saw, the wrist backs the hand off and up."""
+    k = edge(backend)
+    table_edge = 17 * INCH  # arm-edge's near edge, beyond the body
+    i_over = k.first(lambda i: k.arm[i] == "over" and k.rows[i]["tip_z_m"] < TABLE_H)
+    assert k.inputs[i_over]["ir_left"] and k.inputs[i_over]["ir_right"]   # both IRs see the table's side
+    assert k.hand_u(i_over) + 1.375 * INCH < table_edge + 0.2 * INCH       # the fingers short of its edge
+    i_unc = k.first(lambda i: k.arm[i] == "uncrash", after=k.t[i_over])
+    assert "extend" in k.arm[i_over:i_unc]                                  # EXTEND drove into the side ...
+    assert k.inputs[i_unc]["wrist"] and not k.inputs[i_unc]["tips"]        # ... the wrist felt it
+    assert k.t[i_unc] - k.t[i_over] < 5.0                                   # within EXTEND's 5 s: UNCRASH wins
+    i_back = k.first(lambda i: k.arm[i] != "uncrash", after=k.t[i_unc])
+    assert k.hand_u(i_back) < k.hand_u(i_unc) and k.rows[i_back]["tip_z_m"] > k.rows[i_unc]["tip_z_m"]
+    i_beam = k.first(lambda i: k.inputs[i]["beam"], after=k.t[i_back])
+    assert k.rows[i_beam]["tip_z_m"] > TABLE_H and k.hand_u(i_beam) > table_edge  # over the top, at the can
+    assert k.rows[-1]["holding"] == "can"
 
 
 def _deposit(backend: str) -> tuple[list, HandWorld]:
