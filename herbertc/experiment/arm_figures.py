@@ -144,20 +144,17 @@ KILLABLE = ("egypt", "over", "extend", "back", "stop", "descend", "diagonal", "b
 
 
 def kill_table(store: str) -> str:
-    """Markdown: per killed module, each experiment's successes / trials in the store; the
-    intact row over the same trial indices as the killed ones."""
-    lines = ["| module killed | swivel | grope | grope by environment (nominal, edge, barrier) |",
-             "|---|---:|---:|---|"]
+    """Markdown: per killed module, each experiment's successes / trials in the store and
+    the failures' causes; the intact row over the same trial indices as the killed ones."""
+    lines = ["| module killed | swivel | grope | failures (swivel; grope) |", "|---|---:|---:|---|"]
     killed = {name: {r["i"] for m in KILLABLE for r in stored_trials(store, name, m)} for name in ("swivel", "grope")}
     for m in (None, *KILLABLE):
-        cells = []
-        envs = ""
+        cells, causes = [], []
         for name in ("swivel", "grope"):
             rows = [r for r in stored_trials(store, name, m) if m or r["i"] in killed[name]]
-            cells.append(f"{sum(r['success'] for r in rows)}/{len(rows)}" if rows else "–")
-            if name == "grope" and rows:
-                envs = ", ".join("ok" if r["success"] else "fail" for r in rows)
-        lines.append(f"| {m or '(none: intact)'} | {cells[0]} | {cells[1]} | {envs} |")
+            cells.append(f"{sum(r['success'] for r in rows)}/{len(rows)}" if rows else "not measured")
+            causes.append(", ".join(_cause(r["m"]) for r in rows if not r["success"]) or "–")
+        lines.append(f"| {m or '(none: intact)'} | {cells[0]} | {cells[1]} | {causes[0]}; {causes[1]} |")
     return "\n".join(lines) + "\n"
 
 

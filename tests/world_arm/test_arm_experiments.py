@@ -94,3 +94,33 @@ def test_a_world_parameter_is_checked_before_any_trial_runs(tmp_path, capsys):
     assert arm.default_world({"world.ir_noise": "0", "world.palm_rocks_wrist": "0"}) == {"world.palm_rocks_wrist": "0"}
     assert registry.get("grope").circuit_params((("world.palm_rocks_wrist", "0"), ("extend.reach", "5 s"))) \
         == (("extend.reach", "5 s"),)
+
+
+def test_the_kill_table_counts_each_killed_module_against_the_intact_trials(tmp_path):
+    """arm_figures.kill_table from a store: the intact row over the indices the kill runs
+    used, a module's failures by cause, an unmeasured module said to be so."""
+    from herbertc.experiment import arm_figures
+    from herbertc.experiment.store import Key, Store
+
+    def measures(**kw):
+        return {"env": 0, "offset_in": None, "grasped": True, "grasp_s": 28.0, "parked_s": 54.0, "held_end": True,
+                "knocked": False, "turns": 0, "heading_deg": 0.0} | kw
+
+    store = str(tmp_path / "k.sqlite")
+    with Store(store) as st:
+        def add(name, i, kill, ok, m):
+            params = json.dumps({"P": {}, "disable_level": [], "kill": kill, "seconds": 60}, sort_keys=True)
+            st.add(Key(name, "h", params, "v"), {"seed": 100 + i, "base_seed": 0, "trial": i, "success": ok,
+                                                "measures": m, "trajectory_sha256": None, "files": {},
+                                                "backend": "c", "seconds_wall": 1.0, "worker": "w"})
+        for i in (0, 1):
+            add("grope", i, [], True, measures())
+        add("grope", 0, ["stop"], False, measures(parked_s=None, held_end=False))
+        add("grope", 0, ["extend"], False, measures(grasped=False, grasp_s=None, parked_s=None, held_end=False))
+        add("swivel", 0, ["over"], False, measures(grasped=False, held_end=False, knocked=True))
+    text = arm_figures.kill_table(store)
+    assert "| (none: intact) | not measured | 1/1 | –; – |" in text  # trial 1 is not a killed trial's index
+    assert "| stop | not measured | 0/1 | –; dropped |" in text
+    assert "| extend | not measured | 0/1 | –; never grasped |" in text
+    assert "| over | 0/1 | not measured | knocked over; – |" in text
+    assert "| quench | not measured | not measured |" in text
