@@ -197,7 +197,7 @@ def cmd_compile(args) -> int:
     if args.per_board:
         if args.backend != "c" or not args.output or args.standalone:
             raise UsageError("--per-board writes C into a directory: give --backend c -o DIR (without --standalone)")
-        from .hardware.firmware import write_per_board
+        from .hardware.per_board import write_per_board
         for written in write_per_board(c.ir, args.output, harness):
             print(written)
         return Exit.OK

@@ -10,7 +10,7 @@ import os
 
 import pytest
 
-from helpers import c_backend_available
+from helpers import c_backend_available, long_run
 
 ALL_BACKENDS = ("ref", "py", "c")
 
@@ -24,10 +24,6 @@ def pytest_configure(config) -> None:
     config.addinivalue_line("markers", "long: a long campaign, run only with --long (docs/testing.md)")
     if config.getoption("--long"):  # campaign sizes are read at import (helpers.campaign)
         os.environ["HERBERTC_LONG"] = "1"
-
-
-def long_run(config) -> bool:
-    return bool(config.getoption("--long")) or os.environ.get("HERBERTC_LONG", "") not in ("", "0")
 
 
 def pytest_collection_modifyitems(config, items) -> None:

@@ -31,6 +31,11 @@ def sigint_default() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+def long_run(config) -> bool:
+    """Whether this pytest run includes the long campaigns (`--long` or HERBERTC_LONG=1)."""
+    return bool(config.getoption("--long")) or os.environ.get("HERBERTC_LONG", "") not in ("", "0")
+
+
 def campaign(default: int, long: int, env: str | None = None) -> int:
     """A campaign's size: `default` in the regular run, `long` under `pytest --long`
     (HERBERTC_LONG=1), or the value of the environment variable `env` when it is set."""

@@ -111,7 +111,7 @@ def test_params_and_disabled_modules_match_python(circuit_path, request):
     parameter changed, and the reference evaluator with them on the first REF_TICKS ticks
     (on all of them under --long).  The regular run disables at most four levels, spread
     over the circuit (herbert.hb has 20); --long disables each."""
-    from conftest import long_run
+    from helpers import long_run
     long = long_run(request.config)
     c = _circuit(circuit_path)
     ticks = _ticks(c, ([*stimuli_of(circuit_path), SYNTHETIC])[0])

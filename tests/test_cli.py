@@ -30,7 +30,7 @@ def test_check_circuits_clean():
 @pytest.mark.parametrize("stim", STIMULI, ids=lambda p: p.name)
 def test_simulate_outputs_are_deterministic(stim: Path, tmp_path: Path, backend, request):
     circuit = ROOT / "circuits" / (stim.name.split("-")[0] + ".hb")
-    from conftest import long_run
+    from helpers import long_run
     if backend == "ref" and circuit.stem == "herbert" and not long_run(request.config):
         pytest.skip("the reference evaluator on the whole creature (~1 min): run with `pytest --long`")
     outs = []

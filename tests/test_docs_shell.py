@@ -41,6 +41,8 @@ SKIP: dict[tuple[str, str], str] = {
     ("README.md", r"pip install -e \.$"): "installs into the environment the tests run in",
     ("README.md", r"pip install -e '\.\[test\]'$"): "installs into the environment the tests run in",
     ("README.md", r"python -m pytest"): "the test suite itself",
+    ("testing.md", r"pip install -e '\.\[test\]'$"): "installs into the environment the tests run in",
+    ("testing.md", r"(HERBERTC_\w+=\w+ )?python -m pytest"): "the test suite itself",
     ("arm.md", "herbertc experiment run"): "an experiment campaign: minutes per experiment",
     ("arm.md", r"python -m herbertc\.experiment\.arm_figures"): "reads the campaign's store (skipped above)",
     ("creature.md", "for s in"): "an experiment campaign: minutes per seed",

@@ -412,7 +412,7 @@ def run_c_host(c, cfg: HardwareConfig, ticks: list, tmp_path) -> list[str]:
     """Write the boards' C and hb_host.c for `cfg`, build them, feed `ticks` (sensor dicts)."""
     import subprocess
     from herbertc.backend_c.build import find_compiler
-    from herbertc.hardware.firmware import write_per_board
+    from herbertc.hardware.per_board import write_per_board
     from herbertc.runtime.stimulus import fields_of
     write_per_board(c, tmp_path, cfg)
     host = tmp_path / "host"

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import networkx as nx
 
@@ -244,43 +243,3 @@ int hb_serial_decode(const uint8_t *pulses, uint8_t n, uint32_t *value) {
 }
 """
     return h, c
-
-
-def write_per_board(c: ir.Circuit, out_dir: str | Path, config=None) -> list[Path]:
-    """`compile --backend c --per-board -o DIR`: one C unit per board, hb_serial.[ch],
-    boards.json (which sensor of a board is which receiver; which wire each line carries),
-    and the host harness hb_host.c with the motor controllers' unit (host.py) for the
-    hardware `config` (sim.HardwareConfig; default: simulate --hardware's)."""
-    import json
-
-    from ..backend_c.emit import write_c
-    from ..lower import lower
-    from .partition import partition
-    p = partition(c)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths: list[Path] = []
-    manifest: dict = {"circuit": c.name, "clock_hz": float(c.clock_hz), "boards": {}}
-    units: dict[str, BoardCircuit] = {}
-    for name in sorted(p.boards) + [MOTORS]:
-        bc = units[name] = board_circuit(p, name)
-        paths += [Path(x) for x in write_c(lower(bc.circuit), str(out), standalone=False,
-                                           sources=[Path(f).name for f in c.files[-1:]])]
-        if name == MOTORS:
-            continue
-        manifest["boards"][name] = {
-            "unit": bc.circuit.name,
-            "receivers": [{"line": r.source.name, "present": r.present, "value": r.value} for r in bc.rx],
-            "sends": [ln.name for ln in p.boards[name].outputs]}
-    h, src = serial_source()
-    for fname, text in (("hb_serial.h", h), ("hb_serial.c", src)):
-        (out / fname).write_text(text, encoding="utf-8")
-        paths.append(out / fname)
-    (out / "boards.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
-    paths.append(out / "boards.json")
-    from .host import host_source
-    from .sim import HardwareConfig
-    motor = units.pop(MOTORS)
-    (out / "hb_host.c").write_text(host_source(p, units, motor, config or HardwareConfig()), encoding="utf-8")
-    paths.append(out / "hb_host.c")
-    return paths

@@ -30,8 +30,8 @@ from ..backend_c.names import c_string
 from ..interface_of import interface
 from ..lower import lower
 from ..runtime.stimulus import fields_of
-from .firmware import BoardCircuit, board_circuit
-from .partition import Hw, Partition, Sw, drivers
+from .firmware import BoardCircuit
+from .partition import Hw, Partition, drivers
 
 MAX_PACKETS = 256  # packets kept per line: far more than any receiver or suppressor looks back
 

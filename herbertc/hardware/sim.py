@@ -32,7 +32,7 @@ from ..evaluator import Evaluator
 from ..types import Type
 from ..wires import Column, trace_columns
 from .link import LinkTiming
-from .partition import Act, Hw, Line, Partition, Sw, board_reads, partition, refuse_node_taps
+from .partition import Hw, Line, Partition, Sw, board_reads, partition, refuse_node_taps
 
 COMPONENT = 0x2E3  # §2.3: this component's word in default_rng([seed, COMPONENT, i])
 ABSENT = (False, 0, ())
