@@ -44,6 +44,11 @@ Pose = tuple[float, float, float]
 BODY_RADIUS = 9.0 * INCH  # 18" diameter robot (§1)
 CAN_HEIGHT = 4.83 * INCH
 
+# The side view keeps solids within this of the base's centre (_near_solids): its reach
+# (u <= 2 m beyond the body, |w| <= the hand's half width) and the hand IRs' 12" around a
+# hand within the arm's ~1 m, with a margin.
+CULL_RADIUS = 3.0
+
 CT_STATIC, CT_CAN, CT_FINGER, CT_PALM = 1, 2, 3, 4
 
 
@@ -167,6 +172,7 @@ class HandWorld:
         self.space.iterations = 20
         self._statics: list[pymunk.Shape] = []
         self._static_targets: list[Cylinder | Prism] = []
+        self._boxes: tuple[list[Solid], np.ndarray] | None = None  # _near_solids' world bounding boxes
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
         self._tips: list[bool] = [False] * 4   # LF LB RF RB, from the last physics step
@@ -235,6 +241,32 @@ class HandWorld:
             return None
         return np.array([world_to_arm(self.pose, p) for p in s.footprint])
 
+    def _near_solids(self) -> list[Solid]:
+        """The static solids that can matter to the side view at the current pose: those
+        whose world bounding box comes within CULL_RADIUS of the base's centre, in their
+        order.  Farther ones neither cut the slab within its reach (u <= 2 m) nor come
+        within the hand IRs' 12" of a hand the arm can carry, so the statics built from
+        the survivors are the ones built from all of them; the office's ~50 solids are
+        otherwise re-expressed in the arm frame at every rebuild (most of a run's time)."""
+        if self._boxes is None:
+            keep = [s for s in self.solids if s.kind != "can"]
+            rows = []
+            for s in keep:
+                if s.footprint is None:
+                    assert s.center is not None and s.radius is not None
+                    r = float(s.radius)
+                    rows.append((s.center[0] - r, s.center[1] - r, s.center[0] + r, s.center[1] + r))
+                else:
+                    xs, ys = [p[0] for p in s.footprint], [p[1] for p in s.footprint]
+                    rows.append((min(xs), min(ys), max(xs), max(ys)))
+            self._boxes = (keep, np.array(rows, dtype=float).reshape(-1, 4))
+        keep, box = self._boxes
+        x, y = self.pose[0], self.pose[1]
+        dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
+        dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
+        near = np.hypot(dx, dy) <= CULL_RADIUS
+        return [s for s, k in zip(keep, near) if k]
+
     def _build_statics(self) -> None:
         for sh in self._statics:
             self.space.remove(sh)
@@ -243,9 +275,7 @@ class HandWorld:
         body = pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])
         extras = [floor, body]
         half = self.hand_half_width
-        for s in self.solids:
-            if s.kind == "can":
-                continue
+        for s in self._near_solids():
             poly = self._arm_poly(s)
             if poly is None:
                 cu, cw = world_to_arm(self.pose, s.center)
