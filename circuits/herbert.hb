@@ -16,6 +16,7 @@ import "strategic.hb"   # Strategic (ORIENT, BALK, LOST)
 # The arm: TUCK on top of arm.hb's whole chain (§4.3: it "freezes the arm if the base has
 # advanced or retreated recently"; in vision.hb alone it is the arm's only driver).
 arm <+ tuck
+arm <+ sight below tuck
 
 # Swivel on the base.  swivel.hb's own `rotate <- quench > twist > limp` and navigation's
 # rotate chain are both imported; naming Swivel's modules here settles it (the imported
@@ -38,5 +39,20 @@ level Interlock {
   module yard -> rotate {
     when in_yard
     output hold
+  }
+
+  # SIGHT (not in TR 1151; §4.3 proposes it: "we could add a module which froze the arm
+  # unless a can was sighted in the workspace.  This method, unfortunately, would also
+  # require adding another special purpose interlock for releasing the arm at the
+  # deposit site").  TUCK lets the arm out whenever the base has been still for 2 s, and
+  # the base is still often without a can in view -- BALK and LIMBO at doors and in open
+  # space -- so the arm "ends up pawing at empty air", and POINT holds the base while it
+  # does: in the office (seed 1, 300 s) the robot stood for its last 120 s with the arm
+  # out.  SIGHT keeps a parked arm parked unless a can was seen within the last two scans
+  # (STARE's `recent`) or the fingers are closed (carrying: the release at the deposit
+  # site).  An arm already out is left to finish.
+  module sight -> arm {
+    when at_home and not vision::recent and not closed
+    output stop
   }
 }

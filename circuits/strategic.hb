@@ -71,10 +71,15 @@ level Strategic {
   # ... At each door on the way home, the monostable inside LOST is reset and the hand
   # remains closed."  On the way home the robot heads toward home, so at every door it is
   # not coming from home and the monostable is renewed.  The length must span the walk
-  # to the next door (not in TR 1151: 90 s chosen).
+  # to the next door (not in TR 1151: 90 s chosen).  "Every time the robot approaches a
+  # door" is one event per arrival: the rise of the held sighting `at_door`, not of each
+  # flicker of the detector.  Standing at home just past the door (LIMBO's halt) the
+  # robot keeps the door in view, and the raw detector flickers with the beams: on each
+  # flicker's rise LOST was renewed and the empty hand stayed closed for good (office
+  # seed 7, 300 s: 134 rises of `door`, 63 of `at_door` held 1 s, 12 held 4 s).
   module lost -> hand {
     param hold = 90 s
-    mode retrig for hold set when rise(door) and not from_home
+    mode retrig for hold set when rise(at_door) and not from_home
     when mode
     output close
   }

@@ -30,7 +30,7 @@ SEED = {
 # navigation.hb's additions, each marked "not in TR 1151" there (docs/navigation.md), and
 # herbert.hb's YARD (docs/creature.md)
 NOT_IN_SEED = {"Stall": ["unstick", "twist_more"], "Avoid": ["persist_left", "persist_right", "unwedge", "brake", "shy", "shy_point"],
-               "Thigmo": ["seek_stop", "seek_left", "seek_right"], "Interlock": ["yard"]}
+               "Thigmo": ["seek_stop", "seek_left", "seek_right"], "Interlock": ["yard", "sight"]}
 
 
 def test_the_seed_has_41_behaviours():
@@ -69,6 +69,22 @@ def test_swivel_turns_the_base_only_with_the_arm_out(backend, in_yard, turn):
     r = run(herbert(), piecewise(n, {0: {"at_home": 0, "in_yard": in_yard, "ir_right": 1, "sep": OPEN}}), backend)
     assert r.at("rotate", 70) == turn and r.at("rotate", 90) == "hold"  # a 200 ms pulse
     assert 70 in r.present("swivel::twist") and (70 in r.present("yard")) == bool(in_yard)
+
+
+@pytest.mark.parametrize("can_seen,sep,frozen", [(0, 68, True), (1, 68, False), (0, 42, False)])
+def test_sight_keeps_the_parked_arm_parked_unless_a_can_was_seen_or_the_hand_is_closed(backend, can_seen, sep,
+                                                                                        frozen):
+    """SIGHT (not in TR 1151, §4.3's proposal): the base still for over 2 s (TUCK has let go), the
+    arm at home: with no can seen and the fingers open the arm gets `stop` from SIGHT; a
+    can seen (the last two scans), or the fingers closed (carrying, the deposit site), and
+    the arm's own chain (ENGARDE) deploys it."""
+    n = 240
+    stim = {"at_home": 1, "in_yard": 1, "sep": sep, "ir_bottom": ring(7, 8), "can.seen": can_seen, "can.x": 0,
+            "can.y": 0, "can.disparity": 0}  # a wall behind: LIMBO holds the base still
+    r = run(herbert(), piecewise(n, {0: stim}), backend)
+    assert r.at("translate", 235) == "hold" and 235 not in r.present("tuck")
+    assert (235 in r.present("sight")) == frozen
+    assert (r.at("arm", 235) == "stop") == frozen
 
 
 # ------------------------------------------------------------------ Strategic
@@ -199,18 +215,34 @@ def test_lost_closes_the_hand_at_a_door_not_approached_from_home(backend, headin
 
 def test_lost_is_renewed_at_each_door_and_yields_to_deposit(backend):
     """"At each door on the way home, the monostable inside LOST is reset and the hand
-    remains closed"; at home "DEPOSIT opens the fingers to release the can"."""
+    remains closed"; at home "DEPOSIT opens the fingers to release the can".  A door is
+    one arrival: the second here comes 1.2 s after the first sighting ended (past
+    `nearby`, 1 s)."""
     c = compile_path(CIRCUITS / "strategic.hb", {"lost.hold": "1 s"})
     n = 3 * HZ
-    seq = {0: scan(DOOR, 128, CLOSED), 10: scan(0, 128, CLOSED), 80: scan(DOOR, 128, CLOSED),
-           90: scan(0, 128, CLOSED)}
+    seq = {0: scan(DOOR, 128, CLOSED), 10: scan(0, 128, CLOSED), 130: scan(DOOR, 128, CLOSED),
+           140: scan(0, 128, CLOSED)}
     r = run(c, piecewise(n, seq), backend)
     hand = [r.at("hand", k) for k in range(n)]
-    assert hand[150] == "close"            # 1 s after the second door, not the first
-    assert hand[200] == "open"             # expired: GRAB opens the (empty) hand
-    seq[100] = {"wrist": 1}
+    assert hand[200] == "close"            # 1 s after the second door, not the first
+    assert hand[260] == "open"             # expired: GRAB opens the (empty) hand
+    seq[180] = {"wrist": 1}
     r = run(c, piecewise(n, seq), backend)
-    assert r.at("hand", 105) == "open" and 105 in r.present("deposit") and 105 in r.present("lost")
+    assert r.at("hand", 185) == "open" and 185 in r.present("deposit") and 185 in r.present("lost")
+
+
+def test_lost_counts_a_flickering_door_once(backend):
+    """Standing at a door (home, just past it) the detector flickers with the beams: each
+    flicker within `nearby` of the last is the same door, so LOST is not renewed by it and
+    the empty hand opens when LOST's time is up."""
+    c = compile_path(CIRCUITS / "strategic.hb", {"lost.hold": "1 s"})
+    n = 3 * HZ
+    seq = {}
+    for k in range(0, n, 50):  # seen for 0.1 s every 0.5 s
+        seq[k], seq[k + 10] = scan(DOOR, 128, OPEN), scan(0, 128, OPEN)
+    r = run(c, piecewise(n, seq), backend)
+    assert r.at("hand", 50) == "close" and r.at("hand", 250) == "open"
+    assert r.at("door", 250) == "1" and r.present("lost")[-1] < 110
 
 
 # ------------------------------------------------------------------ collect, homing
