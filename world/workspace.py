@@ -95,6 +95,11 @@ def _still(body: pymunk.Body, gravity, damping, dt) -> None:
 
 def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
     """u-extent of a polygon (u, w vertices) inside |w| <= half (Sutherland-Hodgman)."""
+    ws = poly[:, 1]
+    if ws.min() > half or ws.max() < -half:  # wholly to one side: clipped to nothing
+        return None
+    if ws.min() >= -half and ws.max() <= half:  # wholly inside: the clip keeps every vertex
+        return (float(poly[:, 0].min()), float(poly[:, 0].max()))
     pts = [tuple(p) for p in poly]
     for sign in (+1, -1):
         out: list[tuple[float, float]] = []
@@ -173,6 +178,7 @@ class HandWorld:
         self._statics: list[pymunk.Shape] = []
         self._static_targets: list[Cylinder | Prism] = []
         self._boxes: tuple[list[Solid], np.ndarray] | None = None  # _near_solids' world bounding boxes
+        self._footprints: dict[int, np.ndarray] = {}  # _arm_poly's footprints as arrays, by id
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
         self._tips: list[bool] = [False] * 4   # LF LB RF RB, from the last physics step
@@ -237,9 +243,17 @@ class HandWorld:
         self.space.add(self.hand_body, self.finger_shape, self.palm_shape, self.target_body, self.servo_spring)
 
     def _arm_poly(self, s: Solid) -> np.ndarray | None:
+        """Its footprint in the arm frame: world_to_arm on every vertex at once (the same
+        operations in the same order, so the same numbers)."""
         if s.footprint is None:
             return None
-        return np.array([world_to_arm(self.pose, p) for p in s.footprint])
+        fp = self._footprints.get(id(s))
+        if fp is None:
+            fp = self._footprints[id(s)] = np.array(s.footprint, dtype=float)
+        x, y, th = self.pose
+        c, sn = math.cos(th), math.sin(th)
+        dx, dy = fp[:, 0] - x, fp[:, 1] - y
+        return np.column_stack((c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy))
 
     def _near_solids(self) -> list[Solid]:
         """The static solids that can matter to the side view at the current pose: those
