@@ -49,10 +49,14 @@ level Interlock {
   # space -- so the arm "ends up pawing at empty air", and POINT holds the base while it
   # does: in the office (seed 1, 300 s) the robot stood for its last 120 s with the arm
   # out.  SIGHT keeps a parked arm parked unless a can was seen within the last two scans
-  # (STARE's `recent`) or the fingers are closed (carrying: the release at the deposit
-  # site).  An arm already out is left to finish.
+  # (STARE's `recent`), or the fingers are closed (carrying) and the base has stood still
+  # for `settle`: the release at the deposit site, where LIMBO's halt "persists
+  # indefinitely and eventually releases the arm interlock" (§5.3) -- not at each
+  # BALK stop while ORIENT turns the robot at a door.  An arm already out is left to
+  # finish.
   module sight -> arm {
-    when at_home and not vision::recent and not closed
+    param settle = 10 s
+    when at_home and not vision::recent and not (closed and held(translate == Drive.hold, settle))
     output stop
   }
 }

@@ -79,7 +79,10 @@ level Strategic {
   # seed 7, 300 s: 134 rises of `door`, 63 of `at_door` held 1 s, 12 held 4 s).
   module lost -> hand {
     param hold = 90 s
-    mode retrig for hold set when rise(at_door) and not from_home
+    # renew = 1: the seed's renewal at every door on the way home.  0 (not in TR 1151):
+    # LOST acts only outbound, with the fingers open; see docs/creature.md for why.
+    param renew : u8 = 0
+    mode retrig for hold set when rise(at_door) and not from_home and (renew == 1 or not inbound)
     when mode
     output close
   }

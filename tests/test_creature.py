@@ -71,17 +71,19 @@ def test_swivel_turns_the_base_only_with_the_arm_out(backend, in_yard, turn):
     assert 70 in r.present("swivel::twist") and (70 in r.present("yard")) == bool(in_yard)
 
 
-@pytest.mark.parametrize("can_seen,sep,frozen", [(0, 68, True), (1, 68, False), (0, 42, False)])
-def test_sight_keeps_the_parked_arm_parked_unless_a_can_was_seen_or_the_hand_is_closed(backend, can_seen, sep,
-                                                                                        frozen):
-    """SIGHT (not in TR 1151, §4.3's proposal): the base still for over 2 s (TUCK has let go), the
-    arm at home: with no can seen and the fingers open the arm gets `stop` from SIGHT; a
-    can seen (the last two scans), or the fingers closed (carrying, the deposit site), and
-    the arm's own chain (ENGARDE) deploys it."""
+@pytest.mark.parametrize("can_seen,sep,settle,frozen", [(0, 68, None, True), (1, 68, None, False),
+                                                        (0, 42, None, True), (0, 42, "1 s", False)])
+def test_sight_keeps_the_parked_arm_parked_unless_a_can_was_seen_or_it_is_time_to_deposit(backend, can_seen, sep,
+                                                                                         settle, frozen):
+    """SIGHT (not in TR 1151, §4.3's proposal): the base still for over 2 s (TUCK has let
+    go), the arm at home: with no can seen the arm gets `stop` from SIGHT; a can seen (the
+    last two scans) and the arm's own chain (ENGARDE) deploys it; the fingers closed
+    (carrying) deploy it once the base has been still for `settle` (10 s; 1 s here)."""
     n = 240
     stim = {"at_home": 1, "in_yard": 1, "sep": sep, "ir_bottom": ring(7, 8), "can.seen": can_seen, "can.x": 0,
             "can.y": 0, "can.disparity": 0}  # a wall behind: LIMBO holds the base still
-    r = run(herbert(), piecewise(n, {0: stim}), backend)
+    c = herbert() if settle is None else compile_path(CIRCUITS / "herbert.hb", {"sight.settle": settle})
+    r = run(c, piecewise(n, {0: stim}), backend)
     assert r.at("translate", 235) == "hold" and 235 not in r.present("tuck")
     assert (235 in r.present("sight")) == frozen
     assert (r.at("arm", 235) == "stop") == frozen
@@ -214,11 +216,11 @@ def test_lost_closes_the_hand_at_a_door_not_approached_from_home(backend, headin
 
 
 def test_lost_is_renewed_at_each_door_and_yields_to_deposit(backend):
-    """"At each door on the way home, the monostable inside LOST is reset and the hand
-    remains closed"; at home "DEPOSIT opens the fingers to release the can".  A door is
-    one arrival: the second here comes 1.2 s after the first sighting ended (past
-    `nearby`, 1 s)."""
-    c = compile_path(CIRCUITS / "strategic.hb", {"lost.hold": "1 s"})
+    """The seed's LOST (`renew` = 1): "At each door on the way home, the monostable inside
+    LOST is reset and the hand remains closed"; at home "DEPOSIT opens the fingers to
+    release the can".  A door is one arrival: the second here comes 1.2 s after the first
+    sighting ended (past `nearby`, 1 s)."""
+    c = compile_path(CIRCUITS / "strategic.hb", {"lost.hold": "1 s", "lost.renew": "1"})
     n = 3 * HZ
     seq = {0: scan(DOOR, 128, CLOSED), 10: scan(0, 128, CLOSED), 130: scan(DOOR, 128, CLOSED),
            140: scan(0, 128, CLOSED)}
@@ -229,6 +231,17 @@ def test_lost_is_renewed_at_each_door_and_yields_to_deposit(backend):
     seq[180] = {"wrist": 1}
     r = run(c, piecewise(n, seq), backend)
     assert r.at("hand", 185) == "open" and 185 in r.present("deposit") and 185 in r.present("lost")
+
+
+def test_lost_acts_only_outbound_by_default(backend):
+    """`renew` = 0 (not in TR 1151): with the fingers closed (carrying, or closed by an
+    earlier LOST) a door approached from the wrong side does not start LOST; with them
+    open it does."""
+    c = compile_path(CIRCUITS / "strategic.hb", {"lost.hold": "1 s"})
+    n = HZ
+    for sep, fires in ((CLOSED, False), (OPEN, True)):
+        r = run(c, piecewise(n, {0: scan(0, 128, sep), 10: scan(DOOR, 128, sep), 20: scan(0, 128, sep)}), backend)
+        assert bool(r.present("lost")) == fires
 
 
 def test_lost_counts_a_flickering_door_once(backend):
