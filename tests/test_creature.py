@@ -290,6 +290,12 @@ def test_collect_counts_a_can_carried_home_and_not_one_dropped_on_the_way():
     assert m["delivered"] == 0 and FAILURES[m["failure"]] == "carried_not_home"
 
 
+def test_collect_counts_an_arm_held_by_sight_as_parked():
+    from herbertc.experiment.creature import _phase
+    assert _phase("-", "sight", "hug[3]", "trek") == "search"
+    assert _phase("-", "engarde", "point", "point") == "grope"
+
+
 def test_collect_and_homing_are_registered():
     from herbertc.experiment import registry
     assert {"collect", "homing"} <= set(registry.names())

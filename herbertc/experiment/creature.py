@@ -33,6 +33,7 @@ HOME_RADIUS = 4 * FOOT   # the home zone: within 4 ft of the scenario's home pos
 PHASES = ("search", "align", "grope", "travel", "deposit")
 FAILURES = ("delivered", "never_sighted", "never_groped", "never_grasped", "carried_not_home", "released_away")
 SEEK = ("align", "approach", "stare")
+PARKED = ("tuck", "sight")  # the arm's winners that hold it parked
 HOMING_COMPONENT = 500   # Generator stream id: [seed, HOMING_COMPONENT] jitters the homing start
 
 
@@ -78,10 +79,10 @@ def collect_trial(exp: Experiment, seed: int, variant, backend: str) -> Creature
 
 
 def _phase(holding: str, arm: str, rot: str, tr: str) -> str:
-    """What the robot is doing on one tick.  The arm is "out" when TUCK is not the arm's
-    winner (Lock lets it go only with the base still)."""
+    """What the robot is doing on one tick.  The arm is "out" when neither TUCK nor SIGHT
+    (the interlocks that keep it parked) is the arm's winner."""
     carrying = holding != "-"
-    arm_out = arm != "tuck"
+    arm_out = arm not in PARKED
     if carrying:
         return "deposit" if arm_out else "travel"
     if arm_out:
@@ -149,7 +150,7 @@ register(Experiment(
                 "a can is delivered when released within 4 ft of the home pose (room A's south wall) after being "
                 "picked up outside it; success: at least one delivered.  Phases per tick: carrying with the arm "
                 "tucked = travel, carrying with the arm out = deposit, the arm out = grope, Seek driving the "
-                "base = align, else search.  failure: index into "
+                "base = align, else search (TUCK or SIGHT winning the arm: parked).  failure: index into "
                 + ", ".join(FAILURES) + ".",
     trial=collect_trial,
     units={**{f"{p}_s": "s" for p in PHASES}, "per_hour": "1/h"}))
