@@ -80,7 +80,11 @@ level Strategic {
   module lost -> hand {
     param hold = 90 s
     # renew = 1: the seed's renewal at every door on the way home.  0 (not in TR 1151):
-    # LOST acts only outbound, with the fingers open; see docs/creature.md for why.
+    # LOST acts only outbound, with the fingers open -- carrying a can the fingers are
+    # closed on it whatever LOST does; renewal only prolongs an empty hand's return, and
+    # in the office furniture legs read as doors and kept renewing it.  Measured effect
+    # mixed (300 s runs, changed together with SIGHT's settle: LOST drove the hand 248 ->
+    # 183 s on seed 2, 247 -> 272 s on seed 7); docs/creature.md.
     param renew : u8 = 0
     mode retrig for hold set when rise(at_door) and not from_home and (renew == 1 or not inbound)
     when mode
