@@ -184,7 +184,9 @@ def test_inserted_nodes_sit_where_the_statement_says(tmp_path):
 # ---------------------------------------------------------------- the whole creature
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_robot_file_composes_hand_and_navigation(backend):
-    c = compile_path(CIRCUITS / "herbert.hb")
+    # the seed's LOST, renewed at each door on the way home (strategic.hb's default acts
+    # only outbound; tests/test_creature.py checks that)
+    c = compile_path(CIRCUITS / "herbert.hb", {"lost.renew": "1"})
     assert c.levels["Strategic"] == ["orient", "balk", "lost"]
     assert {"Grip", "Cradle", "Stall", "Avoid", "Thigmo"} <= set(c.levels)
     from herbertc.interface_of import interface
