@@ -130,8 +130,58 @@ def test_check_hardware_warns_with_the_numbers(monkeypatch):
     rc, _, err = cli("check", "--hardware", NAV)
     assert rc == 0
     assert "warning[W0901]: board Avoid (6301) is over budget: 2 hardware suppressor nodes > 1" in err
+    # like every diagnostic: the source line and a caret under the board's first module
+    first = err.splitlines()[:3]
+    line_no = int(first[0].split(":")[1])
+    assert first[1].strip().startswith(f"{line_no} | ") and first[1].split("| ", 1)[1] == \
+        (ROOT / NAV).read_text().splitlines()[line_no - 1]
+    assert first[2].strip().startswith("| ") and "^" in first[2]
     rc, _, err = cli("check", NAV)
     assert "W0901" not in err
+
+
+def test_minus_p_sets_a_board_types_limits(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    # the built-in 6301 (every board no declaration types): three suppressors clear every board ...
+    rc, _, err = cli("check", "--hardware", "-P", "board.6301.suppressors=3", NAV)
+    assert rc == 0 and cli("check", "--hardware", NAV)[2].count("W0901") == 3 and "W0901" not in err
+    # ... and 60 bytes of RAM puts Avoid and Thigmo over (Stall needs fewer)
+    rc, _, err = cli("check", "--hardware", "-P", "board.6301.suppressors=3", "-P", "board.6301.ram=60", NAV)
+    over = [ln.split("warning[W0901]: ")[1] for ln in err.splitlines() if "W0901" in ln]
+    assert [o.split(" is over")[0] for o in over] == ["board Avoid (6301)", "board Thigmo (6301)"]
+    assert all(o.endswith("bytes of state > 60 bytes of RAM") for o in over)
+    # a declared type's limit, over its declaration's: reflexes (big6301) now over 1 byte of RAM
+    f = declared_nav(tmp_path)
+    rc, _, err = cli("check", "--hardware", "-P", "board.big6301.ram=1", str(f))
+    assert "board reflexes (big6301) is over budget: " in err and "bytes of state > 1 bytes of RAM" in err
+    import herbertc
+    c = herbertc.load(f, params={"board.big6301.ram": 1, "board.6301.ops": 7})
+    t = partition(c.ir).boards["reflexes"].type
+    assert (t.ram_bytes, t.serial_in) == (1, 4)  # -P over the declaration, the declaration over §2.3
+    assert partition(c.ir).boards["wall"].type.ops_per_packet == 7
+    assert herbertc.load(f).params == c.params  # no run-time parameter changed
+
+
+@pytest.mark.parametrize("flag, message", [
+    ("board.big6031.ram=1", "-P board.big6031.ram: the circuit has no board type 'big6031'\n"
+                            "  help: did you mean 'big6301'?"),
+    ("board.big6301.rma=1", "-P board.big6301.rma: a board type has no limit 'rma'\n  help: did you mean 'ram'?"),
+    ("board.big6301.ram=0", "-P board.big6301.ram=0: a board's limit is a positive integer"),
+    ("board.big6301.ram=lots", "-P board.big6301.ram=lots: a board's limit is a positive integer"),
+])
+def test_minus_p_on_a_board_limit_rejects_mistakes_clearly(tmp_path, flag, message):
+    rc, _, err = cli("check", "--hardware", "-P", flag, str(declared_nav(tmp_path)))
+    assert rc == 2 and err.startswith("error[E0601]: " + message) and "Traceback" not in err
+
+
+def test_budget_warnings_of_a_circuit_given_as_text_show_its_line_and_caret():
+    import herbertc
+    text = (ROOT / "tests/bad/board-01-unknown-level.hb").read_text().replace("Wandr", "Wander")
+    text += "board type tiny { ram = 1 }\nboard back : tiny { modules back }\n"
+    problems, rendered = herbertc.api.board_warnings(herbertc.load(text))
+    assert [p.code for p in problems] == ["W0901"] and problems[0].file == "<string>"
+    assert rendered.startswith("<string>:10:1: warning[W0901]: board back (tiny) is over budget: ")
+    assert "    10 | board back : tiny { modules back }\n       | ^" in rendered
 
 
 def test_info_shows_the_partition_and_diagram_draws_boards(monkeypatch):
@@ -192,6 +242,31 @@ def test_no_skew_infinite_baud_is_the_synchronous_run(circuit, stim, ticks):
     n = ticks or s.length
     for i, inp in enumerate(s.ticks(n)):
         assert hw.step(inp) == ref.step(inp), f"tick {i}"
+
+
+def test_the_shipped_navigations_limit_run_departs_first_where_a_board_hears_its_own_chain():
+    """The shipped navigation.hb's PERSIST reads `rotate`, whose chain its own board Avoid
+    feeds: Avoid hears this tick's command only after it has sent its part of it, so in the
+    limit the first wire to differ from the synchronous run is a tap reader's, at tick 61
+    (docs/multiprocessor.md, "Taps that close a loop"); every module and monostable agrees before."""
+    c = compile_path(ROOT / "circuits/navigation.hb")
+    s = load_stimulus(str(ROOT / "circuits/stimuli/navigation-space.toml"), interface(c))
+    ref = make_controller(c, "ref", c.param_values)
+    hw = HardwareController(c, HardwareConfig(skew=0, phase=False, baud=math.inf, suppressor_s=0.025), c.param_values)
+    at = {col.name: i for i, col in enumerate(hw.columns)}
+    wires = [(i, col.name) for i, col in enumerate(ref.columns) if col.group in ("module", "mono")]
+    first = None
+    for t, inp in enumerate(s.ticks(70)):
+        ref.step(inp), hw.step(inp)
+        a, b = ref.probe(), hw.probe()
+        differ = [name for i, name in wires if (a[i] or 0) != (b[at[name]] or 0)]
+        if differ:
+            first = (t, differ)
+            break
+    assert first == (61, ["persist_right.mode"])
+    assert c.graph.has_edge(c.actuators["rotate"].key, c.monostables["persist_right.mode"].key)  # a tap
+    assert partition(c).board_of_module("persist_right") == "Avoid"
+    assert any(h.board == "Avoid" and c.nodes[h.node].target == "rotate" for h in partition(c).hardware())
 
 
 def test_skew_and_slow_links_change_the_run(nav):
@@ -278,11 +353,25 @@ needs_cc = pytest.mark.skipif(c_backend_available() is not None, reason=str(c_ba
 HARNESS_RUNS = [(c, s, None) for c, s, _ in LIMIT_RUNS if "herbert.hb" not in c] + [
     ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None),  # the shipped one: taps
     ("circuits/hand.hb", "circuits/stimuli/hand-crush.csv", None),
-    ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None)]
+    ("circuits/snail.hb", "circuits/stimuli/snail-shore.csv", None),
+    # 1.2 s of TAIL turning the robot round (100 Hz, 8 boards): the reference boards take
+    # about a second of wall time per 2 ticks here; 200 ticks measured identical too
+    ("circuits/herbert.hb", "circuits/stimuli/herbert-door.toml", 120)]
+SHIPPED = sorted(f"circuits/{p.name}" for p in (ROOT / "circuits").glob("*.hb"))
+
+
+def test_the_harness_runs_cover_every_shipped_stimulus():
+    """Done-when of #21: the boards' C matches `simulate --hardware` on every shipped
+    circuit and stimulus; a new stimulus under circuits/stimuli/ must join HARNESS_RUNS."""
+    stimuli = sorted(f"circuits/stimuli/{p.name}" for p in (ROOT / "circuits" / "stimuli").iterdir()
+                     if p.suffix in (".toml", ".csv"))
+    assert sorted(s for c, s, _ in HARNESS_RUNS if c != NAV) == stimuli
+    assert {c for c, _, _ in HARNESS_RUNS} - {NAV} <= set(SHIPPED)
 
 
 @needs_cc
-@pytest.mark.parametrize("circuit", [NAV, "circuits/navigation.hb", "circuits/snail.hb", "circuits/hand.hb"])
+@pytest.mark.parametrize("circuit", [NAV, *[pytest.param(c, marks=pytest.mark.long) if c == "circuits/vision.hb" else c
+                                             for c in SHIPPED]])
 def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, monkeypatch):
     import subprocess
     from herbertc.backend_c.build import find_compiler
@@ -290,8 +379,8 @@ def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, m
     rc, out, err = cli("compile", circuit, "--backend", "c", "--per-board", "-o", str(tmp_path))
     assert rc == 0, err
     manifest = json.loads((tmp_path / "boards.json").read_text())
-    units = sorted(tmp_path.glob("*.c"))
-    assert len(units) == len(manifest["boards"]) + 1  # one per board, and hb_serial.c
+    units = sorted(u for u in tmp_path.glob("*.c") if u.name != "hb_host.c")
+    assert len(units) == len(manifest["boards"]) + 2  # one per board, the motor controllers', hb_serial.c
     for unit in units:
         text = unit.read_text()
         for banned in ("malloc", "printf", "<stdio.h>", "<stdlib.h>"):
@@ -300,6 +389,10 @@ def test_per_board_c_is_freestanding_and_builds_with_werror(circuit, tmp_path, m
                             "-ffreestanding", "-c", str(unit), "-o", str(tmp_path / (unit.stem + ".o"))],
                            capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
+    # the host harness is a host program (stdio, libm), built and linked with the boards
+    r = subprocess.run([find_compiler(), "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic",
+                        "-o", str(tmp_path / "host"), *map(str, tmp_path.glob("*.c")), "-lm"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
 
 
 @needs_cc
@@ -313,6 +406,62 @@ def test_the_firmware_harness_is_bit_identical_to_simulate_hardware(circuit, sti
     for i, inp in enumerate(s.ticks(ticks or s.length)):
         assert fw.step(inp) == ref.step(inp), f"tick {i}"
         assert fw.probe() == ref.probe(), f"tick {i}"
+
+
+def run_c_host(c, cfg: HardwareConfig, ticks: list, tmp_path) -> list[str]:
+    """Write the boards' C and hb_host.c for `cfg`, build them, feed `ticks` (sensor dicts)."""
+    import subprocess
+    from herbertc.backend_c.build import find_compiler
+    from herbertc.hardware.firmware import write_per_board
+    from herbertc.runtime.stimulus import fields_of
+    write_per_board(c, tmp_path, cfg)
+    host = tmp_path / "host"
+    subprocess.run([find_compiler(), "-std=c99", "-O2", "-Wall", "-Werror", "-o", str(host),
+                    *map(str, sorted(tmp_path.glob("*.c"))), "-lm"], check=True)
+    fields = list(fields_of(interface(c)))
+    rows = "".join(" ".join(str(int(t.get(f, 0))) for f in fields) + "\n" for t in ticks)
+    return subprocess.run([str(host)], input=rows, capture_output=True, text=True, check=True).stdout.splitlines()
+
+
+HOST_RUNS = [(c, s, n, HardwareConfig(seed=11)) for c, s, n in HARNESS_RUNS if "herbert.hb" not in c] + [
+    ("circuits/hand.hb", "circuits/stimuli/hand-deposit.toml", None,
+     HardwareConfig(seed=3, skew=0.0, phase=False, baud=math.inf)),  # the limit
+    ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None, HardwareConfig(seed=5, skew=0.1, baud=1200.0))]
+
+
+@needs_cc
+@pytest.mark.parametrize("circuit,stim,ticks,cfg", HOST_RUNS)
+def test_the_c_host_harness_is_bit_identical_to_simulate_hardware(circuit, stim, ticks, cfg, tmp_path):
+    """hb_host.c (the boards' C linked with a C event loop) prints, per tick, the actuators'
+    commands and every line's arrival: the same as simulate --hardware for the same config."""
+    c = compile_path(ROOT / circuit)
+    s = load_stimulus(str(ROOT / stim), interface(c))
+    inputs = list(s.ticks(ticks or s.length))
+    got = run_c_host(c, cfg, inputs, tmp_path)
+    hw = HardwareController(c, cfg, c.param_values)
+    lines = sorted(hw.p.lines.values(), key=lambda ln: ln.name)
+    acts = [a.name for a in c.actuators.values() if a.driver is not None or a.wire_drivers]
+    assert len(got) == len(inputs)
+    arrived = 0
+    for i, inp in enumerate(inputs):
+        cmd, arr = hw.step(inp), hw.arrivals()
+        arrived += sum(v is not None for v in arr.values())
+        want = " ".join(str(cmd[a]) for a in acts) + " |" + "".join(
+            " -" if arr[ln.key] is None else f" {arr[ln.key]}" for ln in lines)
+        assert got[i] == want, f"tick {i}"
+    assert arrived > 0  # packets did cross
+
+
+@needs_cc
+def test_the_c_host_harness_rejects_a_short_row(tmp_path):
+    import subprocess
+    c = compile_text(TAPPED)
+    run_c_host(c, HardwareConfig(), [], tmp_path)
+    r = subprocess.run([str(tmp_path / "host")], input="1\n\n", capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr == ("<stdin>:2: error: expected 1 integers (the sensor fields, "
+                                              "`--fields`), found 0\n")
+    r = subprocess.run([str(tmp_path / "host"), "--fields"], capture_output=True, text=True)
+    assert r.stdout == "go | drive lamp | forward shine\n"
 
 
 @needs_cc
@@ -405,3 +554,66 @@ def test_per_board_c_carries_the_shipped_circuits_taps(circuit, tmp_path, monkey
     avoid = json.loads((tmp_path / "boards.json").read_text())["boards"]["Avoid"]
     head = compile_path(ROOT / circuit).actuators["translate"].driver.id  # the cable into translate's motor
     assert head in [r["line"] for r in avoid["receivers"]]
+
+
+# ------------------------------------------------------------------ node taps across boards
+NODE_TAPPED = """circuit ntap
+clock 10 Hz
+sensor a : bit
+sensor b : bit
+type Dir = enum { stay, left, right }
+actuator rotate : Dir idle stay
+actuator seen : Dir idle stay
+level Low {
+  module low -> rotate { when b output left }
+  module flip -> rotate { when a  output right }
+}
+rotate <- flip > low hold 300 ms
+level Watch { module mirror -> seen { output rotate@flip } }
+"""
+NODE_TAP_A = [0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0]
+NODE_TAP_B = [1, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0, 1, 0]
+
+
+def test_a_node_tap_across_boards_is_the_nodes_cable_and_the_limit_is_the_synchronous_run():
+    """Watch's mirror reads rotate@flip, computed in Low's software: Watch listens on that
+    node's cable, so on boards with no skew and infinite baud it reads what it reads on one tick."""
+    c = compile_text(NODE_TAPPED)
+    p = partition(c)
+    line = p.lines[c.nodes["rotate.S_flip"].key]
+    assert line.src == Sw("Low") and Sw("Watch") in line.dests and p.order() == ["Low", "Watch"]
+    s = load_stimulus_columns(c, {"a": NODE_TAP_A, "b": NODE_TAP_B})
+    ref = make_controller(c, "ref", c.param_values)
+    hw = HardwareController(c, HardwareConfig(skew=0, phase=False, baud=math.inf, suppressor_s=0.05), c.param_values)
+    got = [(ref.step(inp), hw.step(inp)) for inp in s.ticks(len(NODE_TAP_A))]
+    assert [a for a, _ in got] == [b for _, b in got]
+    seen = [a["seen"] for a, _ in got]
+    assert {1, 2} <= set(seen)  # it saw both winners (left, right)
+    # on slow links it hears the node's packets later, not never
+    slow = HardwareController(c, HardwareConfig(seed=1, baud=300.0), c.param_values)
+    late = [slow.step(inp)["seen"] for inp in s.ticks(len(NODE_TAP_A))]
+    assert late != seen and set(late) - {0}
+
+
+def test_a_node_tap_the_boards_cannot_carry_is_an_error_at_the_tap(tmp_path, monkeypatch):
+    # t1's node is inside Top's hardware suppressor (t2 > t1 over Low's low): it has no cable
+    src = NODE_TAPPED.replace("rotate <- flip > low hold 300 ms", "rotate <- t2 > t1 > flip > low") \
+        .replace("level Watch", "level Top {\n  module t1 -> rotate { when a output right }\n"
+                 "  module t2 -> rotate { when b output stay }\n}\nlevel Watch") \
+        .replace("rotate@flip", "rotate@t1")
+    f = tmp_path / "ntap.hb"
+    f.write_text(src)
+    stim = tmp_path / "s.csv"
+    stim.write_text("tick,a,b\n0,1,0\n1,0,1\n")
+    rc, _, err = cli("simulate", str(f), "--stimulus", str(stim), "--hardware")
+    line_no = src.splitlines().index("level Watch { module mirror -> seen { output rotate@t1 } }") + 1
+    assert rc != 0 and "Traceback" not in err
+    assert err.startswith(f"{f}:{line_no}:46: error: board Watch: mirror reads rotate@t1 (node rotate.S_t1): "
+                          "rotate.S_t1 is inside the hardware suppressor of board Top"), err
+    assert f"{line_no:>6} | level Watch {{ module mirror -> seen {{ output rotate@t1 }} }}" in err and "^" in err
+    assert "  help: tap the hardware node's output (rotate@t2)" in err
+    # per-board firmware refuses every node tap, at the tap, with what to do instead
+    f.write_text(NODE_TAPPED)
+    rc, _, err = cli("compile", str(f), "--backend", "c", "--per-board", "-o", str(tmp_path / "fw"))
+    assert rc != 0 and err.startswith(f"{f}:13:46: error: board Watch: mirror reads rotate@flip ") and "per-board firmware" in err
+    assert "help: compile the whole circuit" in err
