@@ -71,10 +71,22 @@ level Strategic {
   # ... At each door on the way home, the monostable inside LOST is reset and the hand
   # remains closed."  On the way home the robot heads toward home, so at every door it is
   # not coming from home and the monostable is renewed.  The length must span the walk
-  # to the next door (not in TR 1151: 90 s chosen).
+  # to the next door (not in TR 1151: 90 s chosen).  "Every time the robot approaches a
+  # door" is one event per arrival: the rise of the held sighting `at_door`, not of each
+  # flicker of the detector.  Standing at home just past the door (LIMBO's halt) the
+  # robot keeps the door in view, and the raw detector flickers with the beams: on each
+  # flicker's rise LOST was renewed and the empty hand stayed closed for good (office
+  # seed 7, 300 s: 134 rises of `door`, 63 of `at_door` held 1 s, 12 held 4 s).
   module lost -> hand {
     param hold = 90 s
-    mode retrig for hold set when rise(door) and not from_home
+    # renew = 1: the seed's renewal at every door on the way home.  0 (not in TR 1151):
+    # LOST acts only outbound, with the fingers open -- carrying a can the fingers are
+    # closed on it whatever LOST does; renewal only prolongs an empty hand's return, and
+    # in the office furniture legs read as doors and kept renewing it.  Measured effect
+    # mixed (300 s runs, changed together with SIGHT's settle: LOST drove the hand 248 ->
+    # 183 s on seed 2, 247 -> 272 s on seed 7); docs/creature.md.
+    param renew : u8 = 0
+    mode retrig for hold set when rise(at_door) and not from_home and (renew == 1 or not inbound)
     when mode
     output close
   }
