@@ -18,7 +18,7 @@ def port_type(t: Type) -> PortType:
     if isinstance(t, TwoWireT):
         return PortType("twowire", 2, t.wires)
     if isinstance(t, GradedT):  # the raw fixed-point counts (a dual bundle: L above R), docs/semantics.md
-        return PortType("uint", t.width)
+        return PortType("graded", t.width, t.wires or (), frac=t.frac)
     if isinstance(t, RecordT):
         return PortType("record", 0, (), tuple((n, port_type(ft)) for n, ft in t.fields))
     raise TypeError(t)

@@ -9,6 +9,10 @@ Format (the [sensors] / [actuators] tables of a robot file, e.g. world/robots/he
     translate = "base.translate"   # enum labels map to device commands by name ...
     rotate = { device = "base.rotate", labels = { cw = "right", ccw = "left" } }  # ... or explicitly
 
+A graded dual bundle (`type Steer = graded { left, right }`, TR 1151 §6.4) binds the same
+way, its two bundles named like labels, to a device that takes a rate (base.rotate):
+the device gets d = sign(first) * L + sign(second) * R in [-1, 1] (docs/graded.md).
+
 `bind(binding, interface, devices)` checks everything before a run -- a circuit sensor
 with no device, a device nobody has, a width the device cannot fill, an enum label the
 device does not understand -- and raises a `BindingError` naming both sides.
@@ -105,6 +109,9 @@ def _type_text(t: PortType) -> str:
         return "bit"
     if t.kind in ("enum", "twowire"):
         return f"{t.kind} {{{', '.join(t.labels)}}}"
+    if t.kind == "graded":
+        bits = "" if t.frac == 15 else f"[{t.frac}]"
+        return f"graded{bits}" + (f" {{{', '.join(t.labels)}}}" if t.labels else "")
     return f"{t.kind}{t.width}"
 
 
@@ -117,10 +124,27 @@ class BoundSensor:
 
 
 @dataclass(frozen=True)
+class GradedDrive:
+    """A graded dual bundle's counts as the device's rate: d = s_hi * L + s_lo * R, clamped to [-1, 1]."""
+    frac: int
+    sign_hi: int  # the first-declared bundle (L, the counts above bit frac + 1)
+    sign_lo: int
+
+    def codes(self) -> int:
+        return 1 << (2 * self.frac + 2)
+
+    def rate(self, code: int) -> float:
+        one = 1 << self.frac
+        hi, lo = code >> (self.frac + 1), code & ((1 << (self.frac + 1)) - 1)
+        return max(-1.0, min(1.0, (self.sign_hi * hi + self.sign_lo * lo) / one))
+
+
+@dataclass(frozen=True)
 class BoundActuator:
     name: str
     device: ActuatorDevice
-    commands: tuple[str, ...]  # device command for each command code (index = code)
+    commands: tuple[str, ...]  # device command for each command code (index = code); () when graded
+    graded: GradedDrive | None = None
 
 
 @dataclass(frozen=True)
@@ -190,6 +214,9 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
             if label not in t.labels:
                 raise err(f"the binding maps label '{label}' of actuator '{name}', which the circuit "
                           f"does not declare (labels: {', '.join(t.labels)})", key)
+        if t.kind == "graded":
+            actuators.append(BoundActuator(name, dev, (), _graded_drive(err, name, t, ab, dev, key, command_for)))
+            continue
         if t.kind == "enum":
             commands = tuple(command_for(lb) for lb in t.labels)
         elif t.kind == "twowire":
@@ -201,6 +228,23 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
                       f"commands ({', '.join(dev.commands)}): declare it as an enum", key)
         actuators.append(BoundActuator(name, dev, commands))
     return BoundRobot(tuple(sensors), tuple(actuators))
+
+
+def _graded_drive(err, name: str, t: PortType, ab: ActuatorBinding, dev: ActuatorDevice, key: str,
+                  command_for) -> GradedDrive:
+    if dev.rate is None:
+        raise err(f"circuit actuator '{name}' is {_type_text(t)}; device '{ab.device}' takes only the "
+                  f"commands {', '.join(dev.commands)}, not a rate", key,
+                  "bind it to a device that takes a rate (base.rotate), or declare the actuator as an enum")
+    if not t.labels:
+        raise err(f"circuit actuator '{name}' is {_type_text(t)}, a strength without a direction; "
+                  f"device '{ab.device}' takes a signed rate", key,
+                  f"declare a dual bundle: type Steer = graded {{ {', '.join(sorted(dev.rate_signs))} }}")
+    signs = [dev.rate_signs.get(command_for(lb), 0) for lb in t.labels]
+    if sorted(signs) != [-1, 1]:
+        raise err(f"the bundles {', '.join(t.labels)} of circuit actuator '{name}' must mean the two "
+                  f"directions of device '{ab.device}' ({', '.join(sorted(dev.rate_signs))})", key)
+    return GradedDrive(t.frac, signs[0], signs[1])
 
 
 def _toml_key(name: str) -> str:

@@ -162,9 +162,15 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
                 if a.name not in outputs:
                     raise BindingError(f"controller returned no command for actuator '{a.name}'")
                 code = int(outputs[a.name])
-                if not 0 <= code < len(a.commands):
+                n_codes = a.graded.codes() if a.graded is not None else len(a.commands)
+                if not 0 <= code < n_codes:
                     raise BindingError(f"controller sent code {code} to actuator '{a.name}', "
-                                       f"which has {len(a.commands)} commands")
+                                       f"which has {n_codes} commands")
+                if a.graded is not None:  # §6.4: the dual bundle's D as the device's rate
+                    rate = a.graded.rate(code)
+                    commands[a.name] = f"{rate:+.4f}"
+                    a.device.rate(rate)  # type: ignore[misc]  # bind() checked it
+                    continue
                 commands[a.name] = a.commands[code]
                 a.device.apply(a.commands[code])
             drivers = dict(controller.drivers()) if has_drivers else None

@@ -5,7 +5,8 @@ A controller is anything with `reset()` and `step(inputs) -> outputs`:
   outputs: {actuator name: int}           the actuator's command code this tick
 Command codes: an enumeration's label index (declaration order), a two-wire bundle's
 wires packed first-declared-wire-high (hand {open, close}: open=0b10, close=0b01,
-stay=0b11).  The actuator's idle behaviour is already applied by the circuit, so an
+stay=0b11), a graded command's fixed-point counts (a dual bundle: L << (frac + 1) | R,
+docs/semantics.md "Graded values").  The actuator's idle behaviour is already applied by the circuit, so an
 output is always a command.
 """
 from __future__ import annotations
@@ -16,10 +17,11 @@ from typing import Mapping, Protocol
 
 @dataclass(frozen=True)
 class PortType:
-    kind: str  # "bit" | "uint" | "sint" | "bits" | "record" | "enum" | "twowire"
+    kind: str  # "bit" | "uint" | "sint" | "bits" | "record" | "enum" | "twowire" | "graded"
     width: int = 1
-    labels: tuple[str, ...] = ()  # enum labels, or two-wire wire names
+    labels: tuple[str, ...] = ()  # enum labels, two-wire wire names, or a graded dual bundle's two bundles
     fields: tuple[tuple[str, "PortType"], ...] = ()  # record fields
+    frac: int = 0  # graded: fraction bits (one = 2**frac)
 
     def label(self, code: int) -> str:
         """Human name of a command code (enum label; two-wire wire set)."""

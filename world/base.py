@@ -23,6 +23,12 @@ Figures (TR 1151 gives none for the base's speeds; chosen and why):
   back 0.15 m/s; translation acceleration 0.4 m/s^2 (0.5 s to full speed).
   turn 25 deg/s, angular acceleration 250 deg/s^2 -> TR 1151's 5 deg minimum turn.
   command period 0.2 s (5 Hz), breakaway 0.03 s, backlash 0.5 deg.
+
+A graded rotate command (not in the seed: Herbert's base took three-valued commands;
+§6.4's graded arbitration needs a resource that takes a rate, docs/graded.md): a number
+d in [-1, 1] sets the turn speed to d * turn_speed (left positive), so d = +-1 is the
+switched left / right exactly.  It goes through the same latch (one command a period)
+and the same ramp, stiction and backlash.
 """
 from __future__ import annotations
 
@@ -59,15 +65,18 @@ class BaseSpec:
     stall_ratio: float = 0.3  # moving slower than this fraction of the drive = not moving
 
 
+Command = str | float  # a device word, or a graded rate in [-1, 1] (rotate only)
+
+
 class _Latch:
     """One resource's command line: a command holds for at least one period."""
 
     def __init__(self, hold: str) -> None:
-        self.active = hold
-        self.pending: str | None = None
+        self.active: Command = hold
+        self.pending: Command | None = None
         self.until = -math.inf
 
-    def request(self, cmd: str, t: float, period: float) -> None:
+    def request(self, cmd: Command, t: float, period: float) -> None:
         if cmd == self.active and self.pending is None:
             return
         if t >= self.until:
@@ -75,7 +84,7 @@ class _Latch:
         else:
             self.pending = None if cmd == self.active else cmd
 
-    def update(self, t: float, period: float) -> str:
+    def update(self, t: float, period: float) -> Command:
         if self.pending is not None and t >= self.until:
             self.active, self.pending, self.until = self.pending, None, t + period
         return self.active
@@ -101,8 +110,9 @@ class Base:
         self.stalled = False
 
     # -------------------------------------------------------------------- commands
-    def command(self, t: float, translate: str | None = None, rotate: str | None = None) -> None:
-        """Request commands at time t (device words: TRANSLATE / ROTATE; None = unchanged)."""
+    def command(self, t: float, translate: str | None = None, rotate: Command | None = None) -> None:
+        """Request commands at time t (device words: TRANSLATE / ROTATE, or a rotate rate in
+        [-1, 1]; None = unchanged)."""
         if translate is not None:
             self.translate.request(translate, t, self.spec.command_period)
         if rotate is not None:
@@ -114,10 +124,10 @@ class Base:
         s = self.spec
         tr = self.translate.update(t, s.command_period)
         ro = self.rotate.update(t, s.command_period)
-        v_target = self._v_of[tr]
+        v_target = self._v_of[str(tr)]
         self.v = _approach(self.v, v_target, s.accel * dt)
 
-        w_target = self._w_of[ro]
+        w_target = self._w_of[ro] if isinstance(ro, str) else max(-1.0, min(1.0, ro)) * s.turn_speed
         if self.w_motor == 0.0 and w_target != 0.0:
             self.stuck_for += dt  # stiction: the wheels hold until breakaway
             if self.stuck_for < s.breakaway:

@@ -8,7 +8,7 @@ their own devices in the same namespace.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Mapping
 
 
 @dataclass(frozen=True)
@@ -30,6 +30,11 @@ class ActuatorDevice:
     aliases: dict[str, str] = field(default_factory=dict)  # other words for the same commands
     doc: str = ""
     both: str | None = None  # a two-wire port's 0b11 (both wires) when it is not `hold`
+    # A device that also takes a graded command (TR 1151 §6.4): `rate(d)` with d in [-1, 1],
+    # d = the sum over its two bundles of sign(word) * strength; `rate_signs` gives each
+    # command word's sign (base.rotate: left +1, right -1, so d = L - R, the seed's D).
+    rate: Callable[[float], None] | None = None
+    rate_signs: Mapping[str, int] = field(default_factory=dict)
 
     def understand(self, label: str) -> str | None:
         """The device command an enum label means, or None."""

@@ -278,7 +278,8 @@ class OfficeWorld:
         out["base.translate"] = ActuatorDevice("base.translate", TRANSLATE, "hold", self._set_translate,
                                                TRANSLATE_ALIASES, "drive forward / back / hold")
         out["base.rotate"] = ActuatorDevice("base.rotate", ROTATE, "hold", self._set_rotate,
-                                            ROTATE_ALIASES, "turn left (CCW) / right / hold")
+                                            ROTATE_ALIASES, "turn left (CCW) / right / hold; graded: a rate",
+                                            rate=self._set_rotate_rate, rate_signs={"left": 1, "right": -1})
         return out
 
     def _set_translate(self, cmd: str) -> None:
@@ -286,3 +287,6 @@ class OfficeWorld:
 
     def _set_rotate(self, cmd: str) -> None:
         self.base.command(self.t, rotate=cmd)
+
+    def _set_rotate_rate(self, d: float) -> None:
+        self.base.command(self.t, rotate=d)
