@@ -175,8 +175,9 @@ def pack_world_run(seed: int, sc, r) -> WorldRun:
     """A cosim Result as the WorldRun the measures read."""
     col = r.columns.index
     a = np.array([[row[col("time_s")], row[col("x_m")], row[col("y_m")], row[col("heading_deg")]] for row in r.rows])
+    turn = col("driver_rotate" if "driver_rotate" in r.columns else "driver_steer")  # steer: graded (§6.4)
     return WorldRun(seed, a[:, 0], a[:, 1], a[:, 2], a[:, 3], r.contacts, list(r.touched),
-                    [row[col("driver_translate")] for row in r.rows], [row[col("driver_rotate")] for row in r.rows],
+                    [row[col("driver_translate")] for row in r.rows], [row[turn] for row in r.rows],
                     r.csv_text(), np.array([row[col("stalled")] for row in r.rows]))
 
 
