@@ -66,11 +66,9 @@ monostable restalled for 12 s set when rise(stalled) and unstalled
 # the left, 15 - k on the right; 16 when there is none.  A pixel k is at
 # (k + 0.5) * 22.5 deg off the nose.
 signal free_left = first(free & LEFT_SIDE)
-signal free_right = if free[15] then 0 else if free[14] then 1 else if free[13] then 2 else if free[12] then 3
-    else if free[11] then 4 else if free[10] then 5 else if free[9] then 6 else if free[8] then 7 else 16
+signal free_right = if free[15] then 0 else if free[14] then 1 else if free[13] then 2 else if free[12] then 3 else if free[11] then 4 else if free[10] then 5 else if free[9] then 6 else if free[8] then 7 else 16
 signal edge_left = first(raw & 0x00f8)  # sensors 3..7
-signal edge_right = if raw[12] then 3 else if raw[11] then 4 else if raw[10] then 5 else if raw[9] then 6
-    else if raw[8] then 7 else 16
+signal edge_right = if raw[12] then 3 else if raw[11] then 4 else if raw[10] then 5 else if raw[9] then 6 else if raw[8] then 7 else 16
 signal hug_quiet = (seen & bits16(hug_front)) == 0
 param hug_span : u8 = 16  # HUG's strength: (2k + 1) / hug_span
 
