@@ -70,7 +70,7 @@ signal free_right = if free[15] then 0 else if free[14] then 1 else if free[13] 
 signal edge_left = first(raw & 0x00f8)  # sensors 3..7
 signal edge_right = if raw[12] then 3 else if raw[11] then 4 else if raw[10] then 5 else if raw[9] then 6 else if raw[8] then 7 else 16
 signal hug_quiet = (seen & bits16(hug_front)) == 0
-param hug_span : u8 = 16  # HUG's strength: (2k + 1) / hug_span
+param hug_span : u8 = 8  # HUG's strength: (2k + 1) / hug_span (see HUG)
 
 level Stall {
   # TREK, STUCK, UNSTICK: as in navigation.hb.
@@ -194,8 +194,11 @@ level Thigmo {
   }
 
   # HUG, graded: nothing in the front portion; turn toward the nearest seen sensor
-  # behind it at a rate proportional to its bearing, (2k + 1) / span (span 16: bearing /
-  # 180 deg).  The right-hand agent dominates, as the switched space table's order.
+  # behind it at a rate proportional to its bearing, (2k + 1) / hug_span: with 8, the
+  # bearing / 90 deg, full rate from sensor 4 (11) back.  (With 16, bearing / 180 deg,
+  # the robot standing in LIMBO turned so slowly that the edges on its two sides took
+  # turns and it rocked on the spot: 5 of 10 tuning layouts locked, against 1 with 8;
+  # docs/graded.md.)  The right-hand agent dominates, as in the switched space table.
   module hug_right -> steer {
     when hug_quiet and edge_right < 8 and edge_right <= edge_left
     output right(frac(2 * edge_right + 1, hug_span))

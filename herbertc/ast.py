@@ -309,6 +309,7 @@ class ArbCall(ArbExpr):
     args: list[ArbExpr]
     hold: Expr | None = None
     lock: Expr | None = None
+    oversample: tuple[int, Span] | None = None  # augment(..., oversample K) of graded commands (§6.4)
 
 
 @dataclass(eq=False)

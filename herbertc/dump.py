@@ -23,7 +23,7 @@ def dump_ir(c: ir.Circuit) -> str:
         L.append(f"module {m.name} [{m.level or '-'}] -> {outs}  period {m.period}" + (" once" if m.once else "") + (" mode" if m.mode else ""))
     for n in c.nodes.values():
         ports = ", ".join(f"{p.role}={_src(p.source)}" for p in n.ports)
-        L.append(f"node {n.id}: {n.kind}({ports}) hold {n.hold.ticks}" + (f" lock {n.lock.ticks}" if n.lock else "") + (f" wire {n.wire}" if n.wire else ""))
+        L.append(f"node {n.id}: {n.kind}({ports}) hold {n.hold.ticks}" + (f" lock {n.lock.ticks}" if n.lock else "") + (f" wire {n.wire}" if n.wire else "") + (f" oversample {n.oversample}" if n.oversample > 1 else ""))
     for a in c.actuators.values():
         drv = _src(a.driver) if a.driver is not None else ", ".join(f"{w}<-{_src(s)}" for w, s in a.wire_drivers.items())
         L.append(f"actuator {a.name} : {a.type} <- {drv}  idle {a.idle_text}  expire {a.expire.ticks}")

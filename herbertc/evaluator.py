@@ -211,7 +211,7 @@ class Evaluator:
         t = n.type
         if kind.graded:  # §6.4: a mixing node (herbertc/graded.py)
             assert isinstance(t, GradedT)
-            present, value = kind.evaluate(views, [p.source.type for p in n.ports], t)
+            present, value = kind.evaluate(views, [p.source.type for p in n.ports], t, n.oversample)
             if not present:
                 return False, 0, ()
             if kind.winner == "first":

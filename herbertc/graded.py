@@ -115,8 +115,21 @@ def inhibit(dominant: int, dt: GradedT, inferior: int, t: GradedT) -> int:
     return attenuate(inferior, t, strength(dominant, dt))
 
 
-def cluster(vals: list[int], t: GradedT) -> int:
-    """Augmentation cluster: v = v1 + v2 - v1 v2 per bundle, folded left over the inputs."""
+def oversampled(a: int, k: int, n: int) -> int:
+    """One bundle of a k-times oversampled cluster: ONE - (ONE - a)^k, the power a chain of
+    k - 1 floored products (1 - (1 - v1)(1 - v2))^k ... ; k = 1 is a itself."""
+    one = 1 << n
+    q = one - a
+    p = q
+    for _ in range(k - 1):
+        p = mul(p, q, n)
+    return one - p
+
+
+def cluster(vals: list[int], t: GradedT, k: int = 1) -> int:
+    """Augmentation cluster: v = v1 + v2 - v1 v2 per bundle, folded left over the inputs;
+    oversampled k times (§6.4: k times the intersection points, each output wire the OR of
+    k of them), v = 1 - (1 - v)^k per bundle."""
     n = t.frac
 
     def aug(a: int, b: int) -> int:
@@ -129,4 +142,9 @@ def cluster(vals: list[int], t: GradedT) -> int:
         else:
             (la, ra), (lb, rb) = unpack(acc, n), unpack(v, n)
             acc = pack(aug(la, lb), aug(ra, rb), n)
-    return acc
+    if k == 1:
+        return acc
+    if not t.wires:
+        return oversampled(acc, k, n)
+    la, ra = unpack(acc, n)
+    return pack(oversampled(la, k, n), oversampled(ra, k, n), n)

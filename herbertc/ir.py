@@ -214,6 +214,7 @@ class Node:
     bundle: TwoWireT | None = None  # the two-wire type that `wire` belongs to
     hold_explicit: bool = False  # written in the source (else the default rule)
     origin: str = ""  # the file whose arbitration statement made this node
+    oversample: int = 1  # an augmentation cluster's k (§6.4: k times the intersection points)
 
     @property
     def key(self) -> Key:

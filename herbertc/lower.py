@@ -401,7 +401,7 @@ class Lowerer:
         if kind.graded:  # §6.4: a mixing node (lower_graded.py)
             assert isinstance(n.type, GradedT)
             out_pres, out_val = LG.LOWER[kind.name](views, [port.source.type for port in n.ports], n.type,
-                                                    lambda base, e: self.let(self.fresh(base), e))
+                                                    lambda base, e: self.let(self.fresh(base), e), n.oversample)
         else:
             out_pres, out_val = kind.lower(views, mask, wmask, locked)
         p = self.let(f"{tag}_present", out_pres, f"{n.id} sends a packet")

@@ -89,7 +89,7 @@ def _held(view: tuple[Expr, Expr, Expr, Expr]) -> Expr:
     return Sel(active, last, C0)
 
 
-def valve(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
+def valve(views, types, t: GradedT, let, k: int = 1) -> tuple[Expr, Expr]:
     d, i = (let("held", _held(v)) for v in views)
     n = t.frac
     a = let("att", _attenuate(i, t, let("s2", strength(d, types[0])), let))
@@ -100,12 +100,21 @@ def valve(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
     return Bin("or", views[0][0], views[1][0]), val
 
 
-def vinhibit(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
+def vinhibit(views, types, t: GradedT, let, k: int = 1) -> tuple[Expr, Expr]:
     d, i = (let("held", _held(v)) for v in views)
     return views[1][0], _attenuate(i, t, let("s2", strength(d, types[0])), let)
 
 
-def cluster(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
+def _oversampled(a: Expr, k: int, n: int, let) -> Expr:
+    """ONE - (ONE - a)^k, the power by k - 1 floored products (semantics.md)."""
+    q = let("q", _w(n + 3, Bin("-", Const(1 << n), a), True))
+    p: Expr = q
+    for _ in range(k - 1):
+        p = let("pow", mul(p, q, n))
+    return _w(n + 3, Bin("-", Const(1 << n), p), True)
+
+
+def cluster(views, types, t: GradedT, let, k: int = 1) -> tuple[Expr, Expr]:
     n = t.frac
 
     def aug(a, b):
@@ -120,6 +129,11 @@ def cluster(views, types, t: GradedT, let) -> tuple[Expr, Expr]:
             acc = let("acc", aug(acc, x))
         else:
             acc = let("acc", pack(aug(high(acc, n), high(x, n)), aug(low(acc, n), low(x, n)), n))
+    if k > 1:
+        if not t.wires:
+            acc = _oversampled(acc, k, n, let)
+        else:
+            acc = pack(_oversampled(high(acc, n), k, n, let), _oversampled(low(acc, n), k, n, let), n)
     return pres, acc
 
 

@@ -45,7 +45,8 @@ class NodeKind:
     # Only a valid two-wire command on these roles dominates (§6.4, figure 6-2).
     valid_roles: tuple[str, ...] = ()
     # A graded node (§6.4, figures 6-3 and 6-4): it mixes its ports' values instead of picking
-    # one; `evaluate(views, port_types, type)` and `lower(views, port_types, type)` instead.
+    # one; `evaluate(views, port_types, type, k)` and lower_graded's `(views, port_types, type, let,
+    # k)` instead (k: the node's oversampling, augmentation clusters only).
     graded: bool = False
 
 
@@ -110,18 +111,18 @@ def _held(p: PortView) -> int:
     return p.last if p.active else 0
 
 
-def _valve(ports, types, t):
+def _valve(ports, types, t, k=1):
     d, i = ports
     return d.present or i.present, G.valve(_held(d), _held(i), t)
 
 
-def _vinhibit(ports, types, t):
+def _vinhibit(ports, types, t, k=1):
     d, i = ports
     return i.present, G.inhibit(_held(d), types[0], _held(i), t)
 
 
-def _cluster(ports, types, t):
-    return any(p.present for p in ports), G.cluster([_held(p) for p in ports], t)
+def _cluster(ports, types, t, k=1):
+    return any(p.present for p in ports), G.cluster([_held(p) for p in ports], t, k)
 
 
 # Generated-code form of each kind: LIR views (present, value, active, last) -> LIR (present, value).
@@ -197,7 +198,8 @@ for _k in (
              "valve inhibitor: v = v1 (1 - v2), v2 the dominant's strength (figure 6-3)", _vinhibit, None,  # type: ignore[arg-type]
              "first", ("inferior",), graded=True),
     NodeKind("cluster", "A", ("input",), ("input",),
-             "augmentation cluster: v = v1 + v2 - v1 v2 (figure 6-3)", _cluster, None,  # type: ignore[arg-type]
+             "augmentation cluster: v = v1 + v2 - v1 v2 (figure 6-3); oversampled k times: 1 - (1 - v)^k",
+             _cluster, None,  # type: ignore[arg-type]
              "all", graded=True),
 ):
     KINDS[_k.name] = _k

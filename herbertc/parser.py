@@ -299,6 +299,8 @@ class _Builder:
             if isinstance(a, tuple):
                 if a[0] == "hold":
                     call.hold = a[1]
+                elif a[0] == "oversample":
+                    call.oversample = a[1]
                 else:
                     call.lock = a[1]
             else:
@@ -310,6 +312,9 @@ class _Builder:
 
     def opt_lock(self, c):
         return ("lock", c[0])
+
+    def opt_oversample(self, c):
+        return ("oversample", (_int(c[0]), self._tok(c[0])))
 
     def arb_ref(self, c):
         return A.ArbRef(self._here(), str(c[0]), c[1], str(c[2]) if c[2] is not None else None)

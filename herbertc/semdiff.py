@@ -66,7 +66,8 @@ def tree_text(s: ir.Source | None) -> str:
     sym = _symbol(s) + (f".{s.wire}" if s.wire else "")
     hold = f"; hold {s.hold.ticks}" if s.kind != "wire" else ""
     lock = f"; lock {s.lock.ticks}" if s.lock else ""
-    return f"{sym}({', '.join(tree_text(p.source) for p in s.ports)}{hold}{lock})"
+    k = f"; oversample {s.oversample}" if s.oversample > 1 else ""
+    return f"{sym}({', '.join(tree_text(p.source) for p in s.ports)}{hold}{lock}{k})"
 
 
 def _symbol(n: ir.Node) -> str:
@@ -115,7 +116,8 @@ def outline(c: ir.Circuit) -> Outline:
     for n in c.nodes.values():
         o[f"node {n.id}"] = {"kind": _a(n.kind), "wire": _a(n.wire or ""),
                              "inputs": _a(", ".join(f"{p.role} {source_name(p.source)}" for p in n.ports)),
-                             "hold": Attr(str(n.hold), f"{n.hold.ticks} ticks"), "lock": _dur(n.lock)}
+                             "hold": Attr(str(n.hold), f"{n.hold.ticks} ticks"), "lock": _dur(n.lock),
+                             **({"oversample": _a(str(n.oversample))} if n.oversample > 1 else {})}
     for a in c.actuators.values():
         d = {"type": _a(type_text(a.type)), "idle": _a(a.idle_text), "expire": Attr(str(a.expire), f"{a.expire.ticks} ticks")}
         for w, root in actuator_roots(a).items():
@@ -329,6 +331,7 @@ def arb_text(e: A.ArbExpr, nested: bool = False) -> str:
         args = [arb_text(a) for a in e.args]
         args += [f"hold {expr_text(e.hold)}"] if e.hold is not None else []
         args += [f"lock {expr_text(e.lock)}"] if e.lock is not None else []
+        args += [f"oversample {e.oversample[0]}"] if e.oversample is not None else []
         return f"{e.func}({', '.join(args)})"
     return "?"
 

@@ -145,7 +145,8 @@ def _partial_chains(c: ir.Circuit) -> list[list[ir.Node]]:
 def _node_vertex(n: ir.Node, level: str | None, origin: str | None = None) -> Vertex:
     sym = "S" if n.kind == "partial" else KINDS[n.kind].symbol if n.kind in KINDS else n.kind
     kind = KINDS.get(n.kind)
-    tip = f"{n.id}: {kind.doc if kind else n.kind}; hold {n.hold}" + (f"; lock {n.lock}" if n.lock else "")
+    tip = f"{n.id}: {kind.doc if kind else n.kind}; hold {n.hold}" + (f"; lock {n.lock}" if n.lock else "") \
+        + (f"; oversample {n.oversample}" if n.oversample > 1 else "")
     attrs = {"label": sym, "shape": "circle", "fixedsize": "true", "width": "0.3" if len(sym) == 1 else "0.4",
              "fontsize": "10", "tooltip": tip}
     if origin is not None:  # a composed circuit: the file whose statement added this node

@@ -23,6 +23,7 @@ import numpy as np
 CIRCUITS = {"switched": "circuits/navigation.hb", "graded": "circuits/navigation_graded.hb"}
 TURN_COLUMNS = ("cmd_rotate", "cmd_steer")  # the switched actuator's words / the graded one's rate
 WORDS = {"left": 1.0, "right": -1.0, "hold": 0.0}
+HELD_OUT = 2  # the generated layouts' held-out base seed (tests/test_navigation_generated.py)
 
 
 def turn_command(columns: list[str], rows: list[tuple]) -> np.ndarray:
@@ -147,7 +148,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m herbertc.experiment.graded_navigation",
                                  description="graded against switched navigation: the table of docs/graded.md")
     ap.add_argument("--seeds", type=int, default=20, help="world seeds 1..N of course.toml and door.toml")
-    ap.add_argument("--layouts", type=int, default=10, help="generated layouts (the tuning range's first N)")
+    ap.add_argument("--layouts", type=int, default=20,
+                    help="generated layouts: the first N of the held-out range (base seed 2; the circuit was "
+                         "tuned on base seed 1)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--backend", default=None)
     ap.add_argument("--plot", metavar="OUT.svg", help="draw the turn command of both circuits on door.toml seed 1")
@@ -155,7 +158,7 @@ def main(argv: list[str] | None = None) -> int:
     backend = a.backend or default_backend()
     from .seeding import trial_seed
     seeds = {"course": list(range(1, a.seeds + 1)), "door": list(range(1, a.seeds + 1)),
-             "generated": [trial_seed(1, "generated", i) for i in range(a.layouts)]}
+             "generated": [trial_seed(HELD_OUT, "generated", i) for i in range(a.layouts)]}
     jobs = [Job(c, w, s, backend) for c in CIRCUITS for w, ss in seeds.items() for s in ss]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(a.workers) as pool:

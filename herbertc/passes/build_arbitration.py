@@ -20,6 +20,8 @@ from ..namespaces import Ambiguous
 from ..types import BIT, EnumT, GradedT, IntT, TwoWireT
 from .check_types import ERR
 from .durations import to_dur
+
+MAX_OVERSAMPLE = 64  # an augmentation cluster's k: (1 - a)^k is k products in the generated code
 from .context import PassContext
 from .lint import _modules_under
 
@@ -177,8 +179,10 @@ class Builder:
             if any(a[1] != t for a in args):
                 return self.fail("E0201", "an augmentation cluster adds commands of one graded type, not "
                                  + ", ".join(sorted({str(a[1]) for a in args})), e.span)
-            return self.new_node("cluster", e.span, t, [ir.Port("input", a[0]) for a in args], mods, hold=hold,
+            node = self.new_node("cluster", e.span, t, [ir.Port("input", a[0]) for a in args], mods, hold=hold,
                                  timed_mods=mods)
+            node[0].oversample = e.oversample[0] if e.oversample is not None else 1
+            return node
         return self.fail("E0201", f"{e.func}() works on wires, not on the graded {t}", e.span,
                          help="graded commands are mixed by `>` (valve), inhibit() and augment()")
 
@@ -202,6 +206,13 @@ class Builder:
         lock = to_dur(self.ctx, e.lock, f"lock of {e.func}()", None) if e.lock is not None else None
         if e.lock is not None and e.func != "suppress":
             return self.fail("E0404", "only suppress() takes a lock (the packet model)", e.span)
+        if e.oversample is not None and (e.func != "augment" or not all(isinstance(a[1], GradedT) for a in args)):
+            return self.fail("E0404", "only augment() of graded commands takes oversample (an augmentation "
+                             "cluster's k, TR 1151 §6.4)", e.oversample[1],
+                             help="drop `oversample`, or give the actuator a graded type")
+        if e.oversample is not None and not 1 <= e.oversample[0] <= MAX_OVERSAMPLE:
+            return self.fail("E0203", f"oversample {e.oversample[0]} is out of range (1..{MAX_OVERSAMPLE})",
+                             e.oversample[1], help="the seed's example is 10: `augment(a, b, oversample 10)`")
         if e.func in ("suppress", "inhibit", "andnot") and len(args) != 2:
             return self.fail("E0404", f"{e.func}() takes two inputs, {'dominant then inferior' if e.func != 'andnot' else 'the input then its blocker'}; got {len(args)}", e.span)
         if e.func == "augment" and len(args) < 2:
