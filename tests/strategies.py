@@ -695,6 +695,8 @@ class Gen:
             parts = self.split(items, self.i(2, len(items)))
             args = [self.term(pt) for pt in parts]
             extra = f", hold {self.dur()}" if self.p(0.3) else ""
+            if getattr(self, "_graded", False) and self.p(0.4):  # §6.4's k-times oversampled cluster
+                extra += f", oversample {self.i(1, 12)}"
             return f"augment({', '.join(args)}{extra})"
         parts = self.split(items, 2)
         a, b = (self.term(pt) for pt in parts)

@@ -259,7 +259,7 @@ def test_composed_cases_are_generated(case: Case):
 
 
 @pytest.mark.parametrize("kind, call", [("valve", " > "), ("vinhibit", "inhibit("), ("cluster", "augment("),
-                                        ("peak", "mode peak")])
+                                        ("peak", "mode peak"), ("oversampled", "oversample ")])
 def test_graded_networks_are_generated(kind, call):
     """The campaign covers graded arbitration (§6.4): each graded node kind and the peak
     mode memory appear in some random circuit the strategy writes (and that circuit compiles)."""
@@ -267,6 +267,8 @@ def test_graded_networks_are_generated(kind, call):
         if "graded" not in case.src or call not in case.src:  # cheap filter before compiling
             return False
         circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
+        if kind == "oversampled":
+            return any(n.kind == "cluster" and n.oversample > 1 for n in circuit.nodes.values())
         return any(n.kind == kind for n in circuit.nodes.values()) or \
             any(m.kind == kind for m in circuit.monostables.values())
     find(cases(50), has, settings=settings(max_examples=2000, database=None, deadline=None, phases=[Phase.generate],

@@ -111,6 +111,70 @@ def test_inhibition_and_augmentation_clusters_match_the_random_wire_model(v1, v2
     assert abs(G.cluster([q1, q2], t) / ONE - augmented) <= _tolerance(augmented)
 
 
+@pytest.mark.parametrize("k", [3, 10])
+@pytest.mark.parametrize("v1, v2", [(0.02, 0.05), (0.1, 0.03), (0.3, 0.2)])
+def test_oversampled_cluster_matches_the_random_wire_model(k, v1, v2):
+    """§6.4: "create k (say 10) times more intersection points than needed and then have
+    each output wire OR k of these points together".  Each bundle's M wires go to k * M
+    OR nodes (every wire to k of them, randomly and independently for the two bundles);
+    output wire j ORs k nodes drawn at random.  The active fraction is 1 - (1 - v)^k with
+    v = v1 + v2 - v1 v2 (k independent nodes each active with v), as the graded node has it."""
+    rng = np.random.default_rng([2026, RNG_COMPONENT, 200 + k + int(v1 * 100) + int(v2 * 1000)])
+    a = rng.permutation(np.arange(M) < round(v1 * M))
+    b = rng.permutation(np.arange(M) < round(v2 * M))
+    nodes = np.tile(a, k)[rng.permutation(k * M)] | np.tile(b, k)[rng.permutation(k * M)]
+    out = nodes[rng.permutation(k * M)].reshape(M, k).any(axis=1).mean()
+    t = GradedT(15)
+    q1, q2 = round(v1 * ONE), round(v2 * ONE)
+    got = G.cluster([q1, q2], t, k) / ONE
+    closed = 1 - ((1 - v1) * (1 - v2)) ** k
+    assert abs(got - closed) <= k * 2 / ONE  # k floored products
+    assert abs(out - closed) <= _tolerance(closed), (out, closed)
+    if k == 10 and v1 + v2 < 0.1:  # small inputs: the sum, amplified k times (the full range used)
+        assert got == pytest.approx(k * (v1 + v2), rel=0.35)
+
+
+SRC_OVERSAMPLE = """
+circuit oversample
+sensor a : u8
+sensor b : u8
+type Steer = graded[12] { left, right }
+actuator urge : graded idle 0
+actuator steer : Steer idle 0
+module p -> urge {
+  output frac(a, 255)
+}
+module q -> urge {
+  output frac(b, 255)
+}
+module l -> steer {
+  output Steer(frac(a, 255), frac(b, 255))
+}
+module r -> steer {
+  when b > 100
+  output right(frac(b, 510))
+}
+urge <- augment(p, q, oversample 10)
+steer <- augment(l, r, oversample 3)
+"""
+
+
+def test_oversampled_cluster_in_a_circuit(backend):
+    """The option on every backend, against herbertc/graded.py: a strength and a dual bundle
+    (each bundle oversampled on its own)."""
+    c = compile_text(SRC_OVERSAMPLE, "oversample")
+    seq = [{"a": a, "b": b} for a, b in ((0, 0), (10, 20), (100, 50), (255, 0), (30, 200), (3, 101))]
+    r = run(c, seq, backend)
+    dual = GradedT(12, "Steer", ("left", "right"))
+    for t, inp in enumerate(seq):
+        p, q = G.frac(inp["a"], 255, 15), G.frac(inp["b"], 255, 15)
+        assert r.raw("urge", t) == G.cluster([p, q], GradedT(15), 10), t
+        l = G.pack(G.frac(inp["a"], 255, 12), G.frac(inp["b"], 255, 12), 12)
+        rr = G.pack(0, G.frac(inp["b"], 510, 12), 12) if inp["b"] > 100 else 0
+        assert r.raw("steer", t) == G.cluster([l, rr], dual, 3), t
+    assert r.raw("urge", 1) > G.cluster([G.frac(10, 255, 15), G.frac(20, 255, 15)], GradedT(15))
+
+
 # ------------------------------------------------------------------ figure 6-2 as the limit
 SRC62 = """
 circuit graded62
