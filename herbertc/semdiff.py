@@ -66,8 +66,11 @@ def tree_text(s: ir.Source | None) -> str:
     sym = _symbol(s) + (f".{s.wire}" if s.wire else "")
     hold = f"; hold {s.hold.ticks}" if s.kind != "wire" else ""
     lock = f"; lock {s.lock.ticks}" if s.lock else ""
-    k = f"; oversample {s.oversample}" if s.oversample > 1 else ""
-    return f"{sym}({', '.join(tree_text(p.source) for p in s.ports)}{hold}{lock}{k})"
+    return f"{sym}({', '.join(tree_text(p.source) for p in s.ports)}{hold}{lock}{_oversample(s)})"
+
+
+def _oversample(n: ir.Node) -> str:
+    return f"; oversample {n.oversample}" if n.oversample > 1 else ""
 
 
 def _symbol(n: ir.Node) -> str:
@@ -113,11 +116,11 @@ def outline(c: ir.Circuit) -> Outline:
         o[f"level {lv}"] = {"modules": Attr(", ".join(mods), ", ".join(sorted(mods)))}
     for m in c.modules.values():
         o[f"module {m.name}"] = _module(m)
-    for n in c.nodes.values():
-        o[f"node {n.id}"] = {"kind": _a(n.kind), "wire": _a(n.wire or ""),
-                             "inputs": _a(", ".join(f"{p.role} {source_name(p.source)}" for p in n.ports)),
-                             "hold": Attr(str(n.hold), f"{n.hold.ticks} ticks"), "lock": _dur(n.lock),
-                             **({"oversample": _a(str(n.oversample))} if n.oversample > 1 else {})}
+    for node in c.nodes.values():
+        o[f"node {node.id}"] = {"kind": _a(node.kind), "wire": _a(node.wire or ""),
+                                "inputs": _a(", ".join(f"{p.role} {source_name(p.source)}" for p in node.ports)),
+                                "hold": Attr(str(node.hold), f"{node.hold.ticks} ticks"), "lock": _dur(node.lock),
+                                **({"oversample": _a(str(node.oversample))} if node.oversample > 1 else {})}
     for a in c.actuators.values():
         d = {"type": _a(type_text(a.type)), "idle": _a(a.idle_text), "expire": Attr(str(a.expire), f"{a.expire.ticks} ticks")}
         for w, root in actuator_roots(a).items():
