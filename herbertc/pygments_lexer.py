@@ -11,7 +11,7 @@ from pygments.token import (Comment, Keyword, Name, Number, Operator, Punctuatio
 DECLARATIONS = ("circuit", "clock", "import", "const", "param", "type", "sensor", "actuator", "signal",
                 "monostable", "level", "module", "let", "mode", "board")
 CLAUSES = ("when", "output", "packets", "every", "phase", "once", "for", "set", "clear", "refractory",
-           "retrig", "pulse", "peak", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else", "above", "below", "as",
+           "retrig", "pulse", "peak", "oversample", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else", "above", "below", "as",
            "levels", "modules")
 WORD_OPS = ("and", "or", "not")
 TYPES = ("bits", "enum", "twowire", "record", "bit", "graded")
