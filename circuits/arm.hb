@@ -123,7 +123,8 @@ level Park {
     param allow = 60 s
     mode retrig for allow set when arm_stopped and not at_home
     when mode
-    output if at_home then stop else if beyond_home then (if above_home then down_in else up_in) else (if above_home then down_out else up_out)
+    output if at_home then stop else if beyond_home then (if above_home then down_in else up_in)
+        else (if above_home then down_out else up_out)
   }
 }
 

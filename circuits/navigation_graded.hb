@@ -66,9 +66,12 @@ monostable restalled for 12 s set when rise(stalled) and unstalled
 # the left, 15 - k on the right; 16 when there is none.  A pixel k is at
 # (k + 0.5) * 22.5 deg off the nose.
 signal free_left = first(free & LEFT_SIDE)
-signal free_right = if free[15] then 0 else if free[14] then 1 else if free[13] then 2 else if free[12] then 3 else if free[11] then 4 else if free[10] then 5 else if free[9] then 6 else if free[8] then 7 else 16
+signal free_right = if free[15] then 0 else if free[14] then 1 else if free[13] then 2
+    else if free[12] then 3 else if free[11] then 4 else if free[10] then 5 else if free[9] then 6
+    else if free[8] then 7 else 16
 signal edge_left = first(raw & 0x00f8)  # sensors 3..7
-signal edge_right = if raw[12] then 3 else if raw[11] then 4 else if raw[10] then 5 else if raw[9] then 6 else if raw[8] then 7 else 16
+signal edge_right = if raw[12] then 3 else if raw[11] then 4 else if raw[10] then 5
+    else if raw[9] then 6 else if raw[8] then 7 else 16
 signal hug_quiet = (seen & bits16(hug_front)) == 0
 param hug_span : u8 = 8  # HUG's strength: (2k + 1) / hug_span (see HUG)
 
@@ -123,7 +126,8 @@ level Avoid {
   # through in proportion to 1 - (the right's strength).
   module veer_right -> steer {
     param hold = 1 s
-    let u = if in_quadrant and free_right < 8 and free_right <= free_left then frac(free_right + 1, 4) else 0
+    let u = if in_quadrant and free_right < 8 and free_right <= free_left then frac(free_right + 1, 4)
+        else 0
     mode peak for hold set when u
     when mode > 0 or u > 0
     output right(max(mode, u))
@@ -131,7 +135,8 @@ level Avoid {
 
   module veer_left -> steer {
     param hold = 1 s
-    let u = if in_quadrant and free_left < 8 and free_left < free_right then frac(free_left + 1, 4) else 0
+    let u = if in_quadrant and free_left < 8 and free_left < free_right then frac(free_left + 1, 4)
+        else 0
     mode peak for hold set when u
     when mode > 0 or u > 0
     output left(max(mode, u))

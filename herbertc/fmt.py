@@ -5,8 +5,9 @@ indentation per block (`level`, `module`, `board`); single spaces between tokens
 `.`/`..` and a node tap's `@`, inside brackets, before `,` and after unary `-`/`~`; quantities as `1.5 s`;
 at most one blank line between statements and none just inside a block; statements
 are joined onto one line unless a comment sits inside them (the statement then
-continues on the next line, indented 4 more).  An arbitration chain longer than
-`WIDTH` columns is wrapped before a `>`, the continuation indented 4 more.  Trailing
+continues on the next line, indented 4 more).  A statement longer than `WIDTH`
+columns is wrapped before an arbitration chain's `>` or an if-expression's `else`, the
+continuation indented 4 more.  Trailing
 comments in a run of adjacent lines are aligned 2 spaces past the longest line of the
 run.  Every comment is kept.
 
@@ -27,7 +28,8 @@ from lark import Lark, Token, Tree
 _BLOCKS = ("level_decl", "module_decl", "board_decl")
 _QUANTITY = re.compile(r"(\d+(?:\.\d+)?|\.\d+)[ \t]*([A-Za-z]+)")
 CONT = 4  # extra indentation of a statement's continuation lines
-WIDTH = 100  # an arbitration chain longer than this is wrapped before a `>`
+WIDTH = 100  # a statement longer than this is wrapped before a chain's `>` or an `else`
+_WRAP_BEFORE = {(">", "arb"), ("else", "if_")}  # (token, rule) where a long statement may be wrapped
 
 
 class FormatError(Exception):
@@ -105,7 +107,7 @@ class _Line:
     code: str
     comment: str | None = None
     blank: bool = False
-    breaks: tuple[int, ...] = ()  # offsets in `code` where a wrap may go (before a `>`)
+    breaks: tuple[int, ...] = ()  # offsets in `code` where a wrap may go (_WRAP_BEFORE)
 
 
 class _Printer:
@@ -116,6 +118,7 @@ class _Printer:
         self.cur_indent = 0
         self.cur_blank = False
         self.cur_breaks: list[int] = []
+        self.cur_depth = 0  # brackets open on the current line
         self.last = ("", "")
         self.src_line = 0  # source line of the last token/comment printed
         self.fresh = True  # at the start of the file or just inside a '{'
@@ -159,10 +162,12 @@ class _Printer:
         if self.cur is None:
             self.cur, self.cur_indent = [text], cont
             self.cur_blank = first and blank_ok and self._gap(tok.line)
+            self.cur_depth = 0
         else:
-            if text == ">" and parent == "arb":
+            if (text, parent) in _WRAP_BEFORE and self.cur_depth == 0:  # never inside brackets
                 self.cur_breaks.append(sum(map(len, self.cur)))
             self.cur.append(_space(self.last, (text, parent)) + text)
+        self.cur_depth += (text in ("(", "[")) - (text in (")", "]"))
         self.fresh = False
         self.last = (text, parent)
         self.src_line = tok.end_line or tok.line

@@ -280,3 +280,19 @@ def test_random_circuits_format_idempotently_to_the_same_ir(text: str, tmp_path:
     assert format_text(out) == out
     assert _comments(out) == _comments(text)
     assert _ir(out, tmp_path) == _ir(text, tmp_path, "orig.hb")
+
+
+def test_a_long_if_chain_is_wrapped_before_an_else_outside_brackets():
+    """A statement longer than WIDTH wraps before an `else` of its if-chain, never inside
+    brackets; the wrapped text is canonical and means the same."""
+    from herbertc.fmt import WIDTH
+    chain = " else ".join(f"if raw[{k}] then {k}" for k in range(15, 3, -1)) + " else 16"
+    src = f"circuit w\nclock 10 Hz\nsensor raw : bits16\nsignal s = {chain}\nsignal t = (if raw[0] then 0 else {chain.replace('if raw', 'if not raw')})\n"
+    out = format_text(src)
+    lines = out.splitlines()
+    s_lines = lines[lines.index(next(ln for ln in lines if ln.startswith("signal s"))):]
+    assert all(len(ln) <= WIDTH for ln in s_lines[:3])
+    assert s_lines[1].startswith("    else if raw[")  # the continuation: indented 4, at an else
+    assert next(ln for ln in lines if ln.startswith("signal t")).endswith(")")  # inside brackets: one line
+    assert format_text(out) == out
+    assert re.sub(r"\s+", " ", out) == re.sub(r"\s+", " ", src)
