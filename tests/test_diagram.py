@@ -112,11 +112,13 @@ def _param_edits() -> list[tuple[Path, str, str]]:
 @pytest.mark.parametrize("src,module,param", _param_edits(), ids=lambda x: getattr(x, "stem", x))
 def test_param_edit_changes_only_that_modules_lines(src: Path, module: str, param: str, tmp_path: Path) -> None:
     text = src.read_text()
-    pat = re.compile(rf"(param {param}\s*=\s*)(\d+(?:\.\d+)?)")
+    pat = re.compile(rf"(param {param}\s*(:\s*\w+\s*)?=\s*)(\d+(?:\.\d+)?)")
     decl = re.search(rf"module {re.escape(module)}\b.*?\n(.*?)\n\s*}}", text, re.S)
     assert decl, module
     body = decl.group(1)
-    new_body, n = pat.subn(lambda m: m.group(1) + str(float(m.group(2)) + 0.5), body, count=1)
+    # a duration or untyped number: + 0.5; a typed integer (`param renew : u8 = 0`): + 1
+    new_body, n = pat.subn(lambda m: m.group(1) + (str(int(m.group(3)) + 1) if m.group(2) else str(float(m.group(3)) + 0.5)),
+                           body, count=1)
     if n == 0:
         pytest.skip(f"{module}.{param} is not a numeric literal")
     edited = tmp_path / src.name
