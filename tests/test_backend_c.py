@@ -236,8 +236,9 @@ def test_sanitizers_and_standalone_trace(circuit_path, stim_path, tmp_path):
     if why:
         pytest.skip(why)
     c = _circuit(circuit_path)
+    # -O0: the sanitizers check as much, and herbert.hb's 1.3 MB of C builds in 7 s, not 46 s (-O1)
     prog = _standalone(c, circuit_path, tmp_path,
-                       ["-std=c99", "-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+                       ["-std=c99", "-O0", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
                         "-fno-omit-frame-pointer"])
     stdin = _stdin_of(c, stim_path)
     r = subprocess.run([str(prog), "--trace"], input=stdin, capture_output=True, text=True,

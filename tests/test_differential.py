@@ -200,7 +200,7 @@ def test_random_circuits_under_sanitizers(case: Case, tmp_path_factory):
     (d / "probe.c").unlink()
     circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
     write_c(lower(circuit), str(d), standalone=True, sources=["rnd.hb"])
-    flags = ["-std=c99", "-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+    flags = ["-std=c99", "-O0", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
     r = subprocess.run([find_compiler(), *flags, "-o", "prog", *sorted(p.name for p in d.glob("*.c"))],
                        cwd=d, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
