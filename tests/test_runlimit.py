@@ -45,7 +45,7 @@ def test_rows_take_no_more_than_the_bound(name):
     c = compile_path(ROOT / "circuits" / f"{name}.hb")
     stim = load_stimulus(str(next((ROOT / "circuits" / "stimuli").glob(f"{name}-*"))), interface(c))
     ctl = make_controller(c, "py", c.param_values, set())
-    ticks = list(stim.ticks(3000))
+    ticks = list(stim.ticks(1000))  # under tracemalloc (~10x slower); fewer rows only make the mean stricter
     tracemalloc.start()
     base = tracemalloc.get_traced_memory()[0]
     rows = []
