@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from helpers import compile_text, run
+from strategies import HAVE_CC
 from herbertc import graded as G
 from herbertc.types import GradedT
 
@@ -292,6 +293,7 @@ def test_fmt_keeps_graded_syntax():
         assert piece in once, piece
 
 
+@pytest.mark.skipif(not HAVE_CC, reason="no C compiler on this machine (install gcc)")
 def test_standalone_trace_prints_dual_bundles_as_python_does(tmp_path):
     """The standalone C program's `--trace` writes a dual bundle as L:R, byte for byte the
     Python backend's CSV (a random circuit found it printing the raw word)."""
@@ -302,9 +304,7 @@ def test_standalone_trace_prints_dual_bundles_as_python_does(tmp_path):
     from herbertc.interface_of import interface
     from herbertc.lower import lower
     from herbertc.runtime.stimulus import fields_of
-    from strategies import HAVE_CC, csv_text, run_backend, stimulus_csv
-    if not HAVE_CC:
-        pytest.skip("no C compiler")
+    from strategies import csv_text, run_backend, stimulus_csv
     c = compile_text(SRC, "valves")
     write_c(lower(c), str(tmp_path), standalone=True, sources=["valves.hb"])
     r = subprocess.run([find_compiler(), "-std=c99", "-o", "prog", *sorted(p.name for p in tmp_path.glob("*.c"))],
