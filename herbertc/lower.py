@@ -127,6 +127,14 @@ class Lowerer:
         self.nxt(state, v)
         return v
 
+    @staticmethod
+    def one_tick(limit: Expr) -> bool:
+        """A hold (or expiry) of exactly one tick: "active" is then "present this tick" and the
+        last value is this tick's, so the since/last registers are dead and not made
+        (since < 1 holds only on a tick with a packet: the timer restarts at 0 and is
+        otherwise >= 1).  Only for a constant: a parameter may change at run time."""
+        return isinstance(limit, Const) and limit.value == 1
+
     def ticks(self, d: ir.Dur) -> Expr:
         if d.param is not None:
             return Var(self.param_var[d.param.name], "param")
@@ -374,7 +382,12 @@ class Lowerer:
         for i, port in enumerate(n.ports):
             pres, val, code = self.source(port.source)
             contributed.append(Sel(pres, code, C0))
-            if port.role in kind.timed:
+            if port.role in kind.timed and self.one_tick(hold):  # active = present: no registers
+                if valid_only(n.kind, isinstance(n.type, TwoWireT), port.role):
+                    pres = self.let(self.fresh("valid"), Bin("and", pres, Bin("!=", val, C0)))
+                    contributed[i] = Sel(pres, code, C0)
+                views.append((pres, val, pres, val))
+            elif port.role in kind.timed:
                 since = self.since(f"{tag}_since{i}", pres, hold, f"{n.id} {port.role}: ticks since its last packet")
                 last = self.keep_last(f"{tag}_last{i}", pres, val, f"{n.id} {port.role}: its last packet")
                 active = self.let(self.fresh("active"), Bin("<", since, hold))
@@ -431,12 +444,16 @@ class Lowerer:
             for w in (hi, lo):
                 pres, val, code = self.source(a.wire_drivers[w])
                 wire = f"{base}.{w}"
+                anyp = Bin("or", anyp, pres)
+                if self.one_tick(expire):
+                    bits.append(Sel(pres, val, C0))
+                    codes.append(Sel(pres, code, C0))
+                    continue
                 since = self.since(mangle("wsince", wire), pres, expire, f"{wire}: ticks since its last packet")
                 last = self.keep_last(mangle("wlast", wire), pres, val, f"{wire}: last packet")
                 lastw = self.keep_last(mangle("wlastw", wire), pres, code, f"{wire}: the winner code of its last packet")
                 bits.append(Sel(Bin("<", since, expire), last, C0))
                 codes.append(Sel(Bin("<", since, expire), lastw, C0))
-                anyp = Bin("or", anyp, pres)
             pres = self.let(self.fresh("present"), anyp)
             val = self.let(self.fresh("bundle"), Wrap(False, 2, Bin("|", Call("shl", (bits[0], C1)), bits[1])))
             tables = [self.tables.source(a.wire_drivers[w]) for w in (hi, lo)]
@@ -446,17 +463,25 @@ class Lowerer:
             pres, val, code = self.source(a.driver)
         valid = Bin("and", pres, Bin("!=", val, C0)) if isinstance(a.type, TwoWireT) else pres
         valid = self.let(self.fresh("valid"), valid)
-        since = self.since(mangle("since", base), valid, expire, f"actuator {base}: ticks since its last valid packet")
-        last = self.keep_last(mangle("last", base), valid, val, f"actuator {base}: its last valid command")
-        lastw = self.keep_last(mangle("lastw", base), valid, code,
-                               f"actuator {base}: the winner code of its last valid command")
-        win = self.let(mangle("win", base), Sel(Bin("<", since, expire), lastw, C0),
+        if self.one_tick(expire):  # a command lasts its own tick: no timer, no last winner
+            active: Expr = valid
+            lastw: Expr = code
+            # without an idle value the actuator keeps its last command (the register stays)
+            last: Expr = val if a.idle is not None else \
+                self.keep_last(mangle("last", base), valid, val, f"actuator {base}: its last valid command")
+        else:
+            since = self.since(mangle("since", base), valid, expire, f"actuator {base}: ticks since its last valid packet")
+            active = Bin("<", since, expire)
+            last = self.keep_last(mangle("last", base), valid, val, f"actuator {base}: its last valid command")
+            lastw = self.keep_last(mangle("lastw", base), valid, code,
+                                   f"actuator {base}: the winner code of its last valid command")
+        win = self.let(mangle("win", base), Sel(active, lastw, C0),
                        f"who commands {base} (a code of WINNERS[{base!r}]; 0 = none)")
         self.env[f"winner:{a.name}"] = win
         self.p.winners.append((a.name, win.name, self.tables.actuators[base]))
         cmd: Expr = last
         if a.idle is not None:
-            cmd = Sel(Bin("<", since, expire), last, Const(a.idle))
+            cmd = Sel(active, last, Const(a.idle))
         v = self.let(mangle("act", base), cmd, f"actuator {base} (idle {a.idle_text})")
         self.env[a.key] = v
         self.p.outputs.append((a.name, v.name, a.type))
