@@ -169,7 +169,11 @@ extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
         o: list[str] = [self.banner("Step function")]
         w = o.append
         w(f'#include <stdbool.h>\n#include <stdint.h>\n#include <string.h>\n\n#include "{X}.h"')
-        w("#if defined(__GNUC__) || defined(__clang__)\n#define HB_NOINLINE __attribute__((noinline))\n#else\n#define HB_NOINLINE\n#endif")
+        # HB_INLINE: NAME_tick is copied into NAME_step and NAME_run even when gcc finds it too big
+        # to inline; NAME_run's copy (w == NULL) then has no trace stores, and no wire is kept
+        # alive (spilled to the stack) until a store at the end of the tick.
+        w("#if defined(__GNUC__) || defined(__clang__)\n#define HB_NOINLINE __attribute__((noinline))\n"
+          "#define HB_INLINE inline __attribute__((always_inline))\n#else\n#define HB_NOINLINE\n#define HB_INLINE inline\n#endif")
         w(HELPERS)
         names = ", ".join(c_string(c.name) for c in p.columns) or '""'
         w(f"const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1] = {{{names}}};\n")
@@ -295,7 +299,7 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
         o: list[str] = []
         sig = f"{X}_state *s, const {X}_inputs *in, {X}_outputs *out"
         if n_parts == 1:
-            o.append(f"static inline void {X}_tick({sig}, {X}_wires *w)\n{{")
+            o.append(f"static HB_INLINE void {X}_tick({sig}, {X}_wires *w)\n{{")
             o += self._prologue(bodies[0], frame=False)
             o += bodies[0]
             o.append("}\n")
@@ -310,7 +314,7 @@ void {X}_run_traced({X}_state *s, uint32_t n, const {X}_inputs in[], {X}_outputs
             o += self._prologue(bodies[part], frame=True)
             o += bodies[part]
             o.append("}\n")
-        o.append(f"static inline void {X}_tick({sig}, {X}_wires *w)\n{{\n    {X}_frame f;")
+        o.append(f"static HB_INLINE void {X}_tick({sig}, {X}_wires *w)\n{{\n    {X}_frame f;")
         o += [f"    {X}_part{part}(s, in, out, &f, w);" for part in range(n_parts)]
         o.append("}\n")
         return o
