@@ -349,7 +349,8 @@ class Lowerer:
             slot = Bin("==", Call("umod", (self.tick, period)), Call("umod", (phase, period)))
         else:
             slot = C1
-        fires = self.let(mangle("fire", base), Bin("and", Bin("and", app, slot), en), f"{m.name} sends a packet")
+        when = app if slot == C1 else Bin("and", app, slot)
+        fires = self.let(mangle("fire", base), Bin("and", when, en), f"{m.name} sends a packet")
         for o in m.outputs:
             v = self.let(mangle("out", base + (f".{o.actuator}" if len(m.outputs) > 1 else "")),
                          W(o.type, self.expr(o.expr)), f"transfer function of {m.name} -> {o.target}")
@@ -508,7 +509,7 @@ class Lowerer:
             refr_s = mangle("refr", m.name)
             refr = self.state(refr_s, 0, f"{m.name}: refractory ticks left ({m.refractory})")
             armed = Sel(Bin(">", refr, C0), dec, armed)
-        c2 = self.let(self.fresh("count"), Sel(clr, C0, armed))
+        c2 = self.let(self.fresh("count"), armed if clr == C0 else Sel(clr, C0, armed))
         self.nxt(cnt_s, c2)
         if m.refractory is not None:
             fell = Bin("and", Bin(">", cnt, C0), Bin("==", c2, C0))
