@@ -466,9 +466,9 @@ class Lowerer:
         valid = self.let(self.fresh("valid"), valid)
         if self.one_tick(expire):  # a command lasts its own tick: no timer, no last winner
             active: Expr = valid
-            lastw: Expr = code
+            lastw = code
             # without an idle value the actuator keeps its last command (the register stays)
-            last: Expr = val if a.idle is not None else \
+            last = val if a.idle is not None else \
                 self.keep_last(mangle("last", base), valid, val, f"actuator {base}: its last valid command")
         else:
             since = self.since(mangle("since", base), valid, expire, f"actuator {base}: ticks since its last valid packet")
