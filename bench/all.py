@@ -26,7 +26,7 @@ REPO = BENCH.parent
 # (name, docs/performance.md section, full arguments, --quick arguments)
 BENCHMARKS = [
     ("step", "Step functions", [], ["--ticks", "5000", "--repeat", "2"]),
-    ("cinstr", "The C step at scale", [], ["--ticks", "5000"]),
+    ("cinstr", "The C step at scale", ["--entry", "both"], ["--ticks", "5000"]),
     ("simulate", "simulate --backend c", [], ["--ticks", "20000", "--repeat", "1"]),
     ("frontend", "Front end", [], ["--repeat", "3", "--modules", "200,1000"]),
     ("cbuild", "C build time", [], ["--modules", "10,100"]),

@@ -2,7 +2,7 @@
 callgrind (instruction counts are stable on a loaded machine; wall clocks are not).
 
     python bench/cinstr.py [--ticks 20000] [--circuit circuits/hand.hb ...] [--c-dir DIR ...]
-                           [--entry run|step]
+                           [--entry run|step|both]
 
 For each circuit: generate its C (or take NAME.c/NAME.h from --c-dir, e.g. another
 commit's `herbertc compile --backend c` output, to compare), compile it with the
@@ -99,8 +99,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--ticks", type=int, default=20000)
     ap.add_argument("--circuit", action="append", type=Path)
     ap.add_argument("--c-dir", action="append", type=Path, help="take the C from here (one per --circuit)")
-    ap.add_argument("--entry", choices=("run", "step"), default="run",
-                    help="count NAME_run (one call for all ticks) or NAME_step (one call per tick)")
+    ap.add_argument("--entry", choices=("run", "step", "both"), default="run",
+                    help="count NAME_run (one call for all ticks), NAME_step (one call per tick) or both")
     a = ap.parse_args(argv)
     if shutil.which("valgrind") is None:
         print("valgrind not found (apt-get install valgrind)")
@@ -109,11 +109,12 @@ def main(argv: list[str] | None = None) -> int:
     dirs = a.c_dir or [None] * len(circuits)
     if len(dirs) != len(circuits):
         ap.error("give one --c-dir per --circuit")
-    print(f"| circuit | instructions/tick (NAME_{a.entry}, callgrind, {a.ticks} ticks) | command checksum |")
-    print("|---|---:|---|")
-    for path, d in zip(circuits, dirs):
-        per, check = instructions(path, a.ticks, d, a.entry)
-        print(f"| {path.stem}{' (' + str(d) + ')' if d else ''} | {per:,.0f} | {check} |")
+    for entry in ("run", "step") if a.entry == "both" else (a.entry,):
+        print(f"| circuit | instructions/tick (NAME_{entry}, callgrind, {a.ticks} ticks) | command checksum |")
+        print("|---|---:|---|")
+        for path, d in zip(circuits, dirs):
+            per, check = instructions(path, a.ticks, d, entry)
+            print(f"| {path.stem}{' (' + str(d) + ')' if d else ''} | {per:,.0f} | {check} |")
     return 0
 
 
