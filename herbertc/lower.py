@@ -383,12 +383,7 @@ class Lowerer:
         for i, port in enumerate(n.ports):
             pres, val, code = self.source(port.source)
             contributed.append(Sel(pres, code, C0))
-            if port.role in kind.timed and self.one_tick(hold):  # active = present: no registers
-                if valid_only(n.kind, isinstance(n.type, TwoWireT), port.role):
-                    pres = self.let(self.fresh("valid"), Bin("and", pres, Bin("!=", val, C0)))
-                    contributed[i] = Sel(pres, code, C0)
-                views.append((pres, val, pres, val))
-            elif port.role in kind.timed:
+            if port.role in kind.timed:
                 since = self.since(f"{tag}_since{i}", pres, hold, f"{n.id} {port.role}: ticks since its last packet")
                 last = self.keep_last(f"{tag}_last{i}", pres, val, f"{n.id} {port.role}: its last packet")
                 active = self.let(self.fresh("active"), Bin("<", since, hold))

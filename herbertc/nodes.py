@@ -130,8 +130,6 @@ def _cluster(ports, types, t, k=1):
 
 def _l_suppress(v, mask, wm, locked):
     (dp, dv, da, dl), (ip, iv, ia, il) = v
-    if da == dp:  # a one-tick hold: active = present (lower.py, one_tick)
-        return Bin("or", dp, ip), Sel(dp, dv, iv)
     return Bin("or", dp, Bin("and", Un("not", da), ip)), Sel(dp, dv, iv)
 
 

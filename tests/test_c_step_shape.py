@@ -1,5 +1,5 @@
 """The shape of the generated step that its speed depends on (issue 16 item 8,
-bench/cinstr.py): no registers for a one-tick hold or expiry, and NAME_tick inlined
+bench/cinstr.py): no registers for a one-tick actuator expiry, and NAME_tick inlined
 into NAME_run so that the multi-step loop neither stores nor spills the wires.
 That the traces stay those of the reference evaluator is test_differential's and
 test_backend_c's job; these tests fail when the shape regresses."""
@@ -40,9 +40,12 @@ def _state(hold: str, expire: str, idle: str = "stop") -> set[str]:
     return {s.name for s in lower(c).state}
 
 
-def test_one_tick_hold_and_expiry_make_no_registers():
-    one = _state("", "100 ms")  # the default hold is one tick at 10 Hz
-    assert not {n for n in one if "since" in n or "last" in n}, one
+def test_one_tick_expiry_makes_no_actuator_registers():
+    one = _state("", "100 ms")  # one tick at 10 Hz
+    assert not {n for n in one if n.endswith("_m")}, one
+    # nodes keep theirs: without them a long suppressor chain (herbert.hb's approach[i][j])
+    # becomes one transparent boolean chain that gcc -O2 took 40x longer to compile
+    assert {"n0_since0", "n0_last0"} <= one, one
     two = _state(" hold 200 ms", "300 ms")
     assert {n for n in two if "since" in n} >= {"n0_since0", "since_m"}, two
     assert {n for n in two if "last" in n} >= {"n0_last0", "last_m", "lastw_m"}, two

@@ -33,7 +33,7 @@ def _locals_in(x: Expr) -> set[str]:
     return {v.name for v in variables(x) if v.space == "local"}
 
 
-CHUNK = 600  # statements per part of the tick (see CPrinter.tick); hand and navigation fit in one
+CHUNK = 800  # statements per part of the tick (see CPrinter.tick); hand and navigation fit in one
 
 
 class CPrinter:
