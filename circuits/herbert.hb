@@ -49,14 +49,17 @@ level Interlock {
   # space -- so the arm "ends up pawing at empty air", and POINT holds the base while it
   # does: in the office (seed 1, 300 s) the robot stood for its last 120 s with the arm
   # out.  SIGHT keeps a parked arm parked unless a can was seen within the last two scans
-  # (STARE's `recent`), or the fingers are closed (carrying) and the base has stood still
+  # in the image of the workspace (vision.hb's `centred`: inside ALIGN's slice; with any
+  # sighting, STARE's `recent`, the arm went out while ALIGN was still turning the base
+  # and for table legs beside the desk, and groped at nothing for 100-120 s -- office,
+  # seeds 1 and 2), or the fingers are closed (carrying) and the base has stood still
   # for `settle`: the release at the deposit site, where LIMBO's halt "persists
   # indefinitely and eventually releases the arm interlock" (§5.3) -- not at each
   # BALK stop while ORIENT turns the robot at a door.  An arm already out is left to
   # finish.
   module sight -> arm {
     param settle = 10 s
-    when at_home and not vision::recent and not (closed and held(translate == Drive.hold, settle))
+    when at_home and not vision::centred and not (closed and held(translate == Drive.hold, settle))
     output stop
   }
 }

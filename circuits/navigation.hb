@@ -272,9 +272,12 @@ level Thigmo {
 
 # Figure 5-5's suppressor network.  The Stall level's recovery reflexes (STUCK, TWIST)
 # act only after the base has physically met something the IR levels missed, so they
-# dominate; above TREK, Thigmo subsumes Avoid on translation (RETRACE must back the robot
-# out through LIMBO's stop, and SEEK waits for its backing to end; the rest only stop
-# it).  On rotation VEER and HUG are never applicable together; SHY sits between them:
+# dominate; above TREK, Thigmo's RETRACE subsumes Avoid on translation (it must back the
+# robot out through the stops of BLOCK, BRAKE and LIMBO, and SEEK waits for its backing
+# to end).  The stops all send `hold`, so their order does not change the command; LIMBO
+# is under BLOCK and BRAKE so that a level added between Avoid and Thigmo (vision.hb's
+# Seek: "the robot's proximity sensors detect an obstacle ahead and enforce a stop",
+# §4.3) goes under Avoid's stops and over LIMBO's.  On rotation VEER and HUG are never applicable together; SHY sits between them:
 # turning away from a flank that close beats turning toward it; SEEK acts only when
 # nothing at all is in sight.
 # Space tables: nearest the front first, the right-hand agent of each symmetric pair
@@ -282,7 +285,7 @@ level Thigmo {
 # its ring differently; here the two nearest free pixels either side of the nose are
 # 2 (56 deg left) and 13 (56 deg right), and 13 wins: the robot turns right, as in the
 # seed (tests/test_navigation_tables.py).
-translate <- stuck > unstick > unwedge > retrace > limbo > block > brake > seek_stop > trek
+translate <- stuck > unstick > unwedge > retrace > block > brake > limbo > seek_stop > trek
 rotate <- twist_more > twist > persist_right > persist_left
     > veer[15, 0, 14, 1, 13, 2, 12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > shy[1, 2, 3] > shy_point[1, 2, 3]
     > hug[12, 3, 11, 4, 10, 5, 9, 6, 8, 7] > seek_right > seek_left

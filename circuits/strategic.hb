@@ -32,11 +32,25 @@ signal narrow5 = rotl(raw, 1) & run5 & rotr(raw, 5)
 signal narrow = (narrow3 | narrow4 | narrow5) != 0
 signal wide = run9 != 0
 signal door = narrow and wide
+# A door beside the robot (not in TR 1151): the narrow aperture spans the sensors abeam
+# (3 and 4 on the left, 11 and 12 on the right), as an opening does in a wall the robot
+# is following.  A concave corner's diagonal, the gap between a counter's face and a
+# wall, a chair's legs, also make a narrow aperture beside a wide one, and in the office
+# such places outnumbered real door arrivals 132 to 10 (six 300 s runs, the detector
+# recomputed from their IR columns); with the aperture abeam, 30 to 5.  LOST, whose
+# every false sighting sends an empty-handed robot home, reads this one; ORIENT and BALK,
+# which act only on the way home, read `door`.
+const N3_BESIDE = 0x0c0c  # a 3-reading run starting at 2, 3 (left) or 10, 11 (right)
+const N4_BESIDE = 0x0e0e  # a 4-reading run starting at 1..3 or 9..11
+const N5_BESIDE = 0x0f0f  # a 5-reading run starting at 0..3 or 8..11
+signal beside = ((narrow3 & N3_BESIDE) | (narrow4 & N4_BESIDE) | (narrow5 & N5_BESIDE)) != 0
+signal door_beside = beside and wide
 # "Both behaviors are activated by the presence of a nearby door": the door is seen only
 # now and then as the robot moves past it (the beams sparkle, §5.1), so a sighting is
 # held for a moment (not in TR 1151: chosen).
 param nearby = 1 s
 monostable at_door for nearby set when door
+monostable at_door_beside for nearby set when door_beside
 
 # ---- inbound mode.  "Since this usually occurs immediately after the hand has grasped a
 # can, these two behaviors monitor the separation of the fingers to determine whether it
@@ -76,9 +90,13 @@ level Strategic {
   # flicker of the detector.  Standing at home just past the door (LIMBO's halt) the
   # robot keeps the door in view, and the raw detector flickers with the beams: on each
   # flicker's rise LOST was renewed and the empty hand stayed closed for good (office
-  # seed 7, 300 s: 134 rises of `door`, 63 of `at_door` held 1 s, 12 held 4 s).
+  # seed 7, 300 s: 134 rises of `door`, 63 of `at_door` held 1 s, 12 held 4 s).  20 s
+  # (chosen; TR 1151 gives "a length of time"): TAIL's 7.2 s half turn and ORIENT's turn
+  # home at the same door, then the hand opens again.  With 90 s, every false sighting
+  # kept the empty hand closed, and sightings disregarded, for a minute and a half (office,
+  # seeds 1 and 2, 300 s: hand closed 258 and 127 s; with 20 s, 126 and 76 s).
   module lost -> hand {
-    param hold = 90 s
+    param hold = 20 s
     # renew = 1: the seed's renewal at every door on the way home.  0 (not in TR 1151):
     # LOST acts only outbound, with the fingers open -- carrying a can the fingers are
     # closed on it whatever LOST does; renewal only prolongs an empty hand's return, and
@@ -86,7 +104,10 @@ level Strategic {
     # mixed (300 s runs, changed together with SIGHT's settle: LOST drove the hand 248 ->
     # 183 s on seed 2, 247 -> 272 s on seed 7); docs/creature.md.
     param renew : u8 = 0
-    mode retrig for hold set when rise(at_door) and not from_home and (renew == 1 or not inbound)
+    # at_home (not in TR 1151): a robot whose arm is out stands still (POINT), so it is
+    # approaching no door; the detector's flicker beside a counter closed the hand on
+    # the arm's way to a can (office, seed 2).
+    mode retrig for hold set when rise(at_door_beside) and at_home and not from_home and (renew == 1 or not inbound)
     when mode
     output close
   }

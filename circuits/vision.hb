@@ -34,7 +34,19 @@ signal sighted = can.seen and not closed
 # time, STARE gets bored and, for a while, disregards all objects sighted."
 param observe = 30 s  # how long "a long time" is (not in TR 1151: chosen)
 monostable recent for 2200 ms set when sighted and not bored
-monostable bored for 30 s set when held(recent, observe)
+# "Continually observed": sightings no more than 6 s apart (chosen; not in TR 1151).  The
+# striper's best candidate comes and goes between scans, and with `recent` (two scans)
+# as the test a gap of three scans restarted the 30 s: in the office (seed 78) the
+# robot stared, aligned and approached at a desk's end for 200 s, never bored, at a can
+# 2.7 ft in from the edge.
+monostable watching for 6 s set when sighted and not bored
+monostable bored for 30 s set when rise(held(watching, observe))  # 30 s from the moment it is bored
+
+# A can in the image of the arm's workspace: inside ALIGN's slice, where ALIGN no longer
+# turns the base, within the last two scans.  herbert.hb's SIGHT reads it (§4.3: "a
+# module which froze the arm unless a can was sighted in the workspace"); how far away
+# it is, APPROACH and TUCK see to (the base stops when the can is between the planes).
+monostable centred for 2200 ms set when sighted and not bored and can.x >= WS_LEFT and can.x <= WS_RIGHT
 
 level Seek {
   # ALIGN: a space table over the image, "assigning certain regions of the image to a
@@ -120,7 +132,11 @@ level Lock {
 # turns on the spot; cut short it would leave the robot facing the table it has just
 # cleared); ALIGN, APPROACH and STARE under Avoid ("The light striper tells the robot to
 # advance but the robot's proximity sensors detect an obstacle ahead and enforce a
-# stop", §4.3) and over the wandering of Thigmo and TREK, which STARE is there to block.
+# stop", §4.3) and over the wandering of Thigmo and TREK, which STARE is there to block
+# ("STARE's purpose is to block any such commands which are not part of the robot's can
+# centering routine").  Thigmo's LIMBO ("something in sight but nothing in the front
+# half": the wall behind a robot facing a desk) is under them: over APPROACH it stopped
+# the robot 35" short of a can on a desk, and the arm groped short of it.
 # APPROACH's agents: "Since the visual preprocessing we currently perform will activate
 # only a single module, the details of this network do not matter" -- the array in order.
 translate <+ point

@@ -71,17 +71,22 @@ def test_swivel_turns_the_base_only_with_the_arm_out(backend, in_yard, turn):
     assert 70 in r.present("swivel::twist") and (70 in r.present("yard")) == bool(in_yard)
 
 
-@pytest.mark.parametrize("can_seen,sep,settle,frozen", [(0, 68, None, True), (1, 68, None, False),
-                                                        (0, 42, None, True), (0, 42, "1 s", False)])
-def test_sight_keeps_the_parked_arm_parked_unless_a_can_was_seen_or_it_is_time_to_deposit(backend, can_seen, sep,
+@pytest.mark.parametrize("can_seen,x,sep,settle,frozen", [(0, 113, 68, None, True), (1, 113, 68, None, False),
+                                                          (1, 40, 68, None, True), (0, 113, 42, None, True),
+                                                          (0, 113, 42, "1 s", False)])
+def test_sight_keeps_the_parked_arm_parked_unless_a_can_was_seen_or_it_is_time_to_deposit(backend, can_seen, x, sep,
                                                                                          settle, frozen):
     """SIGHT (not in TR 1151, §4.3's proposal): the base still for over 2 s (TUCK has let
     go), the arm at home: with no can seen the arm gets `stop` from SIGHT; a can seen (the
-    last two scans) and the arm's own chain (ENGARDE) deploys it; the fingers closed
-    (carrying) deploy it once the base has been still for `settle` (10 s; 1 s here)."""
+    last two scans, inside ALIGN's slice: vision.hb's `centred`) and the arm's own chain
+    (ENGARDE) deploys it; the fingers closed (carrying) deploy it once the base has been
+    still for `settle` (10 s; 1 s here).  A can seen left of the slice (scan line 40)
+    keeps the arm parked while ALIGN turns the base."""
     n = 240
-    stim = {"at_home": 1, "in_yard": 1, "sep": sep, "ir_bottom": ring(7, 8), "can.seen": can_seen, "can.x": 0,
-            "can.y": 0, "can.disparity": 0}  # a wall behind: LIMBO holds the base still
+    # scan line 113 is inside ALIGN's slice (99..127); on row 0 a disparity of 252 lies
+    # between agent (0, 4)'s far (250) and near (255) thresholds: APPROACH is quiet too
+    stim = {"at_home": 1, "in_yard": 1, "sep": sep, "ir_bottom": ring(7, 8), "can.seen": can_seen, "can.x": x,
+            "can.y": 0, "can.disparity": 252}  # a wall behind: LIMBO holds the base still
     c = herbert() if settle is None else compile_path(CIRCUITS / "herbert.hb", {"sight.settle": settle})
     r = run(c, piecewise(n, {0: stim}), backend)
     assert r.at("translate", 235) == "hold" and 235 not in r.present("tuck")
@@ -111,8 +116,8 @@ def ring(*on: int) -> int:
 DOOR = ring(2, 6)
 
 
-def scan(bits: int, heading: int, sep: int) -> dict:
-    return {"ir_bottom": bits, "ir_top": 0, "compass": heading, "sep": sep}
+def scan(bits: int, heading: int, sep: int, at_home: int = 1) -> dict:
+    return {"ir_bottom": bits, "ir_top": 0, "compass": heading, "sep": sep, "at_home": at_home}
 
 
 def go(bits, heading, sep, n=HZ // 2):
@@ -215,6 +220,22 @@ def test_lost_closes_the_hand_at_a_door_not_approached_from_home(backend, headin
         assert r.present("lost")[0] <= 12  # from the door on
 
 
+AHEAD = ring(15, 3)  # a 3-reading aperture straight ahead (0, 1, 2) and the rest open
+
+
+def test_lost_reads_only_a_door_beside_the_robot_with_the_hand_parked(backend):
+    """LOST's `door_beside` (not in TR 1151): the narrow aperture must span the sensors
+    abeam, as an opening in a followed wall does -- a gap ahead (a corner's diagonal, a
+    desk's legs) is a `door` to ORIENT and BALK but not an arrival for LOST; and a robot
+    with its arm out (the hand not parked) approaches no door."""
+    n = 3 * HZ
+    for bits, at_home, fires in ((DOOR, 1, True), (AHEAD, 1, False), (DOOR, 0, False)):
+        r = run(strategic(), piecewise(n, {0: scan(0, 128, OPEN, at_home), 10: scan(bits, 128, OPEN, at_home),
+                                           20: scan(0, 128, OPEN, at_home)}), backend)
+        assert r.at("door", 12) == "1"
+        assert bool(r.present("lost")) == fires, (bits, at_home)
+
+
 def test_lost_is_renewed_at_each_door_and_yields_to_deposit(backend):
     """The seed's LOST (`renew` = 1): "At each door on the way home, the monostable inside
     LOST is reset and the hand remains closed"; at home "DEPOSIT opens the fingers to
@@ -259,7 +280,7 @@ def test_lost_counts_a_flickering_door_once(backend):
 
 
 # ------------------------------------------------------------------ collect, homing
-def _creature_run(rows: list[tuple], home=(0.0, 0.0)):
+def _creature_run(rows: list[tuple], home=(0.0, 0.0, 1.0, 1.0)):
     """A CreatureRun from (time, holding, driver_arm, driver_rotate, tip_x, tip_y, can_seen) rows."""
     import numpy as np
     from herbertc.experiment.creature import _COLS, CreatureRun, _columns
@@ -312,3 +333,16 @@ def test_a_diagram_dot_cannot_lay_out_is_a_clear_error_not_a_traceback(tmp_path,
     err = capsys.readouterr().err
     assert "Traceback" not in err and "internal error" not in err
     assert rc == 0 or (rc == 2 and "-o FILE.dot works" in err)
+
+
+def test_collect_starts_on_free_floor_in_home_or_lab_w_and_the_seed_fixes_it():
+    from herbertc.experiment.creature import FOOT, ROOM_RECTS, START_ROOMS, collect_start
+    from herbertc.world.scenario import load_scenario, start_problem
+    sc = load_scenario(CIRCUITS.parent / "world" / "scenarios" / "office.toml")
+    poses = [collect_start(sc, s) for s in range(40)]
+    assert poses[3] == collect_start(sc, 3)
+    for p in poses:
+        assert start_problem(sc, p) is None
+        assert any(x0 <= p.x / FOOT <= x1 and y0 <= p.y / FOOT <= y1
+                   for x0, y0, x1, y1 in (ROOM_RECTS[n] for n in START_ROOMS))
+    assert len({(round(p.x, 3), round(p.y, 3)) for p in poses}) == 40

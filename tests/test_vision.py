@@ -145,6 +145,28 @@ def test_stare_gets_bored_and_disregards_sightings_for_a_while(backend):
     assert 35 * HZ <= back_on <= 38 * HZ     # bored for 30 s, then it looks again
 
 
+def test_stare_is_bored_by_a_sighting_that_comes_and_goes(backend):
+    """A can seen on one sweep in two, with three-sweep gaps now and then, is still
+    "continually observed": sightings no more than 6 s apart count (`watching`), so STARE
+    gets bored after `observe` though `recent` (two sweeps) lapsed in the gaps.
+    (-P observe=8s for the test.)"""
+    t = table()
+    mid = (t["WS_LEFT"] + t["WS_RIGHT"]) // 2
+    x, near, far = agent_pixel(20, 4)
+    c = vision(observe="8 s")
+    sweep = HZ * 32 // 30  # ticks per sweep, rounded down
+    n = 20 * HZ
+    seq = {}
+    for k, t0 in enumerate(range(0, n, sweep)):
+        seen = 1 if (k % 2 == 0 and k % 7 != 6) else 0   # every other sweep; a 3-sweep gap each 7
+        seq[t0] = {**PARKED, **report(mid, 20, (near + far) // 2, seen)}
+    r = go(c, piecewise(n, seq), backend)
+    recent = [r.at("recent", k) == "1" for k in range(n)]
+    assert False in recent[2 * HZ:8 * HZ]     # the two-sweep memory lapsed in a gap
+    bored = [r.at("bored", k) == "1" for k in range(n)]
+    assert bored.index(True) <= 10 * HZ       # yet bored within ~8 s of the first sighting
+
+
 # ------------------------------------------------------------------ TAIL
 def test_tail_turns_round_ballistically_when_the_hand_parks_closed(backend):
     """"this module watches for the hand to be in the parked position with the fingers

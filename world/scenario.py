@@ -127,7 +127,7 @@ class Chair:
 class Can:
     name: str
     at: Point
-    on: str | None  # a table's name, or None for the floor
+    on: str | None  # the table or box it stands on, or None for the floor
     z_bottom: float
     material: Material
 
@@ -582,6 +582,7 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
                          hint="tables: " + (", ".join(table_by_name) or "(none)") + "; omit `on` for the floor")
         sc.boxes[i] = dataclasses.replace(b, z_bottom=table_by_name[b.on].height)
 
+    box_by_name = {b.name: b for b in sc.boxes}
     for i, t in enumerate(r.array(data, "cans")):
         k = f"cans[{i}]"
         r.table(t, k, {"name", "at", "on", "material", "finish"}, {"at"})
@@ -589,13 +590,15 @@ def parse_scenario(source: str, path: str = "<scenario>", seed: int | None = Non
         on = t.get("on")
         z = 0.0
         if on is not None:
-            if on not in table_by_name:
-                raise r.fail(f"{k}.on", f"no table named {on!r}",
-                             hint="tables: " + (", ".join(table_by_name) or "(none)") + "; omit `on` for the floor")
-            tab = table_by_name[on]
-            if not _inside(at, _rect(tab.center, tab.size, tab.rotation)):
-                raise r.fail(f"{k}.at", f"the can is not over table {on!r}")
-            z = tab.height
+            # a table, or a box (a counter, a cabinet: solid to the IRs down to the floor)
+            sup = table_by_name.get(on) or box_by_name.get(on)
+            if sup is None:
+                raise r.fail(f"{k}.on", f"no table or box named {on!r}",
+                             hint="tables: " + (", ".join(table_by_name) or "(none)") + "; boxes: "
+                             + (", ".join(box_by_name) or "(none)") + "; omit `on` for the floor")
+            if not _inside(at, _rect(sup.center, sup.size, sup.rotation)):
+                raise r.fail(f"{k}.at", f"the can is not over {'table' if on in table_by_name else 'box'} {on!r}")
+            z = sup.height if on in table_by_name else sup.z_bottom + sup.height
         sc.cans.append(Can(r.name(t, k, "can", i), at, on, z, r.material(t, k, CAN_ALUMINIUM)))
 
     for i, t in enumerate(r.array(data, "people")):

@@ -29,12 +29,21 @@ from .trial import WorldRun, world_run
 FOOT = 0.3048
 CIRCUIT = "circuits/herbert.hb"
 SCENARIO = "office.toml"
-HOME_RADIUS = 4 * FOOT   # the home zone: within 4 ft of the scenario's home pose (the south wall of room A)
+# office.toml's rooms (x0, y0, x1, y1 in ft, inside the walls' centre lines).  Home is
+# room A: "It has arrived at 'home' when it can no longer go any further south" (figure
+# 5-12) -- past door-a, the east-west door onto room A's open floor, LIMBO halts it
+# wherever that is, so the home zone is the room, not a point.
+ROOM_RECTS = {"room A": (0.0, 0.0, 20.0, 10.0), "lab W": (0.0, 10.0, 20.0, 30.0),
+              "lab E": (20.0, 0.0, 40.0, 20.0), "room B": (20.0, 20.0, 40.0, 30.0)}
+ROOM_NAMES = tuple(ROOM_RECTS)
+HOME_ROOM = "room A"
 PHASES = ("search", "align", "grope", "travel", "deposit")
 FAILURES = ("delivered", "never_sighted", "never_groped", "never_grasped", "carried_not_home", "released_away")
 SEEK = ("align", "approach", "stare")
 PARKED = ("tuck", "sight")  # the arm's winners that hold it parked
 HOMING_COMPONENT = 500   # Generator stream id: [seed, HOMING_COMPONENT] jitters the homing start
+COLLECT_COMPONENT = 501  # [seed, COLLECT_COMPONENT] draws the collect start
+START_ROOMS = ("room A", "lab W")
 
 
 @dataclass
@@ -42,8 +51,12 @@ class CreatureRun:
     """A world run of the whole robot with its per-tick body columns."""
 
     run: WorldRun
-    home: tuple[float, float]
+    home: tuple[float, float, float, float]  # the home zone, x0, y0, x1, y1 in metres
     cols: dict[str, list[str]]
+
+    def at_home(self, x: float, y: float) -> bool:
+        x0, y0, x1, y1 = self.home
+        return x0 <= x <= x1 and y0 <= y <= y1
 
     @property
     def csv_text(self) -> str:
@@ -64,14 +77,36 @@ def _columns(text: str, names: tuple[str, ...]) -> dict[str, list[str]]:
 _COLS = ("holding", "driver_arm", "driver_rotate", "driver_translate", "tip_x_m", "tip_y_m", "can_seen")
 
 
+HOME_ZONE = tuple(v * FOOT for v in ROOM_RECTS[HOME_ROOM])
+
+
 def _pack(r: WorldRun, sc) -> CreatureRun:
-    return CreatureRun(r, (sc.home.x, sc.home.y), _columns(r.csv_text, _COLS))
+    return CreatureRun(r, HOME_ZONE, _columns(r.csv_text, _COLS))
+
+
+def collect_start(sc, seed: int):
+    """The trial's start pose: anywhere on free floor in room A (home, where "the cycle
+    repeats and the robot ventures forth once again") or lab W, facing anywhere -- so no
+    trial starts where the circuit was watched while it was written.  The disc keeps 6"
+    clear of every solid, as generated layouts' starts do."""
+    from herbertc.world.scenario import ROBOT_HEIGHT, ROBOT_RADIUS, Pose
+    from herbertc.world.solids import INCH, signed_distance
+    rng = np.random.default_rng([seed, COLLECT_COMPONENT])
+    solids = [s for s in sc.static_solids() if s.z_bottom < ROBOT_HEIGHT]
+    rooms = [ROOM_RECTS[n] for n in START_ROOMS]
+    for _ in range(5000):
+        x0, y0, x1, y1 = rooms[int(rng.integers(len(rooms)))]
+        p = (float(rng.uniform(x0, x1)) * FOOT, float(rng.uniform(y0, y1)) * FOOT)
+        if all(signed_distance(p, s) >= ROBOT_RADIUS + 6 * INCH for s in solids):
+            return Pose(p[0], p[1], math.radians(float(rng.uniform(0.0, 360.0))))
+    raise RuntimeError(f"{sc.name}: no free floor for a start in {START_ROOMS}")
 
 
 def collect_trial(exp: Experiment, seed: int, variant, backend: str) -> CreatureRun:
     homes: list = []
 
     def prepare(sc, s):
+        sc = dataclasses.replace(sc, _static=None, start=collect_start(sc, s))
         homes.append(sc)
         return sc
     r = world_run(exp, seed, variant, backend, prepare=prepare)
@@ -97,10 +132,8 @@ def collect_measures(r: CreatureRun) -> dict:
     n = len(c["holding"])
     dt = float(w.t[1] - w.t[0]) if n > 1 else 0.0
     hours = float(w.t[-1] - w.t[0] + dt) / 3600.0 if n else 0.0
-    hx, hy = r.home
-
-    def at_home(k: int) -> bool:
-        return math.hypot(float(c["tip_x_m"][k]) - hx, float(c["tip_y_m"][k]) - hy) <= HOME_RADIUS
+    def at_home(k: int) -> bool:  # where the can is: between the fingers
+        return r.at_home(float(c["tip_x_m"][k]), float(c["tip_y_m"][k]))
     grasps = delivered = released_away = 0
     picked_home = False
     for k in range(1, n):
@@ -146,9 +179,10 @@ register(Experiment(
     measure=collect_measures, success=lambda m: (m["delivered"] or 0) >= 1, main_measure="delivered", worse="lower",
     paper=Paper(trials=None, successes=None, claim="the robot collects cans and brings them home",
                 source="TR 1151 §5.3", quote=_COLLECT_QUOTE),
-    description="herbert.hb (41 behaviours and navigation's additions) in office.toml for 10 simulated minutes; "
-                "a can is delivered when released within 4 ft of the home pose (room A's south wall) after being "
-                "picked up outside it; success: at least one delivered.  Phases per tick: carrying with the arm "
+    description="herbert.hb (41 behaviours and navigation's additions) in office.toml for 10 simulated minutes, "
+                "from a start drawn on free floor in room A or lab W, facing anywhere; "
+                "a can is delivered when released in the home room (room A, south of the east-west home door) "
+                "after being picked up outside it; success: at least one delivered.  Phases per tick: carrying with the arm "
                 "tucked = travel, carrying with the arm out = deposit, the arm out = grope, Seek driving the "
                 "base = align, else search (TUCK or SIGHT winning the arm: parked).  failure: index into "
                 + ", ".join(FAILURES) + ".",
@@ -158,9 +192,12 @@ register(Experiment(
 
 # ------------------------------------------------------------------------------ homing
 # Where each homing trial starts (room, x ft, y ft, heading deg CCW from east), heading
-# away from home (north) as on an outbound leg; the trial's index picks the room.
-ROOMS = (("corridor", 22.0, 13.0, 90.0), ("room B", 20.0, 23.0, 90.0), ("room C", 28.0, 6.0, 90.0),
-         ("room A", 12.0, 5.0, 90.0))
+# away from home (north) as on an outbound leg, on free floor; the trial's index picks
+# the room.  Room B lies behind an east-west door oriented like the home door: §5.3
+# predicts the robot leaves it south through that door and stops in lab E, "a different
+# final door which happened to be oriented in the same way as the home door".
+ROOMS = (("lab W", 12.0, 14.0, 90.0), ("lab E", 24.0, 8.0, 90.0), ("room B", 25.0, 24.0, 90.0),
+         ("room A", 14.0, 5.0, 90.0))
 
 
 def homing_trial(exp: Experiment, seed: int, variant, backend: str, index: int) -> CreatureRun:
@@ -182,23 +219,26 @@ def homing_trial(exp: Experiment, seed: int, variant, backend: str, index: int) 
 
 
 def homing_measures(r: CreatureRun) -> dict:
+    """reached: the robot's centre entered the home room (and, for a start there, it is
+    there at the end); start_room/end_room: indices into ROOM_NAMES."""
     w = r.run
-    hx, hy = r.home
-    d = np.hypot(w.x - hx, w.y - hy)
-    reached = np.nonzero(d <= HOME_RADIUS)[0]
+    inside = np.array([r.at_home(float(x), float(y)) for x, y in zip(w.x, w.y)])
+    start, end = _room_index(float(w.x[0]), float(w.y[0])), _room_index(float(w.x[-1]), float(w.y[-1]))
+    if ROOM_NAMES[start] == HOME_ROOM:
+        reached = np.nonzero(inside)[0][-1:] if inside[-1] else np.array([], dtype=int)
+    else:
+        reached = np.nonzero(inside)[0][:1]
     return {"reached": bool(len(reached)), "time_s": float(w.t[reached[0]]) if len(reached) else None,
-            "closest_ft": float(d.min() / FOOT), "start_room": _room_index(float(w.x[0]), float(w.y[0])),
-            "end_y_ft": float(w.y[-1] / FOOT)}
+            "start_room": start, "end_room": end, "end_y_ft": float(w.y[-1] / FOOT)}
 
 
 def _room_index(x: float, y: float) -> int:
-    """Index into ROOMS of the room a point is in (office.toml's walls)."""
+    """Index into ROOM_NAMES of the room a point (metres) is in; -1 outside them all."""
     xf, yf = x / FOOT, y / FOOT
-    if 10 <= yf <= 16:
-        return 0
-    if yf > 16:
-        return 1
-    return 2 if xf > 18 else 3
+    for k, (x0, y0, x1, y1) in enumerate(ROOM_RECTS.values()):
+        if x0 <= xf <= x1 and y0 <= yf <= y1:
+            return k
+    return -1
 
 
 _HOMING_QUOTE = ("In our navigation scheme, the robot always turns south to get home (left). It has arrived at "
@@ -213,5 +253,6 @@ register(Experiment(
     description="office.toml with its cans taken away; trial i starts in "
                 + ", ".join(f"{k}: {r[0]}" for k, r in enumerate(ROOMS))
                 + " (i mod 4), heading north +-20 deg, +-1 ft (from the seed); 5 simulated minutes; success: "
-                  "within 4 ft of the home pose.",
-    trial=homing_trial, indexed=True, units={"time_s": "s", "closest_ft": "ft", "end_y_ft": "ft"}))
+                  "the home room (room A) entered; start_room, end_room: indices into "
+                + ", ".join(ROOM_NAMES) + ".",
+    trial=homing_trial, indexed=True, units={"time_s": "s", "end_y_ft": "ft"}))

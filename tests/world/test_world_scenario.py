@@ -56,8 +56,20 @@ def test_unknown_keys_are_typos_with_the_allowed_keys_as_help(tmp_path):
 def test_can_on_a_table_that_does_not_exist(tmp_path):
     e = error_of(HEAD + '[[tables]]\nname = "desk"\ncenter = ["3 ft", "3 ft"]\nsize = ["4 ft", "2 ft"]\n'
                  '[[cans]]\nat = ["3 ft", "3 ft"]\non = "dsek"\n', tmp_path)
-    assert e.message.startswith("cans[0].on: no table named 'dsek'")
+    assert e.message.startswith("cans[0].on: no table or box named 'dsek'")
     assert "desk" in e.hint and e.line == 11
+
+
+def test_a_can_stands_on_a_box_top(tmp_path):
+    """A counter is a box: a can `on` it stands on its top (a box on a table: on top of
+    both); a can beside it is refused with the box named."""
+    from herbertc.world.scenario import parse_scenario
+    counter = ('[[boxes]]\nname = "counter"\ncenter = ["3 ft", "3 ft"]\nsize = ["4 ft", "2 ft"]\n'
+               'height = "30 in"\n')
+    sc = parse_scenario(HEAD + counter + '[[cans]]\nat = ["3 ft", "3.5 ft"]\non = "counter"\n', "t.toml")
+    assert sc.cans[0].z_bottom == pytest.approx(30 * INCH)
+    e = error_of(HEAD + counter + '[[cans]]\nat = ["3 ft", "5 ft"]\non = "counter"\n', tmp_path)
+    assert e.message == "cans[0].at: the can is not over box 'counter'"
 
 
 def test_door_must_fit_in_its_wall(tmp_path):
@@ -114,7 +126,7 @@ def test_people_walk_their_paths():
     assert 4.7 < sum(x for x, _ in legs15) / 2 < 5.3  # walked to the end and is coming back
 
 
-@pytest.mark.parametrize("name", ["course", "door", "office"])
+@pytest.mark.parametrize("name", ["course", "door", "office", "corridor"])
 def test_shipped_scenarios_load(name):
     sc = load_scenario(SCENARIOS / f"{name}.toml")
     assert sc.solids()
@@ -122,8 +134,12 @@ def test_shipped_scenarios_load(name):
         door = next(d for d in sc.doors)
         assert math.isclose(door.width, 26 * INCH)
     if name == "office":
-        assert len(sc.people) == 2 and any(c.on for c in sc.cans) and sc.iron
+        assert sc.people and any(c.on for c in sc.cans) and sc.iron
         assert sc.home.heading == pytest.approx(math.radians(-90))
+        # doors in both orientations (§5.3: the robot explores through north-south walls'
+        # doors; an east-west one is the home door, another blocks exploration)
+        walls = [sc.walls[d.wall] for d in sc.doors]
+        assert {abs(w.start[0] - w.end[0]) < 1e-9 for w in walls} == {True, False}
 
 
 def test_seed_override():
