@@ -253,143 +253,161 @@ class Striper:
         sc = _scene(solids, pose)
         az0 = np.broadcast_to(g.azimuths[None, :], (N_ROWS, N_COLS)).ravel()
         rows = np.repeat(np.arange(N_ROWS), N_COLS)
-        s1, e1, kind1 = self._pixels(sc, az0, rows)
+        s1, e1, kind1 = self._pixels(sc, az0, rows, uniform_rows=True)
         # Tipped scan lines: re-look along the azimuth the line really has at that height.
+        # Only pixels with a return can change (elsewhere the drift is zero and s2 is not
+        # read), so only those are re-cast; the noise draws are the same either way.
         e_c = -g.camera_tilt
-        az1 = az0 + g.scan_tip * np.where(s1 > 0, e1 - e_c, 0.0)
-        s2, _, kind2 = self._pixels(sc, az1, rows)
+        hit = np.nonzero(s1 > 0)[0]
+        az1 = az0[hit] + g.scan_tip * (e1[hit] - e_c)
+        s2, _, kind2 = self._pixels(sc, az1, rows[hit], cols=hit)
         # Where the tipped line would register a different surface, it passes between the
         # two sections of the stripe and registers nothing; elsewhere the drift is a
         # sub-pixel distortion we ignore.
-        between = (s1 > 0) & (s2 > 0) & (kind1 != kind2)
-        disp = np.where(between, 0, s1)
+        disp = s1.copy()
+        disp[hit[(s2 > 0) & (kind1[hit] != kind2)]] = 0
         disp = self._highlights(sc, disp.reshape(N_ROWS, N_COLS))
         return disp.astype(np.uint8)
 
     # -- per-pixel optics ----------------------------------------------------------------
-    def _pixels(self, sc: _Scene, az: np.ndarray, rows: np.ndarray,
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _pixels(self, sc: _Scene, az: np.ndarray, rows: np.ndarray, cols: np.ndarray | None = None,
+                uniform_rows: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """First bright spot (lowest on the scan line) for each pixel.
-        Returns disparity (0 = none), elevation and the index of the surface hit."""
+        Returns disparity (0 = none), elevation and the index of the surface hit.
+
+        cols: the pixels (indices into the N_ROWS x N_COLS image) that `az` and `rows`
+        are of, when not all of them: the spike noise is drawn for the whole image all
+        the same, so a pixel's result does not depend on which others are computed.
+        uniform_rows: every row has the same azimuths (the untipped sweep): the top-view
+        rays are cast for one row and repeated.
+        Candidate surfaces are M = 2K + 1 per pixel (each footprint's front face and top,
+        and the floor); every test below runs only on the (candidate, pixel) pairs still
+        possible, which gives the numbers the full M x pixels arrays gave."""
         g = self.geometry
         cx, cy, ch = g.camera
         mx, my, mh = g.mirror
         n = az.shape[0]
         dx, dy = np.cos(az), np.sin(az)
-        ox, oy = np.full(n, cx), np.full(n, cy)
-        t_in, t_out, nrm = _ray_enter_exit(ox, oy, dx, dy, sc)
+        if uniform_rows:
+            w = n // N_ROWS
+            t_in, t_out, nrm = _ray_enter_exit(np.full(w, cx), np.full(w, cy), dx[:w], dy[:w], sc)
+            t_in, t_out, nrm = np.tile(t_in, N_ROWS), np.tile(t_out, N_ROWS), np.tile(nrm, (1, N_ROWS, 1))
+        else:
+            t_in, t_out, nrm = _ray_enter_exit(np.full(n, cx), np.full(n, cy), dx, dy, sc)
         zr = np.concatenate([sc.poly_z, sc.circ_z]) if len(t_in) else np.zeros((0, 2))
         mat = np.concatenate([sc.poly_mat, sc.circ_mat]) if len(t_in) else np.zeros((0, 3))
         K = t_in.shape[0]
+        M = 2 * K + 1
         tan_a = np.tan(g.declinations[rows])
-
-        def plane_z(d: np.ndarray) -> np.ndarray:
-            px = cx + d * dx
-            return mh - (px - mx) * tan_a
-
-        cands_d, cands_z, cands_n, cands_m, cands_k = [], [], [], [], []
-        for k in range(K):
-            # front face where the scan plane enters the footprint
-            d = np.maximum(t_in[k], 1e-4)
-            z = plane_z(d)
-            ok = np.isfinite(t_in[k]) & (t_in[k] > 0) & (z >= zr[k, 0]) & (z <= zr[k, 1])
-            cands_d.append(np.where(ok, d, np.nan))
-            cands_z.append(z)
-            cands_n.append(np.stack([nrm[k, :, 0], nrm[k, :, 1], np.zeros(n)], axis=1))
-            cands_m.append(np.broadcast_to(mat[k, [0, 1]], (n, 2)))
-            cands_k.append(k)
-            # top face where the laser plane comes down to z_top
-            with np.errstate(divide="ignore", invalid="ignore"):
-                d_top = ((mx + (mh - zr[k, 1]) / tan_a) - cx) / dx
-            ok = (zr[k, 1] < mh) & (d_top >= np.maximum(t_in[k], 0)) & (d_top <= t_out[k])
-            cands_d.append(np.where(ok, d_top, np.nan))
-            cands_z.append(np.full(n, zr[k, 1]))
-            cands_n.append(np.broadcast_to(np.array([0.0, 0.0, 1.0]), (n, 3)))
-            cands_m.append(np.broadcast_to(mat[k, [0, 2]], (n, 2)))
-            cands_k.append(k)
+        # candidate m = 2k: footprint k's front face, where the scan plane enters it;
+        # m = 2k + 1: its top, where the laser plane comes down to z_top; m = 2K: the floor
+        D = np.empty((M, n))
+        Z = np.empty((M, n))
+        with np.errstate(invalid="ignore"):
+            d = np.maximum(t_in, 1e-4)
+            z = mh - ((cx + d * dx) - mx) * tan_a
+            ok = np.isfinite(t_in) & (t_in > 0) & (z >= zr[:, :1]) & (z <= zr[:, 1:])
+        D[0:2 * K:2] = np.where(ok, d, np.nan)
+        Z[0:2 * K:2] = z
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d_top = ((mx + (mh - zr[:, 1:]) / tan_a) - cx) / dx
+        ok = (zr[:, 1:] < mh) & (d_top >= np.maximum(t_in, 0)) & (d_top <= t_out)
+        D[1:2 * K:2] = np.where(ok, d_top, np.nan)
+        Z[1:2 * K:2] = zr[:, 1:]
         with np.errstate(divide="ignore", invalid="ignore"):
             d_floor = ((mx + mh / tan_a) - cx) / dx
-        cands_d.append(np.where(d_floor > 0, d_floor, np.nan))
-        cands_z.append(np.zeros(n))
-        cands_n.append(np.broadcast_to(np.array([0.0, 0.0, 1.0]), (n, 3)))
-        cands_m.append(np.broadcast_to(np.array([g.floor_albedo, 0.0]), (n, 2)))
-        cands_k.append(K)
-
-        D = np.stack(cands_d)           # (M, n)
-        Z = np.stack(cands_z)
-        NRM = np.stack(cands_n)         # (M, n, 3)
-        MAT = np.stack(cands_m)         # (M, n, 2)
-        KID = np.array(cands_k)
-        valid = np.isfinite(D) & np.isfinite(Z)
-        Dz = np.where(valid, D, 1.0)
-        Z = np.where(valid, Z, 0.0)
+        D[2 * K] = np.where(d_floor > 0, d_floor, np.nan)
+        Z[2 * K] = 0.0
+        cm, ci = np.nonzero(np.isfinite(D) & np.isfinite(Z))  # the candidates still possible
+        Dz, Zc = D[cm, ci], Z[cm, ci]
         # camera visibility: line camera -> (d, z) in the scan plane vs every footprint's
-        # rectangle [t_in, t_out] x [zb, zt]
+        # rectangle [t_in, t_out] x [zb, zt] (only footprints the pixel's ray crosses)
+        crossed = np.isfinite(t_in)
+        valid = np.ones(len(cm), dtype=bool)
         for k in range(K):
-            a = np.maximum(t_in[k], 0.0)[None, :]
-            b = np.minimum(t_out[k][None, :], Dz - 1e-4)
+            e = np.nonzero(crossed[k, ci])[0]
+            if not len(e):
+                continue
+            a = np.maximum(t_in[k, ci[e]], 0.0)
+            b = np.minimum(t_out[k, ci[e]], Dz[e] - 1e-4)
             over = b > a
-            za = ch + (Z - ch) * a / Dz
-            zb = ch + (Z - ch) * b / Dz
+            Zk, Dk = Zc[e], Dz[e]
+            za = ch + (Zk - ch) * a / Dk
+            zb = ch + (Zk - ch) * b / Dk
             lo, hi = np.minimum(za, zb), np.maximum(za, zb)
             hidden = over & (hi > zr[k, 0] + 1e-5) & (lo < zr[k, 1] - 1e-5)
-            valid &= ~hidden
+            valid[e[hidden]] = False
         # elevation and disparity
-        E = np.arctan2(Z - ch, Dz)
+        E = np.arctan2(Zc - ch, Dz)
         S = g.disparity_of_elevation(E)
         valid &= S > 0
+        keep = np.nonzero(valid)[0]
+        cm, ci, Dz, Zc, E, S = cm[keep], ci[keep], Dz[keep], Zc[keep], E[keep], S[keep]
         # points in 3D
-        PX = cx + Dz * dx[None, :]
-        PY = cy + Dz * dy[None, :]
+        PX = cx + Dz * dx[ci]
+        PY = cy + Dz * dy[ci]
         # laser illumination: segment mirror -> P must not cross any solid
-        valid &= ~self._shadowed(sc, zr, PX, PY, Z, valid)
-        # intensity and slant
-        lvx, lvy, lvz = PX - mx, PY - my, Z - mh
+        valid = ~self._shadowed(sc, zr, PX, PY, Zc)
+        # intensity and slant; the normal is (0, 0, 1) on tops and the floor
+        front = ((cm & 1) == 0) & (cm < 2 * K)
+        kf = np.where(front, cm // 2, 0)
+        n0 = np.where(front, nrm[kf, ci, 0], 0.0) if K else np.zeros(len(cm))
+        n1 = np.where(front, nrm[kf, ci, 1], 0.0) if K else np.zeros(len(cm))
+        n2 = np.where(front, 0.0, 1.0)
+        lvx, lvy, lvz = PX - mx, PY - my, Zc - mh
         rl = np.sqrt(lvx ** 2 + lvy ** 2 + lvz ** 2)
-        cos_l = np.abs(NRM[..., 0] * lvx + NRM[..., 1] * lvy + NRM[..., 2] * lvz) / rl
-        cvx, cvy, cvz = cx - PX, cy - PY, ch - Z
+        cos_l = np.abs(n0 * lvx + n1 * lvy + n2 * lvz) / rl
+        cvx, cvy, cvz = cx - PX, cy - PY, ch - Zc
         rc = np.sqrt(cvx ** 2 + cvy ** 2 + cvz ** 2)
-        cos_c = (NRM[..., 0] * cvx + NRM[..., 1] * cvy + NRM[..., 2] * cvz) / rc
-        alb = MAT[..., 0] * np.where(MAT[..., 1] > 0, g.glossy_diffuse, 1.0)
+        cos_c = (n0 * cvx + n1 * cvy + n2 * cvz) / rc
+        m_alb = np.append(np.stack([mat[:, 0], mat[:, 0]], axis=1).ravel(), g.floor_albedo)
+        m_gloss = np.append(mat[:, 1:3].ravel(), 0.0)
+        alb = m_alb[cm] * np.where(m_gloss[cm] > 0, g.glossy_diffuse, 1.0)
         inten = ((alb / g.ref_albedo) ** g.albedo_exp * np.sqrt(cos_l) ** (2 * g.slant_exp)
                  * (g.max_range / rl) ** g.range_exp)
         bright = inten >= 1.0 + g.spike_band
         near = (inten > 1.0 - g.spike_band) & ~bright
         p = (inten - (1.0 - g.spike_band)) / max(2 * g.spike_band, 1e-9)
-        lucky = self.rng.random(inten.shape) < p
+        draws = self.rng.random((M, N_ROWS * N_COLS))  # one per candidate and pixel of the image
+        lucky = draws[cm, ci if cols is None else cols[ci]] < p
         valid &= (bright | (near & lucky)) & (cos_c >= g.slant_cos_min)
         # first bright spot from the bottom of the scan line = smallest disparity
-        Sm = np.where(valid, S, 10_000)
+        Sm = np.full((M, n), 10_000, dtype=S.dtype)
+        Sm[cm[valid], ci[valid]] = S[valid]
+        Em = np.zeros((M, n))
+        Em[cm[valid], ci[valid]] = E[valid]
         j = np.argmin(Sm, axis=0)
-        cols = np.arange(n)
-        s_best = np.where(valid[j, cols], S[j, cols], 0)
-        return s_best, E[j, cols], np.where(s_best > 0, KID[j], -1)
+        at = np.arange(n)
+        s_best = Sm[j, at]
+        s_best = np.where(s_best < 10_000, s_best, 0)
+        return s_best, Em[j, at], np.where(s_best > 0, j // 2, -1)
 
-    def _shadowed(self, sc: _Scene, zr: np.ndarray, PX: np.ndarray, PY: np.ndarray, PZ: np.ndarray,
-                  valid: np.ndarray) -> np.ndarray:
+    def _shadowed(self, sc: _Scene, zr: np.ndarray, px: np.ndarray, py: np.ndarray, pz: np.ndarray,
+                  ) -> np.ndarray:
+        """Lit points (mirror -> point crosses a solid) in the laser's shadow."""
         g = self.geometry
         mx, my, mh = g.mirror
-        sh = np.zeros(PX.shape, dtype=bool)
-        if not valid.any():
-            return sh
-        idx = np.nonzero(valid)
-        px, py, pz = PX[idx], PY[idx], PZ[idx]
+        res = np.zeros(len(px), dtype=bool)
+        if not len(px):
+            return res
         vx, vy = px - mx, py - my
         L = np.hypot(vx, vy)
         L = np.where(L > 1e-9, L, 1e-9)
         dx, dy = vx / L, vy / L
         t_in, t_out, _ = _ray_enter_exit(np.full(len(px), mx), np.full(len(px), my), dx, dy, sc)
-        res = np.zeros(len(px), dtype=bool)
         for k in range(t_in.shape[0]):
-            a = np.maximum(t_in[k], 0.0)
-            b = np.minimum(t_out[k], L - 2e-3)  # stop just short of the lit point itself
+            e = np.nonzero(np.isfinite(t_in[k]))[0]
+            if not len(e):
+                continue
+            a = np.maximum(t_in[k, e], 0.0)
+            b = np.minimum(t_out[k, e], L[e] - 2e-3)  # stop just short of the lit point itself
             over = b > a
-            za = mh + (pz - mh) * a / L
-            zb = mh + (pz - mh) * b / L
+            pe = pz[e]
+            za = mh + (pe - mh) * a / L[e]
+            zb = mh + (pe - mh) * b / L[e]
             lo, hi = np.minimum(za, zb), np.maximum(za, zb)
-            res |= over & (hi > zr[k, 0] + 1e-5) & (lo < zr[k, 1] - 1e-5)
-        sh[idx] = res
-        return sh
+            res[e] |= over & (hi > zr[k, 0] + 1e-5) & (lo < zr[k, 1] - 1e-5)
+        return res
 
     def _highlights(self, sc: _Scene, disp: np.ndarray) -> np.ndarray:
         """Glossy cylinders glint along one vertical line: the same disparity every row."""
