@@ -44,7 +44,7 @@ Pose = tuple[float, float, float]
 BODY_RADIUS = 9.0 * INCH  # 18" diameter robot (§1)
 CAN_HEIGHT = 4.83 * INCH
 
-# The side view keeps solids within this of the base's centre (_near_solids): its reach
+# The side view keeps solids within this of the base's centre (_StillSolids.near): its reach
 # (u <= 2 m beyond the body, |w| <= the hand's half width) and the hand IRs' 12" around a
 # hand within the arm's ~1 m, with a margin.
 CULL_RADIUS = 3.0
@@ -119,6 +119,50 @@ def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
     return (min(us), max(us))
 
 
+
+@dataclass(frozen=True)
+class _StillSolids:
+    """The scene's non-can solids as arrays for `HandWorld._build_statics`: every
+    footprint's vertices in one array (polygon p is vertices[starts[p]:ends[p]]) and every
+    solid's world bounding box."""
+
+    solids: list[Solid]
+    poly_of: list[int]      # solid i's polygon index, -1 for a round solid
+    vertices: np.ndarray    # (V, 2) world
+    starts: np.ndarray      # (P,)
+    ends: list[int]
+    boxes: np.ndarray       # (len(solids), 4) xmin, ymin, xmax, ymax
+
+    @classmethod
+    def of(cls, solids: Sequence[Solid]) -> "_StillSolids":
+        keep = [s for s in solids if s.kind != "can"]
+        rows, poly_of, verts, starts, ends = [], [], [], [], []
+        for s in keep:
+            if s.footprint is None:
+                assert s.center is not None and s.radius is not None  # a round solid
+                r = float(s.radius)
+                rows.append((s.center[0] - r, s.center[1] - r, s.center[0] + r, s.center[1] + r))
+                poly_of.append(-1)
+            else:
+                xs, ys = [p[0] for p in s.footprint], [p[1] for p in s.footprint]
+                rows.append((min(xs), min(ys), max(xs), max(ys)))
+                poly_of.append(len(starts))
+                starts.append(len(verts))
+                verts += [tuple(p) for p in s.footprint]
+                ends.append(len(verts))
+        return cls(keep, poly_of, np.array(verts, dtype=float).reshape(-1, 2), np.array(starts, dtype=np.intp),
+                   ends, np.array(rows, dtype=float).reshape(-1, 4))
+
+    def near(self, x: float, y: float) -> list[int]:
+        """The solids whose bounding box comes within CULL_RADIUS of (x, y), in order.
+        Farther ones neither cut the slab within its reach (u <= 2 m) nor come within the
+        hand IRs' 12" of a hand the arm can carry, so the statics built from the
+        survivors are the ones built from all of them."""
+        box = self.boxes
+        dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
+        dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
+        return np.nonzero(np.hypot(dx, dy) <= CULL_RADIUS)[0].tolist()
+
 @dataclass
 class CanState:
     solid: Solid
@@ -177,8 +221,7 @@ class HandWorld:
         self.space.iterations = 20
         self._statics: list[pymunk.Shape] = []
         self._static_targets: list[Cylinder | Prism] = []
-        self._boxes: tuple[list[Solid], np.ndarray] | None = None  # _near_solids' world bounding boxes
-        self._footprints: dict[int, np.ndarray] = {}  # _arm_poly's footprints as arrays, by id
+        self._still: _StillSolids | None = None  # the non-can solids as arrays, built on first use
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
         self._tips: list[bool] = [False] * 4   # LF LB RF RB, from the last physics step
@@ -242,46 +285,16 @@ class HandWorld:
                                                 self.servo_stiffness, damping)
         self.space.add(self.hand_body, self.finger_shape, self.palm_shape, self.target_body, self.servo_spring)
 
-    def _arm_poly(self, s: Solid) -> np.ndarray | None:
-        """Its footprint in the arm frame: world_to_arm on every vertex at once (the same
-        operations in the same order, so the same numbers)."""
-        if s.footprint is None:
-            return None
-        fp = self._footprints.get(id(s))
-        if fp is None:
-            fp = self._footprints[id(s)] = np.array(s.footprint, dtype=float)
-        x, y, th = self.pose
-        c, sn = math.cos(th), math.sin(th)
-        dx, dy = fp[:, 0] - x, fp[:, 1] - y
-        return np.column_stack((c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy))
-
-    def _near_solids(self) -> list[Solid]:
-        """The static solids that can matter to the side view at the current pose: those
-        whose world bounding box comes within CULL_RADIUS of the base's centre, in their
-        order.  Farther ones neither cut the slab within its reach (u <= 2 m) nor come
-        within the hand IRs' 12" of a hand the arm can carry, so the statics built from
-        the survivors are the ones built from all of them; the office's ~50 solids are
-        otherwise re-expressed in the arm frame at every rebuild (most of a run's time)."""
-        if self._boxes is None:
-            keep = [s for s in self.solids if s.kind != "can"]
-            rows = []
-            for s in keep:
-                if s.footprint is None:
-                    assert s.center is not None and s.radius is not None
-                    r = float(s.radius)
-                    rows.append((s.center[0] - r, s.center[1] - r, s.center[0] + r, s.center[1] + r))
-                else:
-                    xs, ys = [p[0] for p in s.footprint], [p[1] for p in s.footprint]
-                    rows.append((min(xs), min(ys), max(xs), max(ys)))
-            self._boxes = (keep, np.array(rows, dtype=float).reshape(-1, 4))
-        keep, box = self._boxes
-        x, y = self.pose[0], self.pose[1]
-        dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
-        dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
-        near = np.hypot(dx, dy) <= CULL_RADIUS
-        return [s for s, k in zip(keep, near) if k]
+    def _still_solids(self) -> "_StillSolids":
+        if self._still is None:
+            self._still = _StillSolids.of(self.solids)
+        return self._still
 
     def _build_statics(self) -> None:
+        """Rebuild the side view's statics at the current pose.  The footprints are moved
+        into the arm frame all at once and clipped to the slab by their bounds (most lie
+        wholly inside or beside it); only those that straddle an edge of the slab go
+        through the polygon clip.  The same operations per vertex, so the same numbers."""
         for sh in self._statics:
             self.space.remove(sh)
         self._statics, self._static_targets = [], []
@@ -289,16 +302,36 @@ class HandWorld:
         body = pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])
         extras = [floor, body]
         half = self.hand_half_width
-        for s in self._near_solids():
-            poly = self._arm_poly(s)
-            if poly is None:
+        still = self._still_solids()
+        x, y, th = self.pose
+        c, sn = math.cos(th), math.sin(th)
+        dx, dy = still.vertices[:, 0] - x, still.vertices[:, 1] - y
+        uw = np.column_stack((c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy))
+        if len(uw):
+            starts = still.starts
+            umin, umax = np.minimum.reduceat(uw[:, 0], starts).tolist(), np.maximum.reduceat(uw[:, 0], starts).tolist()
+            wmin, wmax = np.minimum.reduceat(uw[:, 1], starts).tolist(), np.maximum.reduceat(uw[:, 1], starts).tolist()
+        for i in still.near(x, y):
+            s = still.solids[i]
+            p = still.poly_of[i]
+            ext: tuple[float, float] | None
+            if p < 0:
                 cu, cw = world_to_arm(self.pose, s.center)
                 m = s.material
                 self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, float(s.radius), m.albedo,
                                                      m.top_glossy or m.glossy))
+                ext = slab_extent(self.pose, s, half)
             else:
+                poly = uw[still.starts[p]:still.ends[p]]
                 self._static_targets.append(Prism(poly, s.z_bottom, s.z_top, s.material.albedo))
-            ext = slab_extent(self.pose, s, half, poly)
+                if wmin[p] > half or wmax[p] < -half:  # wholly beside the slab
+                    continue
+                if wmin[p] >= -half and wmax[p] <= half:  # wholly inside: every vertex kept
+                    ext = (umin[p], umax[p])
+                else:
+                    ext = _clip_slab(poly, half)
+                if ext is None or ext[1] < -0.3 or ext[0] > 2.0:
+                    continue
             if ext is None:
                 continue
             extras.append(pymunk.Poly(self.space.static_body, [(ext[0], s.z_bottom), (ext[1], s.z_bottom),
