@@ -192,8 +192,8 @@ class Body:
         for name, xy in self.world.pushed_cans().items():  # the base shoved a floor can
             hw.move_can(name, xy)
         hw.step(self.world.dt, self.arm_command, self.hand_command)
-        for p in self.cans():
-            self.world.place_can(p.name, p.x, p.y)
+        for c in hw.cans:
+            self.world.place_can(c.solid.name, *self._can_xy(c))
 
     # ----------------------------------------------------------------- the world's cans
     def can_solids(self) -> list[Solid]:
@@ -201,6 +201,16 @@ class Body:
         if self.hand is None:
             return list(self._start_cans)
         return [self._can_solid(c) for c in self.hand.cans]
+
+    def _can_xy(self, c: CanState) -> tuple[float, float]:
+        """Where a can stands now in the world: `_centre(self._can_solid(c))` without
+        building the solid when the can is upright (its centre is the solid's)."""
+        hw = self.hand
+        assert hw is not None
+        if c.upright:
+            pos = c.body.position
+            return arm_to_world(hw.pose, (pos.x, c.w))
+        return _centre(self._can_solid(c))
 
     def _can_solid(self, c: CanState) -> Solid:
         hw = self.hand

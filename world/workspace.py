@@ -50,6 +50,7 @@ CAN_HEIGHT = 4.83 * INCH
 CULL_RADIUS = 3.0
 
 CT_STATIC, CT_CAN, CT_FINGER, CT_PALM = 1, 2, 3, 4
+_UPRIGHT = math.radians(25)  # a can tipped less than this stands
 
 
 def world_to_arm(pose: Pose, xy: tuple[float, float]) -> tuple[float, float]:
@@ -100,7 +101,7 @@ def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
         return None
     if ws.min() >= -half and ws.max() <= half:  # wholly inside: the clip keeps every vertex
         return (float(poly[:, 0].min()), float(poly[:, 0].max()))
-    pts = [tuple(p) for p in poly]
+    pts = poly.tolist()  # Python floats: the same doubles, without numpy's per-scalar cost
     for sign in (+1, -1):
         out: list[tuple[float, float]] = []
         n = len(pts)
@@ -182,7 +183,7 @@ class CanState:
     @property
     def upright(self) -> bool:
         a = (self.body.angle + math.pi) % (2 * math.pi) - math.pi
-        return abs(a) < math.radians(25)
+        return abs(a) < _UPRIGHT
 
 
 @dataclass
@@ -389,9 +390,10 @@ class HandWorld:
         for c in self.cans:
             if c.grasped:
                 continue
-            xy = arm_to_world(old, (c.body.position.x, c.w))
+            pos = c.body.position
+            xy = arm_to_world(old, (pos.x, c.w))
             u, w = world_to_arm(pose, xy)
-            c.body.position = (u, c.body.position.y)
+            c.body.position = (u, pos.y)
             c.w = w
             self.space.reindex_shapes_for_body(c.body)
         self.pose = pose
@@ -457,7 +459,7 @@ class HandWorld:
     def _in_jaws(self, c: CanState) -> bool:
         """An upright can between the fingers.  A can knocked over is not graspable (the
         swivel failures of §3.7): lying, it is wider than the fingers' reach round it."""
-        if not c.upright:
+        if not abs(c.w) < self.gripper.separation / 2 or not c.upright:  # the cheap tests first
             return False
         hx, hz = self.hand_body.position
         d = self.hand_geometry.finger_depth
