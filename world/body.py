@@ -162,7 +162,7 @@ class Body:
         self.hand_command = HAND_CODES[cmd]
 
     def _hand_value(self, name: str) -> int:
-        return 0 if self.hand is None else self.hand.sensors()[name]
+        return 0 if self.hand is None else self.hand.sensor(name)
 
     def _can_value(self, name: str) -> int:
         if self.striper is None:

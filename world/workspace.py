@@ -154,15 +154,20 @@ class _StillSolids:
         return cls(keep, poly_of, np.array(verts, dtype=float).reshape(-1, 2), np.array(starts, dtype=np.intp),
                    ends, np.array(rows, dtype=float).reshape(-1, 4))
 
-    def near(self, x: float, y: float) -> list[int]:
-        """The solids whose bounding box comes within CULL_RADIUS of (x, y), in order.
+    @property
+    def polygonal(self) -> np.ndarray:
+        """Mask of the solids with a footprint (the rest are round)."""
+        return np.array(self.poly_of, dtype=np.intp) >= 0
+
+    def near(self, x: float, y: float) -> np.ndarray:
+        """Mask of the solids whose bounding box comes within CULL_RADIUS of (x, y).
         Farther ones neither cut the slab within its reach (u <= 2 m) nor come within the
         hand IRs' 12" of a hand the arm can carry, so the statics built from the
         survivors are the ones built from all of them."""
         box = self.boxes
         dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
         dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
-        return np.nonzero(np.hypot(dx, dy) <= CULL_RADIUS)[0].tolist()
+        return np.hypot(dx, dy) <= CULL_RADIUS
 
 @dataclass
 class CanState:
@@ -221,7 +226,8 @@ class HandWorld:
         self.space.gravity = (0.0, -9.81)
         self.space.iterations = 20
         self._statics: list[pymunk.Shape] = []
-        self._static_targets: list[Cylinder | Prism] = []
+        self._targets: list[Cylinder | Prism] | None = None  # _static_targets, made on first use
+        self._targets_of: tuple[Pose, np.ndarray, np.ndarray] | None = None  # what they are made from
         self._still: _StillSolids | None = None  # the non-can solids as arrays, built on first use
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
@@ -295,10 +301,12 @@ class HandWorld:
         """Rebuild the side view's statics at the current pose.  The footprints are moved
         into the arm frame all at once and clipped to the slab by their bounds (most lie
         wholly inside or beside it); only those that straddle an edge of the slab go
-        through the polygon clip.  The same operations per vertex, so the same numbers."""
+        through the polygon clip.  The same operations per vertex, so the same numbers.
+        The hand IRs' targets (`_static_targets`) are made from the same arrays when a
+        hand sensor sample first asks for them: a rebuild happens every millimetre of base
+        motion, a sample 10 times a second."""
         for sh in self._statics:
             self.space.remove(sh)
-        self._statics, self._static_targets = [], []
         floor = pymunk.Segment(self.space.static_body, (-1.0, 0.0), (3.0, 0.0), 0.0)
         body = pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])
         extras = [floor, body]
@@ -308,29 +316,27 @@ class HandWorld:
         c, sn = math.cos(th), math.sin(th)
         dx, dy = still.vertices[:, 0] - x, still.vertices[:, 1] - y
         uw = np.column_stack((c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy))
+        near = still.near(x, y)
+        self._targets_of = (self.pose, uw, near)
+        self._targets = None
+        cut = near.copy()  # the solids that may cut the slab: round ones, polygons not wholly beside it
         if len(uw):
             starts = still.starts
+            wmin, wmax = np.minimum.reduceat(uw[:, 1], starts), np.maximum.reduceat(uw[:, 1], starts)
+            cut[still.polygonal] &= (wmin <= half) & (wmax >= -half)
+            inside = ((wmin >= -half) & (wmax <= half)).tolist()
             umin, umax = np.minimum.reduceat(uw[:, 0], starts).tolist(), np.maximum.reduceat(uw[:, 0], starts).tolist()
-            wmin, wmax = np.minimum.reduceat(uw[:, 1], starts).tolist(), np.maximum.reduceat(uw[:, 1], starts).tolist()
-        for i in still.near(x, y):
+        for i in np.nonzero(cut)[0].tolist():
             s = still.solids[i]
             p = still.poly_of[i]
             ext: tuple[float, float] | None
             if p < 0:
-                cu, cw = world_to_arm(self.pose, s.center)
-                m = s.material
-                self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, float(s.radius), m.albedo,
-                                                     m.top_glossy or m.glossy))
                 ext = slab_extent(self.pose, s, half)
             else:
-                poly = uw[still.starts[p]:still.ends[p]]
-                self._static_targets.append(Prism(poly, s.z_bottom, s.z_top, s.material.albedo))
-                if wmin[p] > half or wmax[p] < -half:  # wholly beside the slab
-                    continue
-                if wmin[p] >= -half and wmax[p] <= half:  # wholly inside: every vertex kept
+                if inside[p]:  # wholly inside: the clip keeps every vertex
                     ext = (umin[p], umax[p])
                 else:
-                    ext = _clip_slab(poly, half)
+                    ext = _clip_slab(uw[still.starts[p]:still.ends[p]], half)
                 if ext is None or ext[1] < -0.3 or ext[0] > 2.0:
                     continue
             if ext is None:
@@ -342,6 +348,26 @@ class HandWorld:
             sh.friction = 0.6
         self.space.add(*extras)
         self._statics = extras
+
+    @property
+    def _static_targets(self) -> list[Cylinder | Prism]:
+        """3D primitives (arm frame) of the still solids near the base at the last rebuild."""
+        if self._targets is None:
+            pose, uw, near = self._targets_of
+            still = self._still_solids()
+            out: list[Cylinder | Prism] = []
+            for i in np.nonzero(near)[0].tolist():
+                s = still.solids[i]
+                p = still.poly_of[i]
+                if p < 0:
+                    cu, cw = world_to_arm(pose, s.center)
+                    m = s.material
+                    out.append(Cylinder(cu, cw, s.z_bottom, s.z_top, float(s.radius), m.albedo,
+                                        m.top_glossy or m.glossy))
+                else:
+                    out.append(Prism(uw[still.starts[p]:still.ends[p]], s.z_bottom, s.z_top, s.material.albedo))
+            self._targets = out
+        return self._targets
 
     def _add_can(self, s: Solid) -> None:
         r = float(s.radius) if s.radius else 1.3 * INCH
@@ -660,6 +686,10 @@ class HandWorld:
 
     def sensors(self) -> dict[str, int]:
         return dict(self._sampled)
+
+    def sensor(self, name: str) -> int:
+        """One device's held value (`sensors()[name]` without copying them all)."""
+        return self._sampled[name]
 
     # -- conveniences for tests and scenarios ------------------------------------------------
     def place_hand(self, hand: tuple[float, float]) -> None:
