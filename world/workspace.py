@@ -101,9 +101,13 @@ def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
         return None
     if ws.min() >= -half and ws.max() <= half:  # wholly inside: the clip keeps every vertex
         return (float(poly[:, 0].min()), float(poly[:, 0].max()))
-    pts = poly.tolist()  # Python floats: the same doubles, without numpy's per-scalar cost
+    return _clip_points(poly.tolist(), half)  # Python floats: the same doubles, without numpy's per-scalar cost
+
+
+def _clip_points(pts: list, half: float) -> tuple[float, float] | None:
+    """_clip_slab's Sutherland-Hodgman on a list of (u, w) vertices."""
     for sign in (+1, -1):
-        out: list[tuple[float, float]] = []
+        out: list = []
         n = len(pts)
         for i in range(n):
             a, b = pts[i], pts[(i + 1) % n]
@@ -120,7 +124,6 @@ def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
     return (min(us), max(us))
 
 
-
 @dataclass(frozen=True)
 class _StillSolids:
     """The scene's non-can solids as arrays for `HandWorld._build_statics`: every
@@ -133,6 +136,7 @@ class _StillSolids:
     starts: np.ndarray      # (P,)
     ends: list[int]
     boxes: np.ndarray       # (len(solids), 4) xmin, ymin, xmax, ymax
+    polygonal: np.ndarray   # mask of the solids with a footprint (the rest are round)
 
     @classmethod
     def of(cls, solids: Sequence[Solid]) -> "_StillSolids":
@@ -152,12 +156,8 @@ class _StillSolids:
                 verts += [tuple(p) for p in s.footprint]
                 ends.append(len(verts))
         return cls(keep, poly_of, np.array(verts, dtype=float).reshape(-1, 2), np.array(starts, dtype=np.intp),
-                   ends, np.array(rows, dtype=float).reshape(-1, 4))
+                   ends, np.array(rows, dtype=float).reshape(-1, 4), np.array(poly_of, dtype=np.intp) >= 0)
 
-    @property
-    def polygonal(self) -> np.ndarray:
-        """Mask of the solids with a footprint (the rest are round)."""
-        return np.array(self.poly_of, dtype=np.intp) >= 0
 
     def near(self, x: float, y: float) -> np.ndarray:
         """Mask of the solids whose bounding box comes within CULL_RADIUS of (x, y).
@@ -227,7 +227,8 @@ class HandWorld:
         self.space.iterations = 20
         self._statics: list[pymunk.Shape] = []
         self._targets: list[Cylinder | Prism] | None = None  # _static_targets, made on first use
-        self._targets_of: tuple[Pose, np.ndarray, np.ndarray] | None = None  # what they are made from
+        self._targets_of: tuple[Pose, np.ndarray, np.ndarray, np.ndarray] | None = None  # what they are made from
+        self._fixed: list[pymunk.Shape] | None = None  # the statics that do not move with the pose
         self._still: _StillSolids | None = None  # the non-can solids as arrays, built on first use
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
@@ -307,25 +308,30 @@ class HandWorld:
         motion, a sample 10 times a second."""
         for sh in self._statics:
             self.space.remove(sh)
-        floor = pymunk.Segment(self.space.static_body, (-1.0, 0.0), (3.0, 0.0), 0.0)
-        body = pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])
-        extras = [floor, body]
+        if self._fixed is None:  # the floor and the body's front: the same in every arm frame
+            self._fixed = [pymunk.Segment(self.space.static_body, (-1.0, 0.0), (3.0, 0.0), 0.0),
+                           pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])]
+        extras = list(self._fixed)
         half = self.hand_half_width
         still = self._still_solids()
         x, y, th = self.pose
         c, sn = math.cos(th), math.sin(th)
         dx, dy = still.vertices[:, 0] - x, still.vertices[:, 1] - y
-        uw = np.column_stack((c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy))
+        u, w = c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy
         near = still.near(x, y)
-        self._targets_of = (self.pose, uw, near)
+        self._targets_of = (self.pose, u, w, near)
         self._targets = None
-        cut = near.copy()  # the solids that may cut the slab: round ones, polygons not wholly beside it
-        if len(uw):
+        cut = near.copy()  # the solids that may cut the slab within reach
+        if len(u):
             starts = still.starts
-            wmin, wmax = np.minimum.reduceat(uw[:, 1], starts), np.maximum.reduceat(uw[:, 1], starts)
-            cut[still.polygonal] &= (wmin <= half) & (wmax >= -half)
+            wmin, wmax = np.minimum.reduceat(w, starts), np.maximum.reduceat(w, starts)
+            umin, umax = np.minimum.reduceat(u, starts), np.maximum.reduceat(u, starts)
+            # not wholly beside the slab, nor wholly behind or beyond its reach (with a margin
+            # for the clip's rounding: a clipped vertex lies between two of the polygon's)
+            cut[still.polygonal] &= ((wmin <= half) & (wmax >= -half)
+                                     & (umax >= -0.3 - 1e-9) & (umin <= 2.0 + 1e-9))
             inside = ((wmin >= -half) & (wmax <= half)).tolist()
-            umin, umax = np.minimum.reduceat(uw[:, 0], starts).tolist(), np.maximum.reduceat(uw[:, 0], starts).tolist()
+            umin, umax = umin.tolist(), umax.tolist()
         for i in np.nonzero(cut)[0].tolist():
             s = still.solids[i]
             p = still.poly_of[i]
@@ -336,7 +342,8 @@ class HandWorld:
                 if inside[p]:  # wholly inside: the clip keeps every vertex
                     ext = (umin[p], umax[p])
                 else:
-                    ext = _clip_slab(uw[still.starts[p]:still.ends[p]], half)
+                    a, b = still.starts[p], still.ends[p]
+                    ext = _clip_points(list(zip(u[a:b].tolist(), w[a:b].tolist())), half)
                 if ext is None or ext[1] < -0.3 or ext[0] > 2.0:
                     continue
             if ext is None:
@@ -353,7 +360,7 @@ class HandWorld:
     def _static_targets(self) -> list[Cylinder | Prism]:
         """3D primitives (arm frame) of the still solids near the base at the last rebuild."""
         if self._targets is None:
-            pose, uw, near = self._targets_of
+            pose, u, w, near = self._targets_of
             still = self._still_solids()
             out: list[Cylinder | Prism] = []
             for i in np.nonzero(near)[0].tolist():
@@ -365,7 +372,8 @@ class HandWorld:
                     out.append(Cylinder(cu, cw, s.z_bottom, s.z_top, float(s.radius), m.albedo,
                                         m.top_glossy or m.glossy))
                 else:
-                    out.append(Prism(uw[still.starts[p]:still.ends[p]], s.z_bottom, s.z_top, s.material.albedo))
+                    a, b = still.starts[p], still.ends[p]
+                    out.append(Prism(np.column_stack((u[a:b], w[a:b])), s.z_bottom, s.z_top, s.material.albedo))
             self._targets = out
         return self._targets
 
