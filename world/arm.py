@@ -22,6 +22,7 @@ full extension as a coin toss from the arm's own `numpy.random.Generator`.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -91,9 +92,10 @@ class ArmGeometry:
     def ws_z(self) -> tuple[float, float]:
         return (self.ws_bottom, self.ws_bottom + self.ws_height)
 
-    @property
+    @functools.cached_property
     def l2(self) -> float:
-        """Forearm length: fixed by the lower-outer-corner condition (§3.5)."""
+        """Forearm length: fixed by the lower-outer-corner condition (§3.5); computed once
+        (fk and the Jacobian read it at every step)."""
         w = self.hand_to_wrist((self.ws_u[1], self.ws_z[0]))
         d = math.hypot(w[0] - self.shoulder[0], w[1] - self.shoulder[1])
         return d * self.reach_margin - self.l1

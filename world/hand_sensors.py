@@ -27,6 +27,7 @@ Encodings (all small non-negative integers unless noted; what the circuit compil
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -103,7 +104,11 @@ class HandGeometry:
         return np.array([self.finger_depth / 2 + 0.25 * INCH, side * self.ir_lateral, self.ir_height])
 
     def ir_rays_dirs(self, side: int) -> np.ndarray:
-        """Unit ray directions sampling the cone of the sensor on `side` (N x 3)."""
+        """Unit ray directions sampling the cone of the sensor on `side` (N x 3; read-only,
+        computed once per geometry and side: every hand sample casts them)."""
+        return _rays_dirs(self, side)
+
+    def _ir_rays_dirs(self, side: int) -> np.ndarray:
         yaw = -side * self.ir_yaw  # left sensor turns right (towards -w)
         n = self.ir_rays
         a = np.linspace(-self.ir_cone, self.ir_cone, n)
@@ -112,6 +117,14 @@ class HandGeometry:
         yaws = yaw + da[keep]
         pitches = -self.ir_pitch + db[keep]
         return np.stack([np.cos(pitches) * np.cos(yaws), np.cos(pitches) * np.sin(yaws), np.sin(pitches)], axis=1)
+
+
+
+@functools.lru_cache(maxsize=16)
+def _rays_dirs(hand: HandGeometry, side: int) -> np.ndarray:
+    d = hand._ir_rays_dirs(side)
+    d.setflags(write=False)
+    return d
 
 
 # -- IR targets: simple 3D primitives in the arm frame (u, w, z) ----------------------
