@@ -222,6 +222,17 @@ def _points_in_poly(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(x) & np.isfinite(y), inside, False)
 
 
+def _distance_at_least(u: float, w: float, z: float, tg: Cylinder | Prism) -> float:
+    """A lower bound of the distance from (u, w, z) to the target (to its bounding box)."""
+    dz = max(tg.z0 - z, 0.0, z - tg.z1)
+    if isinstance(tg, Cylinder):
+        dh = max(math.hypot(u - tg.u, w - tg.w) - tg.r, 0.0)
+    else:
+        us, ws = tg.poly[:, 0].tolist(), tg.poly[:, 1].tolist()
+        dh = math.hypot(max(min(us) - u, 0.0, u - max(us)), max(min(ws) - w, 0.0, w - max(ws)))
+    return math.hypot(dh, dz)
+
+
 def crossed_ir(hand: HandGeometry, hand_uz: tuple[float, float], targets: list[Cylinder | Prism],
                noise: tuple[float, float] = (0.0, 0.0)) -> tuple[bool, bool]:
     """(left, right) crossed-IR detections for the hand at `hand_uz` among `targets`.
@@ -233,12 +244,19 @@ def crossed_ir(hand: HandGeometry, hand_uz: tuple[float, float], targets: list[C
     noise: this sample's (left, right) offsets of the returned-fraction threshold.
     """
     out = []
+    # No ray returns from further than the range of the brightest target (r <= albedo);
+    # a target wholly beyond it can neither return nor hide one that does, so it is not cast.
+    albedo = max([1.0] + [tg.albedo for tg in targets])
+    far = hand.ir_range * math.sqrt(albedo / 0.45) * (1 + 1e-9) + 1e-9
     for side, jitter in zip((+1, -1), noise):
         o = hand.ir_origin(side) + np.array([hand_uz[0], 0.0, hand_uz[1]])
         d = hand.ir_rays_dirs(side)
         t_best = np.full(len(d), np.inf)
         r_best = np.zeros(len(d))
+        ou, ow, oz = o.tolist()
         for tg in targets:
+            if _distance_at_least(ou, ow, oz, tg) > far:
+                continue
             t, r = _ray_cylinder(o, d, tg) if isinstance(tg, Cylinder) else _ray_prism(o, d, tg)
             closer = t < t_best
             t_best = np.where(closer, t, t_best)
