@@ -59,10 +59,19 @@ _DIR_VEC: dict[str, tuple[float, float]] = {
 
 def direction_vector(cmd: int | str) -> np.ndarray:
     """Unit vector (du, dz) of a command code or name; zero for stop."""
+    return _direction(cmd)[0].copy()
+
+
+@functools.lru_cache(maxsize=None)
+def _direction(cmd: int | str) -> tuple[np.ndarray, bool]:
+    """direction_vector(cmd) (read-only) and whether it moves: computed once per command,
+    as Arm.step asks at every physics step."""
     name = ARM_DIRECTIONS[cmd] if isinstance(cmd, int) else cmd
     v = np.array(_DIR_VEC[name], dtype=float)
     n = float(np.hypot(*v))
-    return v / n if n > 0 else v
+    v = v / n if n > 0 else v
+    v.setflags(write=False)
+    return v, bool(np.any(v))
 
 
 @dataclass(frozen=True)
@@ -170,12 +179,18 @@ class Arm:
         self.hand = self.geometry.fk(q)         # actual hand point (u, z)
         self.elbow_up = True
         self._at_singularity = False
+        self._target: tuple[tuple[float, float], np.ndarray] | None = None
 
     # -- state --------------------------------------------------------------------
     @property
     def target(self) -> np.ndarray:
-        """Where the servos are trying to put the hand (FK of the setpoints)."""
-        return self.geometry.fk(self.q_setpoint)
+        """Where the servos are trying to put the hand (FK of the setpoints; remembered for
+        the last setpoints, which every physics step reads two or three times)."""
+        key = (float(self.q_setpoint[0]), float(self.q_setpoint[1]))
+        hit = self._target
+        if hit is None or hit[0] != key:
+            hit = self._target = (key, self.geometry.fk(self.q_setpoint))
+        return hit[1].copy()
 
     @property
     def q_actual(self) -> np.ndarray:
@@ -203,9 +218,9 @@ class Arm:
     # -- dynamics -------------------------------------------------------------------
     def step(self, dt: float, command: int | str) -> None:
         g = self.geometry
-        v = direction_vector(command)
+        v, moving = _direction(command)
         q = self.q_setpoint
-        if np.any(v):
+        if moving:
             v = v * self.speed * self.speed_factor(q)
             stretched = abs(q[1]) < self.singular_q2
             if stretched:
