@@ -34,6 +34,7 @@ Footprints are assumed convex (the loader's boxes, walls, circles).
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Sequence
@@ -117,6 +118,21 @@ class _Scene:
     circles: np.ndarray         # (C, 3) x, y, r
     circ_z: np.ndarray          # (C, 2)
     circ_mat: np.ndarray        # (C, 3)
+    _edges: list | None = None  # per polygon: (vertex, outward unit normal) per edge
+
+    @property
+    def edges(self) -> list[list[tuple[np.ndarray, np.ndarray]]]:
+        """Each polygon's edges as (start vertex, outward normal), made once per sweep
+        (every ray cast of the sweep walks them)."""
+        if self._edges is None:
+            self._edges = []
+            for p in self.polys:
+                out = []
+                for a, b in zip(p, np.roll(p, -1, axis=0)):
+                    e = b - a
+                    out.append((a, np.array([e[1], -e[0]]) / (np.hypot(*e) + 1e-15)))  # outward for CCW
+                self._edges.append(out)
+        return self._edges
 
 
 def _to_robot(pose: Pose, pts: np.ndarray) -> np.ndarray:
@@ -124,6 +140,15 @@ def _to_robot(pose: Pose, pts: np.ndarray) -> np.ndarray:
     c, s = math.cos(th), math.sin(th)
     d = pts - np.array([x, y])
     return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
+
+
+@functools.lru_cache(maxsize=256)
+def _fractions(k: int) -> np.ndarray:
+    """np.linspace(0, 1, k, endpoint=False) as a column (read-only; the cull asks for the
+    same few lengths at every sweep)."""
+    f = np.linspace(0, 1, k, endpoint=False)[:, None]
+    f.setflags(write=False)
+    return f
 
 
 def _near_view(fp: np.ndarray | None, c: np.ndarray | None, r: float, reach: float, half_fov: float) -> bool:
@@ -142,17 +167,17 @@ def _near_view(fp: np.ndarray | None, c: np.ndarray | None, r: float, reach: flo
     for i in range(n):
         a, b = fp[i], fp[(i + 1) % n]
         k = max(2, int(np.hypot(*(b - a)) / 0.05))
-        pts.append(a + np.linspace(0, 1, k, endpoint=False)[:, None] * (b - a))
+        pts.append(a + _fractions(k) * (b - a))
     p = np.concatenate(pts)
     d = np.hypot(p[:, 0], p[:, 1])
     ang = np.abs(np.arctan2(p[:, 1], p[:, 0]))
     if np.any((d <= reach) & (ang <= half_fov)):
         return True
     # a footprint containing the sensor, or straddling the wedge only between samples
-    x, y = p[:, 0], p[:, 1]
     inside = False
+    pts = fp.tolist()  # Python floats: the same doubles, without numpy's per-scalar cost
     for i in range(n):
-        (x0, y0), (x1, y1) = fp[i], fp[(i + 1) % n]
+        (x0, y0), (x1, y1) = pts[i], pts[(i + 1) % n]
         if (y0 > 0) != (y1 > 0) and 0 < x0 + (0 - y0) * (x1 - x0) / (y1 - y0):
             inside = not inside
     return inside and bool(np.min(d) <= reach)
@@ -166,17 +191,16 @@ def _scene(solids: Sequence[Solid], pose: Pose, reach: float = 3.5, half_fov: fl
             if not _near_view(None, c, float(s.radius), reach, half_fov):
                 continue
         else:
-            if not _near_view(_to_robot(pose, np.array(s.footprint, dtype=float)), None, 0.0, reach, half_fov):
+            p = _to_robot(pose, np.array(s.footprint, dtype=float))
+            if not _near_view(p, None, 0.0, reach, half_fov):
                 continue
         mat = (s.material.albedo, 1.0 if s.material.glossy else 0.0,
                1.0 if (s.material.glossy or s.material.top_glossy) else 0.0)
         if s.footprint is None:
-            c = _to_robot(pose, np.array([s.center], dtype=float))[0]
             circ.append((c[0], c[1], float(s.radius)))
             cz.append((s.z_bottom, s.z_top))
             cm.append(mat)
         else:
-            p = _to_robot(pose, np.array(s.footprint, dtype=float))
             # make counter-clockwise (outward normals on the right of each edge)
             area = 0.5 * np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])
             polys.append(p if area > 0 else p[::-1].copy())
@@ -195,15 +219,13 @@ def _ray_enter_exit(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarr
     t_in = np.full((K, n), np.inf)
     t_out = np.full((K, n), -np.inf)
     nrm = np.zeros((K, n, 2))
-    for k, p in enumerate(sc.polys):
+    for k, edges in enumerate(sc.edges):
         lo = np.full(n, -np.inf)
         hi = np.full(n, np.inf)
         nx = np.zeros(n)
         ny = np.zeros(n)
         ok = np.ones(n, dtype=bool)
-        for a, b in zip(p, np.roll(p, -1, axis=0)):
-            e = b - a
-            on = np.array([e[1], -e[0]]) / (np.hypot(*e) + 1e-15)  # outward for CCW
+        for a, on in edges:
             den = dx * on[0] + dy * on[1]
             num = (a[0] - ox) * on[0] + (a[1] - oy) * on[1]
             with np.errstate(divide="ignore", invalid="ignore"):
