@@ -342,6 +342,42 @@ class Striper:
         Z[2 * K] = 0.0
         cm, ci = np.nonzero(np.isfinite(D) & np.isfinite(Z))  # the candidates still possible
         Dz, Zc = D[cm, ci], Z[cm, ci]
+        # A candidate is seen if it lands on the image, returns enough light at a slant the
+        # camera sees, and neither the camera's view nor the laser's is blocked: the cheap
+        # tests first, the footprint-by-footprint ones on what survives them.
+        # elevation and disparity
+        E = np.arctan2(Zc - ch, Dz)
+        S = g.disparity_of_elevation(E)
+        keep = np.nonzero(S > 0)[0]
+        cm, ci, Dz, Zc, E, S = cm[keep], ci[keep], Dz[keep], Zc[keep], E[keep], S[keep]
+        # points in 3D
+        PX = cx + Dz * dx[ci]
+        PY = cy + Dz * dy[ci]
+        # intensity and slant; the normal is (0, 0, 1) on tops and the floor
+        front = ((cm & 1) == 0) & (cm < 2 * K)
+        kf = np.where(front, cm // 2, 0)
+        n0 = np.where(front, nrm[kf, ci, 0], 0.0) if K else np.zeros(len(cm))
+        n1 = np.where(front, nrm[kf, ci, 1], 0.0) if K else np.zeros(len(cm))
+        n2 = np.where(front, 0.0, 1.0)
+        lvx, lvy, lvz = PX - mx, PY - my, Zc - mh
+        cvx, cvy, cvz = cx - PX, cy - PY, ch - Zc
+        m_alb = np.append(np.stack([mat[:, 0], mat[:, 0]], axis=1).ravel(), g.floor_albedo)
+        m_gloss = np.append(mat[:, 1:3].ravel(), 0.0)
+        alb = m_alb[cm] * np.where(m_gloss[cm] > 0, g.glossy_diffuse, 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rl = np.sqrt(lvx ** 2 + lvy ** 2 + lvz ** 2)
+            cos_l = np.abs(n0 * lvx + n1 * lvy + n2 * lvz) / rl
+            rc = np.sqrt(cvx ** 2 + cvy ** 2 + cvz ** 2)
+            cos_c = (n0 * cvx + n1 * cvy + n2 * cvz) / rc
+            inten = ((alb / g.ref_albedo) ** g.albedo_exp * np.sqrt(cos_l) ** (2 * g.slant_exp)
+                     * (g.max_range / rl) ** g.range_exp)
+        bright = inten >= 1.0 + g.spike_band
+        near = (inten > 1.0 - g.spike_band) & ~bright
+        p = (inten - (1.0 - g.spike_band)) / max(2 * g.spike_band, 1e-9)
+        draws = self.rng.random((M, N_ROWS * N_COLS))  # one per candidate and pixel of the image
+        lucky = draws[cm, ci if cols is None else cols[ci]] < p
+        keep = np.nonzero((bright | (near & lucky)) & (cos_c >= g.slant_cos_min))[0]
+        cm, ci, Dz, Zc, E, S, PX, PY = cm[keep], ci[keep], Dz[keep], Zc[keep], E[keep], S[keep], PX[keep], PY[keep]
         # camera visibility: line camera -> (d, z) in the scan plane vs every footprint's
         # rectangle [t_in, t_out] x [zb, zt] (only footprints the pixel's ray crosses)
         crossed = np.isfinite(t_in)
@@ -359,40 +395,9 @@ class Striper:
             lo, hi = np.minimum(za, zb), np.maximum(za, zb)
             hidden = over & (hi > zr[k, 0] + 1e-5) & (lo < zr[k, 1] - 1e-5)
             valid[e[hidden]] = False
-        # elevation and disparity
-        E = np.arctan2(Zc - ch, Dz)
-        S = g.disparity_of_elevation(E)
-        valid &= S > 0
-        keep = np.nonzero(valid)[0]
-        cm, ci, Dz, Zc, E, S = cm[keep], ci[keep], Dz[keep], Zc[keep], E[keep], S[keep]
-        # points in 3D
-        PX = cx + Dz * dx[ci]
-        PY = cy + Dz * dy[ci]
         # laser illumination: segment mirror -> P must not cross any solid
-        valid = ~self._shadowed(sc, zr, PX, PY, Zc)
-        # intensity and slant; the normal is (0, 0, 1) on tops and the floor
-        front = ((cm & 1) == 0) & (cm < 2 * K)
-        kf = np.where(front, cm // 2, 0)
-        n0 = np.where(front, nrm[kf, ci, 0], 0.0) if K else np.zeros(len(cm))
-        n1 = np.where(front, nrm[kf, ci, 1], 0.0) if K else np.zeros(len(cm))
-        n2 = np.where(front, 0.0, 1.0)
-        lvx, lvy, lvz = PX - mx, PY - my, Zc - mh
-        rl = np.sqrt(lvx ** 2 + lvy ** 2 + lvz ** 2)
-        cos_l = np.abs(n0 * lvx + n1 * lvy + n2 * lvz) / rl
-        cvx, cvy, cvz = cx - PX, cy - PY, ch - Zc
-        rc = np.sqrt(cvx ** 2 + cvy ** 2 + cvz ** 2)
-        cos_c = (n0 * cvx + n1 * cvy + n2 * cvz) / rc
-        m_alb = np.append(np.stack([mat[:, 0], mat[:, 0]], axis=1).ravel(), g.floor_albedo)
-        m_gloss = np.append(mat[:, 1:3].ravel(), 0.0)
-        alb = m_alb[cm] * np.where(m_gloss[cm] > 0, g.glossy_diffuse, 1.0)
-        inten = ((alb / g.ref_albedo) ** g.albedo_exp * np.sqrt(cos_l) ** (2 * g.slant_exp)
-                 * (g.max_range / rl) ** g.range_exp)
-        bright = inten >= 1.0 + g.spike_band
-        near = (inten > 1.0 - g.spike_band) & ~bright
-        p = (inten - (1.0 - g.spike_band)) / max(2 * g.spike_band, 1e-9)
-        draws = self.rng.random((M, N_ROWS * N_COLS))  # one per candidate and pixel of the image
-        lucky = draws[cm, ci if cols is None else cols[ci]] < p
-        valid &= (bright | (near & lucky)) & (cos_c >= g.slant_cos_min)
+        keep = np.nonzero(valid)[0]
+        valid[keep] = ~self._shadowed(sc, zr, PX[keep], PY[keep], Zc[keep])
         # first bright spot from the bottom of the scan line = smallest disparity
         Sm = np.full((M, n), 10_000, dtype=S.dtype)
         Sm[cm[valid], ci[valid]] = S[valid]
