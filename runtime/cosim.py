@@ -133,6 +133,9 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
     tick_k, next_tick = 0, 0
     has_drivers = callable(getattr(controller, "drivers", None))
     acts = bound.actuators
+    n_codes = [a.graded.codes() if a.graded is not None else len(a.commands) for a in acts]
+    # a run that keeps no rows and has no callback reads nothing a tick's row holds
+    need_row = keep_rows or on_tick is not None
     rings = list(world.rings)
     columns = list(COLUMNS) + ["v_mps", "turn_dps"] + [f"cmd_{a.name}" for a in acts] \
         + [f"ir_{r}" for r in rings] + ([f"driver_{a.name}" for a in acts] if has_drivers else []) \
@@ -158,14 +161,13 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
             inputs = dict(held)
             outputs = controller.step(inputs)
             commands = {}
-            for a in acts:
+            for a, n_code in zip(acts, n_codes):
                 if a.name not in outputs:
                     raise BindingError(f"controller returned no command for actuator '{a.name}'")
                 code = int(outputs[a.name])
-                n_codes = a.graded.codes() if a.graded is not None else len(a.commands)
-                if not 0 <= code < n_codes:
+                if not 0 <= code < n_code:
                     raise BindingError(f"controller sent code {code} to actuator '{a.name}', "
-                                       f"which has {n_codes} commands")
+                                       f"which has {n_code} commands")
                 if a.graded is not None:  # §6.4: the dual bundle's D as the device's rate
                     rate = a.graded.rate(code)
                     commands[a.name] = f"{rate:+.4f}"
@@ -173,27 +175,12 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
                     continue
                 commands[a.name] = a.commands[code]
                 a.device.apply(a.commands[code])
-            drivers = dict(controller.drivers()) if has_drivers else None
+            drivers = dict(controller.drivers()) if has_drivers and need_row else None
             t2 = clock_now()
             t_ctrl += t2 - t1
-            x, y, h = world.pose
-            dt_tick = 1.0 / clock
-            v = math.hypot(x - last_pose[0], y - last_pose[1]) / dt_tick if tick_k else 0.0
-            if tick_k and ((x - last_pose[0]) * math.cos(h) + (y - last_pose[1]) * math.sin(h)) < 0:
-                v = -v
-            w = math.degrees(h - last_pose[2]) / dt_tick if tick_k else 0.0
-            last_pose = (x, y, h)
-            row = [world.t, x, y, math.degrees(h) % 360.0, int(world.stalled), world.contacts, v, w]
-            row += [commands[a.name] for a in acts]
-            row += [f"{_last_bits(world, r):04x}" for r in rings]
-            if drivers is not None:
-                row += [drivers.get(a.name, "") for a in acts]
-            if body is not None:
-                row += body.row()
-            if keep_rows:
-                rows.append(tuple(row))
-            if on_tick is not None:
-                on_tick(Tick(world.t, (x, y, h), inputs, dict(outputs), commands, drivers))
+            if need_row:
+                last_pose = _row(world, body, rows if keep_rows else None, on_tick, tick_k, clock, last_pose,
+                                 acts, rings, inputs, outputs, commands, drivers)
             tick_k += 1
             next_tick = int(round(tick_k * physics_hz / clock))
             t1 = clock_now()
@@ -212,6 +199,30 @@ def _loop(world: OfficeWorld, controller: Controller, bound: BoundRobot, duratio
     return Result(world.scenario, world.robot, columns, rows, world.contacts, list(world.touched),
                   {"physics": t_phys, "sensors": t_sens, "controller": t_ctrl}, n_steps / physics_hz,
                   body.cans() if body is not None else [], body.scans if body is not None else [], tick_k)
+
+
+def _row(world: OfficeWorld, body: Body | None, rows: list[tuple] | None, on_tick, tick_k: int, clock: float,
+         last_pose: tuple[float, float, float], acts, rings, inputs, outputs, commands, drivers,
+         ) -> tuple[float, float, float]:
+    """This tick's trajectory row (appended to `rows` unless None) and callback; returns the pose."""
+    x, y, h = world.pose
+    dt_tick = 1.0 / clock
+    v = math.hypot(x - last_pose[0], y - last_pose[1]) / dt_tick if tick_k else 0.0
+    if tick_k and ((x - last_pose[0]) * math.cos(h) + (y - last_pose[1]) * math.sin(h)) < 0:
+        v = -v
+    w = math.degrees(h - last_pose[2]) / dt_tick if tick_k else 0.0
+    row = [world.t, x, y, math.degrees(h) % 360.0, int(world.stalled), world.contacts, v, w]
+    row += [commands[a.name] for a in acts]
+    row += [f"{_last_bits(world, r):04x}" for r in rings]
+    if drivers is not None:
+        row += [drivers.get(a.name, "") for a in acts]
+    if body is not None:
+        row += body.row()
+    if rows is not None:
+        rows.append(tuple(row))
+    if on_tick is not None:
+        on_tick(Tick(world.t, (x, y, h), inputs, dict(outputs), commands, drivers))
+    return (x, y, h)
 
 
 def _last_bits(world: OfficeWorld, ring: str) -> int:

@@ -25,7 +25,8 @@ class WorldController:
         self.index = {col.key if col.group in ("node", "module") else col.name: i for i, col in enumerate(self.columns)}
         self.keep_rows = keep_rows
         self.rows: list[tuple] = []
-        self._last: tuple | None = None
+        self._last: tuple | None = None  # the last tick's probe row
+        self._stepped = False  # a tick has run (its row is probed on demand when rows are not kept)
         # the driver of each actuator is its winner wire (herbertc/winners.py), a column of the probe
         tables = Tables(circuit).actuators  # the label table of each ACTUATOR.winner column
         self._winners = [(a, self.index[winner_column(a)], labels) for a, labels in sorted(tables.items())]
@@ -34,16 +35,22 @@ class WorldController:
         self.impl.reset()
         self.rows.clear()
         self._last = None
+        self._stepped = False
 
     def step(self, inputs):
         out = self.impl.step(inputs)
-        self._last = row = self.impl.probe()
         if self.keep_rows:
+            self._last = row = self.impl.probe()
             self.rows.append(row)
+        else:  # probed only if drivers() asks (a run with no output asks for nothing)
+            self._last = None
+            self._stepped = True
         return out
 
     def drivers(self) -> dict[str, str]:
         """actuator -> the module(s) whose command reached it on the last tick ("" = none)."""
+        if self._last is None and self._stepped:
+            self._last = self.impl.probe()
         row = self._last
         if row is None:
             return {a: "" for a, _, _ in self._winners}

@@ -33,6 +33,28 @@ def test_a_run_without_rows_keeps_none_and_is_the_same_run():
     assert (bare.contacts, bare.touched, bare.sim_time) == (kept.contacts, kept.touched, kept.sim_time)
 
 
+def test_a_run_with_no_output_and_no_callback_skips_the_rows_and_probes_and_ends_the_same():
+    """Nothing reads a tick's row, drivers or probe when no output and no callback asks
+    (issue 16 item 4): the loop skips them all, and the run (base, arm, hand and cans,
+    every wire at the end) is the same."""
+    from herbertc.runtime.cosim import run
+    from herbertc.runtime.world_run import WorldController
+    from herbertc.world.scenario import load_scenario
+    c = compile_path(CIRCUITS / "examples" / "reach.hb")
+    ends = []
+    for keep in (True, False):
+        ctl = WorldController(c, "py", set(), keep_rows=keep)
+        probes = []
+        real = ctl.impl.probe
+        ctl.impl.probe = lambda: probes.append(1) or real()
+        r = run(load_scenario(ROOT / "tests" / "world_body" / "reach.toml"), ctl, duration=12.0, progress=False,
+                keep_rows=keep)
+        ends.append((r.ticks, r.contacts, r.touched, r.cans, real()))
+        assert len(probes) == (r.ticks if keep else 0)
+    assert ends[0] == ends[1]
+    assert any(p.grasped or p.x != 0.0 for p in ends[0][3])
+
+
 def test_the_trajectory_asked_for_is_the_same_bytes(tmp_path):
     from herbertc.cli import main
     nav = herbertc.load(CIRCUITS / "navigation.hb")
