@@ -210,12 +210,13 @@ def _scene(solids: Sequence[Solid], pose: Pose, reach: float = 3.5, half_fov: fl
     return _Scene(polys, arr(pz, 2), arr(pm, 3), arr(circ, 3), arr(cz, 2), arr(cm, 3))
 
 
-def _ray_enter_exit(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, sc: _Scene,
+def _ray_enter_exit(ox: float, oy: float, dx: np.ndarray, dy: np.ndarray, sc: _Scene,
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Top-view rays o + t d (|d| = 1) against every footprint (Cyrus-Beck / quadratic).
-    Returns t_in, t_out (K x N; inf/-inf if missed) and the entry normal (K x N x 2)."""
+    """Top-view rays o + t d (|d| = 1) from one origin against every footprint (Cyrus-Beck /
+    quadratic).  Returns t_in, t_out (K x N; inf/-inf if missed) and the entry normal (K x N x 2).
+    What depends only on the origin and an edge (its distance along the normal) is one number."""
     K = len(sc.polys) + len(sc.circles)
-    n = ox.shape[0]
+    n = dx.shape[0]
     t_in = np.full((K, n), np.inf)
     t_out = np.full((K, n), -np.inf)
     nrm = np.zeros((K, n, 2))
@@ -232,8 +233,8 @@ def _ray_enter_exit(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarr
                 t = num / den
             entering = den < -1e-12
             leaving = den > 1e-12
-            parallel_out = (~entering) & (~leaving) & (num < 0)
-            ok &= ~parallel_out
+            if num < 0:  # outside this edge's line: a ray parallel to it misses
+                ok &= entering | leaving
             upd = entering & (t > lo)
             lo = np.where(upd, t, lo)
             nx = np.where(upd, on[0], nx)
@@ -312,10 +313,10 @@ class Striper:
         dx, dy = np.cos(az), np.sin(az)
         if uniform_rows:
             w = n // N_ROWS
-            t_in, t_out, nrm = _ray_enter_exit(np.full(w, cx), np.full(w, cy), dx[:w], dy[:w], sc)
+            t_in, t_out, nrm = _ray_enter_exit(cx, cy, dx[:w], dy[:w], sc)
             t_in, t_out, nrm = np.tile(t_in, N_ROWS), np.tile(t_out, N_ROWS), np.tile(nrm, (1, N_ROWS, 1))
         else:
-            t_in, t_out, nrm = _ray_enter_exit(np.full(n, cx), np.full(n, cy), dx, dy, sc)
+            t_in, t_out, nrm = _ray_enter_exit(cx, cy, dx, dy, sc)
         zr = np.concatenate([sc.poly_z, sc.circ_z]) if len(t_in) else np.zeros((0, 2))
         mat = np.concatenate([sc.poly_mat, sc.circ_mat]) if len(t_in) else np.zeros((0, 3))
         K = t_in.shape[0]
@@ -421,7 +422,7 @@ class Striper:
         L = np.hypot(vx, vy)
         L = np.where(L > 1e-9, L, 1e-9)
         dx, dy = vx / L, vy / L
-        t_in, t_out, _ = _ray_enter_exit(np.full(len(px), mx), np.full(len(px), my), dx, dy, sc)
+        t_in, t_out, _ = _ray_enter_exit(mx, my, dx, dy, sc)
         for k in range(t_in.shape[0]):
             e = np.nonzero(np.isfinite(t_in[k]))[0]
             if not len(e):
@@ -445,7 +446,7 @@ class Striper:
         cx, cy, ch = g.camera
         az = g.azimuths
         dx, dy = np.cos(az), np.sin(az)
-        t_in, t_out, nrm = _ray_enter_exit(np.full(N_COLS, cx), np.full(N_COLS, cy), dx, dy, sc)
+        t_in, t_out, nrm = _ray_enter_exit(cx, cy, dx, dy, sc)
         base = len(sc.polys)
         zr = np.concatenate([sc.poly_z, sc.circ_z])
         out = disp.copy()
