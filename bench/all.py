@@ -33,6 +33,8 @@ BENCHMARKS = [
     ("realtime", "Co-simulation", ["--repeat", "3", "--backends", "ref,py,c"],
      ["--repeat", "1", "--duration", "30", "--backends", "py,c"]),
     ("world", "Co-simulation (world only)", [], ["--repeat", "1", "--duration", "30"]),
+    ("creature", "The whole robot: herbert.hb in office.toml", ["--seeds", "7,1"],
+     ["--seconds", "10", "--no-command"]),
     ("striper", "Striper, LOVP chain and arm", ["--repeat", "5"], ["--repeat", "1"]),
     ("experiment", "Experiments", [], ["--trials", "4", "--seconds", "20"]),
     ("viewer", "The HTML replay", [], ["--ticks", "20000"]),
