@@ -81,6 +81,16 @@ class RingSlice:
     circ: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # cx cy r
     circ_albedo: np.ndarray = field(default_factory=lambda: np.zeros(0))
     circ_glossy: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    _edges: tuple | None = field(default=None, repr=False, compare=False)  # edges()'s arrays, for `seg`
+
+    def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, bool]:
+        """x0, y0, ex, ey (each segment's start and extent), its length and whether any is
+        glossy: made once per slice (the cull keeps a slice for half a metre of motion)."""
+        if self._edges is None or self._edges[0] is not self.seg:
+            x0, y0, x1, y1 = self.seg.T
+            ex, ey = x1 - x0, y1 - y0
+            self._edges = (self.seg, (x0, y0, ex, ey, np.hypot(ex, ey), bool(self.seg_glossy.any())))
+        return self._edges[1]
 
     @classmethod
     def cut(cls, solids: list[Solid], z: float) -> "RingSlice":
@@ -121,7 +131,8 @@ class RingSlice:
         return RingSlice(self.seg, self.seg_albedo, self.seg_glossy,
                          np.vstack([self.circ, [(*s.center, s.radius) for s in extra]]),
                          np.concatenate([self.circ_albedo, [s.material.albedo for s in extra]]),
-                         np.concatenate([self.circ_glossy, [s.material.glossy for s in extra]]))
+                         np.concatenate([self.circ_glossy, [s.material.glossy for s in extra]]),
+                         self._edges)  # the same segments: the same edges
 
 
 def cast(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray,
@@ -138,8 +149,7 @@ def cast(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray,
     best = np.full(n, np.inf)
     light = np.zeros(n)
     if len(sl.seg):
-        x0, y0, x1, y1 = sl.seg.T
-        ex, ey = x1 - x0, y1 - y0
+        x0, y0, ex, ey, length, glossy = sl.edges()
         px = x0[None, :] - ox[:, None]
         py = y0[None, :] - oy[:, None]
         cdx, cdy = dx[:, None], dy[:, None]
@@ -150,11 +160,10 @@ def cast(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray,
         ok = (num_u * denom >= 0) & (np.abs(num_u) <= np.abs(denom)) & (num_t * denom > 0)
         t = np.divide(num_t, denom, out=np.full(denom.shape, np.inf), where=ok)
         j = np.argmin(t, axis=1)
-        tj = t[rows, j]
-        hit = tj < np.inf
-        cos = np.abs(denom[rows, j]) / np.hypot(ex[j], ey[j])
-        best = np.where(hit, tj, best)
-        light = np.where(hit, sl.seg_albedo[j] * np.where(sl.seg_glossy[j], cos ** 8, cos), 0.0)
+        best = t[rows, j]  # inf where nothing is hit
+        hit = best < np.inf
+        cos = np.abs(denom[rows, j]) / length[j]
+        light = np.where(hit, sl.seg_albedo[j] * (np.where(sl.seg_glossy[j], cos ** 8, cos) if glossy else cos), 0.0)
     if len(sl.circ):
         cx, cy, r = sl.circ.T
         qx = ox[:, None] - cx[None, :]

@@ -179,3 +179,32 @@ def test_a_turning_robot_sweeps_its_readings_over_the_period():
     assert swept[0] >= 1 and instant[0] == 0
     still = ring.read(0, 0, 0.0, sl, since=(0.0, 0.0, 0.0))
     assert np.array_equal(still, ring.read(0, 0, 0.0, sl))
+
+
+def test_a_slices_edges_are_made_once_and_follow_its_segments():
+    """cast() reads each segment's extent and length from RingSlice.edges(), made once per
+    slice (issue 16) and shared with the slices plus_circles makes from it; a slice whose
+    segments change makes them again, and the cast is the one from a fresh slice."""
+    from herbertc.world.infrared import cast
+    matte, glossy = Material(0.8), Material(0.8, glossy=True)
+    box = Solid("box", "box", 0.0, 1.0, matte, footprint=((1.0, -0.5), (1.5, -0.5), (1.5, 0.5), (1.0, 0.5)))
+    shiny = Solid("cab", "box", 0.0, 1.0, glossy, footprint=((-1.5, -0.5), (-1.0, -0.5), (-1.0, 0.5), (-1.5, 0.5)))
+    leg = Solid("leg", "person", 0.0, 1.0, matte, center=(0.0, 1.2), radius=0.1)
+    sl = RingSlice.cut([box, shiny], 0.2)
+    edges = sl.edges()
+    assert sl.edges() is edges and sl.plus_circles([leg], 0.2).edges() is edges
+    a = np.linspace(0, 2 * math.pi, 90, endpoint=False) + 0.01  # no ray exactly along an axis
+    rays = (np.zeros(90), np.zeros(90), np.cos(a), np.sin(a))
+
+    def fresh(s):
+        return RingSlice(s.seg.copy(), s.seg_albedo.copy(), s.seg_glossy.copy(), s.circ.copy(), s.circ_albedo.copy(),
+                         s.circ_glossy.copy())
+
+    for s in (sl, sl.plus_circles([leg], 0.2)):
+        got, want = cast(*rays, s), cast(*rays, fresh(s))
+        assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+        assert np.isfinite(got[0]).sum() > 20 and (got[1] > 0).any()
+    sl.seg, sl.seg_albedo, sl.seg_glossy = sl.seg[:4], sl.seg_albedo[:4], sl.seg_glossy[:4]  # the box only
+    assert len(sl.edges()[4]) == 4 and not sl.edges()[5]
+    got, want = cast(*rays, sl), cast(*rays, fresh(sl))
+    assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
