@@ -211,7 +211,7 @@ def _scene(solids: Sequence[Solid], pose: Pose, reach: float = 3.5, half_fov: fl
 
 
 def _ray_enter_exit(ox: float, oy: float, dx: np.ndarray, dy: np.ndarray, sc: _Scene,
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Top-view rays o + t d (|d| = 1) from one origin against every footprint (Cyrus-Beck /
     quadratic).  Returns t_in, t_out (K x N; inf/-inf if missed) and the entry normal (K x N x 2).
     What depends only on the origin and an edge (its distance along the normal) is one number."""
@@ -362,8 +362,8 @@ class Striper:
         n2 = np.where(front, 0.0, 1.0)
         lvx, lvy, lvz = PX - mx, PY - my, Zc - mh
         cvx, cvy, cvz = cx - PX, cy - PY, ch - Zc
-        m_alb = np.append(np.stack([mat[:, 0], mat[:, 0]], axis=1).ravel(), g.floor_albedo)
-        m_gloss = np.append(mat[:, 1:3].ravel(), 0.0)
+        m_alb: np.ndarray = np.append(np.stack([mat[:, 0], mat[:, 0]], axis=1).ravel(), g.floor_albedo)
+        m_gloss: np.ndarray = np.append(mat[:, 1:3].ravel(), 0.0)
         alb = m_alb[cm] * np.where(m_gloss[cm] > 0, g.glossy_diffuse, 1.0)
         with np.errstate(divide="ignore", invalid="ignore"):
             rl = np.sqrt(lvx ** 2 + lvy ** 2 + lvz ** 2)
@@ -382,7 +382,7 @@ class Striper:
         # camera visibility: line camera -> (d, z) in the scan plane vs every footprint's
         # rectangle [t_in, t_out] x [zb, zt] (only footprints the pixel's ray crosses)
         crossed = np.isfinite(t_in)
-        valid = np.ones(len(cm), dtype=bool)
+        valid: np.ndarray = np.ones(len(cm), dtype=bool)
         for k in range(K):
             e = np.nonzero(crossed[k, ci])[0]
             if not len(e):
@@ -415,7 +415,7 @@ class Striper:
         """Lit points (mirror -> point crosses a solid) in the laser's shadow."""
         g = self.geometry
         mx, my, mh = g.mirror
-        res = np.zeros(len(px), dtype=bool)
+        res: np.ndarray = np.zeros(len(px), dtype=bool)
         if not len(px):
             return res
         vx, vy = px - mx, py - my

@@ -141,7 +141,11 @@ class _StillSolids:
     @classmethod
     def of(cls, solids: Sequence[Solid]) -> "_StillSolids":
         keep = [s for s in solids if s.kind != "can"]
-        rows, poly_of, verts, starts, ends = [], [], [], [], []
+        rows: list[tuple[float, float, float, float]] = []
+        poly_of: list[int] = []
+        verts: list[tuple[float, float]] = []
+        starts: list[int] = []
+        ends: list[int] = []
         for s in keep:
             if s.footprint is None:
                 assert s.center is not None and s.radius is not None  # a round solid
@@ -158,7 +162,6 @@ class _StillSolids:
         return cls(keep, poly_of, np.array(verts, dtype=float).reshape(-1, 2), np.array(starts, dtype=np.intp),
                    ends, np.array(rows, dtype=float).reshape(-1, 4), np.array(poly_of, dtype=np.intp) >= 0)
 
-
     def near(self, x: float, y: float) -> np.ndarray:
         """Mask of the solids whose bounding box comes within CULL_RADIUS of (x, y).
         Farther ones neither cut the slab within its reach (u <= 2 m) nor come within the
@@ -168,6 +171,7 @@ class _StillSolids:
         dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
         dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
         return np.hypot(dx, dy) <= CULL_RADIUS
+
 
 @dataclass
 class CanState:
@@ -360,6 +364,7 @@ class HandWorld:
     def _static_targets(self) -> list[Cylinder | Prism]:
         """3D primitives (arm frame) of the still solids near the base at the last rebuild."""
         if self._targets is None:
+            assert self._targets_of is not None  # __post_init__ builds the statics
             pose, u, w, near = self._targets_of
             still = self._still_solids()
             out: list[Cylinder | Prism] = []
