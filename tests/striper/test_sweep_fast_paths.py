@@ -12,14 +12,16 @@ import pytest
 
 from herbertc.world.scenario import load_scenario
 from herbertc.world.striper import N_COLS, N_ROWS, Striper, _scene
+from striper_scenes import can, cluttered_bench, person
 
 OFFICE = Path(__file__).resolve().parents[2] / "world" / "scenarios" / "office.toml"
 
-# (pose offset from the start, sha256[:16] of the image, pixels with a return), recorded
-# with the dense implementation every (candidate, pixel) pair computed (commit 6e3fb1a).
-DENSE = [((0.0, 0.0, 0.0), "58eeeba5f3ef8e39", 565),
-         ((0.4, -0.3, 0.9), "c6ac571620fe80b6", 2114),
-         ((-0.5, 0.2, -1.3), "880aca56c1b020a3", 2737)]
+# (scene, pose, sha256[:16] of the image, pixels with a return), recorded with the dense
+# implementation that computed every (candidate, pixel) pair (commit 6e3fb1a), on the
+# tests' own scenes (tests/striper/striper_scenes.py) so that scenario edits leave them be.
+DENSE = [(lambda: cluttered_bench(), (0.0, 0.0, 0.0), "f1486be998761505", 646),
+         (lambda: cluttered_bench((0.9, -0.2)) + person(1.6, 0.4), (0.05, -0.02, 0.15), "ecdd3b4b24bbabe3", 568),
+         (lambda: cluttered_bench() + [can(0.8, 0.3)], (-0.1, 0.05, -0.2), "4a7ad0fdd23f82ee", 597)]
 
 
 @pytest.fixture(scope="module")
@@ -29,11 +31,9 @@ def office():
 
 
 @pytest.mark.parametrize("i", range(len(DENSE)))
-def test_office_sweeps_are_the_bytes_the_dense_computation_gave(office, i):
-    sc, solids = office
-    (dx, dy, dh), digest, lit = DENSE[i]
-    pose = (sc.start.x + dx, sc.start.y + dy, sc.start.heading + dh)
-    img = Striper(rng=np.random.default_rng([7, 301, i])).sweep(solids, pose)
+def test_sweeps_are_the_bytes_the_dense_computation_gave(i):
+    scene, pose, digest, lit = DENSE[i]
+    img = Striper(rng=np.random.default_rng([7, 301, i])).sweep(scene(), pose)
     assert int((img > 0).sum()) == lit
     assert hashlib.sha256(img.tobytes()).hexdigest()[:16] == digest
 
