@@ -44,12 +44,13 @@ Pose = tuple[float, float, float]
 BODY_RADIUS = 9.0 * INCH  # 18" diameter robot (§1)
 CAN_HEIGHT = 4.83 * INCH
 
-# The side view keeps solids within this of the base's centre (_near_solids): its reach
+# The side view keeps solids within this of the base's centre (_StillSolids.near): its reach
 # (u <= 2 m beyond the body, |w| <= the hand's half width) and the hand IRs' 12" around a
 # hand within the arm's ~1 m, with a margin.
 CULL_RADIUS = 3.0
 
 CT_STATIC, CT_CAN, CT_FINGER, CT_PALM = 1, 2, 3, 4
+_UPRIGHT = math.radians(25)  # a can tipped less than this stands
 
 
 def world_to_arm(pose: Pose, xy: tuple[float, float]) -> tuple[float, float]:
@@ -100,9 +101,13 @@ def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
         return None
     if ws.min() >= -half and ws.max() <= half:  # wholly inside: the clip keeps every vertex
         return (float(poly[:, 0].min()), float(poly[:, 0].max()))
-    pts = [tuple(p) for p in poly]
+    return _clip_points(poly.tolist(), half)  # Python floats: the same doubles, without numpy's per-scalar cost
+
+
+def _clip_points(pts: list, half: float) -> tuple[float, float] | None:
+    """_clip_slab's Sutherland-Hodgman on a list of (u, w) vertices."""
     for sign in (+1, -1):
-        out: list[tuple[float, float]] = []
+        out: list = []
         n = len(pts)
         for i in range(n):
             a, b = pts[i], pts[(i + 1) % n]
@@ -117,6 +122,55 @@ def _clip_slab(poly: np.ndarray, half: float) -> tuple[float, float] | None:
             return None
     us = [p[0] for p in pts]
     return (min(us), max(us))
+
+
+@dataclass(frozen=True)
+class _StillSolids:
+    """The scene's non-can solids as arrays for `HandWorld._build_statics`: every
+    footprint's vertices in one array (polygon p is vertices[starts[p]:ends[p]]) and every
+    solid's world bounding box."""
+
+    solids: list[Solid]
+    poly_of: list[int]      # solid i's polygon index, -1 for a round solid
+    vertices: np.ndarray    # (V, 2) world
+    starts: np.ndarray      # (P,)
+    ends: list[int]
+    boxes: np.ndarray       # (len(solids), 4) xmin, ymin, xmax, ymax
+    polygonal: np.ndarray   # mask of the solids with a footprint (the rest are round)
+
+    @classmethod
+    def of(cls, solids: Sequence[Solid]) -> "_StillSolids":
+        keep = [s for s in solids if s.kind != "can"]
+        rows: list[tuple[float, float, float, float]] = []
+        poly_of: list[int] = []
+        verts: list[tuple[float, float]] = []
+        starts: list[int] = []
+        ends: list[int] = []
+        for s in keep:
+            if s.footprint is None:
+                assert s.center is not None and s.radius is not None  # a round solid
+                r = float(s.radius)
+                rows.append((s.center[0] - r, s.center[1] - r, s.center[0] + r, s.center[1] + r))
+                poly_of.append(-1)
+            else:
+                xs, ys = [p[0] for p in s.footprint], [p[1] for p in s.footprint]
+                rows.append((min(xs), min(ys), max(xs), max(ys)))
+                poly_of.append(len(starts))
+                starts.append(len(verts))
+                verts += [tuple(p) for p in s.footprint]
+                ends.append(len(verts))
+        return cls(keep, poly_of, np.array(verts, dtype=float).reshape(-1, 2), np.array(starts, dtype=np.intp),
+                   ends, np.array(rows, dtype=float).reshape(-1, 4), np.array(poly_of, dtype=np.intp) >= 0)
+
+    def near(self, x: float, y: float) -> np.ndarray:
+        """Mask of the solids whose bounding box comes within CULL_RADIUS of (x, y).
+        Farther ones neither cut the slab within its reach (u <= 2 m) nor come within the
+        hand IRs' 12" of a hand the arm can carry, so the statics built from the
+        survivors are the ones built from all of them."""
+        box = self.boxes
+        dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
+        dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
+        return np.hypot(dx, dy) <= CULL_RADIUS
 
 
 @dataclass
@@ -138,7 +192,7 @@ class CanState:
     @property
     def upright(self) -> bool:
         a = (self.body.angle + math.pi) % (2 * math.pi) - math.pi
-        return abs(a) < math.radians(25)
+        return abs(a) < _UPRIGHT
 
 
 @dataclass
@@ -176,9 +230,10 @@ class HandWorld:
         self.space.gravity = (0.0, -9.81)
         self.space.iterations = 20
         self._statics: list[pymunk.Shape] = []
-        self._static_targets: list[Cylinder | Prism] = []
-        self._boxes: tuple[list[Solid], np.ndarray] | None = None  # _near_solids' world bounding boxes
-        self._footprints: dict[int, np.ndarray] = {}  # _arm_poly's footprints as arrays, by id
+        self._targets: list[Cylinder | Prism] | None = None  # _static_targets, made on first use
+        self._targets_of: tuple[Pose, np.ndarray, np.ndarray, np.ndarray] | None = None  # what they are made from
+        self._fixed: list[pymunk.Shape] | None = None  # the statics that do not move with the pose
+        self._still: _StillSolids | None = None  # the non-can solids as arrays, built on first use
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
         self._tips: list[bool] = [False] * 4   # LF LB RF RB, from the last physics step
@@ -242,63 +297,59 @@ class HandWorld:
                                                 self.servo_stiffness, damping)
         self.space.add(self.hand_body, self.finger_shape, self.palm_shape, self.target_body, self.servo_spring)
 
-    def _arm_poly(self, s: Solid) -> np.ndarray | None:
-        """Its footprint in the arm frame: world_to_arm on every vertex at once (the same
-        operations in the same order, so the same numbers)."""
-        if s.footprint is None:
-            return None
-        fp = self._footprints.get(id(s))
-        if fp is None:
-            fp = self._footprints[id(s)] = np.array(s.footprint, dtype=float)
-        x, y, th = self.pose
-        c, sn = math.cos(th), math.sin(th)
-        dx, dy = fp[:, 0] - x, fp[:, 1] - y
-        return np.column_stack((c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy))
-
-    def _near_solids(self) -> list[Solid]:
-        """The static solids that can matter to the side view at the current pose: those
-        whose world bounding box comes within CULL_RADIUS of the base's centre, in their
-        order.  Farther ones neither cut the slab within its reach (u <= 2 m) nor come
-        within the hand IRs' 12" of a hand the arm can carry, so the statics built from
-        the survivors are the ones built from all of them; the office's ~50 solids are
-        otherwise re-expressed in the arm frame at every rebuild (most of a run's time)."""
-        if self._boxes is None:
-            keep = [s for s in self.solids if s.kind != "can"]
-            rows = []
-            for s in keep:
-                if s.footprint is None:
-                    assert s.center is not None and s.radius is not None
-                    r = float(s.radius)
-                    rows.append((s.center[0] - r, s.center[1] - r, s.center[0] + r, s.center[1] + r))
-                else:
-                    xs, ys = [p[0] for p in s.footprint], [p[1] for p in s.footprint]
-                    rows.append((min(xs), min(ys), max(xs), max(ys)))
-            self._boxes = (keep, np.array(rows, dtype=float).reshape(-1, 4))
-        keep, box = self._boxes
-        x, y = self.pose[0], self.pose[1]
-        dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
-        dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
-        near = np.hypot(dx, dy) <= CULL_RADIUS
-        return [s for s, k in zip(keep, near) if k]
+    def _still_solids(self) -> "_StillSolids":
+        if self._still is None:
+            self._still = _StillSolids.of(self.solids)
+        return self._still
 
     def _build_statics(self) -> None:
+        """Rebuild the side view's statics at the current pose.  The footprints are moved
+        into the arm frame all at once and clipped to the slab by their bounds (most lie
+        wholly inside or beside it); only those that straddle an edge of the slab go
+        through the polygon clip.  The same operations per vertex, so the same numbers.
+        The hand IRs' targets (`_static_targets`) are made from the same arrays when a
+        hand sensor sample first asks for them: a rebuild happens every millimetre of base
+        motion, a sample 10 times a second."""
         for sh in self._statics:
             self.space.remove(sh)
-        self._statics, self._static_targets = [], []
-        floor = pymunk.Segment(self.space.static_body, (-1.0, 0.0), (3.0, 0.0), 0.0)
-        body = pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])
-        extras = [floor, body]
+        if self._fixed is None:  # the floor and the body's front: the same in every arm frame
+            self._fixed = [pymunk.Segment(self.space.static_body, (-1.0, 0.0), (3.0, 0.0), 0.0),
+                           pymunk.Poly(self.space.static_body, [(-0.5, 0), (0, 0), (0, 44 * INCH), (-0.5, 44 * INCH)])]
+        extras = list(self._fixed)
         half = self.hand_half_width
-        for s in self._near_solids():
-            poly = self._arm_poly(s)
-            if poly is None:
-                cu, cw = world_to_arm(self.pose, s.center)
-                m = s.material
-                self._static_targets.append(Cylinder(cu, cw, s.z_bottom, s.z_top, float(s.radius), m.albedo,
-                                                     m.top_glossy or m.glossy))
+        still = self._still_solids()
+        x, y, th = self.pose
+        c, sn = math.cos(th), math.sin(th)
+        dx, dy = still.vertices[:, 0] - x, still.vertices[:, 1] - y
+        u, w = c * dx + sn * dy - BODY_RADIUS, -sn * dx + c * dy
+        near = still.near(x, y)
+        self._targets_of = (self.pose, u, w, near)
+        self._targets = None
+        cut = near.copy()  # the solids that may cut the slab within reach
+        if len(u):
+            starts = still.starts
+            wmin, wmax = np.minimum.reduceat(w, starts), np.maximum.reduceat(w, starts)
+            umin, umax = np.minimum.reduceat(u, starts), np.maximum.reduceat(u, starts)
+            # not wholly beside the slab, nor wholly behind or beyond its reach (with a margin
+            # for the clip's rounding: a clipped vertex lies between two of the polygon's)
+            cut[still.polygonal] &= ((wmin <= half) & (wmax >= -half)
+                                     & (umax >= -0.3 - 1e-9) & (umin <= 2.0 + 1e-9))
+            inside = ((wmin >= -half) & (wmax <= half)).tolist()
+            umin, umax = umin.tolist(), umax.tolist()
+        for i in np.nonzero(cut)[0].tolist():
+            s = still.solids[i]
+            p = still.poly_of[i]
+            ext: tuple[float, float] | None
+            if p < 0:
+                ext = slab_extent(self.pose, s, half)
             else:
-                self._static_targets.append(Prism(poly, s.z_bottom, s.z_top, s.material.albedo))
-            ext = slab_extent(self.pose, s, half, poly)
+                if inside[p]:  # wholly inside: the clip keeps every vertex
+                    ext = (umin[p], umax[p])
+                else:
+                    a, b = still.starts[p], still.ends[p]
+                    ext = _clip_points(list(zip(u[a:b].tolist(), w[a:b].tolist())), half)
+                if ext is None or ext[1] < -0.3 or ext[0] > 2.0:
+                    continue
             if ext is None:
                 continue
             extras.append(pymunk.Poly(self.space.static_body, [(ext[0], s.z_bottom), (ext[1], s.z_bottom),
@@ -308,6 +359,28 @@ class HandWorld:
             sh.friction = 0.6
         self.space.add(*extras)
         self._statics = extras
+
+    @property
+    def _static_targets(self) -> list[Cylinder | Prism]:
+        """3D primitives (arm frame) of the still solids near the base at the last rebuild."""
+        if self._targets is None:
+            assert self._targets_of is not None  # __post_init__ builds the statics
+            pose, u, w, near = self._targets_of
+            still = self._still_solids()
+            out: list[Cylinder | Prism] = []
+            for i in np.nonzero(near)[0].tolist():
+                s = still.solids[i]
+                p = still.poly_of[i]
+                if p < 0:
+                    cu, cw = world_to_arm(pose, s.center)
+                    m = s.material
+                    out.append(Cylinder(cu, cw, s.z_bottom, s.z_top, float(s.radius), m.albedo,
+                                        m.top_glossy or m.glossy))
+                else:
+                    a, b = still.starts[p], still.ends[p]
+                    out.append(Prism(np.column_stack((u[a:b], w[a:b])), s.z_bottom, s.z_top, s.material.albedo))
+            self._targets = out
+        return self._targets
 
     def _add_can(self, s: Solid) -> None:
         r = float(s.radius) if s.radius else 1.3 * INCH
@@ -356,9 +429,10 @@ class HandWorld:
         for c in self.cans:
             if c.grasped:
                 continue
-            xy = arm_to_world(old, (c.body.position.x, c.w))
+            pos = c.body.position
+            xy = arm_to_world(old, (pos.x, c.w))
             u, w = world_to_arm(pose, xy)
-            c.body.position = (u, c.body.position.y)
+            c.body.position = (u, pos.y)
             c.w = w
             self.space.reindex_shapes_for_body(c.body)
         self.pose = pose
@@ -424,7 +498,7 @@ class HandWorld:
     def _in_jaws(self, c: CanState) -> bool:
         """An upright can between the fingers.  A can knocked over is not graspable (the
         swivel failures of §3.7): lying, it is wider than the fingers' reach round it."""
-        if not c.upright:
+        if not abs(c.w) < self.gripper.separation / 2 or not c.upright:  # the cheap tests first
             return False
         hx, hz = self.hand_body.position
         d = self.hand_geometry.finger_depth
@@ -625,6 +699,10 @@ class HandWorld:
 
     def sensors(self) -> dict[str, int]:
         return dict(self._sampled)
+
+    def sensor(self, name: str) -> int:
+        """One device's held value (`sensors()[name]` without copying them all)."""
+        return self._sampled[name]
 
     # -- conveniences for tests and scenarios ------------------------------------------------
     def place_hand(self, hand: tuple[float, float]) -> None:
