@@ -22,9 +22,16 @@ level Local {
     output stop
   }
 
-  # OVER: both front IRs see something: an ungraspable obstacle, raise the hand
+  # OVER: both front IRs see something: an ungraspable obstacle, raise the hand.  "OVER
+  # first raises the hand until the IR signal disappears, then EXTEND gains control":
+  # once both have seen it OVER keeps raising while either IR still does (the mode is
+  # retriggered while one is on), not only while both do.  Stopping when the first IR
+  # let go left the palm (1.2" below the IR heads) under the can's top, and EXTEND
+  # drove it into the can and knocked it over (docs/arm.md).
   module over -> arm {
-    when both_ir
+    param settle = 10 ms
+    mode retrig for settle set when both_ir or (mode and (ir_left or ir_right))
+    when both_ir or mode
     output up
   }
 
