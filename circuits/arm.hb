@@ -15,6 +15,14 @@ import "hand.hb"  # Grip and Cradle; the devices (beam, tips, wrist, the hand IR
 signal both_ir = ir_left and ir_right
 signal one_ir = ir_left != ir_right
 
+# OVER's (and EXTEND's) trigger: both IRs, and then either of them until neither sees --
+# "OVER first raises the hand until the IR signal disappears" (§3.4).  Stopping when the
+# first IR let go left the palm (1.2" below the IR heads) under the can's top, and EXTEND
+# drove it into the can and knocked it over (docs/arm.md).  The monostable bridges one
+# 100 Hz tick; it is retriggered while either IR is on.
+monostable sighted for 10 ms set when both_ir or (sighted and (ir_left or ir_right))
+signal hurdle = both_ir or sighted
+
 level Local {
   # EGYPT: "freezes the arm in whatever awkward angular configuration it happens to be
   # in at the time" -- the zero-velocity default every other command overrides
@@ -24,23 +32,19 @@ level Local {
 
   # OVER: both front IRs see something: an ungraspable obstacle, raise the hand.  "OVER
   # first raises the hand until the IR signal disappears, then EXTEND gains control":
-  # once both have seen it OVER keeps raising while either IR still does (the mode is
-  # retriggered while one is on), not only while both do.  Stopping when the first IR
-  # let go left the palm (1.2" below the IR heads) under the can's top, and EXTEND
-  # drove it into the can and knocked it over (docs/arm.md).
+  # once both have seen it, OVER raises while either IR still does (`hurdle`).
   module over -> arm {
-    param settle = 10 ms
-    mode retrig for settle set when both_ir or (mode and (ir_left or ir_right))
-    when both_ir or mode
+    when hurdle
     output up
   }
 
-  # EXTEND: the IRs have seen something recently: drive straight out.  The monostable
-  # moves the hand about the farthest sensor range (4" at ~1.3"/s).
+  # EXTEND: the IRs have seen something recently: drive straight out.  "OVER and EXTEND
+  # have identical triggering conditions" (`hurdle`); the monostable moves the hand about
+  # the farthest sensor range (4" at ~1.3"/s) after the IR signal has disappeared.
   module extend -> arm {
     param reach = 5 s
-    mode retrig for reach set when both_ir
-    when both_ir or mode
+    mode retrig for reach set when hurdle
+    when hurdle or mode
     output out
   }
 

@@ -8,6 +8,7 @@ narrative of TR 1151 §3.4-3.7, followed tick by tick on every backend.
   * after a deposit UNCRASH clears the finger beam (§3.4);
   * a hand that missed the table's edge is backed off its side by UNCRASH (over EXTEND)
     and hops back onto the top (§3.7, figure 3-15);
+  * OVER raises the hand until no IR sees the can, so the palm clears its top;
   * TWIST turns the base once and QUENCH prevents the back-swing (§3.6); without QUENCH
     the base swings back.
 """
@@ -162,6 +163,33 @@ def test_uncrash_backs_the_hand_off_the_tables_side_and_it_hops_onto_the_top(bac
     i_beam = k.first(lambda i: k.inputs[i]["beam"], after=k.t[i_back])
     assert k.rows[i_beam]["tip_z_m"] > TABLE_H and k.hand_u(i_beam) > table_edge  # over the top, at the can
     assert k.rows[-1]["holding"] == "can"
+
+
+@lru_cache(maxsize=None)
+def edge_near(backend: str) -> Ticks:
+    """arm-edge with the can of tuned grope trial 19 (19.0" out, 0.24" right of the
+    plane): first seen by both IRs 0.5" in front of the fingers."""
+    from herbertc.experiment import arm
+    from herbertc.experiment.seeding import trial_seed
+    return _run(arm.placed_scenario("arm-edge.toml", trial_seed(100, "grope", 19)), backend, 30.0)
+
+
+def test_over_raises_until_the_ir_signal_disappears_and_the_palm_clears_the_cans_top(backend):
+    """"OVER first raises the hand until the IR signal disappears, then EXTEND gains
+    control" (§3.4): OVER goes on raising while one IR still sees the can, so the palm
+    (3" above the tips) is above the can's top when EXTEND drives the hand in."""
+    k = edge_near(backend)
+    i_over = k.first(lambda i: k.arm[i] == "over")
+    assert k.inputs[i_over]["ir_left"] and k.inputs[i_over]["ir_right"]
+    i_ext = k.first(lambda i: k.arm[i] == "extend", after=k.t[i_over])
+    one = [i for i in range(i_over, i_ext) if k.inputs[i]["ir_left"] != k.inputs[i]["ir_right"]]
+    assert one and all(k.arm[i] == "over" for i in one)                    # one IR alone: OVER still raises
+    assert not (k.inputs[i_ext]["ir_left"] or k.inputs[i_ext]["ir_right"])  # EXTEND once neither sees
+    can_top = TABLE_H + 4.83 * INCH
+    assert k.rows[i_ext]["tip_z_m"] + 3.0 * INCH > can_top                  # the palm is above the can's top
+    i_beam = k.first(lambda i: k.inputs[i]["beam"], after=k.t[i_ext])
+    assert set(k.arm[i_ext:i_beam]) == {"extend"}                           # straight in, between the fingers
+    assert k.rows[-1]["holding"] == "can" and k.cans[0].upright             # grasped, not knocked over
 
 
 def _deposit(backend: str) -> tuple[list, HandWorld]:
