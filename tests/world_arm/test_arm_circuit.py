@@ -79,13 +79,14 @@ def barrier(backend: str) -> Ticks:
 
 
 @lru_cache(maxsize=None)
-def offset(backend: str, kill: tuple[str, ...] = ()) -> Ticks:
-    """The can 1.5" to the right of the arm's plane (swivel's hardest offset)."""
+def offset(backend: str, kill: tuple[str, ...] = (), w_in: float = -1.5) -> Ticks:
+    """The can `w_in` to the left of the arm's plane (default 1.5" to the right: swivel's
+    hardest offset)."""
     sc = load_scenario(SCENARIOS / "arm-nominal.toml")
     (c,) = sc.cans
-    sc.cans = [dataclasses.replace(c, at=(c.at[0], -1.5 * INCH))]
+    sc.cans = [dataclasses.replace(c, at=(c.at[0], w_in * INCH))]
     sc._static = None
-    return _run(sc, backend, 40.0 if kill else 31.0, kill)
+    return _run(sc, backend, 40.0 if kill or w_in != -1.5 else 31.0, kill)
 
 
 def test_over_then_extend_bring_the_can_between_the_fingers(backend):
@@ -246,10 +247,19 @@ def test_twist_turns_once_and_quench_prevents_the_back_swing(backend):
     assert k.rows[-1]["holding"] == "can"
 
 
+def _turns(k: Ticks) -> list[str]:
+    """The direction of each of TWIST's turns (rising edges of TWIST driving the base)."""
+    return [k.rows[i]["cmd_rotate"] for i in range(1, len(k.t)) if k.rotate[i] == "twist" and k.rotate[i - 1] != "twist"]
+
+
 def test_without_quench_the_base_swings_back(backend):
-    k = offset(backend, ("quench",))
-    turns = [k.rows[i]["cmd_rotate"] for i in range(1, len(k.t))
-             if k.rotate[i] == "twist" and k.rotate[i - 1] != "twist"]
-    cmds = [k.rows[i]["cmd_rotate"] for i in range(len(k.t)) if k.rotate[i] == "twist"]
-    assert "right" in cmds and "left" in cmds and len(turns) >= 2          # turned, then turned back
-    assert k.rows[-1]["holding"] == "-"
+    """"Sometimes the robot still oscillates around the centerline" (§3.6): the can 1.2"
+    to the right, one turn (4.1 deg, 2.1" at the hand) leaves it 0.9" to the left, seen by
+    the other IR alone.  (With OVER raising until neither IR sees, the 1.5" can of the test
+    above no longer swings back without QUENCH: the reversed sighting ends within TWIST's
+    0.6 s.)"""
+    assert _turns(offset(backend, w_in=-1.2)) == ["right"]                     # QUENCH: one turn
+    k = offset(backend, ("quench",), w_in=-1.2)
+    turns = _turns(k)
+    assert turns[:2] == ["right", "left"] and len(turns) >= 2                  # turned, then turned back
+    assert abs(((k.heading[-1] - k.heading[0] + 180) % 360) - 180) < 1.0      # ... and undid the turn
