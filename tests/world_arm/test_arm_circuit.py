@@ -8,6 +8,7 @@ narrative of TR 1151 §3.4-3.7, followed tick by tick on every backend.
   * after a deposit UNCRASH clears the finger beam (§3.4);
   * a hand that missed the table's edge is backed off its side by UNCRASH (over EXTEND)
     and hops back onto the top (§3.7, figure 3-15);
+  * OVER raises the hand until no IR sees the can, so the palm clears its top;
   * TWIST turns the base once and QUENCH prevents the back-swing (§3.6); without QUENCH
     the base swings back.
 """
@@ -78,13 +79,14 @@ def barrier(backend: str) -> Ticks:
 
 
 @lru_cache(maxsize=None)
-def offset(backend: str, kill: tuple[str, ...] = ()) -> Ticks:
-    """The can 1.5" to the right of the arm's plane (swivel's hardest offset)."""
+def offset(backend: str, kill: tuple[str, ...] = (), w_in: float = -1.5) -> Ticks:
+    """The can `w_in` to the left of the arm's plane (default 1.5" to the right: swivel's
+    hardest offset)."""
     sc = load_scenario(SCENARIOS / "arm-nominal.toml")
     (c,) = sc.cans
-    sc.cans = [dataclasses.replace(c, at=(c.at[0], -1.5 * INCH))]
+    sc.cans = [dataclasses.replace(c, at=(c.at[0], w_in * INCH))]
     sc._static = None
-    return _run(sc, backend, 40.0 if kill else 31.0, kill)
+    return _run(sc, backend, 40.0 if kill or w_in != -1.5 else 31.0, kill)
 
 
 def test_over_then_extend_bring_the_can_between_the_fingers(backend):
@@ -164,6 +166,33 @@ def test_uncrash_backs_the_hand_off_the_tables_side_and_it_hops_onto_the_top(bac
     assert k.rows[-1]["holding"] == "can"
 
 
+@lru_cache(maxsize=None)
+def edge_near(backend: str) -> Ticks:
+    """arm-edge with the can of tuned grope trial 19 (19.0" out, 0.24" right of the
+    plane): first seen by both IRs 0.5" in front of the fingers."""
+    from herbertc.experiment import arm
+    from herbertc.experiment.seeding import trial_seed
+    return _run(arm.placed_scenario("arm-edge.toml", trial_seed(100, "grope", 19)), backend, 30.0)
+
+
+def test_over_raises_until_the_ir_signal_disappears_and_the_palm_clears_the_cans_top(backend):
+    """"OVER first raises the hand until the IR signal disappears, then EXTEND gains
+    control" (§3.4): OVER goes on raising while one IR still sees the can, so the palm
+    (3" above the tips) is above the can's top when EXTEND drives the hand in."""
+    k = edge_near(backend)
+    i_over = k.first(lambda i: k.arm[i] == "over")
+    assert k.inputs[i_over]["ir_left"] and k.inputs[i_over]["ir_right"]
+    i_ext = k.first(lambda i: k.arm[i] == "extend", after=k.t[i_over])
+    one = [i for i in range(i_over, i_ext) if k.inputs[i]["ir_left"] != k.inputs[i]["ir_right"]]
+    assert one and all(k.arm[i] == "over" for i in one)                    # one IR alone: OVER still raises
+    assert not (k.inputs[i_ext]["ir_left"] or k.inputs[i_ext]["ir_right"])  # EXTEND once neither sees
+    can_top = TABLE_H + 4.83 * INCH
+    assert k.rows[i_ext]["tip_z_m"] + 3.0 * INCH > can_top                  # the palm is above the can's top
+    i_beam = k.first(lambda i: k.inputs[i]["beam"], after=k.t[i_ext])
+    assert set(k.arm[i_ext:i_beam]) == {"extend"}                           # straight in, between the fingers
+    assert k.rows[-1]["holding"] == "can" and k.cans[0].upright             # grasped, not knocked over
+
+
 def _deposit(backend: str) -> tuple[list, HandWorld]:
     """A can held 1" above the table; the arm's Local and Skim levels with the hand (Park
     and Path switched off, so nothing hauls it home): DIAGONAL sets it down."""
@@ -218,10 +247,19 @@ def test_twist_turns_once_and_quench_prevents_the_back_swing(backend):
     assert k.rows[-1]["holding"] == "can"
 
 
+def _turns(k: Ticks) -> list[str]:
+    """The direction of each of TWIST's turns (rising edges of TWIST driving the base)."""
+    return [k.rows[i]["cmd_rotate"] for i in range(1, len(k.t)) if k.rotate[i] == "twist" and k.rotate[i - 1] != "twist"]
+
+
 def test_without_quench_the_base_swings_back(backend):
-    k = offset(backend, ("quench",))
-    turns = [k.rows[i]["cmd_rotate"] for i in range(1, len(k.t))
-             if k.rotate[i] == "twist" and k.rotate[i - 1] != "twist"]
-    cmds = [k.rows[i]["cmd_rotate"] for i in range(len(k.t)) if k.rotate[i] == "twist"]
-    assert "right" in cmds and "left" in cmds and len(turns) >= 2          # turned, then turned back
-    assert k.rows[-1]["holding"] == "-"
+    """"Sometimes the robot still oscillates around the centerline" (§3.6): the can 1.2"
+    to the right, one turn (4.1 deg, 2.1" at the hand) leaves it 0.9" to the left, seen by
+    the other IR alone.  (With OVER raising until neither IR sees, the 1.5" can of the test
+    above no longer swings back without QUENCH: the reversed sighting ends within TWIST's
+    0.6 s.)"""
+    assert _turns(offset(backend, w_in=-1.2)) == ["right"]                     # QUENCH: one turn
+    k = offset(backend, ("quench",), w_in=-1.2)
+    turns = _turns(k)
+    assert turns[:2] == ["right", "left"] and len(turns) >= 2                  # turned, then turned back
+    assert abs(((k.heading[-1] - k.heading[0] + 180) % 360) - 180) < 1.0      # ... and undid the turn
