@@ -47,8 +47,14 @@ SHARDS = 4
 TICKS = int(os.environ.get("HERBERTC_DIFF_TICKS", "1000"))
 REGRESSIONS = REPO / "tests" / "regressions"
 TEST_FLAGS = ("-std=c99", "-O1", "-fPIC", "-shared")  # -O1: half the build time of -O2, same code paths
-SETTINGS = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
-                                                      HealthCheck.filter_too_much])
+# The regular run draws the same circuits every time (reproducible, so CI does not flake
+# on a generator gap: the campaign has found random circuits it writes invalid, E0407 and
+# E0408, not fixed yet); `pytest --long` draws new ones (HERBERTC_DIFF_DERANDOMIZE=0/1
+# overrides).
+DERANDOMIZE = campaign(1, 0, "HERBERTC_DIFF_DERANDOMIZE") == 1
+SETTINGS = dict(deadline=None, derandomize=DERANDOMIZE,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
+                **({"database": None} if DERANDOMIZE else {}))
 
 
 @pytest.fixture(scope="module", autouse=True)
