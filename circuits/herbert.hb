@@ -29,6 +29,12 @@ rotate <+ inhibit(yard, swivel::quench > swivel::twist)
 rotate <+ limp below seek_left
 translate <+ freeze below trek
 
+# A can in the image of the arm's workspace: inside ALIGN's slice (vision.hb), where ALIGN
+# no longer turns the base, within the last two scans.  SIGHT reads it (§4.3: "a module
+# which froze the arm unless a can was sighted in the workspace"); how far away it is,
+# APPROACH and TUCK see to (the base stops when the can is between the planes).
+monostable centred for 2200 ms set when vision::sighted and not vision::bored and can.x >= WS_LEFT and can.x <= WS_RIGHT
+
 level Interlock {
   # YARD (not in TR 1151): with the arm parked, Swivel's hand IRs see whatever the parked
   # hand faces -- a dark wall the body IRs let the robot come within inches of -- and
@@ -49,7 +55,7 @@ level Interlock {
   # space -- so the arm "ends up pawing at empty air", and POINT holds the base while it
   # does: in the office (seed 1, 300 s) the robot stood for its last 120 s with the arm
   # out.  SIGHT keeps a parked arm parked unless a can was seen within the last two scans
-  # in the image of the workspace (vision.hb's `centred`: inside ALIGN's slice; with any
+  # in the image of the workspace (`centred`: inside ALIGN's slice; with any
   # sighting, STARE's `recent`, the arm went out while ALIGN was still turning the base
   # and for table legs beside the desk, and groped at nothing for 100-120 s -- office,
   # seeds 1 and 2), or the fingers are closed (carrying) and the base has stood still
@@ -59,7 +65,7 @@ level Interlock {
   # finish.
   module sight -> arm {
     param settle = 10 s
-    when at_home and not vision::centred and not (closed and held(translate == Drive.hold, settle))
+    when at_home and not centred and not (closed and held(translate == Drive.hold, settle))
     output stop
   }
 }

@@ -42,12 +42,6 @@ monostable recent for 2200 ms set when sighted and not bored
 monostable watching for 6 s set when sighted and not bored
 monostable bored for 30 s set when rise(held(watching, observe))  # 30 s from the moment it is bored
 
-# A can in the image of the arm's workspace: inside ALIGN's slice, where ALIGN no longer
-# turns the base, within the last two scans.  herbert.hb's SIGHT reads it (§4.3: "a
-# module which froze the arm unless a can was sighted in the workspace"); how far away
-# it is, APPROACH and TUCK see to (the base stops when the can is between the planes).
-monostable centred for 2200 ms set when sighted and not bored and can.x >= WS_LEFT and can.x <= WS_RIGHT
-
 level Seek {
   # ALIGN: a space table over the image, "assigning certain regions of the image to a
   # left turn operator, and other regions to a right turn operator.  This partitioning

@@ -35,7 +35,7 @@ def test_arm_environment(name):
 def test_cans_off_the_arm_plane_stay_on_their_tables():
     """The side view only builds the solids that cut the hand's slab: a can on a table
     elsewhere is held still rather than dropped to the side view's floor."""
-    sc = load_scenario(SCENARIOS / "office.toml")
+    sc = load_scenario(SCENARIOS / "corridor.toml")  # its start faces no table
     hw = HandWorld(sc.static_solids(), (sc.start.x, sc.start.y, sc.start.heading), seed=1)
     before = [hw.can_world_position(c) for c in hw.cans]
     hw.step(1.0, "stop", 0b11)
