@@ -284,6 +284,8 @@ class Checker:
             if r.type is None:
                 self.signal(r)
             return r.type or ERR
+        if isinstance(r, ir.Actuator):  # checked before (`-x` checks its operand twice): resolved above
+            return r.type or ERR
         return ERR
 
     def _names_in_scope(self) -> list[str]:
