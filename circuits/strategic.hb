@@ -94,7 +94,7 @@ level Strategic {
   # (chosen; TR 1151 gives "a length of time"): TAIL's 7.2 s half turn and ORIENT's turn
   # home at the same door, then the hand opens again.  With 90 s, every false sighting
   # kept the empty hand closed, and sightings disregarded, for a minute and a half (office,
-  # seeds 1 and 2, 300 s: hand closed 258 and 127 s; with 20 s, 126 and 76 s).
+  # seeds 1 and 2, 300 s: hand closed 266 and 129 s; with 20 s, 135 and 83 s).
   module lost -> hand {
     param hold = 20 s
     # renew = 1: the seed's renewal at every door on the way home.  0 (not in TR 1151):

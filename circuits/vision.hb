@@ -36,9 +36,9 @@ param observe = 30 s  # how long "a long time" is (not in TR 1151: chosen)
 monostable recent for 2200 ms set when sighted and not bored
 # "Continually observed": sightings no more than 6 s apart (chosen; not in TR 1151).  The
 # striper's best candidate comes and goes between scans, and with `recent` (two scans)
-# as the test a gap of three scans restarted the 30 s: in the office (seed 78) the
-# robot stared, aligned and approached at a desk's end for 200 s, never bored, at a can
-# 2.7 ft in from the edge.
+# as the test a gap of three scans restarted the 30 s: in the office (a collect trial,
+# base seed 78) the robot stared, aligned and approached at a desk's end for 200 s,
+# never bored, at a can 2.7 ft in from the edge.
 monostable watching for 6 s set when sighted and not bored
 monostable bored for 30 s set when rise(held(watching, observe))  # 30 s from the moment it is bored
 
