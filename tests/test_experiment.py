@@ -203,6 +203,31 @@ def test_concurrent_sweeps_into_one_store(tmp_path):
         assert len({(r.experiment, r.params, r.seed) for r in rows}) == 12
 
 
+def _open_store(path: str) -> list[str]:
+    with Store(path) as s:
+        return sorted(s._tables())
+
+
+def test_many_commands_opening_one_new_store_at_once(tmp_path):
+    """A CI run caught two sweeps starting together: the second saw the first's empty, half-made
+    file and refused it as foreign. Every opener must get the store, made exactly once."""
+    import multiprocessing
+    for attempt in range(5):
+        path = str(tmp_path / f"new{attempt}.sqlite")
+        with multiprocessing.get_context("spawn").Pool(6) as pool:
+            got = pool.map(_open_store, [path] * 12)
+        assert got == [["meta", "trials"]] * 12
+        with Store(path) as s:
+            assert s.db.execute("SELECT COUNT(*) FROM meta").fetchone()[0] == 2
+
+
+def test_an_empty_sqlite_file_becomes_a_store(tmp_path):
+    path = tmp_path / "empty.sqlite"
+    sqlite3.connect(path).close()  # a database without a table: nothing in it to overwrite
+    with Store(path) as s:
+        assert s._tables() == {"meta", "trials"}
+
+
 def test_fresh_runs_every_trial_again(tmp_path, capsys):
     store = str(tmp_path / "s.sqlite")
     out = tmp_path / "s.json"

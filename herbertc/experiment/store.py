@@ -81,8 +81,7 @@ class Store:
         self.path = Path(path)
         if self.path.is_dir():
             raise _bad(self.path, "a directory, not an experiment store")
-        exists = self.path.exists() and self.path.stat().st_size > 0
-        if exists:
+        if self.path.exists() and self.path.stat().st_size > 0:
             _check_header(self.path)
         else:
             try:
@@ -92,23 +91,29 @@ class Store:
         try:
             self.db = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
             self.db.execute("PRAGMA busy_timeout = 60000")
-            if exists:  # checked before anything is written: a foreign file stays as it was
-                self._check_meta()
+            # One transaction both looks and creates, so that two commands starting on one new store at once
+            # do not see each other's half-made file: the second waits, then finds the first one's tables.
+            # A database without any table holds nothing to overwrite; one with foreign tables is refused
+            # by _check_meta before anything is written to it.
+            if not self._tables():
+                with self._tx():
+                    if not self._tables():  # else the other command made them while this one waited
+                        for stmt in filter(str.strip, _SCHEMA.split(";")):
+                            self.db.execute(stmt)
+                        self.db.execute("INSERT OR IGNORE INTO meta VALUES ('format', ?), ('version', ?)",
+                                        (FORMAT, VERSION))
+            self._check_meta()
             self.db.execute("PRAGMA journal_mode = WAL")
             self.db.execute("PRAGMA synchronous = NORMAL")
-            if not exists:
-                with self._tx():
-                    for stmt in filter(str.strip, _SCHEMA.split(";")):
-                        self.db.execute(stmt)
-                    self.db.execute("INSERT OR IGNORE INTO meta VALUES ('format', ?), ('version', ?)",
-                                    (FORMAT, VERSION))
-                self._check_meta()
         except sqlite3.DatabaseError as e:
             raise _bad(self.path, f"not a usable experiment store ({e})") from None
 
     # -------------------------------------------------------------------- checks
+    def _tables(self) -> set[str]:
+        return {r[0] for r in self.db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+
     def _check_meta(self) -> None:
-        tables = {r[0] for r in self.db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        tables = self._tables()
         if "meta" not in tables:
             raise _bad(self.path, f"a SQLite database, but not an experiment store (tables: "
                        f"{', '.join(sorted(tables)) or 'none'})")
