@@ -1,46 +1,49 @@
-"""The navigation experiments on the hardware of TR 1151 §2.3 (herbertc/hardware):
-course and door with every level on its own board, clocks skewed up to 0, 10 or 20%
-with random phase, links at 300 or 1200 baud.  Entry names: `course-hw-s20-b300` etc.
-The same trial seed draws the world and the boards' clocks (the clocks under their own
-component word, herbertc/hardware/sim.py).  --disable-level LEVEL is the board's
-shutdown switch.  Results: docs/multiprocessor.md."""
+"""The experiments on the hardware of TR 1151 §2.3 (herbertc/hardware): course, door,
+grope and collect with every level on its own board, clocks skewed up to 0, 10 or 20%
+with random phase, links at 300 or 1200 baud.  Entry names: `course-hw-s20-b300`,
+`grope-hw-s10-b1200` etc.  Each is its synchronous entry's trial, unchanged, run on the
+boards (trial.on_boards): the same trial seed draws the world and the boards' clocks
+(the clocks under their own component word, herbertc/hardware/sim.py).  With the C
+backend (the runner's default) the boards run their per-board C firmware, the same
+bytes as the reference boards.  --disable-level LEVEL is the board's shutdown switch.
+Results: docs/multiprocessor.md."""
 from __future__ import annotations
 
 from dataclasses import replace
 
+from . import arm, creature, navigation  # noqa: F401  (they register the synchronous entries)
 from . import registry
-from .navigation import corridor_reached, course_measures, door_measures
-from .registry import register
+from .navigation import corridor_reached
+from .registry import Experiment, register
 
 SKEWS = (0, 10, 20)
 BAUDS = (300, 1200)
+BASES = ("course", "door", "grope", "collect")
+# grope's and collect's entries on boards draw their synchronous entry's seeds: trial i is
+# the same world (the can's place, the start) on boards and on one tick.  The course's and
+# the door's draw their own (their tables were measured so).
+PAIRED = ("grope", "collect")
 
 
-def hardware_trial(skew: int, baud: int):
-    def trial(exp, seed, variant, backend):
-        from herbertc.hardware.sim import HardwareConfig, HardwareController
-        from herbertc.runtime.world_run import WorldController
+def hardware_trial(sync: Experiment, skew: int, baud: int):
+    """`sync`'s trial on boards at ±`skew`% and `baud`."""
+    from .trial import OnBoards, on_boards, world_run
+    boards = OnBoards(skew / 100, float(baud))
 
-        from . import trial as T
-        from .registry import circuit_path
-        c = T._compiled(str(circuit_path(exp)), variant.params)
-        disabled = set(T._disabled(c, variant))
-        impl = HardwareController(c, HardwareConfig(seed=seed, skew=skew / 100, baud=float(baud)),
-                                  c.param_values, disabled)
-        ctl = WorldController(c, "ref", disabled, impl=impl)
-        ctl.rows = T._LastRow()
-        return T.pack_world_run(seed, *T._run_world(exp, seed, variant, ctl))
+    def trial(exp, seed, variant, backend, *index):
+        with on_boards(boards, seed):
+            return (sync.trial or world_run)(sync, seed, variant, backend, *index)
     return trial
 
 
 def _register() -> None:
-    for base, measure in (("course", course_measures), ("door", door_measures)):
-        sync = registry._REGISTRY[base]  # registered by .navigation, imported above
+    for base in BASES:
+        sync = registry._REGISTRY[base]  # registered by the modules imported above
         for s in SKEWS:
             for b in BAUDS:
                 register(replace(
                     sync, name=f"{base}-hw-s{s}-b{b}", title=f"{sync.title} — on boards, skew ±{s}%, {b} baud",
-                    measure=measure, trial=hardware_trial(s, b),
+                    trial=hardware_trial(sync, s, b), seeds_of=base if base in PAIRED else None,
                     description=f"{sync.name} with each level on its own board (§2.3): clocks within ±{s}% "
                                 f"and random phase, serial links at {b} baud, hardware suppressors. "
                                 + sync.description))

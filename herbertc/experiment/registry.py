@@ -99,6 +99,9 @@ class Experiment:
     # (name -> its parser: text -> value, ValueError with a hint for a bad one); the trial
     # splits them off (`circuit_params`)
     world_params: Mapping[str, Callable[[str], Any]] = field(default_factory=dict)
+    # the entry whose trial seeds (S, NAME, i) this one draws (None: its own name): a
+    # variant of another entry's trial paired with it world for world (grope-hw-*: grope's)
+    seeds_of: str | None = None
 
     def circuit_params(self, params: tuple[tuple[str, str], ...]) -> tuple[tuple[str, str], ...]:
         """`params` without the world's (what the circuit is compiled with)."""

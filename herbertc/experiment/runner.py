@@ -99,7 +99,8 @@ def plan(store: Store, names: Sequence[str], variants: Sequence[Variant], trials
             if seeds is not None:
                 wanted = [TrialSpec(exp.name, -1, -1, int(s), v, backend, files_dir) for s in seeds]
             else:
-                wanted = [TrialSpec(exp.name, i, base_seed, trial_seed(base_seed, exp.name, i), v, backend, files_dir)
+                name = exp.seeds_of or exp.name
+                wanted = [TrialSpec(exp.name, i, base_seed, trial_seed(base_seed, name, i), v, backend, files_dir)
                           for i in range(trials)]
             if fresh:
                 store.delete(key)

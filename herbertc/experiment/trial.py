@@ -11,6 +11,8 @@ import hashlib
 import os
 import socket
 import time
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -94,14 +96,70 @@ def _compiled(path: str, params: tuple[tuple[str, str], ...]):
     return res.circuit
 
 
-@lru_cache(maxsize=None)
+@dataclass(frozen=True)
+class OnBoards:
+    """A trial on the hardware of TR 1151 §2.3 (herbertc/hardware): every board on its own
+    clock within ±skew (a fraction) with random phase, serial links at `baud`."""
+
+    skew: float
+    baud: float
+
+
+# The hardware the trial running in this context is on (None: one global tick).  Set by
+# `on_boards` around a trial function, so every trial -- a world run, the arm's, the
+# creature's -- runs on boards without knowing it: they all take their controller here.
+_ON_BOARDS: ContextVar[tuple[OnBoards, int] | None] = ContextVar("on_boards", default=None)
+
+
+@contextmanager
+def on_boards(hw: OnBoards, seed: int):
+    """Controllers made inside are the boards of `hw`, their clocks drawn from `seed`."""
+    token = _ON_BOARDS.set((hw, seed))
+    try:
+        yield
+    finally:
+        _ON_BOARDS.reset(token)
+
+
 def _controller(path: str, params: tuple, disabled: frozenset, backend: str):
-    """One controller per worker and variant: the C library is built (or fetched from the
-    cache) once, then reset for every trial."""
+    """The trial's controller: one per worker and variant (the C library is built, or
+    fetched from the cache, once, then reset for every trial); on boards inside
+    `on_boards`, their clocks drawn from the trial's seed."""
+    hw = _ON_BOARDS.get()
+    if hw is None:
+        return _sync_controller(path, params, disabled, backend)
+    boards, seed = hw
+    ctl = _board_controller(path, params, disabled, board_engine(backend), boards)
+    ctl.impl.reseed(seed)  # the run's reset() draws the clocks
+    return ctl
+
+
+def board_engine(backend: str) -> str:
+    """The boards' engine for a trial's backend: their C firmware for c (the same bytes as
+    the reference boards, faster), else the reference semantics."""
+    return "c" if backend == "c" else "ref"
+
+
+@lru_cache(maxsize=None)
+def _sync_controller(path: str, params: tuple, disabled: frozenset, backend: str):
     from herbertc.runtime.world_run import WorldController
     c = _compiled(path, params)
     ctl = WorldController(c, backend, set(disabled))
     ctl.rows = _LastRow()  # only the drivers are needed, not every wire of every tick
+    return ctl
+
+
+@lru_cache(maxsize=None)
+def _board_controller(path: str, params: tuple, disabled: frozenset, engine: str, boards: OnBoards):
+    from herbertc.hardware.sim import HardwareConfig, HardwareController
+    from herbertc.runtime.world_run import WorldController
+    c = _compiled(path, params)
+    # wires=False: the motor controllers skip the signals and top-level monostables,
+    # which only the trace shows (a trial keeps the drivers, not every wire)
+    impl = HardwareController(c, HardwareConfig(skew=boards.skew, baud=boards.baud), c.param_values, set(disabled),
+                              engine=engine, wires=False)
+    ctl = WorldController(c, engine, set(disabled), impl=impl)
+    ctl.rows = _LastRow()
     return ctl
 
 

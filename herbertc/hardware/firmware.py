@@ -159,6 +159,11 @@ class CBoard:
         self.rx_mod = {r.module: r for r in self.bc.rx}
         self.inbox: dict = {}
 
+    def reset(self) -> None:
+        """Power-on state again (a new run on the same library)."""
+        self.ctl.reset()
+        self.values, self.inbox = {}, {}
+
     def run(self, inputs, inbox) -> None:
         self.inbox = inbox
         feed = dict(inputs)

@@ -20,9 +20,10 @@ one tick, this is the synchronous run tick for tick (tests/test_hardware.py).
 from __future__ import annotations
 
 import bisect
+import copy
 import heapq
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -127,10 +128,19 @@ class BoardEvaluator(Evaluator):
 
 class MotorEvaluator(BoardEvaluator):
     """The actuators' end of the cables: no modules, no nodes, the actuators' own logic
-    (expiry, idle, two-wire) on the packets received."""
+    (expiry, idle, two-wire) on the packets received.  It also computes the trace's
+    sensors, signals and top-level monostables; `wires=False` leaves the signals and
+    monostables out (they feed only the trace, never a command): the commands, their
+    winners and the sensors stay, at a fraction of the cost on a large circuit."""
 
-    def __init__(self, circuit, params=None, disabled=frozenset()):
+    def __init__(self, circuit, params=None, disabled=frozenset(), wires: bool = True):
+        if not wires:
+            circuit = copy.copy(circuit)
+            circuit.schedule = [k for k in circuit.schedule if k.kind == "actuator"]
+            circuit.monostables = {}
         super().__init__(circuit, set(), set(), set(), params, disabled)
+        if not wires:
+            self.columns = [col for col in self.columns if col.group in ("sensor", "actuator", "winner")]
 
     def _actuator(self, a, out_vals, node_vals):
         return Evaluator._actuator(self, a, out_vals, node_vals)
@@ -162,9 +172,11 @@ class HardwareController:
 
     def __init__(self, circuit: ir.Circuit, config: HardwareConfig = HardwareConfig(),
                  params: Mapping[str, int] | None = None, disabled=frozenset(), part: Partition | None = None,
-                 engine: str = "ref"):
+                 engine: str = "ref", wires: bool = True):
         self.c = circuit
         self.engine = engine  # "ref": each board on the reference evaluator; "c": on its firmware (firmware.py)
+        self.wires = wires  # False: probe() leaves signals and top-level monostables None (MotorEvaluator)
+        self.evals: dict[str, BoardEvaluator] = {}  # made once, reset by every reset()
         self.cfg = config
         self.p = part or partition(circuit)
         refuse_node_taps(self.p, firmware=engine == "c")
@@ -180,13 +192,20 @@ class HardwareController:
         slow_tick = self.period / (1 - config.skew) if config.skew < 1 else self.period
         self.tau = config.suppressor_s if config.suppressor_s is not None else \
             1.25 * max(self.timing.longest_s + self.timing.gap_s, slow_tick)
+        self.motor = MotorEvaluator(circuit, params, self.disabled, wires)
+        self.drivers = {s.key for a in circuit.actuators.values()
+                        for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values())}
         self.reset()
 
     # ------------------------------------------------------------------ state
+    def reseed(self, seed: int) -> None:
+        """Draw the boards' clocks from `seed` at the next reset() (a new trial on the same
+        boards: the firmware is built once)."""
+        self.cfg = replace(self.cfg, seed=seed)
+
     def reset(self) -> None:
         c, p = self.c, self.p
         self.order = p.order()
-        self.evals: dict[str, BoardEvaluator] = {}
         self.clocks: dict[str, BoardClock] = {}
         for i, name in enumerate(sorted(p.boards)):
             b = p.boards[name]
@@ -195,14 +214,17 @@ class HardwareController:
             period = self.period / (1.0 + skew)
             phase = float(rng.uniform(0.0, period)) if self.cfg.phase else 0.0
             self.clocks[name] = BoardClock(name, period, phase, skew)
-            cut = {h.inferior for h in p.hardware() if h.board == name}
-            if self.engine == "c":
+            if name in self.evals:
+                self.evals[name].reset()
+            elif self.engine == "c":
                 from .firmware import CBoard
                 self.evals[name] = CBoard(p, name, self.params, self.disabled)  # type: ignore[assignment]
             else:
+                cut = {h.inferior for h in p.hardware() if h.board == name}
                 self.evals[name] = BoardEvaluator(c, set(b.modules), set(b.software_nodes), cut, self.params,
                                                   self.disabled, frozenset(board_reads(c, b.modules)[1]))
-        self.motor = MotorEvaluator(c, self.params, self.disabled)
+        self.motor.reset()
+        self._plan: list[tuple] | None = None  # probe()'s (evaluator, column name) per column
         self.tx: dict[ir.Key, Transmitter] = {k: Transmitter(ln) for k, ln in p.lines.items() if isinstance(ln.src, Sw)}
         # (receiver, line) -> (the time it last listened, the (end, start) of the last packet it took)
         self.heard: dict[tuple[str, ir.Key], tuple[float, tuple[float, float]]] = {}
@@ -310,9 +332,7 @@ class HardwareController:
         self.inputs = dict(inputs)
         self._run_until(t, inclusive=True)
         m = self.motor
-        drivers = {s.key for a in self.c.actuators.values()
-                   for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values())}
-        m.inbox = {k: self._receive("motor", k, t) for k in drivers}
+        m.inbox = {k: self._receive("motor", k, t) for k in self.drivers}
         out = m.step(self.inputs)
         self.k += 1
         return out
@@ -330,26 +350,33 @@ class HardwareController:
 
     def probe(self) -> tuple:
         arrivals = self.arrivals()
-        row = []
+        if self._plan is None:
+            self._plan = self._probe_plan()
+        return tuple(arrivals.get(name) if ev is None else ev.values.get(name) if ev.values else None
+                     for ev, name in self._plan)
+
+    def _probe_plan(self) -> list[tuple]:
+        """Per trace column, (the evaluator that computes it, its name); (None, line key)
+        for a link column."""
         owner: dict[str, str] = {}
         for name, b in self.p.boards.items():
             for mname in b.modules:
                 owner[mname] = name
+        plan: list[tuple] = []
         for col in self.columns:
-            if col.group == "link":
-                row.append(arrivals.get(ir.Key(col.key)))
-                continue
-            ev: Evaluator = self.motor
             ent: Any = col.entity
+            if col.group == "link":
+                plan.append((None, ir.Key(col.key)))
+                continue
+            ev: Any = self.motor
             if col.group == "module":
                 ev = self.evals[owner[ent.module.name]]
             elif col.group == "mono" and ent.module is not None:
                 ev = self.evals[owner[ent.module]]
             elif col.group == "node":
-                lc = self.p.loc[ent.key]
-                ev = self.evals[lc.board]  # type: ignore[union-attr]
-            row.append(ev.values.get(col.name) if ev.values else None)
-        return tuple(row)
+                ev = self.evals[self.p.loc[ent.key].board]  # type: ignore[union-attr]
+            plan.append((ev, col.name))
+        return plan
 
     def describe_clocks(self) -> list[str]:
         return [f"board {n}: clock {1 / c.period:.3f} Hz (skew {c.skew * 100:+.1f}%), phase {c.phase * 1e3:.1f} ms"
