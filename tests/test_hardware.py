@@ -7,6 +7,7 @@ import contextlib
 import io
 import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -360,13 +361,58 @@ HARNESS_RUNS = [(c, s, None) for c, s, _ in LIMIT_RUNS if "herbert.hb" not in c]
 SHIPPED = sorted(f"circuits/{p.name}" for p in (ROOT / "circuits").glob("*.hb"))
 
 
-def test_the_harness_runs_cover_every_shipped_stimulus():
+# Every shipped circuit without a stimulus of its own runs a seeded random one
+# (strategies.synthetic_changes, extremes favoured), on both harnesses.  vision.hb (the
+# striper's image agents) and herbert.hb's host harness are --long: minutes on the
+# reference boards.
+SYNTHETIC_TICKS = 300
+
+
+def _synthetic(circuit: str) -> bool:
+    return not any(s.name.startswith(Path(circuit).stem + "-") for s in (ROOT / "circuits" / "stimuli").iterdir())
+
+
+SYNTHETIC_RUNS = [pytest.param(c, marks=pytest.mark.long) if c == "circuits/vision.hb" else c
+                  for c in SHIPPED if _synthetic(c)]
+
+
+def test_the_harness_runs_cover_every_shipped_circuit_and_stimulus():
     """Done-when of #21: the boards' C matches `simulate --hardware` on every shipped
-    circuit and stimulus; a new stimulus under circuits/stimuli/ must join HARNESS_RUNS."""
+    circuit and stimulus; a new stimulus under circuits/stimuli/ must join HARNESS_RUNS,
+    and a circuit with none runs a synthetic one (SYNTHETIC_RUNS)."""
     stimuli = sorted(f"circuits/stimuli/{p.name}" for p in (ROOT / "circuits" / "stimuli").iterdir()
                      if p.suffix in (".toml", ".csv"))
     assert sorted(s for c, s, _ in HARNESS_RUNS if c != NAV) == stimuli
     assert {c for c, _, _ in HARNESS_RUNS} - {NAV} <= set(SHIPPED)
+    synthetic = {getattr(c, "values", (c,))[0] for c in SYNTHETIC_RUNS}
+    assert synthetic | {c for c, _, _ in HARNESS_RUNS} >= set(SHIPPED) and synthetic
+
+
+def _synthetic_ticks(c) -> list[dict[str, int]]:
+    from helpers import piecewise
+    from strategies import synthetic_changes
+    return piecewise(SYNTHETIC_TICKS, dict(synthetic_changes(c, SYNTHETIC_TICKS)))
+
+
+@needs_cc
+@pytest.mark.parametrize("circuit", SYNTHETIC_RUNS)
+def test_the_firmware_harness_matches_simulate_hardware_on_a_synthetic_stimulus(circuit):
+    c = compile_path(ROOT / circuit)
+    cfg = HardwareConfig(seed=11)
+    ref = HardwareController(c, cfg, c.param_values)
+    fw = HardwareController(c, cfg, c.param_values, engine="c")
+    for i, inp in enumerate(_synthetic_ticks(c)):
+        assert fw.step(inp) == ref.step(inp), f"tick {i}"
+        assert fw.probe() == ref.probe(), f"tick {i}"
+
+
+@needs_cc
+@pytest.mark.parametrize("circuit", SYNTHETIC_RUNS)
+def test_the_c_host_harness_matches_simulate_hardware_on_a_synthetic_stimulus(circuit, tmp_path):
+    c = compile_path(ROOT / circuit)
+    cfg = HardwareConfig(seed=7, skew=0.1, baud=1200.0)
+    inputs = _synthetic_ticks(c)
+    _compare_host(c, cfg, inputs, run_c_host(c, cfg, inputs, tmp_path))
 
 
 @needs_cc
@@ -426,7 +472,10 @@ def run_c_host(c, cfg: HardwareConfig, ticks: list, tmp_path) -> list[str]:
 HOST_RUNS = [(c, s, n, HardwareConfig(seed=11)) for c, s, n in HARNESS_RUNS if "herbert.hb" not in c] + [
     ("circuits/hand.hb", "circuits/stimuli/hand-deposit.toml", None,
      HardwareConfig(seed=3, skew=0.0, phase=False, baud=math.inf)),  # the limit
-    ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None, HardwareConfig(seed=5, skew=0.1, baud=1200.0))]
+    ("circuits/navigation.hb", "circuits/stimuli/navigation-space.toml", None, HardwareConfig(seed=5, skew=0.1, baud=1200.0)),
+    # herbert.hb's reference boards take about a second of wall time per two ticks
+    pytest.param("circuits/herbert.hb", "circuits/stimuli/herbert-door.toml", 120, HardwareConfig(seed=11),
+                 marks=pytest.mark.long)]
 
 
 @needs_cc
@@ -437,7 +486,10 @@ def test_the_c_host_harness_is_bit_identical_to_simulate_hardware(circuit, stim,
     c = compile_path(ROOT / circuit)
     s = load_stimulus(str(ROOT / stim), interface(c))
     inputs = list(s.ticks(ticks or s.length))
-    got = run_c_host(c, cfg, inputs, tmp_path)
+    _compare_host(c, cfg, inputs, run_c_host(c, cfg, inputs, tmp_path))
+
+
+def _compare_host(c, cfg: HardwareConfig, inputs: list, got: list[str]) -> None:
     hw = HardwareController(c, cfg, c.param_values)
     lines = sorted(hw.p.lines.values(), key=lambda ln: ln.name)
     acts = [a.name for a in c.actuators.values() if a.driver is not None or a.wire_drivers]

@@ -22,6 +22,9 @@ from .layout import Layout, layout_of
 
 _I64, _U64, _BOOL = ctypes.c_int64, ctypes.c_uint64, ctypes.c_bool
 _loaded: dict[str, ctypes.CDLL] = {}
+# one CTypes per (library, prefix): a library's function objects are shared, so a second
+# mirror would set their argtypes to its own struct classes and break the first's calls
+_mirrors: dict[tuple[str, str], "CTypes"] = {}
 
 
 def _struct(name: str, fields: list[tuple[str, object]], filler=_I64) -> type[ctypes.Structure]:
@@ -72,7 +75,13 @@ def load_programs(progs: Sequence[Program], sources: Sequence[str] = (), flags: 
     lib = _loaded.get(path)
     if lib is None:
         lib = _loaded[path] = ctypes.CDLL(path)
-    return [CTypes(lib, L) for L in layouts]
+    out = []
+    for L in layouts:
+        t = _mirrors.get((path, L.prefix))
+        if t is None:
+            t = _mirrors[(path, L.prefix)] = CTypes(lib, L)
+        out.append(t)
+    return out
 
 
 class CController:

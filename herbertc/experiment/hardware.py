@@ -52,11 +52,24 @@ def _register() -> None:
 _register()
 
 
+# per base entry: the measure whose median a table cell shows beside the success rate
+MEDIAN = {"course": "contacts", "door": "contacts", "grope": "parked_s", "collect": "grasps"}
+VARIANTS = [f"-hw-s{s}-b{b}" for b in BAUDS for s in SKEWS]
+
+
+def _label(suffix: str) -> str:
+    s, b = suffix.removeprefix("-hw-s").split("-b")
+    return f"±{s}%, {b} baud"
+
+
 def asynchrony_tables(store_path: str) -> str:
     """The tables of docs/multiprocessor.md from a results store: per scenario, success
-    (k/n, Wilson 95%) and median contacts synchronously and on boards at each skew and
-    baud rate; then the course with each board switched off.  The newest code version's
-    rows of each trial count.  `python -m herbertc.experiment.hardware STORE`."""
+    (k/n, Wilson 95%) and the median of its MEDIAN measure synchronously and on boards at
+    each skew and baud rate; the course and grope with each board switched off; grope and
+    collect on boards trial by trial beside the synchronous trial of the same seed, with
+    collect's grasps and time per phase.  The newest code version's rows of each trial
+    count; a section with no rows in the store is left out.
+    `python -m herbertc.experiment.hardware STORE`."""
     from .stats import median, wilson
     from .registry import Variant
     from .store import Row, Store
@@ -64,11 +77,17 @@ def asynchrony_tables(store_path: str) -> str:
     hashes: dict[tuple[str, str, int], set] = {}
     with Store(store_path) as st:
         for r in sorted(st.rows(), key=lambda r: r.finished_at):
-            latest[(r.experiment, r.params, r.trial)] = r
-            hashes.setdefault((r.experiment, r.params, r.trial), set()).add(r.trajectory_sha256)
+            k = (r.experiment, r.params, r.seed)
+            latest[k] = r
+            hashes.setdefault(k, set()).add(r.trajectory_sha256)
     cells: dict[tuple[str, tuple], list] = {}
     for (exp, params, _), row in latest.items():
         cells.setdefault((exp, Variant.from_key(params).disable_level), []).append(row)
+    for rows in cells.values():
+        rows.sort(key=lambda r: (r.trial, r.seed))
+
+    def base_of(exp: str) -> str:
+        return exp.split("-hw-")[0]
 
     def cell(exp: str, off: tuple = ()) -> str:
         rows = cells.get((exp, off), [])
@@ -76,14 +95,18 @@ def asynchrony_tables(store_path: str) -> str:
             return "–"
         k, n = sum(r.success for r in rows), len(rows)
         lo, hi = wilson(k, n)
-        med = median([r.measures["contacts"] for r in rows])
-        return f"{k}/{n} ({lo:.0%}–{hi:.0%}), {med:g}"
+        med = median([r.measures.get(MEDIAN[base_of(exp)]) for r in rows])
+        return f"{k}/{n} ({lo:.0%}–{hi:.0%}), {'–' if med is None else f'{med:g}'}"
 
-    out = ["| scenario | synchronous | " + " | ".join(f"±{s}%, {b} baud" for b in BAUDS for s in SKEWS) + " |",
-           "|---|---|" + "---|" * (len(SKEWS) * len(BAUDS))]
-    for base in ("course", "door"):
-        out.append(f"| {base} | {cell(base)} | "
-                   + " | ".join(cell(f"{base}-hw-s{s}-b{b}") for b in BAUDS for s in SKEWS) + " |")
+    def has(base: str) -> bool:
+        return any(base_of(e) == base for e, _ in cells)
+
+    out = ["| scenario | synchronous | " + " | ".join(_label(v) for v in VARIANTS) + " |",
+           "|---|---|" + "---|" * len(VARIANTS)]
+    for base in BASES:
+        if has(base) or base in ("course", "door"):
+            out.append(f"| {base} | {cell(base)} | " + " | ".join(cell(base + v) for v in VARIANTS) + " |")
+
     def reached(exp: str, off: tuple) -> str:
         rows = cells.get((exp, off), [])
         return f"{sum(corridor_reached(r.measures) for r in rows)}/{len(rows)}" if rows else "–"
@@ -93,12 +116,59 @@ def asynchrony_tables(store_path: str) -> str:
     for off in ((), ("Stall",), ("Avoid",), ("Thigmo",)):
         out.append(f"| {off[0] if off else '(none)'} | {cell('course', off)} | {reached('course', off)} "
                    f"| {cell('course-hw-s20-b300', off)} | {reached('course-hw-s20-b300', off)} |")
+    grope_off = sorted({off for e, off in cells if base_of(e) == "grope" and off})
+    if grope_off:
+        def grasped(exp: str, off: tuple) -> str:
+            rows = cells.get((exp, off), [])
+            return f"{sum(bool(r.measures.get('grasped')) for r in rows)}/{len(rows)}" if rows else "–"
+        out += ["", "| board switched off | grope, synchronous | grasped | grope on boards, ±20%, 300 baud | grasped |",
+                "|---|---|---|---|---|"]
+        for off in [(), *grope_off]:
+            out.append(f"| {off[0] if off else '(none)'} | {cell('grope', off)} | {grasped('grope', off)} "
+                       f"| {cell('grope-hw-s20-b300', off)} | {grasped('grope-hw-s20-b300', off)} |")
+    for base in PAIRED:
+        if not has(base):
+            continue
+        sync = {r.seed: r for r in cells.get((base, ()), [])}
+        out += ["", f"| {base}: run | trials | " + ("retrieved | grasped | median parked_s | " if base == "grope" else
+                                                   "delivered | grasps | " + " | ".join(
+                                                       f"median {p}_s" for p in creature.PHASES) + " | ")
+                + "same outcome as the synchronous trial of its seed |", "|---|---|---|---|" +
+                ("---|---|" if base == "grope" else "---|" * len(creature.PHASES) + "---|")]
+        for v in ["", *VARIANTS]:
+            rows = cells.get((base + v, ()), [])
+            if not rows:
+                continue
+            m = [r.measures for r in rows]
+            if base == "grope":
+                med = median([x["parked_s"] for x in m])
+                what = (f"{sum(r.success for r in rows)} | {sum(bool(x['grasped']) for x in m)} | "
+                        f"{'–' if med is None else f'{med:g} s'}")
+            else:
+                what = f"{sum(x['delivered'] for x in m)} | {sum(x['grasps'] for x in m)} | " + " | ".join(
+                    f"{median([x[f'{p}_s'] for x in m]):g} s" for p in creature.PHASES)
+            same = "–" if not v else _same(rows, sync, base)
+            out.append(f"| {'synchronous' if not v else _label(v)} | {len(rows)} | {what} | {same} |")
     trials = len(hashes)
-    differ = sorted(f"{k[0]} #{k[2]}" for k, h in hashes.items() if len(h) > 1)
+    differ = sorted(f"{k[0]} seed {k[2]}" for k, h in hashes.items() if len(h) > 1)
     out += ["", f"{trials} trials; " + (f"run again under a later code version with a different trajectory: "
                                         f"{', '.join(differ)}" if differ else
                                         "every trial run under several code versions had the same trajectory")]
     return "\n".join(out) + "\n"
+
+
+def _same(rows, sync: dict, base: str) -> str:
+    """Of the trials with a synchronous trial of the same seed: how many ended alike (grope:
+    retrieved or not; collect: the same failure kind and number of grasps)."""
+    pairs = [(r, sync[r.seed]) for r in rows if r.seed in sync]
+    if not pairs:
+        return "–"
+    if base == "grope":
+        same = sum(a.success == b.success for a, b in pairs)
+    else:
+        same = sum((a.measures["failure"], a.measures["grasps"]) == (b.measures["failure"], b.measures["grasps"])
+                   for a, b in pairs)
+    return f"{same}/{len(pairs)}"
 
 
 if __name__ == "__main__":

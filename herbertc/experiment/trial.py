@@ -99,10 +99,13 @@ def _compiled(path: str, params: tuple[tuple[str, str], ...]):
 @dataclass(frozen=True)
 class OnBoards:
     """A trial on the hardware of TR 1151 §2.3 (herbertc/hardware): every board on its own
-    clock within ±skew (a fraction) with random phase, serial links at `baud`."""
+    clock within ±skew (a fraction) with random phase, serial links at `baud` (the rest
+    as HardwareConfig's)."""
 
     skew: float
     baud: float
+    phase: bool = True
+    suppressor_s: float | None = None
 
 
 # The hardware the trial running in this context is on (None: one global tick).  Set by
@@ -156,8 +159,8 @@ def _board_controller(path: str, params: tuple, disabled: frozenset, engine: str
     c = _compiled(path, params)
     # wires=False: the motor controllers skip the signals and top-level monostables,
     # which only the trace shows (a trial keeps the drivers, not every wire)
-    impl = HardwareController(c, HardwareConfig(skew=boards.skew, baud=boards.baud), c.param_values, set(disabled),
-                              engine=engine, wires=False)
+    cfg = HardwareConfig(skew=boards.skew, baud=boards.baud, phase=boards.phase, suppressor_s=boards.suppressor_s)
+    impl = HardwareController(c, cfg, c.param_values, set(disabled), engine=engine, wires=False)
     ctl = WorldController(c, engine, set(disabled), impl=impl)
     ctl.rows = _LastRow()
     return ctl

@@ -152,7 +152,11 @@ class CBoard:
     def __init__(self, p: Partition, board: str, params=None, disabled=frozenset()):
         from ..backend_c.loader import CController
         self.bc = board_circuit(p, board)
-        self.ctl = CController(self.bc.circuit, params, disabled)
+        mods = self.bc.circuit.modules.values()
+        # the switched-off modules and levels this board runs (a board switched off whole
+        # never ticks: sim.py); the others are not in its circuit
+        mine = {d for d in disabled if d in self.bc.circuit.modules or any(m.level == d for m in mods)}
+        self.ctl = CController(self.bc.circuit, params, mine)
         self.names = [col.name for col in self.ctl.columns]
         self.values: dict[str, int | None] = {}
         self.rx_of = {r.source: r for r in self.bc.rx}
