@@ -25,10 +25,10 @@ BASES = ("course", "door", "grope", "collect")
 PAIRED = ("grope", "collect")
 
 
-def hardware_trial(sync: Experiment, skew: int, baud: int):
-    """`sync`'s trial on boards at ±`skew`% and `baud`."""
+def hardware_trial(sync: Experiment, skew: int, baud: int, expire_tau: bool = False):
+    """`sync`'s trial on boards at ±`skew`% and `baud` (expire_tau: HardwareConfig's)."""
     from .trial import OnBoards, on_boards, world_run
-    boards = OnBoards(skew / 100, float(baud))
+    boards = OnBoards(skew / 100, float(baud), expire_tau=expire_tau)
 
     def trial(exp, seed, variant, backend, *index):
         with on_boards(boards, seed):
@@ -47,6 +47,18 @@ def _register() -> None:
                     description=f"{sync.name} with each level on its own board (§2.3): clocks within ±{s}% "
                                 f"and random phase, serial links at {b} baud, hardware suppressors. "
                                 + sync.description))
+    # grope with the actuators' expiry stretched to the suppressors' time constant (not in
+    # the seed: arm.hb's commands expire after one 10 ms tick, shorter than any packet)
+    sync = registry._REGISTRY["grope"]
+    for s in SKEWS:
+        for b in BAUDS:
+            register(replace(
+                sync, name=f"grope-hw-s{s}-b{b}-tau", seeds_of="grope",
+                title=f"{sync.title} — on boards, skew ±{s}%, {b} baud, commands held for the suppressors' time",
+                trial=hardware_trial(sync, s, b, expire_tau=True),
+                description=f"grope-hw-s{s}-b{b} with every actuator's expiry at least the hardware suppressors' "
+                            "time constant (slightly longer than the interpacket time, §2.3), so a command lasts "
+                            "until the next packet can come.  Not in the seed. " + sync.description))
 
 
 _register()

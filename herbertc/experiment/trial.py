@@ -106,6 +106,7 @@ class OnBoards:
     baud: float
     phase: bool = True
     suppressor_s: float | None = None
+    expire_tau: bool = False
 
 
 # The hardware the trial running in this context is on (None: one global tick).  Set by
@@ -159,7 +160,8 @@ def _board_controller(path: str, params: tuple, disabled: frozenset, engine: str
     c = _compiled(path, params)
     # wires=False: the motor controllers skip the signals and top-level monostables,
     # which only the trace shows (a trial keeps the drivers, not every wire)
-    cfg = HardwareConfig(skew=boards.skew, baud=boards.baud, phase=boards.phase, suppressor_s=boards.suppressor_s)
+    cfg = HardwareConfig(skew=boards.skew, baud=boards.baud, phase=boards.phase, suppressor_s=boards.suppressor_s,
+                         expire_tau=boards.expire_tau)
     impl = HardwareController(c, cfg, c.param_values, set(disabled), engine=engine, wires=False)
     ctl = WorldController(c, engine, set(disabled), impl=impl)
     ctl.rows = _LastRow()

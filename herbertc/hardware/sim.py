@@ -46,6 +46,9 @@ class HardwareConfig:
     phase: bool = True  # a random phase per board ("an arbitrary phase")
     baud: float = 300.0
     suppressor_s: float | None = None  # None: slightly longer than the interpacket time (§2.3)
+    # not in the seed: every actuator's expiry at least the suppressors' time constant, so a
+    # command lasts until the next packet can come (stretch_expiry)
+    expire_tau: bool = False
 
     def timing(self) -> LinkTiming:
         return LinkTiming(self.baud)
@@ -173,25 +176,27 @@ class HardwareController:
     def __init__(self, circuit: ir.Circuit, config: HardwareConfig = HardwareConfig(),
                  params: Mapping[str, int] | None = None, disabled=frozenset(), part: Partition | None = None,
                  engine: str = "ref", wires: bool = True):
-        self.c = circuit
         self.engine = engine  # "ref": each board on the reference evaluator; "c": on its firmware (firmware.py)
         self.wires = wires  # False: probe() leaves signals and top-level monostables None (MotorEvaluator)
         self.evals: dict[str, BoardEvaluator] = {}  # made once, reset by every reset()
         self.cfg = config
-        self.p = part or partition(circuit)
-        refuse_node_taps(self.p, firmware=engine == "c")
         self.timing = config.timing()
         self.period = 1.0 / float(circuit.clock_hz)
-        self.disabled = set(disabled)
-        self.params = params
-        self.columns: list[Column] = trace_columns(circuit) + [
-            Column(f"link:{ln.name}", "link", _type(ln), ln.key, ln) for ln in sorted(self.p.lines.values(),
-                                                                                    key=lambda ln: ln.name)]
         # hardware suppressor time constant: slightly longer than the interpacket time
         # (the longest packet plus the rest, or a (slow) board's tick if that is longer)
         slow_tick = self.period / (1 - config.skew) if config.skew < 1 else self.period
         self.tau = config.suppressor_s if config.suppressor_s is not None else \
             1.25 * max(self.timing.longest_s + self.timing.gap_s, slow_tick)
+        if config.expire_tau:
+            circuit = stretch_expiry(circuit, math.ceil(self.tau / self.period))
+        self.c = circuit
+        self.p = part or partition(circuit)
+        refuse_node_taps(self.p, firmware=engine == "c")
+        self.disabled = set(disabled)
+        self.params = params
+        self.columns: list[Column] = trace_columns(circuit) + [
+            Column(f"link:{ln.name}", "link", _type(ln), ln.key, ln) for ln in sorted(self.p.lines.values(),
+                                                                                    key=lambda ln: ln.name)]
         self.motor = MotorEvaluator(circuit, params, self.disabled, wires)
         self.drivers = {s.key for a in circuit.actuators.values()
                         for s in ([a.driver] if a.driver is not None else []) + list(a.wire_drivers.values())}
@@ -381,6 +386,23 @@ class HardwareController:
     def describe_clocks(self) -> list[str]:
         return [f"board {n}: clock {1 / c.period:.3f} Hz (skew {c.skew * 100:+.1f}%), phase {c.phase * 1e3:.1f} ms"
                 for n, c in sorted(self.clocks.items())]
+
+
+def stretch_expiry(circuit: ir.Circuit, ticks: int) -> ir.Circuit:
+    """The circuit with every actuator expiring after at least `ticks` (its expiry is
+    otherwise its modules' packet period, one tick for most: at 100 Hz 10 ms, shorter than
+    any packet at 300 or 1200 baud, so on boards a command would last one tick per packet).
+    Not in the seed; HardwareConfig.expire_tau.  An expiry given by a parameter is kept."""
+    out = copy.copy(circuit)
+    out.graph = circuit.graph.copy()
+    out.actuators = {}
+    for name, a in circuit.actuators.items():
+        if a.expire.param is None and a.expire.ticks < ticks:
+            a = copy.copy(a)
+            a.expire = ir.Dur(ticks, None, f"{ticks} ticks (on boards)")
+            out.graph.nodes[a.key]["entity"] = a
+        out.actuators[name] = a
+    return out
 
 
 def _end(q: Packet) -> float:
