@@ -37,7 +37,7 @@ def _reference_boards(monkeypatch) -> None:
         assert hw is not None
         boards, seed = hw
         c = T._compiled(path, params)
-        cfg = HardwareConfig(seed=seed, skew=boards.skew, baud=boards.baud)
+        cfg = HardwareConfig(seed=seed, skew=boards.skew, baud=boards.baud, expire_tau=boards.expire_tau)
         return WorldController(c, "ref", set(disabled), impl=HardwareController(c, cfg, c.param_values, set(disabled)))
     monkeypatch.setattr(T, "_controller", fresh)
 
@@ -54,6 +54,7 @@ def _specs(name: str, seconds: float, n: int = 2, off: tuple = ()) -> list[Trial
 # costs about a second of wall time per two ticks on the reference boards: --long only.
 # A board switched off (Grip: the hand's GRAB) runs on both engines too.
 BIT_IDENTICAL = [("door-hw-s20-b300", 6.0, ()), ("grope-hw-s10-b1200", 6.0, ()), ("grope-hw-s20-b300", 4.0, ("Grip",)),
+                 ("grope-hw-s0-b300-tau", 4.0, ()),
                  pytest.param("collect-hw-s20-b300", 1.0, (), marks=pytest.mark.long)]
 
 
@@ -82,6 +83,17 @@ def test_a_grope_trial_in_the_hardwares_limit_is_the_synchronous_trial():
     with on_boards(OnBoards(0.0, math.inf, phase=False, suppressor_s=0.005), spec.seed):
         hw = grope.trial(grope, spec.seed, spec.variant, "c", 0)
     assert sync.holding.any() and hw.csv_text == sync.csv_text
+
+
+def test_stretching_the_expiry_holds_every_command_for_the_suppressors_time_constant():
+    from herbertc.hardware.sim import stretch_expiry
+    c = compile_path(ROOT / "circuits/swivel.hb")
+    hw = HardwareController(c, HardwareConfig(baud=1200.0, expire_tau=True), c.param_values)
+    want = math.ceil(hw.tau * float(c.clock_hz))
+    assert want == 4 and c.actuators["arm"].expire.ticks == 1  # 35 ms at 1200 baud; arm.hb's one 10 ms tick
+    assert {a.expire.ticks for a in hw.c.actuators.values()} == {want}
+    assert hw.c.entity(hw.c.actuators["arm"].key) is hw.c.actuators["arm"]  # the schedule sees the new one
+    assert stretch_expiry(c, 1).actuators["arm"] is c.actuators["arm"]  # nothing shorter: unchanged
 
 
 def test_reseeding_and_resetting_the_boards_is_a_fresh_run():

@@ -70,8 +70,8 @@ VARIANTS = [f"-hw-s{s}-b{b}" for b in BAUDS for s in SKEWS]
 
 
 def _label(suffix: str) -> str:
-    s, b = suffix.removeprefix("-hw-s").split("-b")
-    return f"±{s}%, {b} baud"
+    s, b = suffix.removeprefix("-hw-s").removesuffix("-tau").split("-b")
+    return f"±{s}%, {b} baud" + (", commands held τ" if suffix.endswith("-tau") else "")
 
 
 def asynchrony_tables(store_path: str) -> str:
@@ -118,6 +118,9 @@ def asynchrony_tables(store_path: str) -> str:
     for base in BASES:
         if has(base) or base in ("course", "door"):
             out.append(f"| {base} | {cell(base)} | " + " | ".join(cell(base + v) for v in VARIANTS) + " |")
+        if base == "grope" and any(e.endswith("-tau") for e, _ in cells):
+            out.append(f"| grope, commands held τ | {cell(base)} | "
+                       + " | ".join(cell(base + v + "-tau") for v in VARIANTS) + " |")
 
     def reached(exp: str, off: tuple) -> str:
         rows = cells.get((exp, off), [])
@@ -147,7 +150,7 @@ def asynchrony_tables(store_path: str) -> str:
                                                        f"median {p}_s" for p in creature.PHASES) + " | ")
                 + "same outcome as the synchronous trial of its seed |", "|---|---|---|---|" +
                 ("---|---|" if base == "grope" else "---|" * len(creature.PHASES) + "---|")]
-        for v in ["", *VARIANTS]:
+        for v in ["", *VARIANTS, *(v + "-tau" for v in VARIANTS)]:
             rows = cells.get((base + v, ()), [])
             if not rows:
                 continue
