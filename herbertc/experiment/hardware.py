@@ -116,7 +116,7 @@ def asynchrony_tables(store_path: str) -> str:
     out = ["| scenario | synchronous | " + " | ".join(_label(v) for v in VARIANTS) + " |",
            "|---|---|" + "---|" * len(VARIANTS)]
     for base in BASES:
-        if has(base) or base in ("course", "door"):
+        if has(base):
             out.append(f"| {base} | {cell(base)} | " + " | ".join(cell(base + v) for v in VARIANTS) + " |")
         if base == "grope" and any(e.endswith("-tau") for e, _ in cells):
             out.append(f"| grope, commands held τ | {cell(base)} | "
@@ -126,9 +126,10 @@ def asynchrony_tables(store_path: str) -> str:
         rows = cells.get((exp, off), [])
         return f"{sum(corridor_reached(r.measures) for r in rows)}/{len(rows)}" if rows else "–"
 
-    out += ["", "| board switched off | course, synchronous | corridor reached | course on boards, ±20%, 300 baud "
-                "| corridor reached |", "|---|---|---|---|---|"]
-    for off in ((), ("Stall",), ("Avoid",), ("Thigmo",)):
+    if any(base_of(e) == "course" and off for e, off in cells):
+        out += ["", "| board switched off | course, synchronous | corridor reached | course on boards, ±20%, 300 baud "
+                    "| corridor reached |", "|---|---|---|---|---|"]
+    for off in ((), ("Stall",), ("Avoid",), ("Thigmo",)) if out[-1] == "|---|---|---|---|---|" else ():
         out.append(f"| {off[0] if off else '(none)'} | {cell('course', off)} | {reached('course', off)} "
                    f"| {cell('course-hw-s20-b300', off)} | {reached('course-hw-s20-b300', off)} |")
     grope_off = sorted({off for e, off in cells if base_of(e) == "grope" and off})
