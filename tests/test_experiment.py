@@ -86,7 +86,7 @@ def test_a_worker_compiles_each_circuit_once(monkeypatch):
     real = herbertc.driver.compile_file
     monkeypatch.setattr(herbertc.driver, "compile_file", lambda *a, **k: calls.append(a) or real(*a, **k))
     trial._compiled.cache_clear()
-    trial._controller.cache_clear()
+    trial._sync_controller.cache_clear()
     v = Variant.make({"veer.hold": "0.75s"}, seconds=0.5)
     for seed in (1, 2, 3):
         trial.execute(trial.TrialSpec("course", -1, -1, seed, v, "py", None))
