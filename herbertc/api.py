@@ -254,9 +254,9 @@ class Circuit:
             raise ValueError(f"backend {backend!r}: choose one of {', '.join(BACKENDS)}")
         self._require_modules()
         if hardware is not None:
-            from .hardware.sim import HardwareController
+            from .hardware.sim import HardwareController, engine_for
             return HardwareController(self.ir, hardware, self.ir.param_values, set(self.disabled),
-                                      engine="c" if backend == "c" else "ref")
+                                      engine=engine_for(backend))
         from .runtime.backends import make_controller
         return make_controller(self.ir, backend, self.ir.param_values, self.disabled)
 

@@ -133,15 +133,10 @@ def _controller(path: str, params: tuple, disabled: frozenset, backend: str):
     if hw is None:
         return _sync_controller(path, params, disabled, backend)
     boards, seed = hw
-    ctl = _board_controller(path, params, disabled, board_engine(backend), boards)
+    from herbertc.hardware.sim import engine_for
+    ctl = _board_controller(path, params, disabled, engine_for(backend), boards)
     ctl.impl.reseed(seed)  # the run's reset() draws the clocks
     return ctl
-
-
-def board_engine(backend: str) -> str:
-    """The boards' engine for a trial's backend: their C firmware for c (the same bytes as
-    the reference boards, faster), else the reference semantics."""
-    return "c" if backend == "c" else "ref"
 
 
 @lru_cache(maxsize=None)

@@ -43,7 +43,8 @@ def add_flags(p: argparse.ArgumentParser) -> None:
 
 def engine(args) -> str:
     """Boards on their C firmware (--backend c) or on the reference semantics (ref, py)."""
-    return "c" if args.backend == "c" else "ref"
+    from .sim import engine_for
+    return engine_for(args.backend)
 
 
 def config(args, stimulus_seed: int = 0):

@@ -58,6 +58,12 @@ class HardwareConfig:
                 f"{self.baud:g} baud")
 
 
+def engine_for(backend: str) -> str:
+    """The boards' engine for a backend: their per-board C firmware for c (the same bytes
+    as the reference boards, faster), else the reference semantics (ref, py)."""
+    return "c" if backend == "c" else "ref"
+
+
 @dataclass
 class Packet:
     start: float
