@@ -234,6 +234,7 @@ class HandWorld:
         self._targets_of: tuple[Pose, np.ndarray, np.ndarray, np.ndarray] | None = None  # what they are made from
         self._fixed: list[pymunk.Shape] | None = None  # the statics that do not move with the pose
         self._still: _StillSolids | None = None  # the non-can solids as arrays, built on first use
+        self.swept: set[str] = set()  # solids left out at the last rebuild: they came in sideways through the arm
         self.cans: list[CanState] = []
         self._finger_contacts: dict[int, tuple[bool, bool]] = {}
         self._tips: list[bool] = [False] * 4   # LF LB RF RB, from the last physics step
@@ -326,6 +327,7 @@ class HandWorld:
         self._targets_of = (self.pose, u, w, near)
         self._targets = None
         cut = near.copy()  # the solids that may cut the slab within reach
+        swept: set[str] = set()
         if len(u):
             starts = still.starts
             wmin, wmax = np.minimum.reduceat(w, starts), np.maximum.reduceat(w, starts)
@@ -352,6 +354,9 @@ class HandWorld:
                     continue
             if ext is None:
                 continue
+            if self._between_body_and_hand(ext, s):
+                swept.add(s.name)
+                continue
             extras.append(pymunk.Poly(self.space.static_body, [(ext[0], s.z_bottom), (ext[1], s.z_bottom),
                                                                (ext[1], s.z_top), (ext[0], s.z_top)]))
         for sh in extras:
@@ -359,6 +364,23 @@ class HandWorld:
             sh.friction = 0.6
         self.space.add(*extras)
         self._statics = extras
+        self.swept = swept
+
+    def _between_body_and_hand(self, ext: tuple[float, float], s: Solid) -> bool:
+        """A solid at the hand's height whose near face is nearer the body than the hand's
+        centre can only have come in sideways, through the hand or the arm's links, as
+        the base turned or moved (the hand reaches nothing from behind): in the robot it
+        would have struck them and stopped the base.  The side view cannot show a sideways
+        blow, and building the solid there put it between the body and the hand, which
+        pymunk then pushed out beyond it where nothing could bring it back (a wall beside a
+        doorway, swept in by TAIL's turn, held the hand out for the last 170 s of a collect
+        run).  Such a solid is left out of the side view while it is there -- a
+        simplification, not TR 1151's robot (docs/arm-and-striper.md).  1 cm of height
+        apart: fingertips pressed onto a top, or a palm on a can's top, are not beside it."""
+        hg = self.hand_geometry
+        hx, hz = self.hand_body.position
+        z0, z1 = hz, hz + hg.finger_length + hg.palm_height
+        return ext[0] < hx and s.z_bottom < z1 - 0.01 and s.z_top > z0 + 0.01
 
     @property
     def _static_targets(self) -> list[Cylinder | Prism]:

@@ -58,6 +58,9 @@ def test_statics_are_the_slab_extents_of_the_solids_near_the_base(office_hand):
             if s.kind == "can" or not _box_near(s, pose[0], pose[1]):
                 continue
             ext = slab_extent(pose, s, half)
+            if ext is not None and s.name in hw.swept:  # came in sideways through the arm (the hand's rule)
+                assert ext[0] < hw.hand_body.position.x
+                continue
             if ext is not None:
                 want.append([(ext[0], s.z_bottom), (ext[1], s.z_bottom), (ext[1], s.z_top), (ext[0], s.z_top)])
         got = [_vertices(sh) for sh in hw._statics[2:]]  # after the floor and the body's front

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from arm_helpers import TABLE_H, can_at, table
+from arm_helpers import TABLE_H, can_at, table, wall_at
 
 from herbertc.world.solids import INCH, LIGHT, Solid
 from herbertc.world.workspace import BODY_RADIUS, HandWorld, arm_to_world, world_to_arm
@@ -156,3 +156,31 @@ def test_a_can_top_under_the_palm_rocks_the_wrist():
     (UNCRASH).  With the earlier model (palm_rocks_wrist=False) nothing feels it."""
     assert _come_down_on_a_can_top(True) == (True, False, False)
     assert _come_down_on_a_can_top(False) == (False, False, False)
+
+
+def test_a_wall_swept_in_by_a_turn_does_not_trap_the_parked_hand():
+    """In a doorway (the robot's side 0.2" from the jamb), TAIL's turn swings the arm's
+    plane across the wall beyond the jamb.  The wall must not appear between the body and
+    the parked hand: built there, pymunk pushed the hand out beyond it, and retracting
+    only pressed it further out (a collect run lost its last 170 s so; docs/creature.md)."""
+    jamb = Solid("wall", "wall", 0.0, 2.44, LIGHT,
+                 footprint=((0.227, -0.123), (2.84, -0.123), (2.84, -0.022), (0.227, -0.022)))
+    hw = HandWorld([jamb], (0.0, 0.0, math.radians(300)), seed=0)
+    park = tuple(hw.hand_body.position)
+    for k in range(43):  # 300 -> 342 degrees, about TAIL's rate at 25 Hz
+        hw.set_pose((0.0, 0.0, math.radians(300 + k)))
+        hw.step(0.04, "stop", 0)
+    assert "wall" in hw.swept
+    assert math.dist(tuple(hw.hand_body.position), park) < 0.2 * INCH
+    for _ in range(100):
+        hw.step(0.04, "up_in", 0)
+    assert hw.hand_body.position.x < park[0]  # retracting brings it in
+    hw.set_pose((0.0, 0.0, math.radians(250)))  # turned away: the wall is out of the slab again
+    assert not hw.swept
+
+
+def test_a_solid_beyond_the_hand_stays_in_the_side_view():
+    """The rule is only for solids nearer than the hand: a barrier ahead is built."""
+    hw = HandWorld([wall_at(20 * INCH)], (0.0, 0.0, 0.0), seed=0)
+    hw.set_pose((0.0, 0.0, math.radians(1.0)))
+    assert not hw.swept and len(hw._statics) == 3  # the floor, the body's front, the wall
