@@ -151,6 +151,11 @@ class TGraded(TypeExpr):
 
 
 @dataclass(eq=False)
+class TVector(TypeExpr):
+    heads: int  # vector[N]: N headings
+
+
+@dataclass(eq=False)
 class TRecord(TypeExpr):
     fields: list[tuple[str, TypeExpr, Span]]
 

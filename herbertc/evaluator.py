@@ -11,9 +11,10 @@ from typing import Mapping
 
 from . import ast as A
 from . import graded as G
+from . import theta as TH
 from . import ir
 from .nodes import KINDS, PortView, valid_only
-from .types import BitsT, GradedT, IntT, RecordT, TwoWireT, Type, wrap
+from .types import BitsT, GradedT, IntT, RecordT, TwoWireT, Type, VectorT, wrap
 from .winners import Tables, join, passing
 from .wires import trace_columns
 
@@ -213,8 +214,8 @@ class Evaluator:
             locked = lnow > 0
             self.locks[n.id] = max(lnow - 1, 0)
         t = n.type
-        if kind.graded:  # §6.4: a mixing node (herbertc/graded.py)
-            assert isinstance(t, GradedT)
+        if kind.graded:  # §6.4: a mixing node (herbertc/graded.py, herbertc/theta.py)
+            assert isinstance(t, (GradedT, VectorT))
             present, value = kind.evaluate(views, [p.source.type for p in n.ports], t, n.oversample)
             if not present:
                 return False, 0, ()
@@ -334,6 +335,8 @@ class Evaluator:
             v = self.ev(e.base, env)
             if isinstance(bt, GradedT):
                 return G.wire(v, bt, e.name)
+            if isinstance(bt, VectorT):
+                return TH.unpack(v)[0 if e.name == "mag" else 1]
             return (v >> (1 if e.name == bt.wires[0] else 0)) & 1
         if isinstance(e, A.Call):
             return self._call(e, env)
@@ -358,6 +361,8 @@ class Evaluator:
                 return G.pack(args[0], args[1], t0.frac)
             if t0.wires and f in t0.wires:
                 return G.make(t0, f, args[0])
+        if isinstance(t0, VectorT) and f == "vec":
+            return TH.vec(args[0], args[1], t0.heads)
         if f == "updated":
             return env[f"upd:{e.sensor}"]
         if f in ("held", "rise", "fall"):

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from . import ir
 from .runtime.interface import CircuitInterface, Port, PortType
-from .types import BitT, BitsT, EnumT, GradedT, IntT, RecordT, TwoWireT, Type
+from .types import BitT, BitsT, EnumT, GradedT, IntT, RecordT, TwoWireT, Type, VectorT
 
 
 def port_type(t: Type) -> PortType:
@@ -19,6 +19,8 @@ def port_type(t: Type) -> PortType:
         return PortType("twowire", 2, t.wires)
     if isinstance(t, GradedT):  # the raw fixed-point counts (a dual bundle: L above R), docs/semantics.md
         return PortType("graded", t.width, t.wires or (), frac=t.frac)
+    if isinstance(t, VectorT):  # m << 16 | heading; `width` carries N, the headings
+        return PortType("vector", t.width, (), frac=15, heads=t.heads)
     if isinstance(t, RecordT):
         return PortType("record", 0, (), tuple((n, port_type(ft)) for n, ft in t.fields))
     raise TypeError(t)

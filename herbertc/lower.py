@@ -20,9 +20,10 @@ from dataclasses import dataclass, field
 from . import ast as A
 from . import ir
 from . import lower_graded as LG
+from . import lower_theta as LT
 from .lir import C0, C1, Bin, Call, Comment, Const, Expr, Let, Sel, Un, Var, Wrap
 from .nodes import KINDS, valid_only
-from .types import GradedT, IntT, RecordT, TwoWireT, Type, wrap
+from .types import GradedT, IntT, RecordT, TwoWireT, Type, VectorT, wrap
 from .winners import Labels, Tables, canonical, passing
 from .wires import Column, trace_columns
 
@@ -271,6 +272,8 @@ class Lowerer:
             v = self.expr(e.base)
             if isinstance(bt, GradedT):
                 return LG.wire(v, bt, e.name)
+            if isinstance(bt, VectorT):
+                return LT.mag(v) if e.name == "mag" else LT.heading(v)
             return Call("bit", (v, Const(1 if e.name == bt.wires[0] else 0), Const(2)))
         if isinstance(e, A.Call):
             return self.call(e)
@@ -291,6 +294,8 @@ class Lowerer:
             self.deferred_prev.append((state, e.args[0]))
             return reg
         args = [self.expr(a) for a in e.args if a.ty is not None]
+        if isinstance(e.ty, VectorT) and f == "vec":
+            return LT.vec(args[0], args[1], e.ty)
         if f == "updated":
             return self.env[f"upd:{e.sensor}"]
         if isinstance(e.ty, GradedT) and (f in ("frac", "strength") or e.ty.wires and f in (*e.ty.wires, e.ty.name)):
@@ -407,9 +412,9 @@ class Lowerer:
             lnow = self.let(self.fresh("lock"), Sel(Bin("and", views[0][0], Bin("==", lreg, C0)), self.ticks(n.lock), lreg))
             locked = self.let(self.fresh("locked"), Bin(">", lnow, C0))
             self.nxt(f"{tag}_lock", Call("max", (Bin("-", lnow, C1), C0)))
-        if kind.graded:  # §6.4: a mixing node (lower_graded.py)
-            assert isinstance(n.type, GradedT)
-            out_pres, out_val = LG.LOWER[kind.name](views, [port.source.type for port in n.ports], n.type,
+        if kind.graded:  # §6.4: a mixing node (lower_graded.py, lower_theta.py)
+            assert isinstance(n.type, (GradedT, VectorT))
+            out_pres, out_val = {**LG.LOWER, **LT.LOWER}[kind.name](views, [port.source.type for port in n.ports], n.type,
                                                     lambda base, e: self.let(self.fresh(base), e), n.oversample)
         else:
             out_pres, out_val = kind.lower(views, mask, wmask, locked)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from . import graded as G
+from . import theta as TH
 from .lir import C0, C1, Bin, Const, Expr, Sel, Un
 
 
@@ -125,6 +126,15 @@ def _cluster(ports, types, t, k=1):
     return any(p.present for p in ports), G.cluster([_held(p) for p in ports], t, k)
 
 
+def _vsum(ports, types, t, k=1):
+    return any(p.present for p in ports), TH.vsum([_held(p) for p in ports], t.heads)
+
+
+def _theta(ports, types, t, k=1):
+    return any(p.present for p in ports), TH.theta([_held(p) for p in ports], t.heads)
+
+
+
 # Generated-code form of each kind: LIR views (present, value, active, last) -> LIR (present, value).
 
 
@@ -200,6 +210,16 @@ for _k in (
     NodeKind("cluster", "A", ("input",), ("input",),
              "augmentation cluster: v = v1 + v2 - v1 v2 (figure 6-3); oversampled k times: 1 - (1 - v)^k",
              _cluster, None,  # type: ignore[arg-type]
+             "all", graded=True),
+    # §6.4's potential fields and Arbib and House's theta-space (figures 6-5 .. 6-7): vector commands
+    # (herbertc/theta.py); their generated-code form is lower_theta.py's.
+    NodeKind("vsum", "VS", ("input",), ("input",),
+             "vector fusion: the inputs' x and y components added, the resultant's length at its heading "
+             "(potential fields, figure 6-5)", _vsum, None,  # type: ignore[arg-type]
+             "all", graded=True),
+    NodeKind("theta", "TH", ("input",), ("input",),
+             "theta-space summation: each input's pattern m cos(theta - alpha) over N headings, summed "
+             "pointwise; the arg-max heading at the peak's height (figures 6-6, 6-7)", _theta, None,  # type: ignore[arg-type]
              "all", graded=True),
 ):
     KINDS[_k.name] = _k

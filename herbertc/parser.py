@@ -128,6 +128,9 @@ class _Builder:
         return A.TGraded(self._here(), None if n is None else _int(n),
                          None if a is None else [(str(t), self._tok(t)) for t in (a, b)])
 
+    def type_vector(self, c):
+        return A.TVector(self._here(), _int(c[0]))
+
     def type_record(self, c):
         return A.TRecord(self._here(), [f for f in c if f is not None])
 

@@ -135,6 +135,19 @@ class GradedT(Type):
 
 
 @dataclass(frozen=True)
+class VectorT(Type):
+    """A vector command (TR 1151 §6.4, potential fields and theta-space): magnitude m, a
+    strength (graded, 15 fraction bits), and heading k, one of `heads` headings 2 pi k / heads
+    counterclockwise from straight ahead: value = m << 16 | k.  herbertc/theta.py."""
+
+    heads: int
+    width: int = 32
+
+    def __str__(self) -> str:
+        return f"vector[{self.heads}]"
+
+
+@dataclass(frozen=True)
 class RecordT(Type):
     name: str
     fields: tuple[tuple[str, Type], ...]
@@ -200,4 +213,6 @@ def fmt_value(v: int, t: Type) -> str:
         return format(v, f"0{t.width}b")
     if isinstance(t, GradedT) and t.wires:  # the two unary bundles' counts, L:R
         return f"{v >> (t.frac + 1)}:{v & ((1 << (t.frac + 1)) - 1)}"
+    if isinstance(t, VectorT):  # magnitude (counts of 2**15) at heading index
+        return f"{v >> 16}@{v & 0xFFFF}"
     return str(v)

@@ -28,6 +28,7 @@ from ..world.robot import HERBERT, read_toml
 from ..world.errors import locate_key
 from herbertc.errors import UserError
 from herbertc.suggest import did_you_mean
+from herbertc.theta import turn
 from .interface import CircuitInterface, PortType
 
 
@@ -140,11 +141,28 @@ class GradedDrive:
 
 
 @dataclass(frozen=True)
+class VectorDrive:
+    """A vector command (TR 1151 §6.4's potential fields / theta-space) as the device's rate:
+    its heading turned into a turn by herbertc.theta.turn (left up to half a turn, right
+    beyond, full rate from a quarter turn off the nose; magnitude 0 is no turn).  Not in the
+    seed: docs/graded.md, "Vector fusion and theta-space"."""
+    heads: int
+    sign_left: int  # the device's sign for a counterclockwise turn
+
+    def codes(self) -> int:
+        return 1 << 32
+
+    def rate(self, code: int) -> float:
+        l, r = turn(code, self.heads, 1 << 15, 15)
+        return self.sign_left * (l - r) / (1 << 15)
+
+
+@dataclass(frozen=True)
 class BoundActuator:
     name: str
     device: ActuatorDevice
     commands: tuple[str, ...]  # device command for each command code (index = code); () when graded
-    graded: GradedDrive | None = None
+    graded: GradedDrive | VectorDrive | None = None
 
 
 @dataclass(frozen=True)
@@ -216,6 +234,12 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
                           f"does not declare (labels: {', '.join(t.labels)})", key)
         if t.kind == "graded":
             actuators.append(BoundActuator(name, dev, (), _graded_drive(err, name, t, ab, dev, key, command_for)))
+            continue
+        if t.kind == "vector":
+            if dev.rate is None or dev.rate_signs.get("left") not in (-1, 1):
+                raise err(f"circuit actuator '{name}' is a vector command; device '{ab.device}' does not take a "
+                          "turn rate with a left direction", key, "bind it to base.rotate")
+            actuators.append(BoundActuator(name, dev, (), VectorDrive(t.heads, dev.rate_signs["left"])))
             continue
         if t.kind == "enum":
             commands = tuple(command_for(lb) for lb in t.labels)

@@ -17,11 +17,12 @@ from typing import Mapping, Protocol
 
 @dataclass(frozen=True)
 class PortType:
-    kind: str  # "bit" | "uint" | "sint" | "bits" | "record" | "enum" | "twowire" | "graded"
+    kind: str  # "bit" | "uint" | "sint" | "bits" | "record" | "enum" | "twowire" | "graded" | "vector"
     width: int = 1
     labels: tuple[str, ...] = ()  # enum labels, two-wire wire names, or a graded dual bundle's two bundles
     fields: tuple[tuple[str, "PortType"], ...] = ()  # record fields
     frac: int = 0  # graded: fraction bits (one = 2**frac)
+    heads: int = 0  # vector: N, the headings (TR 1151 §6.4, theta-space)
 
     def label(self, code: int) -> str:
         """Human name of a command code (enum label; two-wire wire set)."""

@@ -87,6 +87,24 @@ static inline int64_t hb_umod_u(uint64_t a, int64_t b)
     r = a % m;
     return (b < 0 && r != 0) ? hb_s64(r - m) : (int64_t)r;
 }
+/* floor(sqrt(v)), exactly (digit by digit); 0 for v <= 0. */
+static inline int64_t hb_isqrt(int64_t v)
+{
+    uint64_t x, r = 0, bit = UINT64_C(1) << 62;
+    if (v <= 0) return 0;
+    x = (uint64_t)v;
+    while (bit > x) bit >>= 2;
+    while (bit != 0) {
+        if (x >= r + bit) {
+            x -= r + bit;
+            r = (r >> 1) + bit;
+        } else {
+            r >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (int64_t)r;
+}
 /* Bit i of v (two's complement), 0 outside 0..w-1. */
 static inline int64_t hb_bit(int64_t v, int64_t i, int64_t w) { return (i >= 0 && i < w) ? (int64_t)(((uint64_t)v >> i) & 1u) : 0; }
 /* Number of one bits of |v| (Python's int.bit_count). */
@@ -240,12 +258,14 @@ class ExprPrinter:
             self._int(k, "i", (f, args))
             ps.append(p)
         match f, args:
+            case "tcos", (_, Const(n)):  # COS_N[k] (docs/semantics.md, "Vector fusion and theta-space")
+                return f"hb_cos_{n}[{ps[0]}]"
             case "bit", (_, Const(i), Const(w)):
                 return f"(int64_t)(((uint64_t){ps[0]} >> {i}) & 1u)" if 0 <= i < w else "0"
         name = {"div": "hb_div", "mod": "hb_mod", "sar": "hb_sar", "min": "hb_min", "max": "hb_max",
                 "bit": "hb_bit", "popcount": "hb_popcount", "first": "hb_first", "grow": "hb_grow",
                 "erode": "hb_erode", "vrotl": "hb_rotl", "vrotr": "hb_rotr", "vshl": "hb_vshl",
-                "vshr": "hb_vshr"}.get(f)
+                "vshr": "hb_vshr", "isqrt": "hb_isqrt"}.get(f)
         if name is None:
             raise AssertionError(f"unknown helper {f}")
         return f"{name}({', '.join(ps)})"

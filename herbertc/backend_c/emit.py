@@ -11,6 +11,8 @@ from pathlib import Path
 from .. import __version__
 from ..lir import Comment, Expr, Let, Var, variables
 from ..lower import Program
+from ..lower_theta import tables
+from ..theta import cos_table
 from ..outputs import atomic_write
 from .cexpr import HELPERS, ExprPrinter, c_int
 from .layout import Layout, layout_of
@@ -175,6 +177,9 @@ extern const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1];
         w("#if defined(__GNUC__) || defined(__clang__)\n#define HB_NOINLINE __attribute__((noinline))\n"
           "#define HB_INLINE inline __attribute__((always_inline))\n#else\n#define HB_NOINLINE\n#define HB_INLINE inline\n#endif")
         w(HELPERS)
+        for n in sorted(tables(st.expr for st in p.body if isinstance(st, Let))):
+            w(f"/* round(2**15 cos(2 pi k / {n})), k = 0..{n - 1} (herbertc/theta.py) */")
+            w(f"static const int64_t hb_cos_{n}[{n}] = {{{', '.join(map(str, cos_table(n)))}}};")
         names = ", ".join(c_string(c.name) for c in p.columns) or '""'
         w(f"const char *const {X}_wire_names[{X}_N_WIRES > 0 ? {X}_N_WIRES : 1] = {{{names}}};\n")
         for (_, member), (_, _, labels) in zip(L.outputs, p.winners):

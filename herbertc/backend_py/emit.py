@@ -12,6 +12,8 @@ from __future__ import annotations
 from .. import __version__
 from ..lir import Bin, Call, Comment, Const, Expr, Sel, Un, Var, Wrap
 from ..lower import Program
+from ..lower_theta import tables
+from ..theta import cos_table
 from ..types import EnumT, TwoWireT, Type, fmt_value
 
 
@@ -51,6 +53,11 @@ def _vshr(v, n, w):
 
 def _bit(v, i, w):
     return (v >> i) & 1 if 0 <= i < w else 0
+
+
+def _isqrt(v):
+    """floor(sqrt(v)) of an integer, exactly; 0 for v <= 0."""
+    return _math.isqrt(v) if v > 0 else 0
 '''
 
 
@@ -122,6 +129,10 @@ class PyPrinter:
             return f"_vshl({a[0]}, {a[1]}, {a[2]})"
         if f == "vshr":
             return f"_vshr({a[0]}, {a[1]}, {a[2]})"
+        if f == "tcos":  # COS_N[k] (docs/semantics.md, "Vector fusion and theta-space")
+            return f"_COS_{a[1]}[{a[0]}]"
+        if f == "isqrt":
+            return f"_isqrt({a[0]})"
         raise AssertionError(f)
 
     def module(self, source_files: list[str]) -> str:
@@ -161,7 +172,11 @@ class PyPrinter:
         w("}")
         w(f"MODULES = {tuple(m for m, _, _ in p.enables)!r}")
         w(f"LEVELS = {tuple(sorted({l for _, _, l in p.enables if l}))!r}")
+        w("import math as _math")
         w(_HELPERS)
+        for n in sorted(tables(st.expr for st in p.body if not isinstance(st, Comment))):
+            w(f"# round(2**15 cos(2 pi k / {n})), k = 0..{n - 1} (herbertc/theta.py)")
+            w(f"_COS_{n} = {cos_table(n)!r}")
         w("")
         w("class _Params:")
         w("    __slots__ = (" + "".join(f"{v!r}, " for _, v, _, _ in p.params) + "".join(f"{v!r}, " for _, v, _ in p.enables) + ")")

@@ -17,7 +17,7 @@ from ..nodes import KINDS
 from ..suggest import did_you_mean
 from ..source import Span
 from ..namespaces import Ambiguous
-from ..types import BIT, EnumT, GradedT, IntT, TwoWireT
+from ..types import BIT, EnumT, GradedT, IntT, TwoWireT, VectorT
 from .check_types import ERR
 from .durations import to_dur
 
@@ -25,7 +25,7 @@ MAX_OVERSAMPLE = 64  # an augmentation cluster's k: (1 - a)^k is k products in t
 from .context import PassContext
 from .lint import _modules_under
 
-CALLS = {"suppress", "inhibit", "augment", "andnot", "valve"}  # the packet model is suppress(a, b, lock T)
+CALLS = {"suppress", "inhibit", "augment", "andnot", "valve", "vsum", "theta"}  # the packet model is suppress(a, b, lock T)
 
 
 class Builder:
@@ -138,6 +138,11 @@ class Builder:
             kind = "lock"
         if isinstance(d_t, GradedT) or isinstance(i_t, GradedT):
             return self.valve(dom, inf, span, hold, lock)
+        if isinstance(d_t, VectorT) or isinstance(i_t, VectorT):
+            return self.fail("E0201", f"vector commands are fused, not suppressed: {_name(dom)} ({d_t}) > "
+                             f"{_name(inf)} ({i_t})", span,
+                             help="add them with vsum(a, b) (potential fields) or theta(a, b) (theta-space, "
+                                  "docs/graded.md)")
         if d_t != i_t:
             if d_t == BIT and isinstance(i_t, TwoWireT) and isinstance(d_ent, ir.Output) and d_ent.wire in i_t.wires:
                 kind, wire = "partial", d_ent.wire
@@ -186,6 +191,25 @@ class Builder:
         return self.fail("E0201", f"{e.func}() works on wires, not on the graded {t}", e.span,
                          help="graded commands are mixed by `>` (valve), inhibit() and augment()")
 
+    def vector_call(self, e: A.ArbCall, args, hold):
+        """vsum() and theta() of vector commands (§6.4: potential fields, theta-space summation)."""
+        if e.func not in ("vsum", "theta"):
+            return self.fail("E0201", f"{e.func}() does not take vector commands", e.span,
+                             help="vector commands are fused by vsum(a, b) or theta(a, b) (docs/graded.md)")
+        bad = next((a for a in args if not isinstance(a[1], VectorT)), None)
+        if bad is not None:
+            return self.fail("E0201", f"{e.func}() fuses vector commands, but {_name(bad)} sends {bad[1]}", e.span,
+                             help="give the actuator a vector type: actuator steer : vector[36]")
+        if len({a[1] for a in args}) != 1:
+            return self.fail("E0201", f"{e.func}() fuses vectors over one set of headings, not "
+                             + ", ".join(sorted({str(a[1]) for a in args})), e.span,
+                             help="every input and the actuator share one vector[N]")
+        if len(args) < 2:
+            return self.fail("E0404", f"{e.func}() takes two or more inputs", e.span)
+        mods = [m for a in args for m in a[2]]
+        return self.new_node(e.func, e.span, args[0][1], [ir.Port("input", a[0]) for a in args], mods, hold=hold,
+                             timed_mods=mods)
+
     def call(self, e: A.ArbCall):
         if e.func not in CALLS:
             return self.fail("E0404", f"unknown arbitration node '{e.func}'", e.span,
@@ -225,6 +249,8 @@ class Builder:
                              f"{bad[1]}, which has none", e.span,
                              help="give the actuator a graded type (graded, or graded { left, right }) "
                                   "or switch with `>` (suppression)")
+        if e.func in ("vsum", "theta") or any(isinstance(a[1], VectorT) for a in args):
+            return self.vector_call(e, args, hold)
         if e.func in ("suppress", "valve"):
             return self.suppress(args[0], args[1], e.span, hold, lock)
         if any(isinstance(a[1], GradedT) for a in args):

@@ -15,7 +15,8 @@ from .. import ir
 from ..suggest import did_you_mean
 from ..evaluator import eval_pure
 from .. import graded as G
-from ..types import (BIT, BitT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
+from .. import theta as TH
+from ..types import (BIT, BitT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, VectorT,
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
 from .context import PassContext
@@ -513,6 +514,33 @@ class Checker:
             e.folded = G.pack(vals[0], vals[1], exp.frac) if f == exp.name else G.make(exp, f, vals[0])
         return exp
 
+    def _vec_call(self, e: A.Call, exp: Type | None) -> Type:
+        """vec(m, k): a vector command, magnitude m (a strength) at heading k of the context's N."""
+        if len(e.args) != 2:
+            return self.err("E0105", f"vec() takes 2 arguments (magnitude, heading), not {len(e.args)}", e.span)
+        if not isinstance(exp, VectorT):
+            return self.err("E0201", f"vec(m, k) makes a vector command, but this value is "
+                            f"{exp if exp is not None else 'not a vector'}", e.span,
+                            help="vec() is a module's output to a vector[N] actuator, whose N fixes the headings")
+        tm = self.check(e.args[0], GradedT())
+        tk = self.check(e.args[1])
+        if ERR in (tm, tk):
+            return ERR
+        if tm != GradedT():
+            return self.err("E0201", f"a vector's magnitude is a strength (graded), not {tm}", e.args[0].span)
+        if not isinstance(tk, IntT):
+            return self.err("E0201", f"a vector's heading is an integer index (0..{exp.heads - 1}), not {tk}",
+                            e.args[1].span)
+        if _lit(tk):
+            e.args[1].ty = IntT(tk.signed, tk.width)
+        m, k = e.args[0].folded, e.args[1].folded
+        if k is not None and not 0 <= k < exp.heads:
+            return self.err("E0203", f"heading {k} is out of range for {exp} (0..{exp.heads - 1})", e.args[1].span,
+                            help=f"heading k is 360*k/{exp.heads} degrees counterclockwise from straight ahead")
+        if m is not None and k is not None:
+            e.folded = TH.vec(m, k, exp.heads)
+        return exp
+
     def _call(self, e: A.Call, exp: Type | None) -> Type:
         f = e.func
         named = self.c.types.get(f)
@@ -524,6 +552,8 @@ class Checker:
                 exp = owners[0]
         if f in GRADED_CALLS or isinstance(exp, GradedT) and exp.wires and f in (*exp.wires, exp.name):
             return self._graded_call(e, exp)
+        if f == "vec":
+            return self._vec_call(e, exp)
         cast = parse_int_type(f)
         if cast is not None or (f.startswith("bits") and f[4:].isdigit()):
             if len(e.args) != 1:
@@ -663,6 +693,10 @@ class Checker:
             if e.name not in bt.wires:
                 return self.err("E0107", f"{bt} has wires {bt.wires[0]} and {bt.wires[1]}, not '{e.name}'", e.span)
             return BIT
+        if isinstance(bt, VectorT):
+            if e.name not in ("mag", "heading"):
+                return self.err("E0107", f"{bt} has fields mag and heading, not '{e.name}'", e.span)
+            return GradedT() if e.name == "mag" else IntT(False, 16)
         if isinstance(bt, GradedT) and bt.wires:
             if e.name not in bt.wires:
                 return self.err("E0107", f"{bt} has bundles {bt.wires[0]} and {bt.wires[1]}, not '{e.name}'", e.span)

@@ -13,7 +13,8 @@ from .. import ast as A
 from .. import ir
 from ..namespaces import SEP, short
 from ..source import Span
-from ..types import (BIT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, Unit,
+from ..theta import MAX_HEADS
+from ..types import (BIT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, Unit, VectorT,
                      parse_int_type)
 from ..units import dimension, si
 from .context import PassContext
@@ -208,6 +209,14 @@ def resolve_type(ctx: PassContext, te: A.TypeExpr | None, owner: str) -> Type | 
         if a == b:
             ctx.diags.error("E0205", "a graded bundle needs two distinct bundle names", te.span)
         return GradedT(n, owner, (a, b))
+    if isinstance(te, A.TVector):
+        n = te.heads
+        if not (4 <= n <= MAX_HEADS and n % 4 == 0):
+            ctx.diags.error("E0202", f"vector[{n}] is out of range: a multiple of 4 headings in 4..{MAX_HEADS}", te.span,
+                            help="a quarter turn must be a heading (sin is the cosine table a quarter on), and a "
+                                 "theta-space node sums N headings a tick (docs/semantics.md, 'Vector fusion')")
+            n = min(max(n - n % 4, 4), MAX_HEADS)
+        return VectorT(n)
     if isinstance(te, A.TRecord):
         fields = []
         names = set()
