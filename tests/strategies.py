@@ -116,6 +116,7 @@ from hypothesis import strategies as st  # noqa: E402
 HB_KEYWORDS = set("""circuit clock import const param type sensor actuator signal monostable level module when
 output mode let packets every phase once if then else and or not true false for set clear refractory retrig pulse
 hold lock idle expire unit bits enum twowire record in stay none last suppress inhibit augment andnot
+graded vector peak oversample
 held rise fall count any all rotl rotr shl shr grow erode first min max abs m s ms min Hz ft cm mm deg rad""".split())
 # Names that stress mangling: C keywords and library names, case twins, `_` twins, a very long name.
 ODD_NAMES = ["int", "while", "static", "return", "main", "NULL", "errno", "INT64_MAX", "strlen", "a", "A",
@@ -536,9 +537,13 @@ class Gen:
 
     def actuator(self) -> dict:
         nm = self.name("act")
-        kind = self.pick(["enum", "twowire", "bit", "int", "graded"])
+        kind = self.pick(["enum", "twowire", "bit", "int", "graded", "vector"])
         a = {"name": nm, "kind": kind, "full": [], "one": {}, "labels": []}
-        if kind == "graded":
+        if kind == "vector":  # §6.4: potential-field vectors and theta-space
+            a.update(heads=self.pick([4, 8, 12, 16, 36]))
+            a["type"] = f"vector[{a['heads']}]"
+            idle = self.pick(["0", "last"])
+        elif kind == "graded":
             n = self.pick([1, 4, 8, 15, 15])
             a["n"] = n
             if self.p(0.6):
@@ -575,7 +580,21 @@ class Gen:
         self.lines.append(f"actuator {nm} : {a['type']}{opts}")
         return a
 
+    def vector_expr(self, scope, depth: int, heads: int) -> str:
+        """A vector[heads] command: vec(strength, heading) (the heading kept in 0..N-1 when it folds), if, prev."""
+        form = self.i(0, 3) if depth > 0 else 0
+        if form <= 1:
+            k = str(self.i(0, heads - 1)) if self.p(0.3) else f"(u16(abs({self.int_expr(scope, 1)[0]})) % {heads})"
+            return f"vec({self.strength_expr(scope, max(depth - 1, 0), 15)}, {k})"
+        if form == 2:
+            c = self.bit_expr(scope, depth - 1)[0]
+            return (f"(if {c} then {self.vector_expr(scope, depth - 1, heads)} "
+                    f"else {self.vector_expr(scope, depth - 1, heads)})")
+        return f"prev({self.vector_expr(scope, depth - 1, heads)})"
+
     def output_expr(self, a: dict, scope, wire: str | None) -> str:
+        if a["kind"] == "vector":
+            return self.vector_expr(scope, self.i(0, 3), a["heads"])
         if a["kind"] == "graded":
             if a["dual"]:
                 return self.dual_expr(scope, self.i(0, 3), a["type"], a["wires"], a["n"])
@@ -730,6 +749,8 @@ class Gen:
         if len(full) == 1 and not ones and len(full[0][1]) == 1 and self.p(0.5):
             return None
         hold = f" hold {self.dur()}" if self.p(0.3) else ""
+        if a["kind"] == "vector":
+            return f"{a['name']} <- {self.vector_tree(full)}{hold}"
         if a["kind"] == "twowire" and self.p(0.3):
             # split bundle: each wire its own network of one-wire modules and wire taps
             w1, w2 = a["wires"]
@@ -746,6 +767,26 @@ class Gen:
             order = {w: self.d(st.permutations(fixed[w])) for w in (w1, w2)}
             return "\n".join(f"{a['name']}.{w} <- {self.tree(list(order[w]))}{hold}" for w in (w1, w2))
         return self._whole(a, full, ones, hold)
+
+    def vector_tree(self, full) -> str:
+        """vsum() / theta() over the modules (an array as one argument standing for all its
+        elements), maybe nested; one source alone drives the actuator directly."""
+        args: list[str] = []
+        for base, elems in full:
+            if len(elems) > 1 and (base in self.grids or self.p(0.5)):
+                args.append(base)
+            else:
+                args += list(elems)
+        if sum(len(elems) for _, elems in full) == 1:
+            return args[0]
+
+        def build(xs: list[str]) -> str:
+            if len(xs) >= 4 and self.p(0.4):
+                cut = self.i(2, len(xs) - 2)
+                xs = [build(xs[:cut])] + xs[cut:]
+            extra = f", hold {self.dur()}" if self.p(0.3) else ""
+            return f"{self.pick(['vsum', 'theta'])}({', '.join(xs)}{extra})"
+        return build(list(self.d(st.permutations(args))))
 
     def _whole(self, a: dict, full, ones, hold: str) -> str:
         items: list[tuple[str, bool]] = []
@@ -845,7 +886,7 @@ def _subsystem(g: Gen, header: list[str]) -> Part:
         stmt = g.arbitration(a, full[a["name"]])
         if stmt:
             arbs.append(stmt)
-        if stmt is None or stmt.startswith(f"{a['name']} <- "):
+        if a["kind"] != "vector" and (stmt is None or stmt.startswith(f"{a['name']} <- ")):  # vectors: no `<+`
             chains[a["name"]] = (a, [e for _, el in full[a["name"]] for e in el]
                                  + [nm for w in a["one"].values() for nm in w])
     for a in acts:  # a node tap `ACT@M`, read directly by a module of its own actuator (nobody reads
@@ -886,6 +927,8 @@ def _tap_read(g: Gen, a: dict, read: str) -> str:
         return f"rise({read} == 1)"
     if a["kind"] == "graded":
         return f"strength({read}) > 0.5" if a["dual"] else f"{read} >= 0.25"
+    if a["kind"] == "vector":
+        return f"({read}).mag >= 0.25" if "@" in read else f"{read}.mag >= 0.25"
     return f"{read} != {max(0, a['t'].lo)}"
 
 

@@ -269,12 +269,14 @@ def test_composed_cases_are_generated(case: Case):
 
 
 @pytest.mark.parametrize("kind, call", [("valve", " > "), ("vinhibit", "inhibit("), ("cluster", "augment("),
-                                        ("peak", "mode peak"), ("oversampled", "oversample ")])
+                                        ("peak", "mode peak"), ("oversampled", "oversample "),
+                                        ("vsum", "vsum("), ("theta", "theta(")])
 def test_graded_networks_are_generated(kind, call):
-    """The campaign covers graded arbitration (§6.4): each graded node kind and the peak
-    mode memory appear in some random circuit the strategy writes (and that circuit compiles)."""
+    """The campaign covers graded arbitration (§6.4): each graded node kind (valves, clusters,
+    vector fusion, theta-space) and the peak mode memory appear in some random circuit the
+    strategy writes (and that circuit compiles)."""
     def has(case: Case) -> bool:
-        if "graded" not in case.src or call not in case.src:  # cheap filter before compiling
+        if ("graded" not in case.src and "vector[" not in case.src) or call not in case.src:  # cheap filter
             return False
         circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
         if kind == "oversampled":

@@ -18,7 +18,7 @@ ticks).  Errors go to stderr with exit status 1 (bad input) or 2 (bad arguments)
 from __future__ import annotations
 
 from ..lower import Program
-from ..types import BitsT, EnumT, GradedT, IntT, TwoWireT, Type
+from ..types import BitsT, EnumT, GradedT, IntT, TwoWireT, Type, VectorT
 from .layout import Layout
 from .names import c_string
 
@@ -98,6 +98,10 @@ static void print_value(int64_t v, const fmt_t *f)
     if (f->fmt == 2 && v >= 0 && v < f->n_labels) { fputs(f->labels[v], stdout); return; }
     if (f->fmt == 3) { /* a graded dual bundle: the two unary counts, L:R (width = one count's bits) */
         printf("%" PRId64 ":%" PRId64, v >> f->width, v & ((INT64_C(1) << f->width) - 1));
+        return;
+    }
+    if (f->fmt == 4) { /* a vector command: magnitude@heading (width = the heading's bits) */
+        printf("%" PRId64 "@%" PRId64, v >> f->width, v & ((INT64_C(1) << f->width) - 1));
         return;
     }
     if (f->fmt == 1 && v >= 0) {
@@ -235,6 +239,8 @@ def _fmt(t: Type) -> tuple[int, int, int, int, list[str]]:
         return 1, t.width, 0, (1 << t.width) - 1, []
     if isinstance(t, GradedT) and t.wires:  # printed L:R; read as the raw counts (interface_of)
         return 3, t.frac + 1, 0, (1 << t.width) - 1, []
+    if isinstance(t, VectorT):  # printed magnitude@heading; read as the raw value m << 16 | k
+        return 4, 16, 0, (1 << 32) - 1, []
     if isinstance(t, IntT) and t.signed:
         return 0, t.width, -(1 << (t.width - 1)), (1 << (t.width - 1)) - 1, []
     return 0, t.width, 0, (1 << t.width) - 1, []
