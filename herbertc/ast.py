@@ -156,6 +156,11 @@ class TVector(TypeExpr):
 
 
 @dataclass(eq=False)
+class TTheta(TypeExpr):
+    heads: int  # theta[N]: N headings
+
+
+@dataclass(eq=False)
 class TRecord(TypeExpr):
     fields: list[tuple[str, TypeExpr, Span]]
 

@@ -14,7 +14,7 @@ from . import graded as G
 from . import theta as TH
 from . import ir
 from .nodes import KINDS, PortView, valid_only
-from .types import BitsT, GradedT, IntT, RecordT, TwoWireT, Type, VectorT, wrap
+from .types import BitsT, GradedT, IntT, RecordT, ThetaT, TwoWireT, Type, VectorT, wrap
 from .winners import Tables, join, passing
 from .wires import trace_columns
 
@@ -215,7 +215,7 @@ class Evaluator:
             self.locks[n.id] = max(lnow - 1, 0)
         t = n.type
         if kind.graded:  # §6.4: a mixing node (herbertc/graded.py, herbertc/theta.py)
-            assert isinstance(t, (GradedT, VectorT))
+            assert isinstance(t, (GradedT, VectorT, ThetaT))
             present, value = kind.evaluate(views, [p.source.type for p in n.ports], t, n.oversample)
             if not present:
                 return False, 0, ()
@@ -363,6 +363,11 @@ class Evaluator:
                 return G.make(t0, f, args[0])
         if isinstance(t0, VectorT) and f == "vec":
             return TH.vec(args[0], args[1], t0.heads)
+        if isinstance(t0, ThetaT) and f in ("cosine", "pattern"):
+            return TH.cosine(args[0], args[1], t0.heads) if f == "cosine" else TH.pack_cells(args, t0.heads)
+        if f in ("argmax", "cell") and isinstance(e.args[0].ty, ThetaT):
+            n = e.args[0].ty.heads
+            return TH.argmax(args[0], n) if f == "argmax" else TH.cell(args[0], args[1], n)
         if f == "updated":
             return env[f"upd:{e.sensor}"]
         if f in ("held", "rise", "fall"):

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from . import ir
 from .runtime.interface import CircuitInterface, Port, PortType
-from .types import BitT, BitsT, EnumT, GradedT, IntT, RecordT, TwoWireT, Type, VectorT
+from .types import BitT, BitsT, EnumT, GradedT, IntT, RecordT, ThetaT, TwoWireT, Type, VectorT
 
 
 def port_type(t: Type) -> PortType:
@@ -21,6 +21,8 @@ def port_type(t: Type) -> PortType:
         return PortType("graded", t.width, t.wires or (), frac=t.frac)
     if isinstance(t, VectorT):  # m << 16 | heading; `width` carries N, the headings
         return PortType("vector", t.width, (), frac=15, heads=t.heads)
+    if isinstance(t, ThetaT):  # the packed cells; `heads` carries N
+        return PortType("theta", t.width, (), heads=t.heads)
     if isinstance(t, RecordT):
         return PortType("record", 0, (), tuple((n, port_type(ft)) for n, ft in t.fields))
     raise TypeError(t)

@@ -23,7 +23,7 @@ from . import lower_graded as LG
 from . import lower_theta as LT
 from .lir import C0, C1, Bin, Call, Comment, Const, Expr, Let, Sel, Un, Var, Wrap
 from .nodes import KINDS, valid_only
-from .types import GradedT, IntT, RecordT, TwoWireT, Type, VectorT, wrap
+from .types import GradedT, IntT, RecordT, ThetaT, TwoWireT, Type, VectorT, wrap
 from .winners import Labels, Tables, canonical, passing
 from .wires import Column, trace_columns
 
@@ -296,6 +296,11 @@ class Lowerer:
         args = [self.expr(a) for a in e.args if a.ty is not None]
         if isinstance(e.ty, VectorT) and f == "vec":
             return LT.vec(args[0], args[1], e.ty)
+        if isinstance(e.ty, ThetaT) and f in ("cosine", "pattern"):
+            return LT.cosine(args[0], args[1], e.ty) if f == "cosine" else LT.pattern(args, e.ty)
+        if f in ("argmax", "cell") and isinstance(e.args[0].ty, ThetaT):
+            t = e.args[0].ty
+            return LT.argmax(args[0], t, lambda base, x: self.let(self.fresh(base), x)) if f == "argmax" else LT.cell(args[0], args[1], t)
         if f == "updated":
             return self.env[f"upd:{e.sensor}"]
         if isinstance(e.ty, GradedT) and (f in ("frac", "strength") or e.ty.wires and f in (*e.ty.wires, e.ty.name)):
@@ -413,7 +418,7 @@ class Lowerer:
             locked = self.let(self.fresh("locked"), Bin(">", lnow, C0))
             self.nxt(f"{tag}_lock", Call("max", (Bin("-", lnow, C1), C0)))
         if kind.graded:  # §6.4: a mixing node (lower_graded.py, lower_theta.py)
-            assert isinstance(n.type, (GradedT, VectorT))
+            assert isinstance(n.type, (GradedT, VectorT, ThetaT))
             out_pres, out_val = {**LG.LOWER, **LT.LOWER}[kind.name](views, [port.source.type for port in n.ports], n.type,
                                                     lambda base, e: self.let(self.fresh(base), e), n.oversample)
         else:

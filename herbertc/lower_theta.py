@@ -13,7 +13,7 @@ from __future__ import annotations
 from .lir import C0, Bin, Const, Expr, Sel, Wrap, call, children
 from .theta import FRAC, HEAD_BITS, ONE
 from . import lower_graded as LG
-from .types import VectorT
+from .types import ThetaT, VectorT
 
 
 def _grow(n: int) -> int:
@@ -87,7 +87,66 @@ def vsum(views, types, t: VectorT, let, k: int = 1) -> tuple[Expr, Expr]:
     return _present(views), pack(length, at)
 
 
-def theta(views, types, t: VectorT, let, k: int = 1) -> tuple[Expr, Expr]:
+# ------------------------------------------------------------------ theta[N] patterns
+def _cell(v: Expr, j: int, t: ThetaT) -> Expr:
+    return Wrap(False, t.cell_bits, call("sar", v, Const(j * t.cell_bits)))
+
+
+def _pack_cells(cs: list[Expr], t: ThetaT) -> Expr:
+    out: Expr = C0
+    for j, c in enumerate(cs):
+        out = Wrap(False, t.width, Bin("|", out, call("shl", c, Const(j * t.cell_bits))))
+    return out
+
+
+def _clamp(e: Expr, hi: int) -> Expr:
+    return call("min", call("max", e, C0), Const(hi))
+
+
+def pattern(cs: list[Expr], t: ThetaT) -> Expr:
+    return _pack_cells([_clamp(c, t.cmax) for c in cs], t)
+
+
+def cosine(m: Expr, k: Expr, t: ThetaT) -> Expr:
+    """cell j = (m (ONE + COS[(j - k) mod N]) CMAX) >> 31: m <= 2**15, ONE + COS <= 2**16, CMAX < 2**15."""
+    n = t.heads
+    m = LG.clamp(m, FRAC)
+    kk = call("umod", k, Const(n))
+    cs = []
+    for j in range(n):
+        idx = call("umod", Wrap(False, 17, Bin("-", Const(j + n), kk)), Const(n))
+        lift = Wrap(False, 18, Bin("+", Const(ONE), tcos(idx, n)))
+        cs.append(call("sar", Wrap(False, 48, Bin("*", Wrap(False, 32, Bin("*", m, lift)), Const(t.cmax))), Const(31)))
+    return _pack_cells(cs, t)
+
+
+def argmax(v: Expr, t: ThetaT, let) -> Expr:
+    at, _ = _argmax([let("cell", _cell(v, j, t)) for j in range(t.heads)], let)
+    return at
+
+
+def cell(v: Expr, j: Expr, t: ThetaT) -> Expr:
+    ok = Bin("and", Bin(">=", j, C0), Bin("<", j, Const(t.heads)))
+    shift = Wrap(True, 40, Bin("*", j, Const(t.cell_bits)))
+    return Sel(ok, Wrap(False, t.cell_bits, call("sar", v, shift)), C0)
+
+
+def tsum(views, types, t: ThetaT, let) -> tuple[Expr, Expr]:
+    """Each cell the inputs' cells added, saturating at CMAX."""
+    held = [let("held", _held(v)) for v in views]
+    g = _grow(len(views))
+    cs = []
+    for j in range(t.heads):
+        acc: Expr = C0
+        for h in held:
+            acc = Wrap(False, t.cell_bits + g, Bin("+", acc, _cell(h, j, t)))
+        cs.append(let(f"c{j}", call("min", acc, Const(t.cmax))))
+    return _present(views), _pack_cells(cs, t)
+
+
+def theta(views, types, t, let, k: int = 1) -> tuple[Expr, Expr]:
+    if isinstance(t, ThetaT):
+        return tsum(views, types, t, let)
     n, g = t.heads, _grow(len(views))
     ms, ks = [], []
     for view in views:

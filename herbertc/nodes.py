@@ -19,6 +19,7 @@ from typing import Callable
 from . import graded as G
 from . import theta as TH
 from .lir import C0, C1, Bin, Const, Expr, Sel, Un
+from .types import ThetaT
 
 
 @dataclass(frozen=True)
@@ -131,7 +132,9 @@ def _vsum(ports, types, t, k=1):
 
 
 def _theta(ports, types, t, k=1):
-    return any(p.present for p in ports), TH.theta([_held(p) for p in ports], t.heads)
+    """On vectors the cosine encoding and arg-max (figure 6-7); on theta[N] patterns the pointwise sum."""
+    f = TH.tsum if isinstance(t, ThetaT) else TH.theta
+    return any(p.present for p in ports), f([_held(p) for p in ports], t.heads)
 
 
 

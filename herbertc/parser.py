@@ -131,6 +131,9 @@ class _Builder:
     def type_vector(self, c):
         return A.TVector(self._here(), _int(c[0]))
 
+    def type_theta(self, c):
+        return A.TTheta(self._here(), _int(c[0]))
+
     def type_record(self, c):
         return A.TRecord(self._here(), [f for f in c if f is not None])
 

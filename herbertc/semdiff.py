@@ -308,6 +308,8 @@ def _ast_type(t: A.TypeExpr | None) -> str:
         return f"graded{res}" + (f" {{ {', '.join(n for n, _ in t.wires)} }}" if t.wires else "")
     if isinstance(t, A.TVector):
         return f"vector[{t.heads}]"
+    if isinstance(t, A.TTheta):
+        return f"theta[{t.heads}]"
     if isinstance(t, A.TRecord):
         return f"record {{ {', '.join(f'{n} : {_ast_type(ft)}' for n, ft, _ in t.fields)} }}"
     return "?"

@@ -21,6 +21,7 @@ from math import isqrt
 FRAC = 15
 ONE = 1 << FRAC
 MAX_HEADS = 360
+MAX_PATTERN_HEADS = 20  # a theta[N] pattern's N cells share one 60-bit value
 HEAD_BITS = 16  # the heading's field of a packed vector
 
 
@@ -150,6 +151,59 @@ def turn(v: int, n: int, one: int, frac: int) -> tuple[int, int]:
     off = k if left else n - k
     s = min((off << (frac + 2)) // n, one)
     return (s, 0) if left else (0, s)
+
+
+# ------------------------------------------------------------------ theta[N] patterns (figure 6-6)
+def cell_bits(n: int) -> int:
+    """Bits of one cell of a theta[N] pattern: min(15, 60 // N)."""
+    return min(15, 60 // n)
+
+
+def cells(v: int, n: int) -> list[int]:
+    b = cell_bits(n)
+    return [(v >> (j * b)) & ((1 << b) - 1) for j in range(n)]
+
+
+def pack_cells(cs: list[int], n: int) -> int:
+    b, cmax = cell_bits(n), (1 << cell_bits(n)) - 1
+    out = 0
+    for j, c in enumerate(cs):
+        out |= min(max(c, 0), cmax) << (j * b)
+    return out
+
+
+def cosine(m: int, k: int, n: int) -> int:
+    """cosine(m, k): the seed's encoding of a vector as a pattern, lifted to be non-negative:
+    cell j = floor(m (ONE + COS[(j - k) mod N]) CMAX / 2**31), i.e. CMAX m (1 + cos(theta_j - alpha)) / 2
+    (a constant added to m cos moves no maximum)."""
+    m = min(max(m, 0), ONE)
+    cmax = (1 << cell_bits(n)) - 1
+    return pack_cells([(m * (ONE + cos_(j - k, n)) * cmax) >> 31 for j in range(n)], n)
+
+
+def tsum(vals: list[int], n: int) -> int:
+    """Theta-space summation: the patterns added cell by cell, each sum saturating at CMAX."""
+    acc = [0] * n
+    for v in vals:
+        acc = [a + c for a, c in zip(acc, cells(v, n))]
+    return pack_cells(acc, n)
+
+
+def argmax(v: int, n: int) -> int:
+    """The heading a pattern prefers: the first cell of its maximum (heading 0 when all tie)."""
+    return first_argmax(cells(v, n))
+
+
+def cell(v: int, j: int, n: int) -> int:
+    """cell(p, j): heading j's rating; 0 for j outside 0..N-1."""
+    return cells(v, n)[j] if 0 <= j < n else 0
+
+
+def pattern_turn(v: int, n: int) -> tuple[int, int]:
+    """A pattern as a turn command (L, R), ONE = 2**15: its arg-max heading as `turn` makes it of a
+    vector, with the peak cell as magnitude (an all-zero pattern is no turn)."""
+    j = argmax(v, n)
+    return turn(pack(cells(v, n)[j], j), n, ONE, FRAC)
 
 
 # ------------------------------------------------------------------ float helpers (the seed's proof)

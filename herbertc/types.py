@@ -148,6 +148,31 @@ class VectorT(Type):
 
 
 @dataclass(frozen=True)
+class ThetaT(Type):
+    """A theta-space preference pattern (TR 1151 §6.4, Arbib and House, figure 6-6): a rating
+    of each of `heads` headings (2 pi j / heads counterclockwise from straight ahead), cell j
+    an unsigned count 0..cmax in bits [j b, (j + 1) b), b = cell_bits = min(15, 60 // heads).
+    herbertc/theta.py."""
+
+    heads: int
+
+    @property
+    def cell_bits(self) -> int:
+        return min(15, 60 // self.heads)
+
+    @property
+    def cmax(self) -> int:
+        return (1 << self.cell_bits) - 1
+
+    @property
+    def width(self) -> int:  # type: ignore[override]
+        return self.heads * self.cell_bits
+
+    def __str__(self) -> str:
+        return f"theta[{self.heads}]"
+
+
+@dataclass(frozen=True)
 class RecordT(Type):
     name: str
     fields: tuple[tuple[str, Type], ...]
@@ -215,4 +240,7 @@ def fmt_value(v: int, t: Type) -> str:
         return f"{v >> (t.frac + 1)}:{v & ((1 << (t.frac + 1)) - 1)}"
     if isinstance(t, VectorT):  # magnitude (counts of 2**15) at heading index
         return f"{v >> 16}@{v & 0xFFFF}"
+    if isinstance(t, ThetaT):  # the cells, heading 0 first
+        b = t.cell_bits
+        return "/".join(str((v >> (j * b)) & t.cmax) for j in range(t.heads))
     return str(v)

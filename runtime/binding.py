@@ -28,7 +28,7 @@ from ..world.robot import HERBERT, read_toml
 from ..world.errors import locate_key
 from herbertc.errors import UserError
 from herbertc.suggest import did_you_mean
-from herbertc.theta import turn
+from herbertc.theta import pattern_turn, turn
 from .interface import CircuitInterface, PortType
 
 
@@ -150,10 +150,12 @@ class VectorDrive:
     sign_left: int  # the device's sign for a counterclockwise turn
 
     def codes(self) -> int:
-        return 1 << 32
+        return 1 << 60 if self.pattern else 1 << 32
+
+    pattern: bool = False  # a theta[N] pattern: its arg-max heading, the peak cell as magnitude
 
     def rate(self, code: int) -> float:
-        l, r = turn(code, self.heads, 1 << 15, 15)
+        l, r = pattern_turn(code, self.heads) if self.pattern else turn(code, self.heads, 1 << 15, 15)
         return self.sign_left * (l - r) / (1 << 15)
 
 
@@ -235,11 +237,12 @@ def bind(binding: Binding, interface: CircuitInterface, devices: Mapping[str, De
         if t.kind == "graded":
             actuators.append(BoundActuator(name, dev, (), _graded_drive(err, name, t, ab, dev, key, command_for)))
             continue
-        if t.kind == "vector":
+        if t.kind in ("vector", "theta"):
             if dev.rate is None or dev.rate_signs.get("left") not in (-1, 1):
-                raise err(f"circuit actuator '{name}' is a vector command; device '{ab.device}' does not take a "
-                          "turn rate with a left direction", key, "bind it to base.rotate")
-            actuators.append(BoundActuator(name, dev, (), VectorDrive(t.heads, dev.rate_signs["left"])))
+                raise err(f"circuit actuator '{name}' is a {'vector command' if t.kind == 'vector' else 'theta-space pattern'}; "
+                          f"device '{ab.device}' does not take a turn rate with a left direction", key,
+                          "bind it to base.rotate")
+            actuators.append(BoundActuator(name, dev, (), VectorDrive(t.heads, dev.rate_signs["left"], t.kind == "theta")))
             continue
         if t.kind == "enum":
             commands = tuple(command_for(lb) for lb in t.labels)

@@ -17,7 +17,7 @@ from typing import Mapping, Protocol
 
 @dataclass(frozen=True)
 class PortType:
-    kind: str  # "bit" | "uint" | "sint" | "bits" | "record" | "enum" | "twowire" | "graded" | "vector"
+    kind: str  # "bit" | "uint" | "sint" | "bits" | "record" | "enum" | "twowire" | "graded" | "vector" | "theta"
     width: int = 1
     labels: tuple[str, ...] = ()  # enum labels, two-wire wire names, or a graded dual bundle's two bundles
     fields: tuple[tuple[str, "PortType"], ...] = ()  # record fields

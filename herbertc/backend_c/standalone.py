@@ -18,7 +18,7 @@ ticks).  Errors go to stderr with exit status 1 (bad input) or 2 (bad arguments)
 from __future__ import annotations
 
 from ..lower import Program
-from ..types import BitsT, EnumT, GradedT, IntT, TwoWireT, Type, VectorT
+from ..types import BitsT, EnumT, GradedT, IntT, ThetaT, TwoWireT, Type, VectorT
 from .layout import Layout
 from .names import c_string
 
@@ -98,6 +98,12 @@ static void print_value(int64_t v, const fmt_t *f)
     if (f->fmt == 2 && v >= 0 && v < f->n_labels) { fputs(f->labels[v], stdout); return; }
     if (f->fmt == 3) { /* a graded dual bundle: the two unary counts, L:R (width = one count's bits) */
         printf("%" PRId64 ":%" PRId64, v >> f->width, v & ((INT64_C(1) << f->width) - 1));
+        return;
+    }
+    if (f->fmt == 5) { /* a theta-space pattern: its n_labels cells of width bits, heading 0 first, by '/' */
+        int j;
+        for (j = 0; j < f->n_labels; j++)
+            printf("%s%" PRId64, j ? "/" : "", (v >> (j * f->width)) & ((INT64_C(1) << f->width) - 1));
         return;
     }
     if (f->fmt == 4) { /* a vector command: magnitude@heading (width = the heading's bits) */
@@ -239,6 +245,8 @@ def _fmt(t: Type) -> tuple[int, int, int, int, list[str]]:
         return 1, t.width, 0, (1 << t.width) - 1, []
     if isinstance(t, GradedT) and t.wires:  # printed L:R; read as the raw counts (interface_of)
         return 3, t.frac + 1, 0, (1 << t.width) - 1, []
+    if isinstance(t, ThetaT):  # printed cell/cell/...; read as the raw packed cells
+        return 5, t.cell_bits, 0, (1 << t.width) - 1, []
     if isinstance(t, VectorT):  # printed magnitude@heading; read as the raw value m << 16 | k
         return 4, 16, 0, (1 << 32) - 1, []
     if isinstance(t, IntT) and t.signed:
@@ -256,7 +264,8 @@ def _table(name: str, entries: list[tuple[str, Type]]) -> list[str]:
     for k, (n, t) in enumerate(entries):
         f, w, lo, hi, labels = _fmt(t)
         lab = f"{name}_labels{k}" if labels else "NULL"
-        rows.append(f"    {{{c_string(n)}, {f}, {w}, INT64_C({lo}), INT64_C({hi}), {lab}, {len(labels)}}},")
+        count = t.heads if isinstance(t, ThetaT) else len(labels)  # a pattern's cells
+        rows.append(f"    {{{c_string(n)}, {f}, {w}, INT64_C({lo}), INT64_C({hi}), {lab}, {count}}},")
     o.append(f"static const fmt_t {name}[] = {{\n" + "\n".join(rows or ['    {"", 0, 0, 0, 0, NULL, 0},']) + "\n};")
     return o
 

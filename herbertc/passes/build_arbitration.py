@@ -17,7 +17,7 @@ from ..nodes import KINDS
 from ..suggest import did_you_mean
 from ..source import Span
 from ..namespaces import Ambiguous
-from ..types import BIT, EnumT, GradedT, IntT, TwoWireT, VectorT
+from ..types import BIT, EnumT, GradedT, IntT, ThetaT, TwoWireT, VectorT
 from .check_types import ERR
 from .durations import to_dur
 
@@ -138,7 +138,7 @@ class Builder:
             kind = "lock"
         if isinstance(d_t, GradedT) or isinstance(i_t, GradedT):
             return self.valve(dom, inf, span, hold, lock)
-        if isinstance(d_t, VectorT) or isinstance(i_t, VectorT):
+        if isinstance(d_t, (VectorT, ThetaT)) or isinstance(i_t, (VectorT, ThetaT)):
             return self.fail("E0201", f"vector commands are fused, not suppressed: {_name(dom)} ({d_t}) > "
                              f"{_name(inf)} ({i_t})", span,
                              help="add them with vsum(a, b) (potential fields) or theta(a, b) (theta-space, "
@@ -196,10 +196,13 @@ class Builder:
         if e.func not in ("vsum", "theta"):
             return self.fail("E0201", f"{e.func}() does not take vector commands", e.span,
                              help="vector commands are fused by vsum(a, b) or theta(a, b) (docs/graded.md)")
-        bad = next((a for a in args if not isinstance(a[1], VectorT)), None)
+        want = (VectorT, ThetaT) if e.func == "theta" else VectorT
+        bad = next((a for a in args if not isinstance(a[1], want)), None)
         if bad is not None:
-            return self.fail("E0201", f"{e.func}() fuses vector commands, but {_name(bad)} sends {bad[1]}", e.span,
-                             help="give the actuator a vector type: actuator steer : vector[36]")
+            return self.fail("E0201", f"{e.func}() fuses {'vectors or theta-space patterns' if e.func == 'theta' else 'vector commands'}, "
+                             f"but {_name(bad)} sends {bad[1]}", e.span,
+                             help="give the actuator a vector type (actuator steer : vector[36]) or, for theta(), "
+                                  "a pattern type (theta[12])")
         if len({a[1] for a in args}) != 1:
             return self.fail("E0201", f"{e.func}() fuses vectors over one set of headings, not "
                              + ", ".join(sorted({str(a[1]) for a in args})), e.span,
@@ -249,7 +252,7 @@ class Builder:
                              f"{bad[1]}, which has none", e.span,
                              help="give the actuator a graded type (graded, or graded { left, right }) "
                                   "or switch with `>` (suppression)")
-        if e.func in ("vsum", "theta") or any(isinstance(a[1], VectorT) for a in args):
+        if e.func in ("vsum", "theta") or any(isinstance(a[1], (VectorT, ThetaT)) for a in args):
             return self.vector_call(e, args, hold)
         if e.func in ("suppress", "valve"):
             return self.suppress(args[0], args[1], e.span, hold, lock)

@@ -16,7 +16,7 @@ from ..suggest import did_you_mean
 from ..evaluator import eval_pure
 from .. import graded as G
 from .. import theta as TH
-from ..types import (BIT, BitT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, VectorT,
+from ..types import (BIT, BitT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, ThetaT, TwoWireT, Type, VectorT,
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
 from .context import PassContext
@@ -514,14 +514,63 @@ class Checker:
             e.folded = G.pack(vals[0], vals[1], exp.frac) if f == exp.name else G.make(exp, f, vals[0])
         return exp
 
+    def _pattern_call(self, e: A.Call, exp: Type | None) -> Type:
+        """pattern(c0, .., cN-1): a theta[N] pattern cell by cell; argmax(p), cell(p, j): its readouts."""
+        f = e.func
+        if f == "pattern":
+            if not isinstance(exp, ThetaT):
+                return self.err("E0201", f"pattern(...) makes a theta-space pattern, but this value is "
+                                f"{exp if exp is not None else 'not a pattern'}", e.span,
+                                help="pattern() is a module's output to a theta[N] actuator, whose N fixes the headings")
+            if len(e.args) != exp.heads:
+                return self.err("E0105", f"pattern() of {exp} takes {exp.heads} ratings (one a heading, from "
+                                f"straight ahead counterclockwise), not {len(e.args)}", e.span)
+            vals = []
+            for a in e.args:
+                t = self.check(a)
+                if t is ERR:
+                    return ERR
+                if not isinstance(t, IntT):
+                    return self.err("E0201", f"a heading's rating is an integer count (0..{exp.cmax}), not {t}", a.span)
+                if _lit(t):
+                    a.ty = IntT(t.signed, t.width)
+                if a.folded is not None and not 0 <= a.folded <= exp.cmax:
+                    return self.err("E0203", f"rating {a.folded} is out of range for {exp} (0..{exp.cmax})", a.span,
+                                    help=f"a cell of {exp} has {exp.cell_bits} bits; fewer headings have wider cells")
+                vals.append(a.folded)
+            if all(v is not None for v in vals):
+                e.folded = TH.pack_cells(vals, exp.heads)
+            return exp
+        n = 1 if f == "argmax" else 2
+        if len(e.args) != n:
+            return self.err("E0105", f"{f}() takes {n} argument{'s' if n > 1 else ''}, not {len(e.args)}", e.span)
+        t = self.check(e.args[0])
+        if t is ERR:
+            return ERR
+        if not isinstance(t, ThetaT):
+            return self.err("E0201", f"{f}() reads a theta-space pattern (theta[N]), not {t}", e.args[0].span)
+        if f == "argmax":
+            return IntT(False, 16)
+        tj = self.check(e.args[1])
+        if tj is ERR:
+            return ERR
+        if not isinstance(tj, IntT):
+            return self.err("E0201", f"cell(p, j) takes a heading index j, not {tj}", e.args[1].span)
+        if _lit(tj):
+            e.args[1].ty = IntT(tj.signed, tj.width)
+        return IntT(False, t.cell_bits)
+
     def _vec_call(self, e: A.Call, exp: Type | None) -> Type:
-        """vec(m, k): a vector command, magnitude m (a strength) at heading k of the context's N."""
+        """vec(m, k): a vector command, magnitude m (a strength) at heading k of the context's N;
+        cosine(m, k): the same vector as a theta[N] pattern (the seed's m cos(theta - alpha))."""
+        f = e.func
         if len(e.args) != 2:
-            return self.err("E0105", f"vec() takes 2 arguments (magnitude, heading), not {len(e.args)}", e.span)
-        if not isinstance(exp, VectorT):
-            return self.err("E0201", f"vec(m, k) makes a vector command, but this value is "
-                            f"{exp if exp is not None else 'not a vector'}", e.span,
-                            help="vec() is a module's output to a vector[N] actuator, whose N fixes the headings")
+            return self.err("E0105", f"{f}() takes 2 arguments (magnitude, heading), not {len(e.args)}", e.span)
+        want, what = (VectorT, "vector[N]") if f == "vec" else (ThetaT, "theta[N]")
+        if not isinstance(exp, want):
+            return self.err("E0201", f"{f}(m, k) makes a {'vector command' if f == 'vec' else 'theta-space pattern'}, "
+                            f"but this value is {exp if exp is not None else 'not one'}", e.span,
+                            help=f"{f}() is a module's output to a {what} actuator, whose N fixes the headings")
         tm = self.check(e.args[0], GradedT())
         tk = self.check(e.args[1])
         if ERR in (tm, tk):
@@ -538,7 +587,7 @@ class Checker:
             return self.err("E0203", f"heading {k} is out of range for {exp} (0..{exp.heads - 1})", e.args[1].span,
                             help=f"heading k is 360*k/{exp.heads} degrees counterclockwise from straight ahead")
         if m is not None and k is not None:
-            e.folded = TH.vec(m, k, exp.heads)
+            e.folded = TH.vec(m, k, exp.heads) if f == "vec" else TH.cosine(m, k, exp.heads)
         return exp
 
     def _call(self, e: A.Call, exp: Type | None) -> Type:
@@ -552,8 +601,10 @@ class Checker:
                 exp = owners[0]
         if f in GRADED_CALLS or isinstance(exp, GradedT) and exp.wires and f in (*exp.wires, exp.name):
             return self._graded_call(e, exp)
-        if f == "vec":
+        if f in ("vec", "cosine"):
             return self._vec_call(e, exp)
+        if f in ("pattern", "argmax", "cell"):
+            return self._pattern_call(e, exp)
         cast = parse_int_type(f)
         if cast is not None or (f.startswith("bits") and f[4:].isdigit()):
             if len(e.args) != 1:

@@ -7,7 +7,7 @@ arbitration pass.)
 from __future__ import annotations
 
 from .. import ir
-from ..types import BitT, EnumT, GradedT, IntT, TwoWireT, VectorT
+from ..types import BitT, EnumT, GradedT, IntT, ThetaT, TwoWireT, VectorT
 from .durations import to_dur
 from .context import PassContext
 
@@ -58,7 +58,7 @@ def run(ctx: PassContext) -> None:
             if label == "1" and t.wires:
                 ctx.diags.error("E0206", f"a graded bundle idles at 0 (no bundle active), not 1", span)
             a.idle = t.one if label == "1" and not t.wires else 0
-        elif isinstance(t, VectorT) and label == "0":  # magnitude 0: no vector
+        elif isinstance(t, (VectorT, ThetaT)) and label == "0":  # magnitude 0 / every heading rated 0
             a.idle = 0
         elif isinstance(t, (IntT, BitT)) and label.lstrip("-").isdigit():
             v = int(label)
@@ -77,6 +77,8 @@ def _idle_help(a: ir.Actuator) -> str:
         return f"add `idle stay`, `idle none` (no valid command), `idle {t.wires[0]}`, `idle {t.wires[1]}` or `idle last`"
     if isinstance(t, GradedT):
         return "add `idle 0` (strength 0: no command) or `idle last`"
+    if isinstance(t, ThetaT):
+        return "add `idle 0` (every heading rated 0) or `idle last`"
     if isinstance(t, VectorT):
         return "add `idle 0` (magnitude 0 at heading 0: no vector) or `idle last`"
     return "add `idle VALUE` or `idle last`"

@@ -13,8 +13,8 @@ from .. import ast as A
 from .. import ir
 from ..namespaces import SEP, short
 from ..source import Span
-from ..theta import MAX_HEADS
-from ..types import (BIT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, Unit, VectorT,
+from ..theta import MAX_HEADS, MAX_PATTERN_HEADS
+from ..types import (BIT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, ThetaT, Type, Unit, VectorT,
                      parse_int_type)
 from ..units import dimension, si
 from .context import PassContext
@@ -217,6 +217,14 @@ def resolve_type(ctx: PassContext, te: A.TypeExpr | None, owner: str) -> Type | 
                                  "theta-space node sums N headings a tick (docs/semantics.md, 'Vector fusion')")
             n = min(max(n - n % 4, 4), MAX_HEADS)
         return VectorT(n)
+    if isinstance(te, A.TTheta):
+        n = te.heads
+        if not (4 <= n <= MAX_PATTERN_HEADS and n % 4 == 0):
+            ctx.diags.error("E0202", f"theta[{n}] is out of range: a multiple of 4 headings in 4..{MAX_PATTERN_HEADS}",
+                            te.span, help="a pattern's cells share one 60-bit value: 4 headings of 15 bits, 8 of 7, "
+                                          "12 of 5, 16 and 20 of 3 (docs/semantics.md, 'Vector fusion')")
+            n = min(max(n - n % 4, 4), MAX_PATTERN_HEADS)
+        return ThetaT(n)
     if isinstance(te, A.TRecord):
         fields = []
         names = set()
