@@ -539,7 +539,12 @@ class Gen:
         nm = self.name("act")
         kind = self.pick(["enum", "twowire", "bit", "int", "graded", "vector"])
         a = {"name": nm, "kind": kind, "full": [], "one": {}, "labels": []}
-        if kind == "vector":  # §6.4: potential-field vectors and theta-space
+        if kind == "vector" and self.p(0.5):  # a theta-space pattern (figure 6-6)
+            kind = a["kind"] = "theta"
+            a.update(heads=self.pick([4, 8, 12, 16, 20]))
+            a["type"] = f"theta[{a['heads']}]"
+            idle = self.pick(["0", "last"])
+        elif kind == "vector":  # §6.4: potential-field vectors and theta-space
             a.update(heads=self.pick([4, 8, 12, 16, 36]))
             a["type"] = f"vector[{a['heads']}]"
             idle = self.pick(["0", "last"])
@@ -592,7 +597,25 @@ class Gen:
                     f"else {self.vector_expr(scope, depth - 1, heads)})")
         return f"prev({self.vector_expr(scope, depth - 1, heads)})"
 
+    def pattern_expr(self, scope, depth: int, heads: int) -> str:
+        """A theta[heads] pattern: cosine(strength, heading), pattern(cells...), if, prev."""
+        form = self.i(0, 4) if depth > 0 else self.i(0, 1)
+        if form == 0:
+            k = str(self.i(0, heads - 1)) if self.p(0.3) else f"(u16(abs({self.int_expr(scope, 1)[0]})) % {heads})"
+            return f"cosine({self.strength_expr(scope, max(depth - 1, 0), 15)}, {k})"
+        if form == 1:
+            cmax = (1 << min(15, 60 // heads)) - 1
+            cells = [str(self.i(0, cmax)) if self.p(0.6) else self.int_expr(scope, 1)[0] for _ in range(heads)]
+            return f"pattern({', '.join(cells)})"
+        if form == 2:
+            c = self.bit_expr(scope, depth - 1)[0]
+            return (f"(if {c} then {self.pattern_expr(scope, depth - 1, heads)} "
+                    f"else {self.pattern_expr(scope, depth - 1, heads)})")
+        return f"prev({self.pattern_expr(scope, depth - 1, heads)})"
+
     def output_expr(self, a: dict, scope, wire: str | None) -> str:
+        if a["kind"] == "theta":
+            return self.pattern_expr(scope, self.i(0, 3), a["heads"])
         if a["kind"] == "vector":
             return self.vector_expr(scope, self.i(0, 3), a["heads"])
         if a["kind"] == "graded":
@@ -749,8 +772,8 @@ class Gen:
         if len(full) == 1 and not ones and len(full[0][1]) == 1 and self.p(0.5):
             return None
         hold = f" hold {self.dur()}" if self.p(0.3) else ""
-        if a["kind"] == "vector":
-            return f"{a['name']} <- {self.vector_tree(full)}{hold}"
+        if a["kind"] in ("vector", "theta"):
+            return f"{a['name']} <- {self.vector_tree(full, a['kind'] == 'theta')}{hold}"
         if a["kind"] == "twowire" and self.p(0.3):
             # split bundle: each wire its own network of one-wire modules and wire taps
             w1, w2 = a["wires"]
@@ -768,7 +791,7 @@ class Gen:
             return "\n".join(f"{a['name']}.{w} <- {self.tree(list(order[w]))}{hold}" for w in (w1, w2))
         return self._whole(a, full, ones, hold)
 
-    def vector_tree(self, full) -> str:
+    def vector_tree(self, full, pattern: bool = False) -> str:
         """vsum() / theta() over the modules (an array as one argument standing for all its
         elements), maybe nested; one source alone drives the actuator directly."""
         args: list[str] = []
@@ -785,7 +808,7 @@ class Gen:
                 cut = self.i(2, len(xs) - 2)
                 xs = [build(xs[:cut])] + xs[cut:]
             extra = f", hold {self.dur()}" if self.p(0.3) else ""
-            return f"{self.pick(['vsum', 'theta'])}({', '.join(xs)}{extra})"
+            return f"{'theta' if pattern else self.pick(['vsum', 'theta'])}({', '.join(xs)}{extra})"
         return build(list(self.d(st.permutations(args))))
 
     def _whole(self, a: dict, full, ones, hold: str) -> str:
@@ -886,7 +909,7 @@ def _subsystem(g: Gen, header: list[str]) -> Part:
         stmt = g.arbitration(a, full[a["name"]])
         if stmt:
             arbs.append(stmt)
-        if a["kind"] != "vector" and (stmt is None or stmt.startswith(f"{a['name']} <- ")):  # vectors: no `<+`
+        if a["kind"] not in ("vector", "theta") and (stmt is None or stmt.startswith(f"{a['name']} <- ")):  # vectors: no `<+`
             chains[a["name"]] = (a, [e for _, el in full[a["name"]] for e in el]
                                  + [nm for w in a["one"].values() for nm in w])
     for a in acts:  # a node tap `ACT@M`, read directly by a module of its own actuator (nobody reads
@@ -929,6 +952,8 @@ def _tap_read(g: Gen, a: dict, read: str) -> str:
         return f"strength({read}) > 0.5" if a["dual"] else f"{read} >= 0.25"
     if a["kind"] == "vector":
         return f"({read}).mag >= 0.25" if "@" in read else f"{read}.mag >= 0.25"
+    if a["kind"] == "theta":
+        return f"argmax({read}) == {g.i(0, a['heads'] - 1)}" if g.p(0.5) else f"cell({read}, {g.i(-1, a['heads'])}) > 2"
     return f"{read} != {max(0, a['t'].lo)}"
 
 

@@ -36,6 +36,7 @@ from herbertc.interface_of import interface
 from herbertc.lower import lower
 from herbertc.runtime.backends import make_controller
 from herbertc.runtime.stimulus import fields_of, load_stimulus
+from herbertc.types import ThetaT
 from helpers import campaign
 from strategies import HAVE_CC, REPO, Case, cases, compile_text, csv_text, first_difference
 
@@ -270,17 +271,20 @@ def test_composed_cases_are_generated(case: Case):
 
 @pytest.mark.parametrize("kind, call", [("valve", " > "), ("vinhibit", "inhibit("), ("cluster", "augment("),
                                         ("peak", "mode peak"), ("oversampled", "oversample "),
-                                        ("vsum", "vsum("), ("theta", "theta(")])
+                                        ("vsum", "vsum("), ("theta", "theta("), ("pattern", "theta[")])
 def test_graded_networks_are_generated(kind, call):
     """The campaign covers graded arbitration (§6.4): each graded node kind (valves, clusters,
     vector fusion, theta-space) and the peak mode memory appear in some random circuit the
     strategy writes (and that circuit compiles)."""
     def has(case: Case) -> bool:
-        if ("graded" not in case.src and "vector[" not in case.src) or call not in case.src:  # cheap filter
+        if ("graded" not in case.src and "vector[" not in case.src and "theta[" not in case.src) \
+                or call not in case.src:  # cheap filter before compiling
             return False
         circuit = compile_text(case.source("rnd"), "rnd.hb", case.files)
         if kind == "oversampled":
             return any(n.kind == "cluster" and n.oversample > 1 for n in circuit.nodes.values())
+        if kind == "pattern":  # theta() summing theta[N] patterns pointwise (figure 6-6)
+            return any(n.kind == "theta" and isinstance(n.type, ThetaT) for n in circuit.nodes.values())
         return any(n.kind == kind for n in circuit.nodes.values()) or \
             any(m.kind == kind for m in circuit.monostables.values())
     find(cases(50), has, settings=settings(max_examples=2000, database=None, deadline=None, phases=[Phase.generate],
