@@ -44,3 +44,156 @@ def test_a_non_cosine_pattern_is_not_a_vector_sum():
     _, a3 = vector_sum((1.0, 1.0), (0.9, 3.0), (0.5, 2.0))
     assert _angle_gap(at, 1.0) < 0.2 or _angle_gap(at, 3.0) < 0.2  # one of the lobes
     assert _angle_gap(at, a3) > 0.3  # not the resultant's heading
+
+
+# ---------------------------------------------------------------- the node kinds, compiled (every backend)
+from helpers import compile_text, run  # noqa: E402
+
+from herbertc import theta as TH  # noqa: E402
+
+HEADS = 72  # vector[72]: a heading every 5 degrees
+FUSE = f"""
+circuit fuse
+clock 10 Hz
+sensor m1 : u16
+sensor k1 : u8
+sensor m2 : u16
+sensor k2 : u8
+actuator vs : vector[{HEADS}] idle 0
+actuator th : vector[{HEADS}] idle 0
+actuator pat : theta[12] idle 0
+actuator peak : u8 idle 0
+module one -> vs, th, pat {{
+  output vs = vec(frac(m1, 65535), k1)
+  output th = vec(frac(m1, 65535), k1)
+  output pat = cosine(frac(m1, 131070), k1)
+}}
+module two -> vs, th, pat {{
+  output vs = vec(frac(m2, 65535), k2)
+  output th = vec(frac(m2, 65535), k2)
+  output pat = cosine(frac(m2, 131070), k2)
+}}
+vs <- vsum(one, two)
+th <- theta(one, two)
+pat <- theta(one, two)
+module read -> peak {{
+  output u8(argmax(pat))
+}}
+"""
+
+
+def _pairs(n: int, heads: int):
+    """Seeded random pairs of (magnitude count of 65535, heading index), not nearly cancelling."""
+    rng = np.random.default_rng([2026, 613, heads])
+    out = []
+    while len(out) < n:
+        m1, m2 = (int(x) for x in rng.integers(3000, 65536, 2))
+        k1, k2 = (int(x) for x in rng.integers(0, heads, 2))
+        if abs(math.cos(math.pi * (k1 - k2) / heads)) < 0.1:  # nearly opposite: no clear resultant
+            continue
+        out.append((m1, k1, m2, k2))
+    return out
+
+
+def test_figure_6_7_through_the_compiled_nodes(backend):
+    """Figure 6-7 on every backend: the theta-space sum of two cosine-encoded vectors peaks
+    at the vector sum (within half a heading plus the table's rounding), its height the
+    resultant's length; vsum's x/y resultant agrees; and every value is the reference's bit
+    for bit (herbertc/theta.py)."""
+    c = compile_text(FUSE)
+    pairs = _pairs(150, HEADS)
+    r = run(c, [dict(m1=a, k1=b, m2=d, k2=e) for a, b, d, e in pairs], backend)
+    step = 2 * math.pi / HEADS
+    for t, (m1, k1, m2, k2) in enumerate(pairs):
+        s1, s2 = TH.vec((m1 << 15) // 65535, k1, HEADS), TH.vec((m2 << 15) // 65535, k2, HEADS)
+        mag, ang = vector_sum((m1 / 65535, k1 * step), (m2 / 65535, k2 * step))
+        vs, th = r.raw("vs", t), r.raw("th", t)
+        assert vs == TH.vsum([s1, s2], HEADS) and th == TH.theta([s1, s2], HEADS)
+        for v in (vs, th):
+            m, k = TH.unpack(v)
+            assert _angle_gap(k * step, ang) <= step / 2 + 2e-3, (t, pairs[t], v)
+            assert abs(m / TH.ONE - min(mag, 1.0)) <= min(mag, 1.0) * (1 - math.cos(step / 2)) + 2e-3, (t, m, mag)
+        # the pattern: theta[12], magnitudes halved so the sum stays below a cell's full count
+        pat = r.raw("pat", t)
+        p1 = TH.cosine((m1 << 15) // 131070, k1, 12)
+        p2 = TH.cosine((m2 << 15) // 131070, k2, 12)
+        assert pat == TH.tsum([p1, p2], 12)
+        assert r.raw("peak", t) == TH.argmax(pat, 12)
+
+
+@pytest.mark.parametrize("n, nearest", [(8, 0.9), (12, 0.75)])
+def test_figure_6_7_pattern_peak_is_the_vector_sum_heading(n, nearest):
+    """A theta[N] pattern's arg-max is within one heading of the vector sum, and on the
+    nearest heading for most pairs: the cells' rounding (7 bits at N = 8, 5 at N = 12) moves
+    it one heading when the resultant falls near midway.  Magnitudes 1/4..1/2, so two
+    cosines never saturate a cell.  docs/graded.md quotes these counts."""
+    rng = np.random.default_rng([2026, 614, 0])
+    step = 2 * math.pi / n
+    total = near = 0
+    for _ in range(300):
+        m1, m2 = (int(x) for x in rng.integers(TH.ONE // 4, TH.ONE // 2, 2))
+        k1, k2 = (int(x) for x in rng.integers(0, n, 2))
+        if abs(math.cos(math.pi * (k1 - k2) / n)) < 0.3:  # nearly opposite: no clear resultant
+            continue
+        j = TH.argmax(TH.tsum([TH.cosine(m1, k1, n), TH.cosine(m2, k2, n)], n), n)
+        _, ang = vector_sum((m1, k1 * step), (m2, k2 * step))
+        gap = _angle_gap(j * step, ang)
+        assert gap <= 1.5 * step, (m1, k1, m2, k2, j)
+        total += 1
+        near += gap <= step / 2 + 1e-9
+    assert near >= nearest * total, (near, total)
+
+
+FENCE = """
+circuit fence
+clock 10 Hz
+sensor goal_k : u8
+actuator heading : theta[12] idle 0
+actuator pull : vector[12] idle 0
+module goal -> heading, pull {
+  output heading = cosine(0.4, goal_k)
+  output pull = vec(0.4, goal_k)
+}
+module fence -> heading, pull {             # figure 6-6: around the fence's left or its right end
+  output heading = pattern(0, 2, 20, 4, 0, 0, 0, 0, 0, 4, 18, 2)
+  output pull = vec(0.6, 0)                 # as one vector: the two lobes' sum points straight ahead
+}
+heading <- theta(goal, fence)
+pull <- vsum(goal, fence)
+"""
+
+
+def test_figure_6_6_a_fence_keeps_its_secondary_choice(backend):
+    """Figure 6-6 on every backend: a two-lobed fence pattern (detour left at heading 2 or
+    right at heading 10) plus a goal cosine behind the fence's right end: theta-space picks
+    a lobe (the right one, which the goal favours), where the vector version of the same
+    preferences (the lobes' resultant, straight ahead) walks into the fence."""
+    c = compile_text(FENCE)
+    r = run(c, [dict(goal_k=11)] * 3, backend)
+    pat = r.raw("heading", 2)
+    assert TH.argmax(pat, 12) == 10
+    assert TH.unpack(r.raw("pull", 2))[1] in (0, 11)  # the resultant: between straight ahead and the goal
+    r = run(c, [dict(goal_k=1)] * 3, backend)
+    assert TH.argmax(r.raw("heading", 2), 12) == 2  # the goal on the left: the left lobe
+
+
+def test_table_is_exact_and_symmetric():
+    """COS_N is round(2**15 cos(2 pi k / N)) from 50-digit arithmetic: against libm to a
+    count, exactly symmetric, and sin (a quarter turn on) is the table's own."""
+    for n in (4, 8, 12, 16, 36, 72, 360):
+        t = TH.cos_table(n)
+        assert t[0] == TH.ONE and t[n // 4] == 0 and t[n // 2] == -TH.ONE
+        for k in range(n):
+            assert abs(t[k] - TH.ONE * math.cos(2 * math.pi * k / n)) <= 0.5 + 1e-6
+            assert t[k] == t[(n - k) % n] and t[(n // 2 - k) % n] == -t[k]
+            assert TH.sin_(k, n) == t[(k - n // 4) % n]
+
+
+def test_ties_pick_the_lowest_heading():
+    """arg-max tie-breaking (docs/semantics.md): the first heading of the maximum."""
+    flat = TH.pack_cells([5] * 8, 8)
+    assert TH.argmax(flat, 8) == 0
+    assert TH.argmax(TH.pack_cells([0, 3, 7, 7, 1, 7, 0, 0], 8), 8) == 2
+    # two equal opposite vectors cancel: every projection is 0, heading 0, magnitude 0
+    a, b = TH.vec(1000, 2, 8), TH.vec(1000, 6, 8)
+    assert TH.vsum([a, b], 8) == TH.pack(0, 0)
