@@ -936,4 +936,9 @@ def _command_help(t: Type) -> str | None:
     if isinstance(t, GradedT):
         return (f"{t} commands are {t.wires[0]}(s) and {t.wires[1]}(s), s a strength" if t.wires else
                 "a strength is a fraction 0..1 (0.25, frac(a, b))")
+    if isinstance(t, VectorT):
+        return f"{t} commands are vec(m, k): magnitude m (a strength) at heading k of {t.heads}"
+    if isinstance(t, ThetaT):
+        return (f"{t} commands are patterns over {t.heads} headings: cosine(m, k), or pattern() of {t.heads} "
+                f"ratings 0..{t.cmax}")
     return None
