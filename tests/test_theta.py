@@ -197,3 +197,54 @@ def test_ties_pick_the_lowest_heading():
     # two equal opposite vectors cancel: every projection is 0, heading 0, magnitude 0
     a, b = TH.vec(1000, 2, 8), TH.vec(1000, 6, 8)
     assert TH.vsum([a, b], 8) == TH.pack(0, 0)
+
+
+# ---------------------------------------------------------------- driving the base (not in the seed)
+def test_vector_and_pattern_drives_decode_the_heading():
+    """A vector[N] or theta[N] actuator bound to base.rotate turns toward its heading: left
+    up to half a turn, right beyond, full rate from a quarter turn; no vector, no turn."""
+    from herbertc.runtime.binding import VectorDrive
+    v = VectorDrive(16, 1)
+    assert v.rate(TH.pack(TH.ONE, 0)) == 0.0
+    assert v.rate(TH.pack(TH.ONE, 2)) == 0.5  # 45 degrees left: half rate
+    assert v.rate(TH.pack(100, 4)) == 1.0 and v.rate(TH.pack(TH.ONE, 8)) == 1.0  # a quarter turn, behind
+    assert v.rate(TH.pack(TH.ONE, 15)) == -0.25  # 22.5 degrees right
+    assert v.rate(TH.pack(0, 4)) == 0.0  # magnitude 0
+    p = VectorDrive(8, 1, pattern=True)
+    assert p.rate(TH.pack_cells([0, 0, 0, 0, 0, 0, 0, 9], 8)) == -0.5  # heading 7 of 8: 45 degrees right
+    assert p.rate(0) == 0.0
+
+
+def test_binding_a_vector_to_a_device_without_a_rate_is_a_clear_error():
+    from herbertc.runtime.binding import Binding, BindingError, bind
+    from herbertc.runtime.interface import CircuitInterface, Port, PortType
+    from herbertc.world.office import OfficeWorld
+    from herbertc.world.robot import HERBERT, load_robot
+    from herbertc.world.scenario import load_scenario
+    from pathlib import Path
+    door = Path(__file__).resolve().parent.parent / "world" / "scenarios" / "door.toml"
+    devices = OfficeWorld(load_scenario(door, 1), load_robot(HERBERT), 200.0).devices()
+    for kind in ("vector", "theta"):
+        iface = CircuitInterface("c", 20.0, (), (Port("steer", PortType(kind, 32, (), heads=8)),))
+        with pytest.raises(BindingError) as e:
+            bind(Binding.from_mapping({}, {"steer": "base.translate"}), iface, devices)
+        assert "does not take a turn rate" in str(e.value)
+        b = bind(Binding.from_mapping({}, {"steer": "base.rotate"}), iface, devices)
+        assert b.actuators[0].graded.heads == 8
+
+
+def test_a_theta_pattern_steers_the_base(backend):
+    """A theta[8] pattern bound to base.rotate: its arg-max heading 2 (90 degrees left)
+    turns the robot counterclockwise at the full turn speed."""
+    from pathlib import Path
+    from herbertc.runtime.cosim import run as world
+    from herbertc.runtime.world_run import WorldController
+    from herbertc.world.base import BaseSpec
+    from herbertc.world.scenario import load_scenario
+    door = Path(__file__).resolve().parent.parent / "world" / "scenarios" / "door.toml"
+    c = compile_text("circuit spin\nclock 20 Hz\nactuator steer : theta[8] idle 0\n"
+                     "module spin -> steer {\n  output pattern(0, 3, 90, 3, 0, 0, 0, 0)\n}\n")
+    r = world(load_scenario(door, 1), WorldController(c, backend, set()), duration=3.0, progress=False)
+    w = np.array(r.column("turn_dps"))[-20:]
+    assert np.allclose(w, math.degrees(BaseSpec().turn_speed), atol=0.05)
+    assert set(r.column("cmd_steer")) == {"+1.0000"}
