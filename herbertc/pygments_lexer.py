@@ -14,7 +14,7 @@ CLAUSES = ("when", "output", "packets", "every", "phase", "once", "for", "set", 
            "retrig", "pulse", "peak", "oversample", "idle", "expire", "unit", "hold", "lock", "in", "if", "then", "else", "above", "below", "as",
            "levels", "modules")
 WORD_OPS = ("and", "or", "not")
-TYPES = ("bits", "enum", "twowire", "record", "bit", "graded")
+TYPES = ("bits", "enum", "twowire", "record", "bit", "graded", "vector", "theta")
 BUILTINS = ("held", "rise", "fall", "count", "any", "all", "rotl", "rotr", "shl", "shr", "grow", "erode",
             "first", "min", "max", "abs", "prev", "updated", "frac", "strength")
 UNITS = r"(?:ms|min|s|Hz|in|ft|cm|mm|m|deg|rad)"

@@ -290,10 +290,11 @@ def _text(e: A.Expr) -> str:
 
 def _sensor(ctx: PassContext, d: A.SensorDecl) -> None:
     t = resolve_type(ctx, d.type_expr, d.name)
-    if isinstance(t, (EnumT, TwoWireT, GradedT)):
+    if isinstance(t, (EnumT, TwoWireT, GradedT, VectorT, ThetaT)):
         ctx.diags.error("E0201", f"sensor '{d.name}' cannot have type {t}; sensors are bits, integers, bit vectors or records",
                         d.type_expr.span, help="a sensor reads counts: make a strength with frac(x, FULL_SCALE)"
-                        if isinstance(t, GradedT) else None)
+                        if isinstance(t, GradedT) else "a sensor reads counts: make a command with vec(m, k) or "
+                        "cosine(m, k) in a module" if isinstance(t, (VectorT, ThetaT)) else None)
     s = ir.Sensor(d.name, d.span, t)
     if d.rate is not None:
         if d.rate.unit != "Hz" or d.rate.value <= 0:
