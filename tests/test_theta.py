@@ -248,3 +248,20 @@ def test_a_theta_pattern_steers_the_base(backend):
     w = np.array(r.column("turn_dps"))[-20:]
     assert np.allclose(w, math.degrees(BaseSpec().turn_speed), atol=0.05)
     assert set(r.column("cmd_steer")) == {"+1.0000"}
+
+
+def test_diff_and_fmt_see_vector_and_pattern_changes():
+    """`herbertc diff` names a vsum turned theta and a changed pattern; `herbertc fmt` puts a
+    messy vector circuit in the canonical layout, which checks to the same circuit."""
+    from pathlib import Path
+    from herbertc.fmt import format_text
+    from herbertc.semdiff import diff_circuits
+    sample = (Path(__file__).resolve().parent / "golden" / "samples" / "theta.hb").read_text()
+    edited = sample.replace("vsum(wall[0], wall[1])", "theta(wall[0], wall[1])").replace(
+        "pattern(0, 2, 20, 4", "pattern(0, 2, 25, 4")
+    changes = [str(ch) for ch in diff_circuits(compile_text(sample), compile_text(edited))]
+    assert any("VS(" in ch and "TH(" in ch for ch in changes), changes
+    assert any("fence" in ch and "25" in ch for ch in changes), changes
+    messy = sample.replace("actuator pull : vector[36] idle 0", "actuator   pull:vector [ 36 ]idle 0").replace(
+        "output pattern(0, 2, 20, 4,", "output pattern( 0,2,20 ,4,")
+    assert messy != sample and format_text(messy) == sample
