@@ -605,7 +605,12 @@ class Gen:
             return f"cosine({self.strength_expr(scope, max(depth - 1, 0), 15)}, {k})"
         if form == 1:
             cmax = (1 << min(15, 60 // heads)) - 1
-            cells = [str(self.i(0, cmax)) if self.p(0.6) else self.int_expr(scope, 1)[0] for _ in range(heads)]
+            def rating() -> str:  # in 0..cmax when it folds to a constant (E0203 otherwise); clamped at run time
+                if self.p(0.6):
+                    return str(self.i(0, cmax))
+                e = f"u16(abs({self.int_expr(scope, 1)[0]}))"
+                return f"min({e}, {cmax})" if self.p(0.5) else f"({e} % {cmax + 1})"
+            cells = [rating() for _ in range(heads)]
             return f"pattern({', '.join(cells)})"
         if form == 2:
             c = self.bit_expr(scope, depth - 1)[0]

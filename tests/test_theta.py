@@ -265,3 +265,16 @@ def test_diff_and_fmt_see_vector_and_pattern_changes():
     messy = sample.replace("actuator pull : vector[36] idle 0", "actuator   pull:vector [ 36 ]idle 0").replace(
         "output pattern(0, 2, 20, 4,", "output pattern( 0,2,20 ,4,")
     assert messy != sample and format_text(messy) == sample
+
+
+def test_pattern_ratings_clamp_at_run_time(backend):
+    """pattern() clamps a rating into 0..CMAX (a sensor's 200 is 31 in theta[12]; a negative
+    one 0); cell() outside 0..N-1 reads 0."""
+    c = compile_text("circuit clampp\nclock 10 Hz\nsensor a : u8\nsensor b : s8\nsensor j : s8\n"
+                     "actuator p : theta[12] idle 0\nactuator c : u8 idle 0\n"
+                     "module m -> p { output pattern(a, b, 3, 0, 0, 0, 0, 0, 0, 0, 0, a) }\n"
+                     "module r -> c { output u8(cell(p, j)) }\n")
+    r = run(c, [dict(a=200, b=-5, j=0), dict(a=7, b=40, j=1), dict(a=9, b=2, j=12), dict(a=9, b=2, j=-1)], backend)
+    assert TH.cells(r.raw("p", 0), 12)[:3] == [31, 0, 3] and TH.cells(r.raw("p", 0), 12)[11] == 31
+    assert TH.cells(r.raw("p", 1), 12)[:2] == [7, 31]
+    assert [r.raw("c", t) for t in range(4)] == [31, 31, 0, 0]
