@@ -527,11 +527,7 @@ class Gen:
             return f"{wires[form]}({s()})"
         if form == 2:
             return f"{tn}({s()}, {s()})"
-        if form == 3:
-            c = self.bit_expr(scope, depth - 1)[0]
-            return (f"(if {c} then {self.dual_expr(scope, depth - 1, tn, wires, n)} "
-                    f"else {self.dual_expr(scope, depth - 1, tn, wires, n)})")
-        return f"prev({self.dual_expr(scope, depth - 1, tn, wires, n)})"
+        return self.if_or_prev(scope, depth, form == 3, lambda: self.dual_expr(scope, depth - 1, tn, wires, n))
 
     duals: dict = {}  # resolution -> [(type name, bundles)] of the graded dual types declared so far
 
@@ -585,44 +581,33 @@ class Gen:
         self.lines.append(f"actuator {nm} : {a['type']}{opts}")
         return a
 
-    def vector_expr(self, scope, depth: int, heads: int) -> str:
-        """A vector[heads] command: vec(strength, heading) (the heading kept in 0..N-1 when it folds), if, prev."""
-        form = self.i(0, 3) if depth > 0 else 0
-        if form <= 1:
+    def fused_expr(self, scope, depth: int, kind: str, heads: int) -> str:
+        """A vector[heads] command (vec) or a theta[heads] pattern (cosine, pattern), if, prev;
+        a heading or a rating that folds to a constant stays in range (E0203 otherwise)."""
+        form = self.i(0, 3) if depth > 0 else self.i(0, 1)
+        if form == 0 or form == 1 and kind == "vector":
             k = str(self.i(0, heads - 1)) if self.p(0.3) else f"(u16(abs({self.int_expr(scope, 1)[0]})) % {heads})"
-            return f"vec({self.strength_expr(scope, max(depth - 1, 0), 15)}, {k})"
-        if form == 2:
-            c = self.bit_expr(scope, depth - 1)[0]
-            return (f"(if {c} then {self.vector_expr(scope, depth - 1, heads)} "
-                    f"else {self.vector_expr(scope, depth - 1, heads)})")
-        return f"prev({self.vector_expr(scope, depth - 1, heads)})"
-
-    def pattern_expr(self, scope, depth: int, heads: int) -> str:
-        """A theta[heads] pattern: cosine(strength, heading), pattern(cells...), if, prev."""
-        form = self.i(0, 4) if depth > 0 else self.i(0, 1)
-        if form == 0:
-            k = str(self.i(0, heads - 1)) if self.p(0.3) else f"(u16(abs({self.int_expr(scope, 1)[0]})) % {heads})"
-            return f"cosine({self.strength_expr(scope, max(depth - 1, 0), 15)}, {k})"
+            return f"{'vec' if kind == 'vector' else 'cosine'}({self.strength_expr(scope, max(depth - 1, 0), 15)}, {k})"
         if form == 1:
             cmax = (1 << min(15, 60 // heads)) - 1
-            def rating() -> str:  # in 0..cmax when it folds to a constant (E0203 otherwise); clamped at run time
+
+            def rating() -> str:  # clamped at run time
                 if self.p(0.6):
                     return str(self.i(0, cmax))
                 e = f"u16(abs({self.int_expr(scope, 1)[0]}))"
                 return f"min({e}, {cmax})" if self.p(0.5) else f"({e} % {cmax + 1})"
-            cells = [rating() for _ in range(heads)]
-            return f"pattern({', '.join(cells)})"
-        if form == 2:
-            c = self.bit_expr(scope, depth - 1)[0]
-            return (f"(if {c} then {self.pattern_expr(scope, depth - 1, heads)} "
-                    f"else {self.pattern_expr(scope, depth - 1, heads)})")
-        return f"prev({self.pattern_expr(scope, depth - 1, heads)})"
+            return f"pattern({', '.join(rating() for _ in range(heads))})"
+        return self.if_or_prev(scope, depth, form == 2, lambda: self.fused_expr(scope, depth - 1, kind, heads))
+
+    def if_or_prev(self, scope, depth: int, branch: bool, again) -> str:
+        """`(if c then X else Y)` or `prev(X)`, X and Y drawn by `again()`."""
+        if branch:
+            return f"(if {self.bit_expr(scope, depth - 1)[0]} then {again()} else {again()})"
+        return f"prev({again()})"
 
     def output_expr(self, a: dict, scope, wire: str | None) -> str:
-        if a["kind"] == "theta":
-            return self.pattern_expr(scope, self.i(0, 3), a["heads"])
-        if a["kind"] == "vector":
-            return self.vector_expr(scope, self.i(0, 3), a["heads"])
+        if a["kind"] in ("vector", "theta"):
+            return self.fused_expr(scope, self.i(0, 3), a["kind"], a["heads"])
         if a["kind"] == "graded":
             if a["dual"]:
                 return self.dual_expr(scope, self.i(0, 3), a["type"], a["wires"], a["n"])
