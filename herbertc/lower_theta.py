@@ -112,7 +112,7 @@ def cosine(m: Expr, k: Expr, t: ThetaT) -> Expr:
     n = t.heads
     m = LG.clamp(m, FRAC)
     kk = call("umod", k, Const(n))
-    cs = []
+    cs: list[Expr] = []
     for j in range(n):
         idx = call("umod", Wrap(False, 17, Bin("-", Const(j + n), kk)), Const(n))
         lift = Wrap(False, 18, Bin("+", Const(ONE), tcos(idx, n)))
@@ -135,7 +135,7 @@ def tsum(views, types, t: ThetaT, let) -> tuple[Expr, Expr]:
     """Each cell the inputs' cells added, saturating at CMAX."""
     held = [let("held", _held(v)) for v in views]
     g = _grow(len(views))
-    cs = []
+    cs: list[Expr] = []
     for j in range(t.heads):
         acc: Expr = C0
         for h in held:
@@ -148,12 +148,13 @@ def theta(views, types, t, let, k: int = 1) -> tuple[Expr, Expr]:
     if isinstance(t, ThetaT):
         return tsum(views, types, t, let)
     n, g = t.heads, _grow(len(views))
-    ms, ks = [], []
+    ms: list[Expr] = []
+    ks: list[Expr] = []
     for view in views:
         h = let("held", _held(view))
         ms.append(let("m", mag(h)))
         ks.append(let("k", heading(h)))
-    pattern = []
+    pattern: list[Expr] = []
     for j in range(n):
         acc: Expr = C0
         for m, kk in zip(ms, ks):  # m COS[(j - k) mod N]

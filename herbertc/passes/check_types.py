@@ -538,8 +538,9 @@ class Checker:
                     return self.err("E0203", f"rating {a.folded} is out of range for {exp} (0..{exp.cmax})", a.span,
                                     help=f"a cell of {exp} has {exp.cell_bits} bits; fewer headings have wider cells")
                 vals.append(a.folded)
-            if all(v is not None for v in vals):
-                e.folded = TH.pack_cells(vals, exp.heads)
+            known = [v for v in vals if v is not None]
+            if len(known) == len(vals):
+                e.folded = TH.pack_cells(known, exp.heads)
             return exp
         n = 1 if f == "argmax" else 2
         if len(e.args) != n:
