@@ -49,5 +49,5 @@ def run(ctx: PassContext) -> None:
             ctx.diags.error(
                 "E0411", f"actuator '{a.name}': its arbitration mixes so many modules that the winner wire would "
                 f"need {shown} labels (at most {MAX_WINNER_LABELS:,})", a.decl.name_span,
-                help="each mixing node (augment, a graded valve or cluster) multiplies the labels by its ports': "
+                help="each mixing node (augment, a graded valve or cluster, vsum, theta) multiplies the labels by its ports': "
                      "split the chain, or let switched suppressors pick between groups")
