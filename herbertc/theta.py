@@ -1,6 +1,7 @@
 """Vector fusion and theta-space summation (TR 1151 §6.4, figures 6-5 .. 6-7): the
-reference meaning of the `vector[N]` value and of the vsum / theta / turn nodes, bit for
-bit, plus the float helpers tests/test_theta.py checks the seed's proof with.
+reference meaning of the `vector[N]` and `theta[N]` values and of the vsum / theta nodes,
+bit for bit, the turn a vector or pattern makes of base.rotate (runtime/binding.py), plus
+the float helpers tests/test_theta.py checks the seed's proof with.
 
 A vector command (magnitude m, heading k) is m, a strength in counts of ONE = 2**15
 (graded), and k, one of N headings 2 pi k / N counterclockwise from straight ahead
@@ -8,6 +9,7 @@ A vector command (magnitude m, heading k) is m, a strength in counts of ONE = 2*
 floats, and cos / sin come from one fixed-point table, COS_N[k] = round(ONE cos(2 pi k / N))
 computed exactly (decimal arithmetic to 50 digits, not libm) so every backend uses the
 same integers; sin is the table a quarter turn on: SIN_N[k] = COS_N[(k - N/4) mod N].
+A theta[N] pattern packs N unsigned cells of min(15, 60 // N) bits, heading 0 lowest.
 docs/semantics.md, "Vector fusion and theta-space" is the same text as a table; the
 generated code is lowered independently (lower_theta.py) and the differential tests hold
 the two to each other.
