@@ -531,6 +531,11 @@ def add_to_chain(ctx: PassContext, stmt: A.Arbitration, wired: dict, named: dict
     if below_bottom:  # `below Y` where Y is the last of the chain: Y keeps its place over NEW
         made = b.suppress(old_src, new, stmt.span, None, None)
     elif kind == "inhibitor":
+        if isinstance(old.type, (VectorT, ThetaT)):
+            ctx.diags.error("E0201", f"vector commands and theta-space patterns are fused, not inhibited: {key} "
+                            f"carries {old.type}", stmt.span,
+                            help="write the fusion in one statement: ACT <- vsum(a, b) or theta(a, b)")
+            return
         if new[1] != old.type:
             ctx.diags.error("E0201", f"cannot inhibit {old.type} with {new[1]}", stmt.span)
             return
