@@ -130,9 +130,18 @@ level Park {
   # HOME: the hand has stopped away from home: retract along one of the four main
   # diagonals, for up to about a minute.  TR 1151's flaw kept: no satisfaction clause,
   # so the monostable is never reset and a parked hand is held at home until it expires.
+  # "The decision to retract is based on the special motion predicate which is updated
+  # every 5 seconds or so ... After a valid stop is detected": the stop is detected when
+  # an update finds the hand stopped (`update = 1`: the predicate's rise).  Read as a
+  # level (`update = 0`), a predicate still true from the hours the arm was parked
+  # counted as a stop the moment ENGARDE lifted the hand out of its home zone, and HOME
+  # took the arm back and held it for a minute: 6 of 34 ENGARDE starts in eight collect
+  # trials (docs/creature.md; the grope experiment starts with no evidence and so never
+  # met it).  On the update: 0 of 30.
   module home -> arm {
     param allow = 60 s
-    mode retrig for allow set when arm_stopped and not at_home
+    param update : u8 = 1
+    mode retrig for allow set when (if update == 1 then rise(arm_stopped) else arm_stopped) and not at_home
     when mode
     output if at_home then stop else if beyond_home then (if above_home then down_in else up_in)
         else (if above_home then down_out else up_out)
@@ -145,7 +154,8 @@ level Path {
   # and HOME finishes the retraction
   module hoist -> arm {
     param allow = 60 s
-    mode retrig for allow set when arm_stopped and not at_home
+    param update : u8 = 1  # as HOME's
+    mode retrig for allow set when (if update == 1 then rise(arm_stopped) else arm_stopped) and not at_home
     when mode and not behind_space
     output if above_space then in else up
   }
