@@ -135,7 +135,7 @@ level Park {
   # an update finds the hand stopped (`update = 1`: the predicate's rise).  Read as a
   # level (`update = 0`), a predicate still true from the hours the arm was parked
   # counted as a stop the moment ENGARDE lifted the hand out of its home zone, and HOME
-  # took the arm back and held it for a minute: 17 of 47 ENGARDE starts in eight collect
+  # took the arm back and held it for a minute: 6 of 34 ENGARDE starts in eight collect
   # trials (docs/creature.md; the grope experiment starts with no evidence and so never
   # met it).  On the update: 0 of 30.
   module home -> arm {
