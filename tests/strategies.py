@@ -116,6 +116,7 @@ from hypothesis import strategies as st  # noqa: E402
 HB_KEYWORDS = set("""circuit clock import const param type sensor actuator signal monostable level module when
 output mode let packets every phase once if then else and or not true false for set clear refractory retrig pulse
 hold lock idle expire unit bits enum twowire record in stay none last suppress inhibit augment andnot
+graded vector peak oversample
 held rise fall count any all rotl rotr shl shr grow erode first min max abs m s ms min Hz ft cm mm deg rad""".split())
 # Names that stress mangling: C keywords and library names, case twins, `_` twins, a very long name.
 ODD_NAMES = ["int", "while", "static", "return", "main", "NULL", "errno", "INT64_MAX", "strlen", "a", "A",
@@ -526,19 +527,24 @@ class Gen:
             return f"{wires[form]}({s()})"
         if form == 2:
             return f"{tn}({s()}, {s()})"
-        if form == 3:
-            c = self.bit_expr(scope, depth - 1)[0]
-            return (f"(if {c} then {self.dual_expr(scope, depth - 1, tn, wires, n)} "
-                    f"else {self.dual_expr(scope, depth - 1, tn, wires, n)})")
-        return f"prev({self.dual_expr(scope, depth - 1, tn, wires, n)})"
+        return self.if_or_prev(scope, depth, form == 3, lambda: self.dual_expr(scope, depth - 1, tn, wires, n))
 
     duals: dict = {}  # resolution -> [(type name, bundles)] of the graded dual types declared so far
 
     def actuator(self) -> dict:
         nm = self.name("act")
-        kind = self.pick(["enum", "twowire", "bit", "int", "graded"])
+        kind = self.pick(["enum", "twowire", "bit", "int", "graded", "vector"])
         a = {"name": nm, "kind": kind, "full": [], "one": {}, "labels": []}
-        if kind == "graded":
+        if kind == "vector" and self.p(0.5):  # a theta-space pattern (figure 6-6)
+            kind = a["kind"] = "theta"
+            a.update(heads=self.pick([4, 8, 12, 16, 20]))
+            a["type"] = f"theta[{a['heads']}]"
+            idle = self.pick(["0", "last"])
+        elif kind == "vector":  # §6.4: potential-field vectors and theta-space
+            a.update(heads=self.pick([4, 8, 12, 16, 36]))
+            a["type"] = f"vector[{a['heads']}]"
+            idle = self.pick(["0", "last"])
+        elif kind == "graded":
             n = self.pick([1, 4, 8, 15, 15])
             a["n"] = n
             if self.p(0.6):
@@ -575,7 +581,33 @@ class Gen:
         self.lines.append(f"actuator {nm} : {a['type']}{opts}")
         return a
 
+    def fused_expr(self, scope, depth: int, kind: str, heads: int) -> str:
+        """A vector[heads] command (vec) or a theta[heads] pattern (cosine, pattern), if, prev;
+        a heading or a rating that folds to a constant stays in range (E0203 otherwise)."""
+        form = self.i(0, 3) if depth > 0 else self.i(0, 1)
+        if form == 0 or form == 1 and kind == "vector":
+            k = str(self.i(0, heads - 1)) if self.p(0.3) else f"(u16(abs({self.int_expr(scope, 1)[0]})) % {heads})"
+            return f"{'vec' if kind == 'vector' else 'cosine'}({self.strength_expr(scope, max(depth - 1, 0), 15)}, {k})"
+        if form == 1:
+            cmax = (1 << min(15, 60 // heads)) - 1
+
+            def rating() -> str:  # clamped at run time
+                if self.p(0.6):
+                    return str(self.i(0, cmax))
+                e = f"u16(abs({self.int_expr(scope, 1)[0]}))"
+                return f"min({e}, {cmax})" if self.p(0.5) else f"({e} % {cmax + 1})"
+            return f"pattern({', '.join(rating() for _ in range(heads))})"
+        return self.if_or_prev(scope, depth, form == 2, lambda: self.fused_expr(scope, depth - 1, kind, heads))
+
+    def if_or_prev(self, scope, depth: int, branch: bool, again) -> str:
+        """`(if c then X else Y)` or `prev(X)`, X and Y drawn by `again()`."""
+        if branch:
+            return f"(if {self.bit_expr(scope, depth - 1)[0]} then {again()} else {again()})"
+        return f"prev({again()})"
+
     def output_expr(self, a: dict, scope, wire: str | None) -> str:
+        if a["kind"] in ("vector", "theta"):
+            return self.fused_expr(scope, self.i(0, 3), a["kind"], a["heads"])
         if a["kind"] == "graded":
             if a["dual"]:
                 return self.dual_expr(scope, self.i(0, 3), a["type"], a["wires"], a["n"])
@@ -730,6 +762,8 @@ class Gen:
         if len(full) == 1 and not ones and len(full[0][1]) == 1 and self.p(0.5):
             return None
         hold = f" hold {self.dur()}" if self.p(0.3) else ""
+        if a["kind"] in ("vector", "theta"):
+            return f"{a['name']} <- {self.vector_tree(full, a['kind'] == 'theta')}{hold}"
         if a["kind"] == "twowire" and self.p(0.3):
             # split bundle: each wire its own network of one-wire modules and wire taps
             w1, w2 = a["wires"]
@@ -746,6 +780,26 @@ class Gen:
             order = {w: self.d(st.permutations(fixed[w])) for w in (w1, w2)}
             return "\n".join(f"{a['name']}.{w} <- {self.tree(list(order[w]))}{hold}" for w in (w1, w2))
         return self._whole(a, full, ones, hold)
+
+    def vector_tree(self, full, pattern: bool = False) -> str:
+        """vsum() / theta() over the modules (an array as one argument standing for all its
+        elements), maybe nested; one source alone drives the actuator directly."""
+        args: list[str] = []
+        for base, elems in full:
+            if len(elems) > 1 and (base in self.grids or self.p(0.5)):
+                args.append(base)
+            else:
+                args += list(elems)
+        if sum(len(elems) for _, elems in full) == 1:
+            return args[0]
+
+        def build(xs: list[str]) -> str:
+            if len(xs) >= 4 and self.p(0.4):
+                cut = self.i(2, len(xs) - 2)
+                xs = [build(xs[:cut])] + xs[cut:]
+            extra = f", hold {self.dur()}" if self.p(0.3) else ""
+            return f"{'theta' if pattern else self.pick(['vsum', 'theta'])}({', '.join(xs)}{extra})"
+        return build(list(self.d(st.permutations(args))))
 
     def _whole(self, a: dict, full, ones, hold: str) -> str:
         items: list[tuple[str, bool]] = []
@@ -845,7 +899,7 @@ def _subsystem(g: Gen, header: list[str]) -> Part:
         stmt = g.arbitration(a, full[a["name"]])
         if stmt:
             arbs.append(stmt)
-        if stmt is None or stmt.startswith(f"{a['name']} <- "):
+        if a["kind"] not in ("vector", "theta") and (stmt is None or stmt.startswith(f"{a['name']} <- ")):  # vectors: no `<+`
             chains[a["name"]] = (a, [e for _, el in full[a["name"]] for e in el]
                                  + [nm for w in a["one"].values() for nm in w])
     for a in acts:  # a node tap `ACT@M`, read directly by a module of its own actuator (nobody reads
@@ -886,6 +940,10 @@ def _tap_read(g: Gen, a: dict, read: str) -> str:
         return f"rise({read} == 1)"
     if a["kind"] == "graded":
         return f"strength({read}) > 0.5" if a["dual"] else f"{read} >= 0.25"
+    if a["kind"] == "vector":
+        return f"({read}).mag >= 0.25" if "@" in read else f"{read}.mag >= 0.25"
+    if a["kind"] == "theta":
+        return f"argmax({read}) == {g.i(0, a['heads'] - 1)}" if g.p(0.5) else f"cell({read}, {g.i(-1, a['heads'])}) > 2"
     return f"{read} != {max(0, a['t'].lo)}"
 
 

@@ -13,7 +13,8 @@ from .. import ast as A
 from .. import ir
 from ..namespaces import SEP, short
 from ..source import Span
-from ..types import (BIT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type, Unit,
+from ..theta import MAX_HEADS, MAX_PATTERN_HEADS
+from ..types import (BIT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, ThetaT, Type, Unit, VectorT,
                      parse_int_type)
 from ..units import dimension, si
 from .context import PassContext
@@ -208,6 +209,22 @@ def resolve_type(ctx: PassContext, te: A.TypeExpr | None, owner: str) -> Type | 
         if a == b:
             ctx.diags.error("E0205", "a graded bundle needs two distinct bundle names", te.span)
         return GradedT(n, owner, (a, b))
+    if isinstance(te, A.TVector):
+        n = te.heads
+        if not (4 <= n <= MAX_HEADS and n % 4 == 0):
+            ctx.diags.error("E0202", f"vector[{n}] is out of range: a multiple of 4 headings in 4..{MAX_HEADS}", te.span,
+                            help="a quarter turn must be a heading (sin is the cosine table a quarter on), and a "
+                                 "theta-space node sums N headings a tick (docs/semantics.md, 'Vector fusion')")
+            n = min(max(n - n % 4, 4), MAX_HEADS)
+        return VectorT(n)
+    if isinstance(te, A.TTheta):
+        n = te.heads
+        if not (4 <= n <= MAX_PATTERN_HEADS and n % 4 == 0):
+            ctx.diags.error("E0202", f"theta[{n}] is out of range: a multiple of 4 headings in 4..{MAX_PATTERN_HEADS}",
+                            te.span, help="a pattern's cells share one 60-bit value: 4 headings of 15 bits, 8 of 7, "
+                                          "12 of 5, 16 and 20 of 3 (docs/semantics.md, 'Vector fusion')")
+            n = min(max(n - n % 4, 4), MAX_PATTERN_HEADS)
+        return ThetaT(n)
     if isinstance(te, A.TRecord):
         fields = []
         names = set()
@@ -273,10 +290,11 @@ def _text(e: A.Expr) -> str:
 
 def _sensor(ctx: PassContext, d: A.SensorDecl) -> None:
     t = resolve_type(ctx, d.type_expr, d.name)
-    if isinstance(t, (EnumT, TwoWireT, GradedT)):
+    if isinstance(t, (EnumT, TwoWireT, GradedT, VectorT, ThetaT)):
         ctx.diags.error("E0201", f"sensor '{d.name}' cannot have type {t}; sensors are bits, integers, bit vectors or records",
                         d.type_expr.span, help="a sensor reads counts: make a strength with frac(x, FULL_SCALE)"
-                        if isinstance(t, GradedT) else None)
+                        if isinstance(t, GradedT) else "a sensor reads counts: make a command with vec(m, k) or "
+                        "cosine(m, k) in a module" if isinstance(t, (VectorT, ThetaT)) else None)
     s = ir.Sensor(d.name, d.span, t)
     if d.rate is not None:
         if d.rate.unit != "Hz" or d.rate.value <= 0:
