@@ -51,8 +51,9 @@ level Local {
   # BACK: one IR only (a laterally offset object): briefly back and down
   module back -> arm {
     param hold = 500 ms
-    mode retrig for hold set when one_ir
-    when one_ir or mode
+    param follow : u1 = 1
+    mode retrig for hold set when rise(one_ir) or (one_ir and follow == 1)
+    when (one_ir and follow == 1) or mode
     output down_in
   }
 
