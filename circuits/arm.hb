@@ -48,10 +48,15 @@ level Local {
     output out
   }
 
-  # BACK: one IR only (a laterally offset object): briefly back and down
+  # BACK: one IR only (a laterally offset object): "briefly drives the hand backward and
+  # down" -- a pulse of `hold` from the rising edge of the one-IR pattern.  Acting for as
+  # long as one IR saw (follow = 1, the previous circuit) reversed every skimming approach
+  # to a can near the plane in the one-IR band at the range's far edge (0.2-0.4" deep);
+  # the motion predicate then ended the search.  Brief, the next approach goes on through
+  # the band (the same IR still on: no new edge) until both IRs see it (docs/arm.md).
   module back -> arm {
     param hold = 500 ms
-    param follow : u1 = 1
+    param follow : u1 = 0
     mode retrig for hold set when rise(one_ir) or (one_ir and follow == 1)
     when (one_ir and follow == 1) or mode
     output down_in
@@ -98,9 +103,12 @@ level Skim {
 
   # SURFACE: after a contact, forward and slightly down; a watchdog: for a flat surface
   # the next contact retriggers it before it times out, over a gap it times out and
-  # DESCEND takes over (figure 3-16)
+  # DESCEND takes over (figure 3-16).  4 s: a hop takes 2.6 s tip to tip; after a wrist
+  # contact UNCRASH holds the first 1.5 s, and with 3 s the 1.5 s left did not carry a
+  # hand whose palm had landed on a can's top far enough to bring the can between the
+  # fingers before DESCEND put it down on the top again (docs/arm.md)
   module surface -> arm {
-    param watchdog = 3 s
+    param watchdog = 4 s
     mode retrig for watchdog set when tip or wrist
     when mode
     output skim

@@ -9,6 +9,8 @@ narrative of TR 1151 §3.4-3.7, followed tick by tick on every backend.
   * a hand that missed the table's edge is backed off its side by UNCRASH (over EXTEND)
     and hops back onto the top (§3.7, figure 3-15);
   * OVER raises the hand until no IR sees the can, so the palm clears its top;
+  * BACK drives briefly, and the next approach goes on through the one-IR band until
+    both IRs see the can (§3.4);
   * TWIST turns the base once and QUENCH prevents the back-swing (§3.6); without QUENCH
     the base swings back.
 """
@@ -58,8 +60,8 @@ class Ticks:
         return r["tip_x_m"] - r["x_m"] - 9 * INCH  # the robot faces +x from the origin
 
 
-def _run(sc, backend: str, seconds: float, kill: tuple[str, ...] = ()) -> Ticks:
-    ctl = WorldController(compile_path(SWIVEL), backend, set(kill))
+def _run(sc, backend: str, seconds: float, kill: tuple[str, ...] = (), params: dict[str, str] | None = None) -> Ticks:
+    ctl = WorldController(compile_path(SWIVEL, params), backend, set(kill))
     seen: list = []
     r = run(sc, ctl, duration=seconds, progress=False,
             on_tick=lambda k: seen.append((k.time, dict(k.inputs), dict(k.drivers or {}), k.pose[2])))
@@ -191,6 +193,40 @@ def test_over_raises_until_the_ir_signal_disappears_and_the_palm_clears_the_cans
     i_beam = k.first(lambda i: k.inputs[i]["beam"], after=k.t[i_ext])
     assert set(k.arm[i_ext:i_beam]) == {"extend"}                           # straight in, between the fingers
     assert k.rows[-1]["holding"] == "can" and k.cans[0].upright             # grasped, not knocked over
+
+
+@lru_cache(maxsize=None)
+def far_one_ir(backend: str, follow: str) -> Ticks:
+    """arm-nominal with the can of tuned grope trial 21 (`--seed 300`: 23.3" out, 0.3"
+    right of the plane): skimming towards it, the left IR alone sees it first, 5.7" ahead."""
+    from herbertc.experiment import arm
+    from herbertc.experiment.seeding import trial_seed
+    return _run(arm.placed_scenario("arm-nominal.toml", trial_seed(300, "grope", 21)), backend, 42.0,
+                params={"back.follow": follow})
+
+
+def test_back_drives_briefly_and_the_hand_goes_on_into_both_irs(backend):
+    """BACK "briefly drives the hand backward and down" (§3.4): a pulse from the one-IR
+    sighting's rising edge.  The next approach carries the hand through the one-IR band at
+    the range's far edge (the same IR still on: no new edge) until both IRs see the can;
+    OVER and EXTEND take it between the fingers.  With BACK acting while one IR sees
+    (`back.follow=1`, the previous circuit) each approach is reversed in the band and the
+    motion predicate ends the search: HOIST, no grasp."""
+    k = far_one_ir(backend, "0")
+    i_back = k.first(lambda i: k.arm[i] == "back")
+    assert k.inputs[i_back]["ir_left"] and not k.inputs[i_back]["ir_right"]   # one IR: BACK
+    assert k.arm[i_back - 1] == "surface"                                     # met while skimming
+    i_over = k.first(lambda i: k.arm[i] == "over", after=k.t[i_back])
+    assert k.inputs[i_over]["ir_left"] and k.inputs[i_over]["ir_right"]       # then both: OVER
+    assert "hoist" not in k.arm[:i_over]                                       # before the search ended
+    starts = [i for i in range(i_back, i_over) if k.arm[i] == "back" and k.arm[i - 1] != "back"]
+    ends = [next(j for j in range(b, len(k.t)) if k.arm[j] != "back") for b in starts]
+    assert all(k.t[e] - k.t[b] <= 0.51 for b, e in zip(starts, ends))           # each BACK brief: 500 ms
+    i_beam = k.first(lambda i: k.inputs[i]["beam"], after=k.t[i_over])
+    assert k.rows[i_beam + 50]["holding"] == "can"
+    old = far_one_ir(backend, "1")
+    i_hoist = old.first(lambda i: old.arm[i] == "hoist")
+    assert "over" not in old.arm[:i_hoist] and not any(r["holding"] == "can" for r in old.rows)
 
 
 def _deposit(backend: str) -> tuple[list, HandWorld]:
