@@ -132,7 +132,7 @@ def test_surface_times_out_behind_the_barrier_and_descend_takes_over(backend):
     assert all(abs(k.rows[i]["tip_z_m"] - book_top) < 0.3 * INCH for i in bounces)
     i_desc = k.first(lambda i: k.arm[i] == "descend", after=k.t[bounces[-1]])
     last_tip = max(i for i in range(i_desc) if k.inputs[i]["tips"])
-    assert 2.9 < k.t[i_desc] - k.t[last_tip] < 3.3                        # SURFACE's 3 s watchdog ran out
+    assert 3.9 < k.t[i_desc] - k.t[last_tip] < 4.3                        # SURFACE's 4 s watchdog ran out
     assert k.hand_u(i_desc) > 18 * INCH                                    # beyond the book's far edge
     i_ir = k.first(lambda i: k.inputs[i]["ir_left"] or k.inputs[i]["ir_right"], after=k.t[i_desc])
     assert k.rows[i_ir]["tip_z_m"] < book_top                             # picked up while descending
