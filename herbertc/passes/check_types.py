@@ -15,7 +15,8 @@ from .. import ir
 from ..suggest import did_you_mean
 from ..evaluator import eval_pure
 from .. import graded as G
-from ..types import (BIT, BitT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, TwoWireT, Type,
+from .. import theta as TH
+from ..types import (BIT, BitT, BitsT, EnumT, GradedT, IntT, MAX_WIDTH, RecordT, ThetaT, TwoWireT, Type, VectorT,
                      int_type_for, parse_int_type, promote, wrap)
 from ..units import dimension, round_half_up, si
 from .context import PassContext
@@ -513,6 +514,83 @@ class Checker:
             e.folded = G.pack(vals[0], vals[1], exp.frac) if f == exp.name else G.make(exp, f, vals[0])
         return exp
 
+    def _pattern_call(self, e: A.Call, exp: Type | None) -> Type:
+        """pattern(c0, .., cN-1): a theta[N] pattern cell by cell; argmax(p), cell(p, j): its readouts."""
+        f = e.func
+        if f == "pattern":
+            if not isinstance(exp, ThetaT):
+                return self.err("E0201", f"pattern(...) makes a theta-space pattern, but this value is "
+                                f"{exp if exp is not None else 'not a pattern'}", e.span,
+                                help="pattern() is a module's output to a theta[N] actuator, whose N fixes the headings")
+            if len(e.args) != exp.heads:
+                return self.err("E0105", f"pattern() of {exp} takes {exp.heads} ratings (one a heading, from "
+                                f"straight ahead counterclockwise), not {len(e.args)}", e.span)
+            vals = []
+            for a in e.args:
+                t = self.check(a)
+                if t is ERR:
+                    return ERR
+                if not isinstance(t, IntT):
+                    return self.err("E0201", f"a heading's rating is an integer count (0..{exp.cmax}), not {t}", a.span)
+                if _lit(t):
+                    a.ty = IntT(t.signed, t.width)
+                if a.folded is not None and not 0 <= a.folded <= exp.cmax:
+                    return self.err("E0203", f"rating {a.folded} is out of range for {exp} (0..{exp.cmax})", a.span,
+                                    help=f"a cell of {exp} has {exp.cell_bits} bits; fewer headings have wider cells")
+                vals.append(a.folded)
+            known = [v for v in vals if v is not None]
+            if len(known) == len(vals):
+                e.folded = TH.pack_cells(known, exp.heads)
+            return exp
+        n = 1 if f == "argmax" else 2
+        if len(e.args) != n:
+            return self.err("E0105", f"{f}() takes {n} argument{'s' if n > 1 else ''}, not {len(e.args)}", e.span)
+        t = self.check(e.args[0])
+        if t is ERR:
+            return ERR
+        if not isinstance(t, ThetaT):
+            return self.err("E0201", f"{f}() reads a theta-space pattern (theta[N]), not {t}", e.args[0].span)
+        if f == "argmax":
+            return IntT(False, 16)
+        tj = self.check(e.args[1])
+        if tj is ERR:
+            return ERR
+        if not isinstance(tj, IntT):
+            return self.err("E0201", f"cell(p, j) takes a heading index j, not {tj}", e.args[1].span)
+        if _lit(tj):
+            e.args[1].ty = IntT(tj.signed, tj.width)
+        return IntT(False, t.cell_bits)
+
+    def _vec_call(self, e: A.Call, exp: Type | None) -> Type:
+        """vec(m, k): a vector command, magnitude m (a strength) at heading k of the context's N;
+        cosine(m, k): the same vector as a theta[N] pattern (the seed's m cos(theta - alpha))."""
+        f = e.func
+        if len(e.args) != 2:
+            return self.err("E0105", f"{f}() takes 2 arguments (magnitude, heading), not {len(e.args)}", e.span)
+        want, what = (VectorT, "vector[N]") if f == "vec" else (ThetaT, "theta[N]")
+        if not isinstance(exp, want):
+            return self.err("E0201", f"{f}(m, k) makes a {'vector command' if f == 'vec' else 'theta-space pattern'}, "
+                            f"but this value is {exp if exp is not None else 'not one'}", e.span,
+                            help=f"{f}() is a module's output to a {what} actuator, whose N fixes the headings")
+        tm = self.check(e.args[0], GradedT())
+        tk = self.check(e.args[1])
+        if ERR in (tm, tk):
+            return ERR
+        if tm != GradedT():
+            return self.err("E0201", f"a vector's magnitude is a strength (graded), not {tm}", e.args[0].span)
+        if not isinstance(tk, IntT):
+            return self.err("E0201", f"a vector's heading is an integer index (0..{exp.heads - 1}), not {tk}",
+                            e.args[1].span)
+        if _lit(tk):
+            e.args[1].ty = IntT(tk.signed, tk.width)
+        m, k = e.args[0].folded, e.args[1].folded
+        if k is not None and not 0 <= k < exp.heads:
+            return self.err("E0203", f"heading {k} is out of range for {exp} (0..{exp.heads - 1})", e.args[1].span,
+                            help=f"heading k is 360*k/{exp.heads} degrees counterclockwise from straight ahead")
+        if m is not None and k is not None:
+            e.folded = TH.vec(m, k, exp.heads) if f == "vec" else TH.cosine(m, k, exp.heads)
+        return exp
+
     def _call(self, e: A.Call, exp: Type | None) -> Type:
         f = e.func
         named = self.c.types.get(f)
@@ -524,6 +602,10 @@ class Checker:
                 exp = owners[0]
         if f in GRADED_CALLS or isinstance(exp, GradedT) and exp.wires and f in (*exp.wires, exp.name):
             return self._graded_call(e, exp)
+        if f in ("vec", "cosine"):
+            return self._vec_call(e, exp)
+        if f in ("pattern", "argmax", "cell"):
+            return self._pattern_call(e, exp)
         cast = parse_int_type(f)
         if cast is not None or (f.startswith("bits") and f[4:].isdigit()):
             if len(e.args) != 1:
@@ -663,6 +745,10 @@ class Checker:
             if e.name not in bt.wires:
                 return self.err("E0107", f"{bt} has wires {bt.wires[0]} and {bt.wires[1]}, not '{e.name}'", e.span)
             return BIT
+        if isinstance(bt, VectorT):
+            if e.name not in ("mag", "heading"):
+                return self.err("E0107", f"{bt} has fields mag and heading, not '{e.name}'", e.span)
+            return GradedT() if e.name == "mag" else IntT(False, 16)
         if isinstance(bt, GradedT) and bt.wires:
             if e.name not in bt.wires:
                 return self.err("E0107", f"{bt} has bundles {bt.wires[0]} and {bt.wires[1]}, not '{e.name}'", e.span)
@@ -851,4 +937,9 @@ def _command_help(t: Type) -> str | None:
     if isinstance(t, GradedT):
         return (f"{t} commands are {t.wires[0]}(s) and {t.wires[1]}(s), s a strength" if t.wires else
                 "a strength is a fraction 0..1 (0.25, frac(a, b))")
+    if isinstance(t, VectorT):
+        return f"{t} commands are vec(m, k): magnitude m (a strength) at heading k of {t.heads}"
+    if isinstance(t, ThetaT):
+        return (f"{t} commands are patterns over {t.heads} headings: cosine(m, k), or pattern() of {t.heads} "
+                f"ratings 0..{t.cmax}")
     return None
