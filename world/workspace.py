@@ -328,6 +328,7 @@ class HandWorld:
         self._targets = None
         cut = near.copy()  # the solids that may cut the slab within reach
         swept: set[str] = set()
+        band = self._hand_band()
         if len(u):
             starts = still.starts
             wmin, wmax = np.minimum.reduceat(w, starts), np.maximum.reduceat(w, starts)
@@ -354,7 +355,7 @@ class HandWorld:
                     continue
             if ext is None:
                 continue
-            if self._between_body_and_hand(ext, s):
+            if _between_body_and_hand(ext, s, band):
                 swept.add(s.name)
                 continue
             extras.append(pymunk.Poly(self.space.static_body, [(ext[0], s.z_bottom), (ext[1], s.z_bottom),
@@ -366,21 +367,11 @@ class HandWorld:
         self._statics = extras
         self.swept = swept
 
-    def _between_body_and_hand(self, ext: tuple[float, float], s: Solid) -> bool:
-        """A solid at the hand's height whose near face is nearer the body than the hand's
-        centre can only have come in sideways, through the hand or the arm's links, as
-        the base turned or moved (the hand reaches nothing from behind): in the robot it
-        would have struck them and stopped the base.  The side view cannot show a sideways
-        blow, and building the solid there put it between the body and the hand, which
-        pymunk then pushed out beyond it where nothing could bring it back (a wall beside a
-        doorway, swept in by TAIL's turn, held the hand out for the last 170 s of a collect
-        run).  Such a solid is left out of the side view while it is there -- a
-        simplification, not TR 1151's robot (docs/arm-and-striper.md).  1 cm of height
-        apart: fingertips pressed onto a top, or a palm on a can's top, are not beside it."""
+    def _hand_band(self) -> tuple[float, float, float]:
+        """The hand's u (its centre) and the heights it spans, for `_between_body_and_hand`."""
         hg = self.hand_geometry
         hx, hz = self.hand_body.position
-        z0, z1 = hz, hz + hg.finger_length + hg.palm_height
-        return ext[0] < hx and s.z_bottom < z1 - 0.01 and s.z_top > z0 + 0.01
+        return hx, hz, hz + hg.finger_length + hg.palm_height
 
     @property
     def _static_targets(self) -> list[Cylinder | Prism]:
@@ -754,3 +745,18 @@ def run_hand_loop(world: HandWorld, controller: HandController, seconds: float,
         world.step(tick, a, cmd)
         if trace is not None:
             trace.append({**world.sensors(), "cmd": cmd, "t_ms": int(world.time * 1000)})
+
+
+def _between_body_and_hand(ext: tuple[float, float], s: Solid, band: tuple[float, float, float]) -> bool:
+    """A solid at the hand's height whose near face is nearer the body than the hand's
+    centre can only have come in sideways, through the hand or the arm's links, as
+    the base turned or moved (the hand reaches nothing from behind): in the robot it
+    would have struck them and stopped the base.  The side view cannot show a sideways
+    blow, and building the solid there put it between the body and the hand, which
+    pymunk then pushed out beyond it where nothing could bring it back (a wall beside a
+    doorway, swept in by TAIL's turn, held the hand out for the last 170 s of a collect
+    run).  Such a solid is left out of the side view while it is there -- a
+    simplification, not TR 1151's robot (docs/arm-and-striper.md).  1 cm of height
+    apart: fingertips pressed onto a top, or a palm on a can's top, are not beside it."""
+    hx, z0, z1 = band
+    return ext[0] < hx and s.z_bottom < z1 - 0.01 and s.z_top > z0 + 0.01
